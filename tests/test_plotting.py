@@ -1,0 +1,31 @@
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pytest  # noqa: E402
+
+from helpers import plotting  # noqa: E402
+
+
+def test_figure_single_and_grid():
+    before = dict(matplotlib.rcParams)
+    fig, ax = plotting.figure()
+    assert tuple(fig.get_size_inches()) == plotting.SIZE
+    fig2, axes = plotting.figure(2, 2)
+    assert len(axes) == 4
+    assert dict(matplotlib.rcParams) == before  # no global state changed
+    plt.close("all")
+
+
+def test_label_sets_everything_and_legend():
+    fig, ax = plotting.figure()
+    ax.plot([0, 1], [0, 1], label="line")
+    plotting.label(ax, "T", "x (m)", "y (m)")
+    assert (ax.get_title(), ax.get_xlabel(), ax.get_ylabel()) == ("T", "x (m)", "y (m)")
+    assert ax.get_legend() is not None
+    plt.close(fig)
+
+
+def test_figure_rejects_bad_grid():
+    with pytest.raises(ValueError, match="ncols"):
+        plotting.figure(0)
