@@ -1,0 +1,197 @@
+"""Chebyshev polynomials of the first kind, derived from Tₙ(cos θ) = cos(nθ), and their inner product.
+
+Derivation used here (de Moivre and the binomial theorem)::
+
+    cos(nθ) = Re (cos θ + i sin θ)ⁿ = Σⱼ C(n, 2j) (−1)ʲ cosⁿ⁻²ʲθ sin²ʲθ,
+
+and sin²θ = 1 − cos²θ turns the right side into a polynomial in x = cos θ::
+
+    Tₙ(x) = Σⱼ C(n, 2j) (−1)ʲ xⁿ⁻²ʲ (1 − x²)ʲ,   j = 0 … ⌊n/2⌋.
+
+A second, independent route is the three-term recurrence Tₙ₊₁ = 2x Tₙ − Tₙ₋₁, which follows from
+cos((n+1)θ) + cos((n−1)θ) = 2 cos θ cos(nθ).
+
+The inner product is ⟨g, h⟩ = ∫₋₁¹ g(x) h(x) (1 − x²)^(−1/2) dx (dimensionless).  With x = cos θ it becomes
+∫₀^π g(cos θ) h(cos θ) dθ; for polynomials it is evaluated exactly from the moments
+∫₋₁¹ x²ᵏ (1 − x²)^(−1/2) dx = π (2k−1)!!/(2k)!! = π C(2k, k)/4ᵏ (odd moments vanish).
+
+Degrees: a degree is a non-negative Python/numpy/sympy *integer*.  ``bool`` and every float (even ``2.0``)
+are rejected with ``ValueError``: a float degree is almost always a bug upstream, and silently truncating it
+would hide it.
+"""
+
+from __future__ import annotations
+
+import numbers
+from math import comb
+from dataclasses import dataclass
+from typing import Sequence
+
+import sympy as sp
+
+#: The default variable of the polynomials.
+X = sp.Symbol("x")
+
+
+def _degree(n: object, name: str = "n") -> int:
+    """``n`` as a Python int, or ValueError naming ``name`` (bool, floats, negatives and symbols rejected)."""
+    if isinstance(n, bool):
+        raise ValueError(f"{name}: must be a non-negative integer degree, got the bool {n!r}")
+    if isinstance(n, numbers.Integral):
+        value = int(n)
+    elif isinstance(n, sp.Basic) and n.is_Integer:
+        value = int(n)
+    else:
+        raise ValueError(f"{name}: must be a non-negative integer degree, got {n!r} of type {type(n).__name__}")
+    if value < 0:
+        raise ValueError(f"{name}: must be a non-negative integer degree, got {value}")
+    return value
+
+
+def _expr(value: object, name: str) -> sp.Expr:
+    """A sympy expression from a sympy expression or a Python/numpy number; ValueError otherwise."""
+    if isinstance(value, bool):
+        raise ValueError(f"{name}: must be a sympy expression or a number, got the bool {value!r}")
+    if isinstance(value, sp.Expr):
+        return value
+    if isinstance(value, numbers.Number):
+        return sp.sympify(value)
+    raise ValueError(f"{name}: must be a sympy expression or a number, got {type(value).__name__}")
+
+
+def _symbol(x: object, name: str = "x") -> sp.Symbol:
+    if not isinstance(x, sp.Symbol):
+        raise ValueError(f"{name}: must be a sympy Symbol, got {x!r} of type {type(x).__name__}")
+    return x
+
+
+def _as_expr(poly: sp.Poly, x: object) -> sp.Expr:
+    """The integer polynomial ``poly`` (in X) as an expression in ``x`` (a symbol or any sympy expression)."""
+    x = _expr(x, "x")
+    if x == X:
+        return poly.as_expr()
+    return sp.Add(*(int(c) * x**k for (k,), c in poly.terms()))
+
+
+def chebyshev_T(n: int, x: sp.Expr = X) -> sp.Expr:
+    """Tₙ(x) = Σⱼ C(n, 2j) (−1)ʲ xⁿ⁻²ʲ (1 − x²)ʲ — cos(nθ) by de Moivre with sin²θ = 1 − cos²θ, x = cos θ.
+
+    ``x`` may be a symbol (default ``x``) or any sympy expression, e.g. ``cos(theta)``.  Integer arithmetic
+    on exact coefficients, so T₀ … T₄₀ take a few tens of milliseconds.
+    """
+    n = _degree(n)
+    coefficients: dict[int, int] = {}  # power of x -> integer coefficient
+    for j in range(n // 2 + 1):
+        outer = comb(n, 2 * j) * (-1) ** j
+        for i in range(j + 1):  # (1 − x²)ʲ = Σᵢ C(j, i) (−1)ⁱ x²ⁱ
+            power = n - 2 * j + 2 * i
+            coefficients[power] = coefficients.get(power, 0) + outer * comb(j, i) * (-1) ** i
+    return _as_expr(sp.Poly.from_dict({(k,): c for k, c in coefficients.items() if c}, X, domain=sp.ZZ), x)
+
+
+def chebyshev_T_by_recurrence(n: int, x: sp.Expr = X) -> sp.Expr:
+    """Tₙ from T₀ = 1, T₁ = x, Tₖ₊₁ = 2x Tₖ − Tₖ₋₁ (from cos((k+1)θ) + cos((k−1)θ) = 2 cos θ cos kθ)."""
+    n = _degree(n)
+    previous, current = sp.Poly(1, X, domain=sp.ZZ), sp.Poly(X, X, domain=sp.ZZ)
+    if n == 0:
+        return _as_expr(previous, x)
+    two_x = sp.Poly(2 * X, X, domain=sp.ZZ)
+    for _ in range(n - 1):
+        previous, current = current, two_x * current - previous
+    return _as_expr(current, x)
+
+
+def monic_chebyshev(n: int, x: sp.Expr = X) -> sp.Expr:
+    """2¹⁻ⁿ Tₙ(x) for n ≥ 1: the monic degree-n polynomial of least sup norm 2¹⁻ⁿ on [−1, 1]."""
+    n = _degree(n)
+    if n == 0:
+        raise ValueError("n: the monic Chebyshev polynomial 2^(1-n) T_n is defined for n >= 1 (T_0 = 1 is monic)")
+    return sp.expand(sp.Rational(1, 2 ** (n - 1)) * chebyshev_T(n, x))
+
+
+@dataclass(frozen=True)
+class DeMoivreDerivation:
+    """The steps from cos(nθ) to Tₙ, with ``c`` standing for cos θ and ``s`` for sin θ.
+
+    ``binomial``: Re (c + i s)ⁿ, the real terms of the binomial expansion (in c and s);
+    ``substituted``: the same with s² replaced by 1 − c² (unexpanded, in c only);
+    ``polynomial``: Tₙ(c), expanded.
+    """
+
+    n: int
+    binomial: sp.Expr
+    substituted: sp.Expr
+    polynomial: sp.Expr
+
+
+def de_moivre_derivation(n: int, c: sp.Symbol, s: sp.Symbol) -> DeMoivreDerivation:
+    """cos(nθ) = Σⱼ C(n, 2j)(−1)ʲ cⁿ⁻²ʲ s²ʲ = Σⱼ C(n, 2j)(−1)ʲ cⁿ⁻²ʲ (1 − c²)ʲ = Tₙ(c), step by step."""
+    n = _degree(n)
+    c, s = _symbol(c, "c"), _symbol(s, "s")
+    if c == s:
+        raise ValueError("s: must be a different symbol from c")
+    terms = [(sp.binomial(n, 2 * j) * (-1) ** j, n - 2 * j, j) for j in range(n // 2 + 1)]
+    binomial = sp.Add(*(k * c**p * s ** (2 * j) for k, p, j in terms))
+    substituted = sp.Add(*(k * c**p * (1 - c**2) ** j for k, p, j in terms))
+    return DeMoivreDerivation(n, binomial, substituted, chebyshev_T(n, c))
+
+
+def _moment(k: int) -> sp.Expr:
+    """∫₋₁¹ xᵏ (1 − x²)^(−1/2) dx = π C(k, k/2)/2ᵏ for even k, 0 for odd k."""
+    if k % 2:
+        return sp.Integer(0)
+    return sp.pi * sp.Rational(int(sp.binomial(k, k // 2)), 2**k)
+
+
+def inner_product(g: sp.Expr, h: sp.Expr, x: sp.Symbol = X) -> sp.Expr:
+    """⟨g, h⟩ = ∫₋₁¹ g(x) h(x) (1 − x²)^(−1/2) dx, exactly.
+
+    Polynomial g·h (coefficients may be symbolic): the sum of its coefficients times the exact moments.
+    Anything else: sympy's ∫₀^π g(cos θ) h(cos θ) dθ (the substitution x = cos θ), else sympy's integral
+    in x; ValueError if sympy cannot evaluate it or it diverges.
+    """
+    x = _symbol(x)
+    g, h = _expr(g, "g"), _expr(h, "h")
+    if g.is_polynomial(x) and h.is_polynomial(x):
+        poly = sp.Poly(g, x) * sp.Poly(h, x)
+        return sp.expand(sp.Add(*(coeff * _moment(k) for (k,), coeff in poly.terms())))
+    product = sp.expand(g * h)
+    theta = sp.Dummy("theta", real=True)
+    value = sp.simplify(sp.integrate(product.subs(x, sp.cos(theta)), (theta, 0, sp.pi)))
+    if value.has(sp.Integral):  # e.g. √(1 − cos²θ) = |sin θ| defeats sympy: try the x form
+        value = sp.simplify(sp.integrate(product / sp.sqrt(1 - x**2), (x, -1, 1)))
+    if value.has(sp.Integral) or value.has(sp.oo, -sp.oo, sp.zoo, sp.nan):
+        raise ValueError(f"g, h: sympy cannot evaluate the weighted integral of {product} (or it diverges)")
+    return value
+
+
+def gram_matrix(functions: Sequence[sp.Expr], x: sp.Symbol = X) -> sp.Matrix:
+    """The symmetric matrix Gᵢⱼ = ⟨fᵢ, fⱼ⟩ of the Chebyshev inner product."""
+    functions = list(functions)
+    if not functions:
+        raise ValueError("functions: need at least one function")
+    m = len(functions)
+    entries = {}
+    for i in range(m):
+        for j in range(i, m):
+            entries[i, j] = entries[j, i] = inner_product(functions[i], functions[j], x)
+    return sp.Matrix(m, m, lambda i, j: entries[i, j])
+
+
+def chebyshev_length(n: int | sp.Expr) -> sp.Expr:
+    """‖Tₙ‖ = √⟨Tₙ, Tₙ⟩: √π for n = 0, √(π/2) for n ≥ 1.
+
+    Integer n: the exact inner product of the derived polynomial with itself.  Symbolic n (a sympy
+    expression known to be a positive integer, e.g. ``Symbol('n', integer=True, positive=True)``):
+    sympy's ∫₀^π cos²(nθ) dθ, the inner product after x = cos θ.
+    """
+    if isinstance(n, sp.Basic) and not n.is_number:
+        if not isinstance(n, sp.Expr) or not (n.is_integer and n.is_positive):
+            raise ValueError(f"n: a symbolic degree must be declared a positive integer, got {n!r}")
+        theta = sp.Dummy("theta", real=True)
+        square = sp.simplify(sp.integrate(sp.cos(n * theta) ** 2, (theta, 0, sp.pi)))
+        if square.has(sp.Integral, sp.Piecewise):  # pragma: no cover - sympy 1.14 evaluates it
+            raise ValueError(f"n: sympy cannot evaluate the length for the symbolic degree {n!r}")
+        return sp.sqrt(square)
+    tn = chebyshev_T(_degree(n))
+    return sp.sqrt(inner_product(tn, tn))

@@ -1,0 +1,210 @@
+"""Tests for helpers.chebyshev against independent truth: sympy.chebyshevt, sympy's trigonometric expansion,
+numpy's Chebyshev class, the Beta-function moments, and numerical quadrature with scipy's algebraic weight."""
+
+import numpy as np
+import pytest
+import sympy as sp
+from numpy.polynomial import Chebyshev, Polynomial
+from scipy.integrate import quad
+
+from helpers.chebyshev import (X, chebyshev_length, chebyshev_T, chebyshev_T_by_recurrence, de_moivre_derivation,
+                               gram_matrix, inner_product, monic_chebyshev)
+
+THETA = sp.Symbol("theta", real=True)
+
+
+def weighted_quad(f):
+    """∫₋₁¹ f(x) (1 − x²)^(−1/2) dx by QUADPACK's algebraic-weight rule (independent of sympy)."""
+    value, _ = quad(f, -1, 1, weight="alg", wvar=(-0.5, -0.5), epsabs=1e-13, epsrel=1e-13)
+    return value
+
+
+# --- the polynomials ------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("build", [chebyshev_T, chebyshev_T_by_recurrence])
+def test_T0_to_T40_match_sympy(build):
+    for n in range(41):
+        assert sp.expand(build(n) - sp.chebyshevt(n, X)) == 0, n
+
+
+def test_defining_identity_T_n_of_cos_is_cos_n_theta():
+    # sympy's own trigonometric expansion of cos(nθ) is a route independent of de Moivre's sum
+    for n in range(13):
+        assert sp.expand(chebyshev_T(n, sp.cos(THETA)) - sp.expand_trig(sp.cos(n * THETA))) == 0, n
+
+
+def test_known_low_degrees_and_custom_variable():
+    y = sp.Symbol("y")
+    assert chebyshev_T(0) == 1
+    assert chebyshev_T(1, y) == y
+    assert sp.expand(chebyshev_T(6, y) - (32 * y**6 - 48 * y**4 + 18 * y**2 - 1)) == 0
+    assert sp.expand(chebyshev_T(7) - (64 * X**7 - 112 * X**5 + 56 * X**3 - 7 * X)) == 0
+    assert chebyshev_T(5, sp.Integer(1)) == 1  # Tₙ(1) = cos 0 = 1
+    assert chebyshev_T(5, -1) == -1  # a Python number is accepted as the argument
+
+
+def test_integer_like_degrees_are_accepted():
+    assert chebyshev_T(np.int64(4)) == chebyshev_T(sp.Integer(4)) == chebyshev_T(4)
+
+
+def test_matches_numpy_chebyshev_coefficients():
+    for n in range(16):
+        ours = sp.Poly(chebyshev_T(n), X).all_coeffs()[::-1]
+        theirs = Chebyshev.basis(n).convert(kind=Polynomial).coef
+        assert [int(c) for c in ours] == [int(round(c)) for c in theirs]
+
+
+def test_de_moivre_derivation_steps():
+    c, s = sp.symbols("c s", real=True)
+    for n in range(10):
+        d = de_moivre_derivation(n, c, s)
+        assert d.n == n
+        # the binomial step is the real part of (c + i s)ⁿ, computed here by sympy directly
+        assert sp.expand(d.binomial - sp.re(sp.expand((c + sp.I * s) ** n))) == 0
+        assert sp.expand(d.substituted - d.binomial.subs(s**2, 1 - c**2)) == 0
+        assert sp.expand(d.polynomial - sp.chebyshevt(n, c)) == 0
+        assert not d.substituted.has(s) and not d.polynomial.has(s)
+
+
+def test_monic_chebyshev_is_monic_with_sup_norm_two_to_one_minus_n():
+    grid = np.linspace(-1, 1, 20001)
+    for n in range(1, 12):
+        p = sp.Poly(monic_chebyshev(n), X)
+        assert p.LC() == 1 and p.degree() == n
+        values = np.polyval([float(c) for c in p.all_coeffs()], grid)
+        assert np.max(np.abs(values)) == pytest.approx(2.0 ** (1 - n), rel=1e-12)
+
+
+# --- the inner product -----------------------------------------------------------------------------------------
+
+def test_orthogonality_of_all_pairs_up_to_degree_20():
+    Ts = [chebyshev_T(n) for n in range(21)]
+    for m in range(21):
+        for n in range(m + 1, 21):
+            assert inner_product(Ts[m], Ts[n]) == 0, (m, n)
+
+
+def test_moments_match_beta_function():
+    # ∫ x²ᵏ (1 − x²)^(−1/2) dx = B(k + 1/2, 1/2) = Γ(k + 1/2) Γ(1/2) / Γ(k + 1)
+    for k in range(12):
+        beta = sp.gamma(k + sp.Rational(1, 2)) * sp.gamma(sp.Rational(1, 2)) / sp.gamma(k + 1)
+        assert sp.simplify(inner_product(X**k, X**k) - beta) == 0
+        assert inner_product(X ** (2 * k + 1), 1) == 0
+
+
+def test_inner_product_matches_quadrature_for_non_orthogonal_pairs():
+    rng = np.random.default_rng(811)
+    for _ in range(6):
+        a, b = rng.integers(-5, 6, size=5), rng.integers(-5, 6, size=4)
+        g = sum(int(c) * X**k for k, c in enumerate(a))
+        h = sum(int(c) * X**k for k, c in enumerate(b))
+        exact = float(inner_product(g, h))
+        numeric = weighted_quad(lambda t: np.polyval(a[::-1], t) * np.polyval(b[::-1], t))
+        assert exact == pytest.approx(numeric, rel=1e-10, abs=1e-10)
+
+
+def test_inner_product_with_symbolic_coefficients():
+    a, b = sp.symbols("a b")
+    # ⟨1, 1⟩ = π, ⟨x, x⟩ = π/2, ⟨1, x⟩ = 0
+    assert sp.expand(inner_product(a + b * X, a + b * X) - (sp.pi * a**2 + sp.pi * b**2 / 2)) == 0
+
+
+def test_inner_product_non_polynomial():
+    assert inner_product(sp.Abs(X), 1) == 2  # ∫₀^π |cos θ| dθ = 2
+    assert inner_product(sp.sqrt(1 - X**2), 1) == 2  # the weight cancels: ∫₋₁¹ dx = 2
+
+
+def test_inner_product_in_another_variable():
+    y = sp.Symbol("y")
+    assert inner_product(y**2, 1, y) == sp.pi / 2
+
+
+def test_gram_matrix():
+    assert gram_matrix([chebyshev_T(n) for n in range(8)]) == sp.diag(sp.pi, *[sp.pi / 2] * 7)
+    monomials = gram_matrix([1, X, X**2])
+    assert monomials == sp.Matrix([[sp.pi, 0, sp.pi / 2], [0, sp.pi / 2, 0], [sp.pi / 2, 0, 3 * sp.pi / 8]])
+
+
+# --- the length --------------------------------------------------------------------------------------------------
+
+def test_lengths_0_to_15():
+    assert chebyshev_length(0) == sp.sqrt(sp.pi)
+    for n in range(1, 16):
+        assert sp.simplify(chebyshev_length(n) - sp.sqrt(sp.pi / 2)) == 0, n
+
+
+def test_lengths_against_quadrature_on_theta():
+    # ⟨Tₙ, Tₙ⟩ = ∫₀^π cos²(nθ) dθ, computed numerically
+    for n in (0, 1, 4, 9):
+        numeric, _ = quad(lambda t: np.cos(n * t) ** 2, 0, np.pi, epsabs=1e-13, limit=200)
+        assert float(chebyshev_length(n)) ** 2 == pytest.approx(numeric, rel=1e-12)
+
+
+def test_symbolic_length():
+    n = sp.Symbol("n", integer=True, positive=True)
+    assert sp.simplify(chebyshev_length(n) - sp.sqrt(sp.pi / 2)) == 0
+    assert sp.simplify(chebyshev_length(2 * n + 1) - sp.sqrt(sp.pi / 2)) == 0
+
+
+# --- bad input -----------------------------------------------------------------------------------------------------
+
+# Decision (documented in the module): a degree must be an integer; bool and floats - even 2.0 - are rejected.
+BAD_DEGREES = [-1, -7, 2.5, 2.0, np.float64(3.0), True, False, "3", None, sp.Rational(1, 2), sp.Float(2.0),
+               sp.Integer(-2), 1j]
+
+
+@pytest.mark.parametrize("n", BAD_DEGREES, ids=repr)
+@pytest.mark.parametrize("func", [chebyshev_T, chebyshev_T_by_recurrence, monic_chebyshev, chebyshev_length])
+def test_bad_degree(func, n):
+    with pytest.raises(ValueError, match="n:"):
+        func(n)
+
+
+def test_symbolic_degree_rejected_where_a_polynomial_is_needed():
+    n = sp.Symbol("n", integer=True, positive=True)
+    for func in (chebyshev_T, chebyshev_T_by_recurrence, monic_chebyshev):
+        with pytest.raises(ValueError, match="n:"):
+            func(n)
+
+
+@pytest.mark.parametrize("n", [sp.Symbol("n"), sp.Symbol("n", integer=True), sp.Symbol("n", integer=True,
+                                                                                       nonnegative=True),
+                               sp.Symbol("n", positive=True), sp.Symbol("n", integer=True, negative=True)],
+                         ids=["plain", "integer", "nonnegative", "positive-real", "negative"])
+def test_symbolic_length_needs_positive_integer(n):
+    with pytest.raises(ValueError, match="n:"):
+        chebyshev_length(n)
+
+
+def test_monic_rejects_degree_zero():
+    with pytest.raises(ValueError, match="n:"):
+        monic_chebyshev(0)
+
+
+@pytest.mark.parametrize("x", ["x", None, [1, 2], True])
+def test_bad_argument_x(x):
+    with pytest.raises(ValueError, match="x:"):
+        chebyshev_T(3, x)
+
+
+def test_bad_inner_product_inputs():
+    with pytest.raises(ValueError, match="g:"):
+        inner_product("x**2", X)
+    with pytest.raises(ValueError, match="h:"):
+        inner_product(X, None)
+    with pytest.raises(ValueError, match="x:"):
+        inner_product(X, X, x=2 * X)
+    with pytest.raises(ValueError, match="g, h:"):
+        inner_product(1 / (1 - X), 1)  # diverges at x = 1
+
+
+def test_bad_gram_and_derivation_inputs():
+    c = sp.Symbol("c")
+    with pytest.raises(ValueError, match="functions:"):
+        gram_matrix([])
+    with pytest.raises(ValueError, match="s:"):
+        de_moivre_derivation(3, c, c)
+    with pytest.raises(ValueError, match="c:"):
+        de_moivre_derivation(3, "c", sp.Symbol("s"))
+    with pytest.raises(ValueError, match="n:"):
+        de_moivre_derivation(-1, c, sp.Symbol("s"))
