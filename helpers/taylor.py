@@ -1,0 +1,136 @@
+"""Taylor series of a sympy expression: the general term (from sympy's formal power series) and partial sums.
+
+    f(x) = sum_{k>=0} a_k (x - x0)^k,   a_k = f^(k)(x0) / k!
+
+:func:`taylor_series` asks ``sympy.fps`` for a closed formula of a_k in the summation index k and *checks* it
+against the coefficients obtained by differentiation (k = 0 .. ``check_terms``), so a formula that sympy gets
+wrong, or that holds only from some index on, is never passed off as the general term.  Partial sums are always
+built from the derivatives, so they exist even when no formula is found (for instance tan x).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+from numpy.polynomial import Polynomial
+from sympy.series.formal import Coeff, FormalPowerSeries
+
+K = sp.Symbol("k", integer=True, nonnegative=True)  # the summation index
+J = sp.Symbol("j", integer=True, nonnegative=True)  # the index of a sub-series k = m j + r
+
+
+@dataclass(frozen=True)
+class TaylorSeries:
+    """The Taylor series of ``expr`` in ``variable`` about ``center``.
+
+    coefficient: a_k as a sympy expression in the index ``k`` (a non-negative integer symbol), valid for all
+        k >= ``start``; ``None`` when sympy finds no formula.  Terms below ``start`` come from
+        :meth:`coefficient_at`.
+    """
+
+    expr: sp.Expr
+    variable: sp.Symbol
+    center: sp.Expr
+    coefficient: sp.Expr | None
+    start: int = 0
+    index: sp.Symbol = K
+
+    @property
+    def general_term(self) -> sp.Expr | None:
+        """a_k (x - x0)^k, the k-th term as a sympy expression in k and x (``None`` without a formula)."""
+        if self.coefficient is None:
+            return None
+        return self.coefficient * (self.variable - self.center) ** self.index
+
+    def coefficient_at(self, k: int) -> sp.Expr:
+        """The exact coefficient a_k = f^(k)(x0) / k!, by differentiation."""
+        return self.coefficients(_check_order(k, "k"))[-1]
+
+    def coefficients(self, order: int) -> list[sp.Expr]:
+        """The exact coefficients [a_0, ..., a_order], by repeated differentiation."""
+        order = _check_order(order, "order")
+        out, derivative = [], self.expr
+        for k in range(order + 1):
+            out.append(derivative.subs(self.variable, self.center) / sp.factorial(k))
+            derivative = sp.diff(derivative, self.variable)
+        return out
+
+    def partial_sum(self, order: int) -> sp.Expr:
+        """The Taylor polynomial sum_{k=0}^{order} a_k (x - x0)^k (a sympy expression, exact coefficients)."""
+        x, x0 = self.variable, self.center
+        return sp.Add(*[c * (x - x0) ** k for k, c in enumerate(self.coefficients(order))])
+
+    def subseries_coefficient(self, modulus: int, residue: int) -> sp.Expr | None:
+        """a_{m j + r} simplified as an expression in j (e.g. m = 2, r = 1 gives the odd terms).
+
+        Only meaningful for m j + r >= ``start``; ``None`` without a formula.
+        """
+        modulus, residue = _check_order(modulus, "modulus"), _check_order(residue, "residue")
+        if modulus < 1 or residue >= modulus:
+            raise ValueError(f"modulus, residue: need 0 <= residue < modulus, got {residue}, {modulus}")
+        if self.coefficient is None:
+            return None
+        a = sp.piecewise_fold(self.coefficient.subs(self.index, modulus * J + residue))
+        return sp.combsimp(sp.simplify(a))
+
+    def polynomial(self, order: int) -> Polynomial:
+        """The Taylor polynomial of ``order`` as a numpy Polynomial in x (float coefficients, for plotting)."""
+        x = self.variable
+        coef = sp.Poly(sp.expand(self.partial_sum(order)), x).all_coeffs()[::-1]
+        return Polynomial(np.array([float(c) for c in coef] + [0.0] * (order + 1 - len(coef))))
+
+
+def _check_order(k: int, name: str) -> int:
+    if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 0:
+        raise ValueError(f"{name}: must be a non-negative integer, got {k!r}")
+    return int(k)
+
+
+def _is_zero(value: sp.Expr) -> bool:
+    value = sp.expand(sp.piecewise_fold(value))
+    return value == 0 or sp.simplify(value) == 0
+
+
+def _expand_coeff(formula: sp.Expr, k: sp.Symbol) -> sp.Expr:
+    """Replace sympy's unevaluated ``Coeff(p, x, k)`` (the polynomial part of an fps) by an explicit Piecewise."""
+    replacements = {}
+    for c in formula.atoms(Coeff):
+        p, x, _ = c.args
+        terms = sp.Poly(p, x).terms()
+        replacements[c] = sp.Piecewise(*[(v, sp.Eq(k, e[0])) for e, v in terms], (0, True))
+    return formula.xreplace(replacements)
+
+
+def taylor_series(expr: sp.Expr, x: sp.Symbol, x0: sp.Expr = 0, *, check_terms: int = 12) -> TaylorSeries:
+    """The Taylor series of ``expr`` in ``x`` about ``x0``, with a verified general term where sympy finds one.
+
+    ``sympy.fps`` proposes a formula for a_k; it is kept only if it equals f^(k)(x0)/k! for every
+    k = ``start`` .. ``check_terms``, where ``start`` is the smallest index from which it holds.
+    """
+    expr, x0 = sp.sympify(expr), sp.sympify(x0)
+    if not isinstance(x, sp.Symbol):
+        raise ValueError(f"x: must be a sympy Symbol, got {x!r}")
+    if not isinstance(expr, sp.Expr) or x not in expr.free_symbols:
+        raise ValueError(f"expr: must be a sympy expression in {x}, got {expr!r}")
+    if not x0.is_number or not x0.is_finite:
+        raise ValueError(f"x0: must be a finite number, got {x0!r}")
+    _check_order(check_terms, "check_terms")
+    draft = TaylorSeries(expr, x, x0, None)
+    exact = draft.coefficients(check_terms)
+    if any(not c.is_finite for c in exact):
+        raise ValueError(f"expr: {expr} is not analytic at x0 = {x0} (a Taylor coefficient is not finite)")
+    try:
+        series = sp.fps(expr, x, x0)
+    except (ValueError, NotImplementedError, TypeError):
+        series = None
+    formula = None
+    if isinstance(series, FormalPowerSeries):
+        k_fps = series.ak.variables[0]
+        candidate = _expand_coeff(series.ak.formula, k_fps).xreplace({k_fps: K})
+        agrees = [_is_zero(candidate.subs(K, k) - exact[k]) for k in range(check_terms + 1)]
+        start = next((s for s in range(check_terms + 1) if all(agrees[s:])), None)
+        if start is not None and start < check_terms // 2:
+            return TaylorSeries(expr, x, x0, candidate, start)
+    return TaylorSeries(expr, x, x0, formula)

@@ -1,0 +1,84 @@
+"""helpers.taylor against known series and sympy's own ``series`` (an independent expansion)."""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from helpers.taylor import J, K, taylor_series
+
+x = sp.Symbol("x")
+
+
+def test_sinh_general_term_is_odd_powers_over_factorials():
+    t = taylor_series(sp.sinh(x), x)
+    assert t.start == 0
+    assert sp.simplify(t.subseries_coefficient(2, 1) - 1 / sp.factorial(2 * J + 1)) == 0
+    assert t.subseries_coefficient(2, 0) == 0
+    for k in range(20):  # the formula, far beyond the terms it was checked on
+        expected = sp.Rational(1, sp.factorial(k)) if k % 2 else 0
+        assert sp.simplify(t.coefficient.subs(K, k)) == expected
+
+
+def test_partial_sums_agree_with_sympy_series():
+    for expr, x0 in [(sp.sinh(x), 0), (sp.Rational(1, 2) + sp.sin(x), 0), (sp.exp(x), 1), (sp.exp(sp.sin(x)), 0),
+                     (sp.cos(2 * x) + x ** 2, sp.pi / 4)]:
+        t = taylor_series(expr, x, x0)
+        expected = sp.series(expr, x, x0, 8).removeO()
+        assert sp.simplify(t.partial_sum(7) - expected) == 0, expr
+
+
+def test_general_term_with_a_polynomial_part():
+    t = taylor_series(sp.Rational(1, 2) + sp.sin(x), x)
+    assert sp.simplify(t.subseries_coefficient(2, 1) - (-1) ** J / sp.factorial(2 * J + 1)) == 0
+    assert [t.coefficient.subs(K, k) for k in range(5)] == [sp.Rational(1, 2), 1, 0, sp.Rational(-1, 6), 0]
+
+
+def test_formula_valid_from_a_later_index():
+    t = taylor_series(sp.log(1 + x), x)  # a_0 = 0 but the formula -(-1)^k / k is undefined at k = 0
+    assert t.start == 1
+    for k in range(1, 15):
+        assert t.coefficient.subs(K, k) == sp.Rational((-1) ** (k + 1), k)
+    assert sp.simplify(t.general_term.subs(K, 3) - x ** 3 / 3) == 0
+
+
+def test_shifted_centre():
+    t = taylor_series(sp.exp(x), x, 1)
+    assert sp.simplify(t.coefficient - sp.E / sp.factorial(K)) == 0
+    assert sp.simplify(t.general_term - sp.E * (x - 1) ** K / sp.factorial(K)) == 0
+
+
+def test_no_formula_still_gives_partial_sums():
+    t = taylor_series(sp.exp(sp.sin(x)), x)  # sympy.fps finds no formula for exp(sin x)
+    assert t.coefficient is None and t.general_term is None and t.subseries_coefficient(2, 1) is None
+    assert sp.expand(t.partial_sum(5)) == 1 + x + x ** 2 / 2 - x ** 4 / 8 - x ** 5 / 15
+
+
+def test_numpy_polynomial_matches_partial_sum():
+    t = taylor_series(sp.sinh(x), x, sp.Rational(1, 3))
+    p = t.polynomial(6)
+    grid = np.linspace(-2, 2, 9)
+    exact = [float(t.partial_sum(6).subs(x, v)) for v in grid]
+    assert np.allclose(p(grid), exact, rtol=1e-13)
+    assert t.polynomial(3).degree() == 3
+    assert taylor_series(x ** 2, x).polynomial(4).coef.tolist() == [0, 0, 1, 0, 0]
+
+
+def test_bad_input():
+    with pytest.raises(ValueError, match="x:"):
+        taylor_series(sp.sin(x), "x")
+    with pytest.raises(ValueError, match="expr"):
+        taylor_series(sp.Integer(3), x)
+    with pytest.raises(ValueError, match="x0"):
+        taylor_series(sp.sin(x), x, sp.oo)
+    with pytest.raises(ValueError, match="x0"):
+        taylor_series(sp.sin(x), x, sp.Symbol("c"))
+    with pytest.raises(ValueError, match="not analytic"):
+        taylor_series(1 / x, x)
+    t = taylor_series(sp.sin(x), x)
+    for bad in (-1, 2.5, True):
+        with pytest.raises(ValueError, match="order"):
+            t.partial_sum(bad)
+    with pytest.raises(ValueError, match="modulus"):
+        t.subseries_coefficient(2, 2)
+    with pytest.raises(ValueError, match="check_terms"):
+        taylor_series(sp.sin(x), x, check_terms=-1)
