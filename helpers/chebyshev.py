@@ -148,7 +148,8 @@ def inner_product(g: sp.Expr, h: sp.Expr, x: sp.Symbol = X) -> sp.Expr:
 
     Polynomial g·h (coefficients may be symbolic): the sum of its coefficients times the exact moments.
     Anything else: sympy's ∫₀^π g(cos θ) h(cos θ) dθ (the substitution x = cos θ), else sympy's integral
-    in x; ValueError if sympy cannot evaluate it or it diverges.
+    in x; ValueError if sympy cannot evaluate it or it diverges.  This symbolic fallback can take seconds
+    (e.g. g = eˣ is tried for about 13 s and then rejected, although the value is π I₀(1)).
     """
     x = _symbol(x)
     g, h = _expr(g, "g"), _expr(h, "h")
