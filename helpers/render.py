@@ -4,6 +4,8 @@ Usage::
 
     python -m helpers.render                 # execute every notebook into site/ (committed notebooks untouched)
     python -m helpers.render --out DIR       # the same, into DIR
+    python -m helpers.render --notebooks DIR # render the notebooks of another folder
+    python -m helpers.render --stored        # render the stored outputs, without executing (preview)
     python -m helpers.render --refresh [NB …] # re-execute notebooks in place, storing fresh outputs for nbval
 
 Every notebook runs top to bottom in a fresh kernel started with this
@@ -15,15 +17,23 @@ metadata so a re-run that changes nothing leaves the file byte-identical.
 from __future__ import annotations
 
 import argparse
-import html
+import io
+import shutil
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import nbformat
 
+from helpers.site import (ASSETS, FIGURE_DIR, THUMB_DIR, github_math_problems, index_document, notebook_page,
+                          page_document, raw_tex, stylesheet, visible_text)
+
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOK_DIR = ROOT / "notebooks"
+FIGURES_DIR = ROOT / "docs" / "figures"  # one figure per notebook, shown by the README
 CELL_TIMEOUT = 600  # seconds
+THUMB_WIDTH = 440  # pixels: index-card thumbnails
+DEFAULT_TITLE = "Notebook companion"
 
 
 def notebook_paths(directory: Path = NOTEBOOK_DIR) -> list[Path]:
@@ -61,60 +71,132 @@ def refresh(paths: list[Path]) -> None:
         nbformat.write(nb, path)
 
 
-def summary(nb: nbformat.NotebookNode) -> tuple[str, str]:
-    """(title, one-line summary): the first ``# `` heading and ``metadata.companion.summary``."""
-    title = ""
-    for cell in nb.cells:
-        if cell.cell_type == "markdown":
-            for line in cell.source.splitlines():
-                if line.startswith("# "):
-                    title = line[2:].strip()
-                    break
-        if title:
+@dataclass(frozen=True)
+class Intro:
+    """What the index says first: the site's ``title`` and a markdown ``text`` about the companion."""
+
+    title: str
+    text: str
+
+
+def site_intro(readme: Path = ROOT / "README.md") -> Intro:
+    """The index's title and intro: the README's ``# `` heading and the paragraph under it."""
+    if not Path(readme).is_file():
+        return Intro(DEFAULT_TITLE, "")
+    lines = Path(readme).read_text(encoding="utf-8").splitlines()
+    start = next((i for i, ln in enumerate(lines) if ln.startswith("# ")), None)
+    if start is None:
+        return Intro(DEFAULT_TITLE, "")
+    paragraph: list[str] = []
+    for line in lines[start + 1:]:
+        if line.strip() and not line.startswith("#"):
+            paragraph.append(line)
+        elif paragraph or line.startswith("#"):
             break
-    return title, nb.metadata.get("companion", {}).get("summary", "")
+    return Intro(lines[start][2:].strip(), "\n".join(paragraph))
 
 
-def build_site(out: Path, paths: list[Path]) -> Path:
-    """Execute each notebook and write one HTML page per notebook plus ``index.html`` into ``out``."""
-    from nbconvert import HTMLExporter
+def _write_if_changed(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` unless it already holds exactly these bytes (keeps mtimes and git quiet)."""
+    if not path.is_file() or path.read_bytes() != data:
+        path.write_bytes(data)
 
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    exporter = HTMLExporter(template_name="lab")
-    entries = []
+
+def _thumbnail(png: bytes, width: int = THUMB_WIDTH) -> bytes:
+    """A PNG of ``png`` scaled down to ``width`` pixels (never up), aspect ratio kept."""
+    from PIL import Image
+
+    with Image.open(io.BytesIO(png)) as image:
+        image = image.convert("RGBA")
+        if image.width > width:
+            image = image.resize((width, round(image.height * width / image.width)), Image.LANCZOS)
+        buffer = io.BytesIO()
+        image.save(buffer, format="PNG")
+    return buffer.getvalue()
+
+
+def check_math(paths: list[Path]) -> list[str]:
+    """Warnings for markdown math that GitHub may not render, as ``file cell N line M: problem``."""
+    warnings = []
     for path in paths:
-        print(f"rendering {path.name} …", flush=True)
-        nb = execute(path)
-        body, _ = exporter.from_notebook_node(nb)
-        page = path.with_suffix(".html").name
-        (out / page).write_text(body, encoding="utf-8")
-        entries.append((page, *summary(nb)))
-    items = "\n".join(
-        f'<li><a href="{html.escape(page)}">{html.escape(title or page)}</a> — {html.escape(text)}</li>'
-        for page, title, text in entries)
-    index = f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>16-811 Assignment 3 companion</title></head>
-<body><h1>16-811 Assignment 3 — a notebook companion</h1>
-<ol>
-{items}
-</ol></body></html>
-"""
-    (out / "index.html").write_text(index, encoding="utf-8")
+        nb = nbformat.read(path, as_version=4)
+        for number, cell in enumerate(nb.cells, 1):
+            if cell.cell_type == "markdown":
+                warnings += [f"{path.name} cell {number} {p}" for p in github_math_problems(cell.source)]
+    return warnings
+
+
+def build_site(out: Path, paths: list[Path], figures: Path | None = None, *, run: bool = True) -> Path:
+    """Write the site into ``out``: one page per notebook, ``index.html``, ``style.css``, figures, fonts.
+
+    Each notebook is executed in a fresh kernel (``run=False`` renders its stored outputs
+    instead).  With ``figures`` a folder, each notebook's cover figure is also written there as
+    ``{notebook stem}.png`` (for the README).  Raises ValueError if a page would show raw TeX.
+    """
+    out = Path(out)
+    if not paths:
+        raise ValueError("paths: no notebooks to render")
+    for sub in (FIGURE_DIR, THUMB_DIR):
+        (out / sub).mkdir(parents=True, exist_ok=True)
+        for stale in (out / sub).glob("*.png"):
+            stale.unlink()
+    pages = []
+    for path in paths:
+        print(f"{'rendering' if run else 'rendering stored'} {path.name} …", flush=True)
+        nb = execute(path) if run else nbformat.read(path, as_version=4)
+        pages.append(notebook_page(nb, path.stem))
+    intro = site_intro()
+    site_title = intro.title
+    documents = {page.filename: page_document(page, pages[i - 1] if i else None,
+                                              pages[i + 1] if i + 1 < len(pages) else None, site_title)
+                 for i, page in enumerate(pages)}
+    documents["index.html"] = index_document(pages, site_title, intro.text)
+    for name, document in documents.items():
+        leftover = raw_tex(visible_text(document))
+        if leftover:
+            raise ValueError(f"{name}: TeX left untypeset in the page: {leftover[:5]}")
+    for page in pages:
+        for figure in page.figures:
+            (out / FIGURE_DIR / figure.name).write_bytes(figure.png)
+        if page.cover is not None:
+            cover = page.figures[page.cover].png
+            (out / page.thumbnail).write_bytes(_thumbnail(cover))
+            if figures is not None:
+                Path(figures).mkdir(parents=True, exist_ok=True)
+                _write_if_changed(Path(figures) / f"{page.slug}.png", cover)
+    for name, document in documents.items():
+        (out / name).write_text(document, encoding="utf-8")
+    (out / "style.css").write_text(stylesheet(), encoding="utf-8")
+    shutil.copytree(ASSETS / "fonts", out / "fonts", dirs_exist_ok=True)
     return out / "index.html"
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m helpers.render", description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", type=Path, default=ROOT / "site", help="site folder (default: site/)")
+    parser.add_argument("--notebooks", type=Path, default=NOTEBOOK_DIR, metavar="DIR",
+                        help="folder of the notebooks to render or refresh (default: notebooks/)")
+    parser.add_argument("--figures", type=Path, default=None, metavar="DIR",
+                        help="where to write one figure per notebook (default: docs/figures/ when rendering "
+                             "the companion's own notebooks/, else nowhere)")
+    parser.add_argument("--stored", action="store_true",
+                        help="render the stored outputs instead of executing the notebooks (quick preview)")
     parser.add_argument("--refresh", nargs="*", type=Path, metavar="NB",
                         help="re-execute these notebooks (default: all) in place instead of building the site")
     args = parser.parse_args(argv)
     if args.refresh is not None:
-        refresh(args.refresh or notebook_paths())
+        refresh(args.refresh or notebook_paths(args.notebooks))
         return 0
-    index = build_site(args.out, notebook_paths())
+    paths = notebook_paths(args.notebooks)
+    for warning in check_math(paths):
+        print(f"warning: {warning} (GitHub may not render it)", file=sys.stderr)
+    figures = args.figures
+    if figures is None and args.notebooks.resolve() == NOTEBOOK_DIR:
+        figures = FIGURES_DIR
+    index = build_site(args.out, paths, figures, run=not args.stored)
     print(f"site written: {index}")
+    if figures is not None:
+        print(f"README figures: {figures}")
     return 0
 
 

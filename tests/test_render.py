@@ -1,0 +1,300 @@
+"""Tests of the site builder (helpers.render, helpers.site) on tiny synthetic notebooks.
+
+Nothing here starts a kernel or a browser: pages are built from stored outputs (``run=False``).
+Expected values come from the inputs (a PNG made here, formulas counted in the source), from an
+XML parser, or from Pillow, never from the code under test.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+import re
+from xml.etree import ElementTree
+
+import nbformat
+import pytest
+from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
+from PIL import Image
+
+from helpers import render
+from helpers.site import (github_math_problems, index_document, latex_output_html, markdown_html,
+                          notebook_page, page_document, plain_title, raw_tex, tex_to_mathml, typeset_html,
+                          visible_text)
+
+MATHML = "{http://www.w3.org/1998/Math/MathML}"
+
+
+def png(width: int, height: int, color=(200, 30, 30)) -> bytes:
+    buffer = io.BytesIO()
+    Image.new("RGB", (width, height), color).save(buffer, format="PNG")
+    return buffer.getvalue()
+
+
+def image_output(data: bytes):
+    return new_output("display_data", data={"image/png": base64.b64encode(data).decode(),
+                                            "text/plain": "<Figure size 640x480 with 1 Axes>"})
+
+
+def notebook(title="Approximating $\\sinh x$", summary="Best lines for sinh.", figures=((320, 200),), meta=None):
+    cells = [new_markdown_cell(f"# {title}\n\nThe error $\\|f - p\\|_\\infty$ and\n\n$$\n\\frac{{a}}{{b}}\n$$\n"),
+             new_code_cell("print('<b> & 1')", outputs=[new_output("stream", name="stdout", text="<b> & 1\n")])]
+    for w, h in figures:
+        cells.append(new_code_cell("plt.show()", outputs=[image_output(png(w, h))]))
+    cells.append(new_code_cell("table(...)", outputs=[new_output(
+        "execute_result", data={"text/html": "<table><tr><th>$L_\\infty$ error</th></tr></table>",
+                                "text/plain": "L_inf"}, execution_count=4)]))
+    nb = new_notebook(cells=cells)
+    nb.metadata["companion"] = {"summary": summary, **(meta or {})}
+    return nb
+
+
+def math_elements(fragment: str) -> list[ElementTree.Element]:
+    """The <math> elements of an HTML fragment, parsed by an XML parser (they must be well formed)."""
+    return [ElementTree.fromstring(m) for m in re.findall(r"<math\b.*?</math>", fragment, re.S)]
+
+
+# --- TeX to MathML ---------------------------------------------------------------------------
+
+def test_fraction_becomes_a_well_formed_mathml_fraction():
+    root = ElementTree.fromstring(tex_to_mathml(r"\frac{x^{2k+1}}{(2k+1)!}", display=True))
+    assert root.tag == MATHML + "math" and root.get("display") == "block"
+    fraction = root.find(f".//{MATHML}mfrac")
+    assert fraction is not None and len(fraction) == 2
+    assert fraction.find(f".//{MATHML}msup") is not None  # x^{2k+1} in the numerator
+
+
+def test_inline_is_the_default():
+    assert ElementTree.fromstring(tex_to_mathml("x")).get("display") == "inline"
+
+
+def test_aligned_becomes_a_table_without_stray_ampersands():
+    mathml = tex_to_mathml(r"\begin{aligned} a &= b \\ c &= d \end{aligned}", display=True)
+    root = ElementTree.fromstring(mathml)
+    rows = root.findall(f".//{MATHML}mtr")
+    assert len(rows) == 2
+    assert "&" not in "".join(root.itertext())
+
+
+def test_function_names_get_a_thin_space_and_a_leading_minus_is_unary():
+    root = ElementTree.fromstring(tex_to_mathml(r"\sinh x = [-2, 2]"))
+    row = list(root[0])
+    assert [e.tag for e in row[:3]] == [MATHML + "mi", MATHML + "mspace", MATHML + "mi"]
+    minus = [e for e in root.iter(MATHML + "mo") if e.text == "\u2212"]
+    assert len(minus) == 1 and minus[0].get("form") == "prefix"
+    binary = ElementTree.fromstring(tex_to_mathml("a - b")).find(f".//{MATHML}mo")
+    assert binary.get("form") is None
+
+
+def test_function_power_is_not_broken_apart():
+    root = ElementTree.fromstring(tex_to_mathml(r"\cos^{2}{\left(n\theta\right)} + \sin^2 x"))
+    for sup in root.iter(MATHML + "msup"):
+        assert len(sup) == 2  # base and exponent only
+
+
+@pytest.mark.parametrize("tex", ["", "   ", None, 3])
+def test_empty_or_non_string_tex_is_rejected(tex):
+    with pytest.raises(ValueError, match="tex"):
+        tex_to_mathml(tex)
+
+
+@pytest.mark.parametrize("tex", [r"\foo x", r"\hline", "x^", r"\left( x"])
+def test_unknown_commands_and_malformed_tex_are_rejected(tex):
+    with pytest.raises(ValueError, match="tex"):
+        tex_to_mathml(tex)
+
+
+# --- markdown, HTML and LaTeX outputs ---------------------------------------------------------
+
+def test_markdown_inline_and_display_math_are_counted_and_typeset():
+    source = "Let $a_1 = b_1$ and $c$.\n\n$$\n\\sum_{k=0}^{n} k\n$$\n\nCode `$x$` stays."
+    r = markdown_html(source)
+    maths = math_elements(r.html)
+    assert r.formulas == 3 == len(maths)
+    assert [m.get("display") for m in maths] == ["inline", "inline", "block"]
+    assert "<em>" not in r.html  # the underscores of a_1 ... b_1 are not emphasis
+    assert "<code>$x$</code>" in r.html
+
+
+def test_display_math_inside_a_paragraph_keeps_the_paragraph_valid():
+    r = markdown_html("Before $$x^2$$ after.")
+    assert "<div" not in r.html and r.formulas == 1
+
+
+def test_links_to_sibling_notebooks_point_at_their_pages():
+    r = markdown_html("[see](02_identifying.ipynb#part-b) and [web](https://example.org/a.ipynb)")
+    assert 'href="02_identifying.html#part-b"' in r.html
+    assert 'href="https://example.org/a.ipynb"' in r.html
+
+
+def test_headings_get_anchors():
+    assert '<h2 id="a-deriving-t-n">' in markdown_html("## (a) Deriving T_n").html
+
+
+def test_math_in_html_outputs_is_typeset_but_not_inside_pre():
+    r = typeset_html("<table><tr><th>$L_\\infty$ &amp; $x &lt; 1$</th></tr></table><pre>$y$</pre>")
+    assert r.formulas == 2
+    maths = math_elements(r.html)
+    assert "<" in "".join(maths[1].itertext())  # &lt; was unescaped before typesetting
+    assert "<pre>$y$</pre>" in r.html
+
+
+@pytest.mark.parametrize("latex", ["$$ x^2 $$", "$\\displaystyle \\frac{1}{2}$", "\\[ y \\]",
+                                   "\\begin{align*} a &= b \\end{align*}"])
+def test_latex_outputs_are_one_displayed_formula(latex):
+    r = latex_output_html(latex)
+    assert r.formulas == 1
+    assert [m.get("display") for m in math_elements(r.html)] == ["block"]
+
+
+def test_plain_title_drops_the_tex():
+    assert plain_title("Approximating $\\sinh x$ on $[-2, 2]$") == "Approximating sinh x on [-2, 2]"
+
+
+# --- pages and the index ----------------------------------------------------------------------
+
+def test_notebook_page_collects_title_summary_figures_and_formulas():
+    page = notebook_page(notebook(figures=((320, 200), (90, 60))), "01_sinh")
+    assert page.title == "Approximating $\\sinh x$" and page.summary == "Best lines for sinh."
+    assert [f.name for f in page.figures] == ["01_sinh-1.png", "01_sinh-2.png"]
+    assert page.figures[1].png == png(90, 60)
+    assert page.cover == 0 and page.thumbnail == "thumbs/01_sinh.png"
+    assert 'src="figures/01_sinh-2.png" width="90" height="60"' in page.body
+    # $\sinh x$, $\|f - p\|_\infty$, \frac{a}{b}, $L_\infty$: four formulas, all in the body
+    assert page.formulas == 4 == len(math_elements(page.body))
+    assert "&lt;b&gt; &amp; 1" in page.body  # stream text escaped
+    assert page.body.count('<details class="code">') == 4  # every code cell folded
+
+
+def test_cover_figure_from_metadata():
+    page = notebook_page(notebook(figures=((10, 10), (20, 10)), meta={"figure": 2}), "nb")
+    assert page.cover == 1
+
+
+@pytest.mark.parametrize("cover", [0, 3, "1", True, 1.0])
+def test_bad_cover_figure_is_rejected(cover):
+    with pytest.raises(ValueError, match="companion.figure"):
+        notebook_page(notebook(figures=((10, 10), (20, 10)), meta={"figure": cover}), "nb")
+
+
+def test_untypesettable_math_names_the_cell():
+    nb = notebook()
+    nb.cells.append(new_markdown_cell("An unknown command $\\foo x$."))
+    with pytest.raises(ValueError, match=r"nb cell 5: tex: \\foo not supported"):
+        notebook_page(nb, "nb")
+
+
+@pytest.mark.parametrize("slug", ["", "a b", "../x", "..", None])
+def test_bad_slug_is_rejected(slug):
+    with pytest.raises(ValueError, match="slug"):
+        notebook_page(notebook(), slug)
+
+
+def test_notebook_without_figures_has_no_cover():
+    page = notebook_page(notebook(figures=()), "plain")
+    assert page.cover is None and page.thumbnail is None and page.figures == ()
+
+
+def test_page_document_navigation_and_math_count():
+    pages = [notebook_page(notebook(title=f"Part {k}"), f"0{k}_part") for k in range(3)]
+    doc = page_document(pages[1], pages[0], pages[2], "Companion")
+    assert doc.count('href="index.html"') == 4  # site title and "Index", in the top and bottom bars
+    assert 'rel="prev" href="00_part.html"' in doc and 'rel="next" href="02_part.html"' in doc
+    meta = int(re.search(r'name="companion-formulas" content="(\d+)"', doc).group(1))
+    assert meta == doc.count("<math ")
+    assert raw_tex(visible_text(doc)) == []
+    first = page_document(pages[0], None, pages[1], "Companion")
+    assert 'rel="prev"' not in first
+
+
+def test_index_has_one_card_per_page_in_order():
+    pages = [notebook_page(notebook(title=f"Part {k}", summary=f"Summary {k} with $x^{k}$"), f"0{k}_p")
+             for k in (2, 0, 1)]
+    doc = index_document(pages, "The companion", "What it *is*.")
+    assert re.findall(r'<li class="card"><a href="([^"]+)"', doc) == ["02_p.html", "00_p.html", "01_p.html"]
+    assert doc.count('src="thumbs/') == 3 and "<em>is</em>" in doc
+    assert int(re.search(r'companion-formulas" content="(\d+)"', doc).group(1)) == doc.count("<math ") == 3
+    assert raw_tex(visible_text(doc)) == []
+
+
+# --- the raw-TeX and GitHub checks -----------------------------------------------------------
+
+@pytest.mark.parametrize("text", ["see $$x$$", "a $x^2$ b", "the \\frac{1}{2}", "\\(x\\)", "a_{k}", "x^{2}"])
+def test_raw_tex_is_found(text):
+    assert raw_tex(text)
+
+
+@pytest.mark.parametrize("text", ["costs 5 dollars", "x = 3, y < 4", "L∞ error 0.4264", ""])
+def test_prose_is_not_raw_tex(text):
+    assert raw_tex(text) == []
+
+
+def test_visible_text_skips_code_math_and_head():
+    doc = ("<html><head><title>$t$</title></head><body><p>prose</p><pre>$a$</pre><code>\\b</code>"
+           "<math><mi>\\c</mi></math><p>more</p></body></html>")
+    assert visible_text(doc).split() == ["prose", "more"]
+
+
+def test_github_math_problems():
+    assert github_math_problems("text\n\n$$\nx\n$$\n\nand $y$.") == []
+    problems = github_math_problems("a $$x$$ b\n\\newcommand{\\R}{x}\n\\(z\\)")
+    assert [p.split(":")[0] for p in problems] == ["line 1", "line 2", "line 3"]
+
+
+# --- the whole build, from stored outputs --------------------------------------------------------
+
+def write_notebooks(folder, count=2):
+    folder.mkdir()
+    for k in range(count):
+        nbformat.write(notebook(title=f"Part {k}", figures=((800, 480),)), folder / f"0{k}_part.ipynb")
+    return folder
+
+
+def test_build_site_writes_pages_figures_thumbnails_and_readme_figures(tmp_path):
+    paths = render.notebook_paths(write_notebooks(tmp_path / "nbs"))
+    out, figures = tmp_path / "site", tmp_path / "docs"
+    index = render.build_site(out, paths, figures, run=False)
+    assert index == out / "index.html"
+    for name in ["00_part.html", "01_part.html", "style.css", "figures/00_part-1.png", "fonts/STIXMath-Regular.otf"]:
+        assert (out / name).is_file(), name
+    assert ".highlight" in (out / "style.css").read_text()
+    with Image.open(out / "thumbs/01_part.png") as thumb:
+        assert thumb.width == render.THUMB_WIDTH and thumb.height == round(480 * render.THUMB_WIDTH / 800)
+    assert (figures / "00_part.png").read_bytes() == png(800, 480)
+    before = (figures / "00_part.png").stat().st_mtime_ns
+    render.build_site(out, paths, figures, run=False)  # unchanged figures are not rewritten
+    assert (figures / "00_part.png").stat().st_mtime_ns == before
+
+
+def test_build_site_refuses_raw_tex(tmp_path):
+    folder = tmp_path / "nbs"
+    folder.mkdir()
+    nb = notebook()
+    nb.cells.append(new_markdown_cell("A formula with a space: $ x $ is left raw."))
+    nbformat.write(nb, folder / "00_bad.ipynb")
+    with pytest.raises(ValueError, match="00_bad.html: TeX left untypeset"):
+        render.build_site(tmp_path / "site", render.notebook_paths(folder), run=False)
+
+
+def test_build_site_needs_notebooks(tmp_path):
+    with pytest.raises(ValueError, match="paths"):
+        render.build_site(tmp_path / "site", [], run=False)
+
+
+def test_notebook_paths_missing_folder(tmp_path):
+    with pytest.raises(FileNotFoundError, match="notebook folder"):
+        render.notebook_paths(tmp_path / "nowhere")
+
+
+def test_cli_renders_another_folder_without_touching_readme_figures(tmp_path, capsys):
+    folder = write_notebooks(tmp_path / "nbs", count=1)
+    assert render.main(["--notebooks", str(folder), "--out", str(tmp_path / "site"), "--stored"]) == 0
+    assert (tmp_path / "site" / "00_part.html").is_file()
+    assert "README figures" not in capsys.readouterr().out
+
+
+def test_site_intro_reads_the_readme(tmp_path):
+    readme = tmp_path / "README.md"
+    readme.write_text("# The title\n\nFirst paragraph,\nstill first.\n\nSecond.\n", encoding="utf-8")
+    assert render.site_intro(readme) == render.Intro("The title", "First paragraph,\nstill first.")
+    assert render.site_intro(tmp_path / "missing.md") == render.Intro(render.DEFAULT_TITLE, "")
