@@ -1,0 +1,108 @@
+import time
+
+import numpy as np
+import pytest
+
+from helpers.io import DATA_DIR, ScanSource, format_points, load_points, locate_scan
+
+
+def write(tmp_path, text, name="scan.txt", mode="w"):
+    path = tmp_path / name
+    if mode == "wb":
+        path.write_bytes(text)
+    else:
+        path.write_text(text)
+    return path
+
+
+def test_reads_the_course_format(tmp_path):
+    path = write(tmp_path, "0.1 -0.2 1.5\n\n1e-3 2 3\n-0.5 0.25 2.75\n")  # blank lines are allowed
+    points = load_points(path)
+    assert points.dtype == np.float64 and points.shape == (3, 3)
+    np.testing.assert_array_equal(points, [[0.1, -0.2, 1.5], [0.001, 2, 3], [-0.5, 0.25, 2.75]])
+    assert load_points(str(path)).shape == (3, 3)
+
+
+def test_format_points_is_five_significant_digits_single_spaces():
+    text = format_points(np.array([[0.123456789, -1.0, 2.5], [1234567.0, 1e-7, 0.0]]))
+    assert text == "0.12346 -1 2.5\n1.2346e+06 1e-07 0\n"
+    with pytest.raises(ValueError, match="points"):
+        format_points(np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="NaN"):
+        format_points(np.array([[np.nan, 0, 0]]))
+
+
+def test_round_trip_to_five_digits(tmp_path):
+    rng = np.random.default_rng(0)
+    p = rng.normal(size=(500, 3))
+    back = load_points(write(tmp_path, format_points(p)))
+    np.testing.assert_allclose(back, p, rtol=5e-5, atol=1e-12)
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(FileNotFoundError, match="nope.txt"):
+        load_points(tmp_path / "nope.txt")
+    with pytest.raises(FileNotFoundError, match="no such"):
+        load_points(tmp_path)  # a folder is not a point-cloud file
+
+
+@pytest.mark.parametrize("text, match", [
+    ("", r"scan.txt: empty file"),
+    ("\n  \n\t\n", r"scan.txt: empty file"),
+    ("1 2 3\n4 5\n6 7 8\n", r"scan.txt, line 2: expected 3 numbers \(x y z\), found 2"),
+    ("1 2 3\n\n4 5 6 7\n", r"scan.txt, line 3: expected 3 numbers \(x y z\), found 4"),
+    ("1 2 3\n4 5 6\n7 abc 9\n", r"scan.txt, line 3: 'abc' is not a number"),
+    ("1 2 3\n4,5,6\n7 8 9\n", r"line 2: expected 3 numbers"),
+    ("1 2 3\n4 5 6\n7 8 nan\n", r"scan.txt, line 3: 'nan' is not finite"),
+    ("1 2 3\n-inf 5 6\n7 8 9\n", r"scan.txt, line 2: '-inf' is not finite"),
+    ("1 2 3\n4 5 1e999\n7 8 9\n", r"scan.txt, line 2: '1e999' is not finite"),
+    ("1 2 3\n4 5 6\n", r"scan.txt: only 2 point\(s\); a plane needs at least 3"),
+])
+def test_bad_content_names_file_and_line(tmp_path, text, match):
+    with pytest.raises(ValueError, match=match):
+        load_points(write(tmp_path, text))
+
+
+def test_binary_file_and_bad_argument(tmp_path):
+    with pytest.raises(ValueError, match="scan.txt: not a text file"):
+        load_points(write(tmp_path, b"\xff\xfe\x00 1 2\n", mode="wb"))
+    with pytest.raises(ValueError, match="path"):
+        load_points(42)
+
+
+def test_sixteen_thousand_points_load_fast():
+    path = DATA_DIR / "clean_hallway.txt"
+    start = time.perf_counter()
+    points = load_points(path)
+    elapsed = time.perf_counter() - start
+    assert len(points) > 16000
+    assert elapsed < 0.5  # milliseconds in practice (about 20 ms); np.loadtxt-style parsing is far slower
+
+
+def test_locate_scan_prefers_the_course_file(tmp_path):
+    data = tmp_path / "data"
+    (data / "course").mkdir(parents=True)
+    write(data, "1 2 3\n", "clear_table.txt")
+    bundled = locate_scan("clear_table", data)
+    assert bundled == ScanSource("clear_table", data / "clear_table.txt", "bundled", "data/clear_table.txt")
+    write(data / "course", "1 2 3\n", "clear_table.txt")
+    course = locate_scan("clear_table", data)
+    assert (course.origin, course.path) == ("course", data / "course" / "clear_table.txt")
+    assert str(course) == "Using the course's own scan data/course/clear_table.txt."
+    assert str(tmp_path) not in str(bundled) and "data/clear_table.txt" in str(bundled)
+    assert "data/course/clear_table.txt" in str(bundled)  # tells the student where the course file goes
+
+
+def test_locate_scan_default_folder_finds_the_bundled_scans():
+    for name in ("clear_table", "cluttered_table", "clean_hallway", "cluttered_hallway"):
+        source = locate_scan(name)
+        assert source.path.is_file() and source.origin in ("course", "bundled")
+        assert source.shown.startswith("data/")
+
+
+def test_locate_scan_errors(tmp_path):
+    with pytest.raises(FileNotFoundError, match="kitchen"):
+        locate_scan("kitchen", tmp_path)
+    for bad in ("../clear_table", "", "a/b", 3):
+        with pytest.raises(ValueError, match="name"):
+            locate_scan(bad, tmp_path)

@@ -1,0 +1,239 @@
+import json
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from helpers import scene_plots, scenes  # noqa: E402
+from helpers.camera import Camera, Rectangle, Sensor, rotation  # noqa: E402
+from helpers.io import DATA_DIR, load_points  # noqa: E402
+
+COURSE_SIZES = {"clear_table": 3537, "cluttered_table": 3888, "clean_hallway": 16524, "cluttered_hallway": 14594}
+
+
+@pytest.fixture(scope="module")
+def scans():
+    return {name: scenes.simulate(name) for name in scenes.SCENE_NAMES}
+
+
+def tls_normal(points):
+    """Total-least-squares plane normal: the last right singular vector of the centred points."""
+    centred = points - points.mean(axis=0)
+    return np.linalg.svd(centred, full_matrices=False)[2][-1]
+
+
+def wall_scene(distance, **sensor):
+    wall = scenes.Part(Rectangle([0, 0, distance], [10, 0, 0], [0, 10, 0]), "wall")
+    return scenes.Scene("wall", (wall,), Camera(), Sensor(**sensor), stride=1)
+
+
+# ---------------------------------------------------------------- the simulator end to end
+
+@pytest.mark.parametrize("distance", [1.0, 2.0, 4.0])
+def test_wall_facing_the_camera_has_the_models_noise(distance):
+    scan = scenes.simulate(wall_scene(distance), seed=11)
+    z = scan.points[:, 2]
+    assert len(z) == 640 * 480  # every pixel returns at these ranges
+    # the wall is perpendicular to the optical axis: true depth = distance for every pixel; the model's
+    # sigma varies a little with the incidence angle, so compare with its RMS over the pixels
+    d = scan.points / np.linalg.norm(scan.points, axis=1, keepdims=True)
+    model = np.sqrt(np.mean(Sensor.axial_sigma(distance, np.arccos(d[:, 2])) ** 2))
+    assert z.std() == pytest.approx(model, rel=0.1)
+    assert abs(z.mean() - distance) < 0.1 * model
+
+
+def test_no_returns_beyond_range():
+    assert len(scenes.simulate(wall_scene(6.0), seed=1).points) == 0
+    assert len(scenes.simulate(wall_scene(0.4), seed=1).points) == 0
+
+
+def test_planes_in_camera_frame_match_hand_geometry():
+    # a floor 1.2 m below a camera pitched down 30 deg: the plane's normal (toward the camera, i.e. up)
+    # in the camera frame is (0, -cos 30, -sin 30) and its offset is the camera height
+    floor = scenes.Part(Rectangle([0, 1.2, 5], [5, 0, 0], [0, 0, 5]), "floor")
+    cam = Camera(rotation=rotation(pitch_deg=30))
+    sc = scenes.Scene("floor", (floor,), cam, Sensor(noise=False, quantise=False), stride=8)
+    scan = scenes.simulate(sc, seed=0)
+    (s,) = scan.truth.surfaces
+    np.testing.assert_allclose(s.normal, [0, -np.cos(np.pi / 6), -np.sin(np.pi / 6)], atol=1e-12)
+    assert s.offset == pytest.approx(1.2)
+    np.testing.assert_allclose(scan.points @ s.normal + s.offset, 0, atol=1e-9)  # noise off: exactly on it
+
+
+def test_same_seed_same_scan_other_seed_other_noise():
+    a, b, c = (scenes.simulate("cluttered_table", seed=s) for s in (5, 5, 6))
+    np.testing.assert_array_equal(a.points, b.points)
+    np.testing.assert_array_equal(a.truth.labels, b.truth.labels)
+    assert len(a.points) != len(c.points) or not np.array_equal(a.points, c.points)
+
+
+def test_cli_writes_the_committed_files_byte_for_byte(tmp_path):
+    assert scenes.main(["--out", str(tmp_path)]) == 0
+    for name in scenes.SCENE_NAMES:
+        for suffix in (".txt", ".truth.json"):
+            assert (tmp_path / f"{name}{suffix}").read_bytes() == (DATA_DIR / f"{name}{suffix}").read_bytes()
+
+
+def test_bundled_files_match_their_truth(scans):
+    for name, scan in scans.items():
+        points = load_points(DATA_DIR / f"{name}.txt")
+        truth = scenes.load_truth(name)
+        assert len(points) == len(truth.labels) == len(scan.points)
+        np.testing.assert_allclose(points, scan.points, rtol=6e-5, atol=1e-9)  # 5 significant digits
+        np.testing.assert_array_equal(truth.labels, scan.truth.labels)
+
+
+def test_sizes_like_the_courses(scans):
+    for name, scan in scans.items():
+        assert len(scan.points) == pytest.approx(COURSE_SIZES[name], rel=0.1), name
+
+
+# ---------------------------------------------------------------- ground truth consistent with geometry
+
+def test_labelled_points_lie_on_their_planes(scans):
+    for name, scan in scans.items():
+        p, truth = scan.points, scan.truth
+        for k, s in enumerate(truth.surfaces):
+            on = truth.labels == k
+            if not s.planar or not on.any():
+                continue
+            dist = p[on] @ s.normal + s.offset
+            length = np.linalg.norm(p[on], axis=1)
+            cos = np.abs(p[on] @ s.normal) / length  # cos of the incidence angle
+            z = p[on, 2]
+            # an axial error e moves the point e / (z / |p|) along its ray, i.e. e |p| cos / z off the plane
+            axial = 5 * Sensor.axial_sigma(z, np.arccos(np.clip(cos, 0, 1))) + Sensor().depth_step(z)
+            assert np.all(np.abs(dist) <= axial * length * cos / z + 5 * s.roughness), (name, s.name)
+            assert s.offset > 0 and abs(np.linalg.norm(s.normal) - 1) < 1e-9
+
+
+def test_spread_about_each_plane_is_the_models(scans):
+    """RMS point-to-plane distance = sqrt(mean((sigma_z |p| cos / z)^2) + roughness^2) within 15 %."""
+    for name, scan in scans.items():
+        p, truth = scan.points, scan.truth
+        for k, s in enumerate(truth.surfaces):
+            on = truth.labels == k
+            if not s.planar or on.sum() < 300:
+                continue
+            length = np.linalg.norm(p[on], axis=1)
+            cos = np.abs(p[on] @ s.normal) / length
+            perp = Sensor.axial_sigma(p[on, 2], np.arccos(cos)) * length * cos / p[on, 2]
+            predicted = np.sqrt(np.mean(perp ** 2) + s.roughness ** 2)
+            rms = np.sqrt(np.mean((p[on] @ s.normal + s.offset) ** 2))
+            assert rms == pytest.approx(predicted, rel=0.15), (name, s.name)
+
+
+def test_cat_points_stand_on_the_table(scans):
+    scan = scans["cluttered_table"]
+    table = scan.truth.surfaces[scan.truth.index("table")]
+    cat = scan.points[scan.truth.labels == scan.truth.index("cat")]
+    height = cat @ table.normal + table.offset  # the camera looks down: "above the table" is its side
+    assert len(cat) > 200
+    assert 0.2 < height.max() < 0.35  # ears of an 0.8-size cat, 0.37 * 0.8 m above its paws
+    assert height.min() > -0.02
+
+
+def test_cat_tilts_a_plain_least_squares_plane(scans):
+    clear, cluttered = tls_normal(scans["clear_table"].points), tls_normal(scans["cluttered_table"].points)
+    tilt = np.degrees(np.arccos(min(1.0, abs(clear @ cluttered))))
+    assert tilt > 1.0
+    table = scans["clear_table"].truth.surfaces[0]
+    assert np.degrees(np.arccos(min(1.0, abs(clear @ table.normal)))) < 0.5  # without the cat TLS is right
+
+
+def test_clear_table_accuracy_like_the_courses(scans):
+    p = scans["clear_table"].points
+    mean_distance = np.abs((p - p.mean(axis=0)) @ tls_normal(p)).mean()
+    assert 0.0022 < mean_distance < 0.0033  # the course's TLS figure is 2.737 mm
+    assert 1.45 < p[:, 2].min() and p[:, 2].max() < 2.35
+
+
+def test_clean_hallway_four_roughly_equal_surfaces(scans):
+    counts = scans["clean_hallway"].truth.counts()
+    assert len(counts) == 4 and counts.min() > 0.95 * counts.max()
+
+
+def test_cluttered_hallway_largest_planes_are_not_the_four_walls(scans):
+    truth = scans["cluttered_hallway"].truth
+    counts = truth.counts()
+    planar = [k for k, s in enumerate(truth.surfaces) if s.planar]
+    largest = sorted(planar, key=lambda k: -counts[k])[:4]
+    names = {truth.surfaces[k].name for k in largest}
+    assert names != {"floor", "ceiling", "left wall", "right wall"}
+    assert {truth.surfaces[k].name for k in largest[:2]} == {"floor", "ceiling"}
+    walls = [counts[truth.index(w)] for w in ("left wall", "right wall")]
+    assert max(walls) < 0.5 * counts[truth.index("floor")]
+    rough = {s.name: s.roughness for s in truth.surfaces}
+    assert rough["left wall"] > 4 * max(rough["right wall"], rough["floor"], rough["ceiling"])
+    assert scans["cluttered_hallway"].points[:, 2].max() > 5.2
+
+
+# ---------------------------------------------------------------- building blocks and bad input
+
+def test_box_faces_names_and_normals():
+    parts = scenes.box_faces("crate", [0, -0.5, 3], [1.0, 1.0, 2.0], {"near": "side", "left": "front"})
+    assert [p.surface for p in parts] == ["crate side", "crate front"]
+    near, left = (p.shape for p in parts)
+    np.testing.assert_allclose(near.center, [0, -0.5, 2])
+    np.testing.assert_allclose(abs(near.normal), [0, 0, 1])
+    np.testing.assert_allclose(left.center, [-0.5, -0.5, 3])
+    assert left.area == pytest.approx(2.0)
+    with pytest.raises(ValueError, match="faces"):
+        scenes.box_faces("crate", [0, 0, 3], [1, 1, 1], {"front": "x"})
+
+
+def test_truth_counts_and_lookup(scans):
+    truth = scans["cluttered_hallway"].truth
+    assert truth.counts().sum() == len(truth.labels)
+    assert truth.surfaces[truth.index("door")].planar
+    assert truth.surfaces[truth.index("door recess")].normal is None
+    with pytest.raises(ValueError, match="name"):
+        truth.index("window")
+
+
+def test_truth_file_round_trip_and_errors(tmp_path, scans):
+    scan = scans["clear_table"]
+    path = tmp_path / "t.truth.json"
+    path.write_text(scenes.truth_json(scan.truth, scan.scene, scan.seed))
+    back = scenes.load_truth(path)
+    np.testing.assert_array_equal(back.labels, scan.truth.labels)
+    np.testing.assert_allclose(back.surfaces[0].normal, scan.truth.surfaces[0].normal, atol=1e-9)
+    with pytest.raises(FileNotFoundError, match="nothing.json"):
+        scenes.load_truth(tmp_path / "nothing.json")
+    doc = json.loads(path.read_text())
+    for broken, match in [("{", "not a ground-truth"), (json.dumps({**doc, "labels": [0, 5]}), "labels"),
+                          (json.dumps({**doc, "surfaces": [{**doc["surfaces"][0], "normal": None}]}), "unit normal"),
+                          (json.dumps({"labels": []}), "not a ground-truth")]:
+        path.write_text(broken)
+        with pytest.raises(ValueError, match=match):
+            scenes.load_truth(path)
+
+
+def test_simulate_rejects_bad_input():
+    with pytest.raises(ValueError, match="scene_name"):
+        scenes.simulate("kitchen")
+    with pytest.raises(ValueError, match="seed"):
+        scenes.simulate("clear_table", seed=-1)
+    with pytest.raises(ValueError, match="scene_name"):
+        scenes.simulate(3)
+
+
+# ---------------------------------------------------------------- figures (helpers.scene_plots)
+
+def test_plots_label_their_axes(scans):
+    scan = scans["cluttered_table"]
+    fig, ax = scene_plots.depth_image(scan.points, title="t")
+    assert ax.get_xlabel() == "u (pixel column)" and ax.get_ylim() == (480, 0)
+    fig, ax = scene_plots.labelled_cloud(scan.points, scan.truth.labels, [s.name for s in scan.truth.surfaces])
+    n_table, n_cat = (int(np.sum(scan.truth.labels == k)) for k in (0, 1))
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == [f"table ({n_table})", f"cat ({n_cat})"]
+    fig, ax = scene_plots.noise_curve(measured=([1, 2], [0.002, 0.006]))
+    assert ax.get_ylabel() == "standard deviation (mm)" and len(ax.get_lines()) == 5
+    plt.close("all")
+    with pytest.raises(ValueError, match="points"):
+        scene_plots.depth_image(np.zeros((3, 2)))
+    with pytest.raises(ValueError, match="labels"):
+        scene_plots.labelled_cloud(scan.points, scan.truth.labels[:-1], ["a", "b"])
