@@ -8,6 +8,11 @@ Usage::
     python -m helpers.render --stored        # render the stored outputs, without executing (preview)
     python -m helpers.render --refresh [NB …] # re-execute notebooks in place, storing fresh outputs for nbval
 
+The site (``index.html``, one page per notebook, ``style.css``, ``figures/``, ``thumbs/``,
+``fonts/``) is laid out by :mod:`helpers.site`.  Rendering the companion's own ``notebooks/``
+also refreshes ``docs/figures/NN_name.png``: one figure per notebook (its
+``metadata.companion.figure``, 1-based, else its first) for the README.
+
 Every notebook runs top to bottom in a fresh kernel started with this
 interpreter (so the pinned environment is the one used), with the
 notebook's own folder as working directory.  Refreshing strips timing
@@ -18,8 +23,10 @@ from __future__ import annotations
 
 import argparse
 import io
+import os
 import shutil
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -126,11 +133,12 @@ def check_math(paths: list[Path]) -> list[str]:
     return warnings
 
 
-def build_site(out: Path, paths: list[Path], figures: Path | None = None, *, run: bool = True) -> Path:
+def build_site(out: Path, paths: list[Path], figures: Path | None = None, *, run: bool = True,
+               jobs: int = 1) -> Path:
     """Write the site into ``out``: one page per notebook, ``index.html``, ``style.css``, figures, fonts.
 
-    Each notebook is executed in a fresh kernel (``run=False`` renders its stored outputs
-    instead).  With ``figures`` a folder, each notebook's cover figure is also written there as
+    Each notebook is executed in a fresh kernel, ``jobs`` kernels at a time (``run=False``
+    renders the stored outputs instead).  With ``figures`` a folder, each notebook's cover figure is also written there as
     ``{notebook stem}.png`` (for the README).  Raises ValueError if a page would show raw TeX.
     """
     out = Path(out)
@@ -140,11 +148,15 @@ def build_site(out: Path, paths: list[Path], figures: Path | None = None, *, run
         (out / sub).mkdir(parents=True, exist_ok=True)
         for stale in (out / sub).glob("*.png"):
             stale.unlink()
-    pages = []
-    for path in paths:
-        print(f"{'rendering' if run else 'rendering stored'} {path.name} …", flush=True)
-        nb = execute(path) if run else nbformat.read(path, as_version=4)
-        pages.append(notebook_page(nb, path.stem))
+    def load(path: Path) -> nbformat.NotebookNode:
+        print(f"{'executing' if run else 'reading stored outputs of'} {path.name} …", flush=True)
+        return execute(path) if run else nbformat.read(path, as_version=4)
+
+    if jobs < 1:
+        raise ValueError(f"jobs: need at least 1 kernel at a time, got {jobs}")
+    with ThreadPoolExecutor(max_workers=jobs) as pool:  # each notebook has its own kernel process
+        notebooks = list(pool.map(load, paths))
+    pages = [notebook_page(nb, path.stem) for nb, path in zip(notebooks, paths)]
     intro = site_intro()
     site_title = intro.title
     documents = {page.filename: page_document(page, pages[i - 1] if i else None,
@@ -181,6 +193,8 @@ def main(argv: list[str] | None = None) -> int:
                              "the companion's own notebooks/, else nowhere)")
     parser.add_argument("--stored", action="store_true",
                         help="render the stored outputs instead of executing the notebooks (quick preview)")
+    parser.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), metavar="N",
+                        help="notebooks executed at the same time (default: 2, or 1 on one core)")
     parser.add_argument("--refresh", nargs="*", type=Path, metavar="NB",
                         help="re-execute these notebooks (default: all) in place instead of building the site")
     args = parser.parse_args(argv)
@@ -193,7 +207,7 @@ def main(argv: list[str] | None = None) -> int:
     figures = args.figures
     if figures is None and args.notebooks.resolve() == NOTEBOOK_DIR:
         figures = FIGURES_DIR
-    index = build_site(args.out, paths, figures, run=not args.stored)
+    index = build_site(args.out, paths, figures, run=not args.stored, jobs=args.jobs)
     print(f"site written: {index}")
     if figures is not None:
         print(f"README figures: {figures}")

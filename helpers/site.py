@@ -314,8 +314,19 @@ def notebook_page(nb, slug: str) -> Page:
         raise ValueError(f"{slug}: metadata companion.figure = {cover!r}, expected 1 to {len(figures)}")
     else:
         cover -= 1
-    return Page(slug, title or slug, str(companion.get("summary", "")), "\n".join(parts),
+    return Page(slug, title or slug, str(companion.get("summary", "")), _unique_ids("\n".join(parts)),
                 tuple(figures), formulas, cover)
+
+
+def _unique_ids(body: str) -> str:
+    """Number repeated heading anchors (``check``, ``check-2``, …) so every id is unique."""
+    seen: dict[str, int] = {}
+
+    def renumber(m: re.Match) -> str:
+        seen[m.group(1)] = seen.get(m.group(1), 0) + 1
+        n = seen[m.group(1)]
+        return m.group(0) if n == 1 else f'{m.group(0)[:-1]}-{n}"'
+    return re.sub(r'(?<=<h[1-6] )id="([^"]+)"', renumber, body)
 
 
 # --- documents -----------------------------------------------------------------------------

@@ -166,6 +166,13 @@ def test_notebook_page_collects_title_summary_figures_and_formulas():
     assert page.body.count('<details class="code">') == 4  # every code cell folded
 
 
+def test_repeated_headings_get_unique_anchors():
+    nb = notebook()
+    nb.cells += [new_markdown_cell("## Check"), new_markdown_cell("## Check\n\n### Check")]
+    ids = re.findall(r'<h[1-6] id="([^"]+)"', notebook_page(nb, "nb").body)
+    assert ids[-3:] == ["check", "check-2", "check-3"] and len(set(ids)) == len(ids)
+
+
 def test_cover_figure_from_metadata():
     page = notebook_page(notebook(figures=((10, 10), (20, 10)), meta={"figure": 2}), "nb")
     assert page.cover == 1
@@ -279,6 +286,11 @@ def test_build_site_refuses_raw_tex(tmp_path):
 def test_build_site_needs_notebooks(tmp_path):
     with pytest.raises(ValueError, match="paths"):
         render.build_site(tmp_path / "site", [], run=False)
+
+
+def test_build_site_needs_a_kernel(tmp_path):
+    with pytest.raises(ValueError, match="jobs"):
+        render.build_site(tmp_path / "site", render.notebook_paths(write_notebooks(tmp_path / "nbs")), jobs=0)
 
 
 def test_notebook_paths_missing_folder(tmp_path):

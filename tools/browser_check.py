@@ -42,9 +42,9 @@ import urllib.request
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from helpers.site import raw_tex
+
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))  # helpers.site, also when run as a plain script from a fresh clone
-from helpers.site import raw_tex  # noqa: E402
 
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMEDRIVER = Path("/usr/bin/chromedriver")
