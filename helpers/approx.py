@@ -87,37 +87,49 @@ def _chebyshev_points(m: int) -> np.ndarray:
     return np.sin(np.pi * np.arange(-(m - 1), m, 2) / (2 * (m - 1)))  # = -cos(pi k/(m-1)), exactly symmetric
 
 
-def _golden_maximise(h: Function, lo: np.ndarray, hi: np.ndarray, xtol: float) -> tuple[np.ndarray, np.ndarray]:
-    """Maximise ``h`` on every bracket [lo_i, hi_i] at once by golden-section search.
+def _golden_maximise(h: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.ndarray, hi: np.ndarray,
+                     hlo: np.ndarray, hhi: np.ndarray, xtol: float, ytol: float) -> tuple[np.ndarray, np.ndarray]:
+    """Maximise a function on every bracket [lo_i, hi_i] at once by golden-section search.
 
-    Each iteration shrinks every bracket by 0.618 with one vectorised call of ``h``; the search tolerates kinks
-    (it needs no derivative).  Stops when every bracket is narrower than ``xtol``.  Returns (x, h(x)).
+    ``h(t, i)`` is the objective of bracket ``i`` (an index array) at the points ``t``; ``hlo``, ``hhi`` are its
+    values at the bracket ends.  Each step shrinks every active bracket by 0.618 with one vectorised call; the
+    search needs no derivative, so it tolerates kinks.  A bracket is done when narrower than ``xtol`` or flat to
+    ``ytol`` (its four values within ``ytol`` of each other: a smooth maximum, found to round-off).
+    Returns (x, objective at x) for the best interior point of each bracket.
     """
-    lo, hi = lo.copy(), hi.copy()
+    lo, hi, hlo, hhi = lo.copy(), hi.copy(), hlo.copy(), hhi.copy()
     c = hi - _GOLDEN * (hi - lo)
     d = lo + _GOLDEN * (hi - lo)
-    fc, fd = h(c), h(d)
+    active = np.arange(len(lo))
+    fc, fd = h(c, active), h(d, active)
     for _ in range(200):
-        if np.max(hi - lo) <= xtol:
+        k = active
+        spread = np.maximum(np.maximum(hlo[k], hhi[k]), np.maximum(fc[k], fd[k])) - \
+            np.minimum(np.minimum(hlo[k], hhi[k]), np.minimum(fc[k], fd[k]))
+        done = (hi[k] - lo[k] <= xtol) | (spread <= ytol)
+        active = k = k[~done]
+        if not len(k):
             break
-        left = fc >= fd  # the maximum lies in [lo, d]
-        hi = np.where(left, d, hi)
-        lo = np.where(left, lo, c)
-        new = np.where(left, hi - _GOLDEN * (hi - lo), lo + _GOLDEN * (hi - lo))
-        fnew = h(new)
-        c, d, fc, fd = (np.where(left, new, d), np.where(left, c, new),
-                        np.where(left, fnew, fd), np.where(left, fc, fnew))
+        left = fc[k] >= fd[k]  # the maximum lies in [lo, d]
+        L, R = k[left], k[~left]
+        hi[L], hhi[L], d[L], fd[L] = d[L], fd[L], c[L], fc[L]
+        lo[R], hlo[R], c[R], fc[R] = c[R], fc[R], d[R], fd[R]
+        new = np.where(left, hi[k] - _GOLDEN * (hi[k] - lo[k]), lo[k] + _GOLDEN * (hi[k] - lo[k]))
+        fnew = h(new, k)
+        c[L], fc[L] = new[left], fnew[left]
+        d[R], fd[R] = new[~left], fnew[~left]
     take_c = fc >= fd
     return np.where(take_c, c, d), np.where(take_c, fc, fd)
 
 
-def local_extrema(g: Function, grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def local_extrema(g: Function, grid: np.ndarray, ytol: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """All local extrema of g on the interval spanned by the sorted ``grid``, endpoints and kinks included.
 
     A grid value is a candidate when it is a local maximum of s g, s = sign(g) (a maximum where g > 0, a
-    minimum where g < 0; the two ends count when not beaten by their one neighbour).  Each candidate is refined
-    by golden-section search for the maximum of s g between its two neighbours, keeping the better of the grid
-    point and the refined point.  Returns the points (increasing) and the values of g there (signed).
+    minimum where g < 0; the two ends count when not beaten by their one neighbour).  Each interior candidate
+    is refined by golden-section search for the maximum of s g between its two neighbours (to round-off in x,
+    or until the bracket is flat to ``ytol``, the round-off level of g), keeping the better of the grid point
+    and the refined point.  Returns the points (increasing) and the values of g there (signed).
     """
     y = g(grid)
     s = np.where(y < 0, -1.0, 1.0)
@@ -125,12 +137,14 @@ def local_extrema(g: Function, grid: np.ndarray) -> tuple[np.ndarray, np.ndarray
     up = np.r_[True, sy[1:] >= s[1:] * y[:-1]]  # not beaten by the left neighbour
     down = np.r_[sy[:-1] > s[:-1] * y[1:], True]  # beats the right neighbour
     idx = np.flatnonzero(up & down)
-    lo = grid[np.maximum(idx - 1, 0)]
-    hi = grid[np.minimum(idx + 1, len(grid) - 1)]
+    inner = idx[(idx > 0) & (idx < len(grid) - 1)]  # an end candidate is its own maximum: no search
+    sc = s[inner]
     xtol = 4 * EPS * max(abs(grid[0]), abs(grid[-1]), grid[-1] - grid[0])
-    xr, vr = _golden_maximise(lambda t: s[idx] * g(t), lo, hi, xtol)
-    better = vr > sy[idx]
-    x = np.where(better, xr, grid[idx])
+    xr, vr = _golden_maximise(lambda t, i: sc[i] * g(t), grid[inner - 1], grid[inner + 1], sc * y[inner - 1],
+                              sc * y[inner + 1], xtol, ytol)
+    x = grid[idx].copy()
+    better = vr > sy[inner]
+    x[np.searchsorted(idx, inner)[better]] = xr[better]
     order = np.argsort(x, kind="stable")
     x = x[order]
     return x, g(x)
@@ -149,7 +163,9 @@ def sup_norm(g: Function, a: float, b: float, *, samples: int = 2049) -> float:
     a, b = check_interval(a, b)
     if isinstance(samples, bool) or not isinstance(samples, (numbers.Integral, np.integer)) or samples < 3:
         raise ValueError(f"samples: must be an integer >= 3, got {samples!r}")
-    _, vals = local_extrema(lambda t: evaluate(g, t, "g"), _resolution_grid(a, b, int(samples)))
+    grid = _resolution_grid(a, b, int(samples))
+    gg = lambda t: evaluate(g, t, "g")  # noqa: E731
+    _, vals = local_extrema(gg, grid, EPS * float(np.max(np.abs(gg(grid)))))
     return float(np.max(np.abs(vals)))
 
 
@@ -211,18 +227,32 @@ def _alternating(x: np.ndarray, e: np.ndarray, tiny: float) -> tuple[np.ndarray,
 
 
 def _exchange(x: np.ndarray, e: np.ndarray, m: int, tiny: float) -> tuple[np.ndarray, np.ndarray]:
-    """Choose ``m`` consecutive alternating extrema that contain the global max of |e| (multi-point exchange).
+    """Choose ``m`` alternating extrema that contain the global max of |e| (multi-point exchange).
 
-    Among the admissible windows the one with the largest min |e| is taken: by de la Vallee Poussin's
-    theorem this is the largest lower bound on the best error, so the levelled error grows fastest.
+    After collapsing same-sign runs, surplus points are dropped smallest |e| first: an end point alone, an
+    interior point together with its smaller neighbour (dropping two neighbours keeps the signs alternating),
+    and, when one point too many is left, the smaller end.  The global maximum is never dropped, and the kept
+    points need not be consecutive, so e.g. the global max and min of f can both enter a degree-0 reference.
+    By de la Vallee Poussin's theorem the smallest kept |e| bounds the best error from below.
     """
     x, e = _alternating(x, e, tiny)
     if len(x) < m:
         return x, e
+    keep = list(range(len(x)))
     top = int(np.argmax(np.abs(e)))
-    starts = range(max(0, top - m + 1), min(top, len(x) - m) + 1)
-    best = max(starts, key=lambda s: (np.min(np.abs(e[s:s + m])), -s))
-    return x[best:best + m], e[best:best + m]
+    while len(keep) > m:
+        size = np.abs(e[keep])
+        if len(keep) - m == 1:
+            drop = [0] if (keep[-1] == top or (size[0] <= size[-1] and keep[0] != top)) else [len(keep) - 1]
+        else:
+            size[keep.index(top)] = np.inf
+            i = int(np.argmin(size))
+            if i in (0, len(keep) - 1):
+                drop = [i]
+            else:
+                drop = [i, i - 1 if size[i - 1] <= size[i + 1] else i + 1]
+        keep = [k for pos, k in enumerate(keep) if pos not in drop]
+    return x[keep], e[keep]
 
 
 def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int = 100) -> Minimax:
@@ -231,9 +261,12 @@ def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int
     Start from the n + 2 Chebyshev extreme points; at each step solve the levelled system
     p(x_k) + (-1)^k h = f(x_k), k = 0..n+1, for the Chebyshev coefficients of p and the level h; locate all local
     extrema of e = f - p (endpoints and kinks included, see :func:`local_extrema`) and take as new reference n + 2
-    consecutive alternating extrema containing the global maximum.  Stop when max|e| - |h| is at round-off level:
-    below 1e-12 max|e| plus an absolute floor of 2 (n + 2) eps max|f|.  When f and the degree share parity the
-    best error equioscillates at n + 3 points; the window choice in the exchange handles that case.
+    alternating extrema containing the global maximum (see :func:`_exchange`).  Stop when max|e| - |h| is at
+    round-off level: below 1e-12 max|e| plus an absolute floor of 2 (n + 2) eps max|f| (units of f).
+
+    When f shares the symmetry of the reference (f even with n even, or odd with n odd) the first level h is 0
+    and the best error equioscillates at n + 3 points: zeros of e count with either sign in the exchange, and
+    the surplus extremum is dropped, which breaks the symmetry.
 
     Raises ValueError for bad input, RuntimeError if no alternating reference exists or it does not converge.
     """
@@ -256,7 +289,7 @@ def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int
         solution = np.linalg.solve(system, fx(ref))
         coef, level = solution[:-1], abs(solution[-1])
         err = lambda t: fx(t) - C.chebval(t, coef)  # noqa: E731
-        xs, es = local_extrema(err, np.union1d(grid, ref))
+        xs, es = local_extrema(err, np.union1d(grid, ref), EPS * fnorm)
         if xs[0] > -1:  # the endpoints are always candidates (they may be zeros of e, see _alternating)
             xs, es = np.r_[-1.0, xs], np.r_[err(np.array([-1.0])), es]
         if xs[-1] < 1:
