@@ -66,8 +66,8 @@ class Plane:
         """Angle between the two planes in degrees, in [0, 90] (normals compared up to sign)."""
         if not isinstance(other, Plane):
             raise ValueError(f"other: need a Plane, got {type(other).__name__}")
-        c = min(1.0, abs(float(self.normal @ other.normal)))
-        return float(np.degrees(np.arccos(c)))
+        sine = float(np.linalg.norm(np.cross(self.normal, other.normal)))
+        return float(np.degrees(np.arctan2(sine, abs(float(self.normal @ other.normal)))))  # accurate near 0
 
     def transformed(self, rotation, translation) -> "Plane":
         """The image of this plane under ``p -> R p + t``: normal ``R n``, offset ``d - (R n) . t``."""

@@ -1,0 +1,219 @@
+"""Tests for helpers.ransac: robust single planes and the hallway's planes, against independent truth."""
+
+import math
+
+import numpy as np
+import pytest
+
+from helpers.planes import Plane, kinect_sigma
+from helpers.ransac import BATCH, PlaneResult, find_planes, hallway_names, ransac_plane, required_iterations
+from tests.test_planes import plane_points, random_rotation
+
+
+def rect(rng, n, centre, u, v):
+    s = rng.uniform(-1, 1, (n, 2))
+    return np.asarray(centre, float) + s[:, :1] * np.asarray(u, float) + s[:, 1:] * np.asarray(v, float)
+
+
+def hallway(rng, clutter=True):
+    """A synthetic hallway with known planes: floor y = 1.2, ceiling y = -1.3, walls x = -1, x = 1.1,
+    noise along the viewing rays from the Kinect model.  Returns (points, labels, true planes)."""
+    parts = [rect(rng, 3000, [0, 1.2, 3.5], [1.0, 0, 0], [0, 0, 3]), rect(rng, 3000, [0, -1.3, 3.5], [1.0, 0, 0], [0, 0, 3]),
+             rect(rng, 1200, [-1, 0, 3.5], [0, 1.2, 0], [0, 0, 3]), rect(rng, 1000, [1.1, 0, 3.5], [0, 1.2, 0], [0, 0, 3])]
+    if clutter:  # a box against the right wall (face parallel to it, larger than the wall), a box top
+        parts += [rect(rng, 1500, [0.6, 0.3, 2.5], [0, 0.9, 0], [0, 0, 1.0]),
+                  rect(rng, 300, [0.85, 0.3, 1.5], [0.25, 0, 0], [0, 0.9, 0]),
+                  rect(rng, 400, [-0.6, 0.7, 4.0], [0.4, 0, 0], [0, 0, 0.5])]
+    pts = np.vstack(parts)
+    labels = np.repeat(np.arange(len(parts)), [len(x) for x in parts])
+    rays = pts / np.linalg.norm(pts, axis=1, keepdims=True)
+    pts = pts + rng.normal(size=(len(pts), 1)) * kinect_sigma(pts[:, 2])[:, None] * rays
+    truth = {"floor": Plane([0, -1.0, 0], 1.2), "ceiling": Plane([0, 1.0, 0], 1.3),
+             "left wall": Plane([1.0, 0, 0], 1.0), "right wall": Plane([-1.0, 0, 0], 1.1)}
+    return pts, labels, truth
+
+
+# ---------------------------------------------------------------- required_iterations
+
+def test_required_iterations_closed_form():
+    assert required_iterations(0.5, 0.99) == pytest.approx(math.log(0.01) / math.log(1 - 0.125))
+    assert required_iterations(0.25, 0.999) == pytest.approx(math.log(0.001) / math.log(1 - 0.25 ** 3))
+    assert required_iterations(1.0) == 1.0 and math.isinf(required_iterations(0.0))
+    assert required_iterations(0.5, 0.99, sample_size=2) == pytest.approx(math.log(0.01) / math.log(0.75))
+
+
+@pytest.mark.parametrize("args, match", [((1.5,), "inlier_ratio"), ((-0.1,), "inlier_ratio"), ((0.5, 1.0), "probability"),
+                                         ((0.5, 0.0), "probability"), ((0.5, 0.9, 0), "sample_size")])
+def test_required_iterations_rejects_bad_input(args, match):
+    with pytest.raises(ValueError, match=match):
+        required_iterations(*args)
+
+
+# ---------------------------------------------------------------- ransac_plane
+
+def outlier_scene(rng, outlier_fraction, n=2000):
+    truth = Plane([0.1, -0.9, -0.35], 1.6)
+    n_out = int(round(outlier_fraction * n))
+    inliers = plane_points(rng, truth.normal, truth.offset, n - n_out, sigma=0.003)
+    outliers = rng.uniform(-1, 1, (n_out, 3)) * 1.0 + inliers.mean(axis=0)
+    pts = np.vstack([inliers, outliers])
+    return pts, np.arange(n) < n - n_out, truth
+
+
+@pytest.mark.parametrize("fraction", [0.0, 0.3, 0.6])
+def test_ransac_recovers_the_plane_with_up_to_60_percent_outliers(fraction):
+    rng = np.random.default_rng(11)
+    pts, on_plane, truth = outlier_scene(rng, fraction)
+    result = ransac_plane(pts, 0.01, seed=3)
+    assert result.plane.angle_to(truth) < 0.5
+    assert abs(result.plane.offset - truth.offset) < 0.005
+    assert np.mean(result.inliers[on_plane]) > 0.99  # 3.3 sigma band: practically all plane points
+    band = np.abs(truth.distance(pts)) <= 0.01  # outliers inside the band are inliers by definition
+    assert np.mean(band[result.inliers]) > 0.99
+
+
+def test_ransac_result_unpacks_and_counts():
+    rng = np.random.default_rng(2)
+    pts, _, truth = outlier_scene(rng, 0.2)
+    result = ransac_plane(pts, 0.01)
+    plane, mask = result
+    assert isinstance(result, PlaneResult) and plane is result.plane and mask is result.inliers
+    assert mask.dtype == bool and mask.shape == (len(pts),) and result.count == int(mask.sum())
+    # the inliers are the points within the threshold of the plane, and the plane is (up to the last
+    # reselection) the TLS plane of its inliers: the local optimisation ends on a refit
+    assert np.array_equal(mask, np.abs(plane.distance(pts)) <= 0.01)
+    w, v = np.linalg.eigh(np.cov(pts[mask].T))
+    assert plane.angle_to(Plane(v[:, 0], -v[:, 0] @ pts[mask].mean(axis=0))) < 0.01
+
+
+def test_ransac_is_deterministic_per_seed():
+    rng = np.random.default_rng(5)
+    pts, _, _ = outlier_scene(rng, 0.5)
+    a, b = ransac_plane(pts, 0.01, seed=7), ransac_plane(pts, 0.01, seed=7)
+    assert np.array_equal(a.plane.normal, b.plane.normal) and a.plane.offset == b.plane.offset
+    assert np.array_equal(a.inliers, b.inliers) and a.iterations == b.iterations
+
+
+def test_ransac_iteration_count_follows_the_formula():
+    rng = np.random.default_rng(6)
+    exact = plane_points(rng, [0, 0, 1.0], 2.0, 3000)
+    assert ransac_plane(exact, 0.01).iterations == BATCH  # w = 1: one batch suffices
+    pts, _, _ = outlier_scene(rng, 0.75, n=4000)  # w = 0.25: about 438 samples for p = 0.999
+    it = ransac_plane(pts, 0.01, probability=0.999).iterations
+    assert required_iterations(0.25, 0.999) <= it <= required_iterations(0.25, 0.999) * 1.6 + BATCH
+    assert ransac_plane(pts, 0.01, max_iterations=50).iterations == 50
+
+
+def test_ransac_is_equivariant_under_rotation_and_translation():
+    rng = np.random.default_rng(8)
+    pts, _, truth = outlier_scene(rng, 0.4)
+    base = ransac_plane(pts, 0.01)
+    for _ in range(3):
+        rot, shift = random_rotation(rng), rng.uniform(-3, 3, 3)
+        moved = ransac_plane(pts @ rot.T + shift, 0.01)
+        expected = base.plane.transformed(rot, shift)
+        assert moved.plane.angle_to(expected) < 0.05 and abs(moved.plane.offset - expected.offset) < 0.001
+        assert moved.plane.angle_to(truth.transformed(rot, shift)) < 0.5
+
+
+def test_ransac_accepts_per_point_thresholds():
+    rng = np.random.default_rng(9)
+    pts, on_plane, truth = outlier_scene(rng, 0.3)
+    result = ransac_plane(pts, np.full(len(pts), 0.01))
+    assert result.plane.angle_to(truth) < 0.5 and np.mean(result.inliers[on_plane]) > 0.99
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"threshold": 0.0}, "threshold"), ({"threshold": -1.0}, "threshold"), ({"threshold": np.nan}, "threshold"),
+    ({"threshold": np.ones(3)}, "threshold"), ({"threshold": 0.01, "probability": 1.0}, "probability"),
+    ({"threshold": 0.01, "max_iterations": 0}, "max_iterations"), ({"threshold": 0.01, "max_iterations": 2.5}, "max_iterations")])
+def test_ransac_rejects_bad_arguments(kwargs, match):
+    pts = plane_points(np.random.default_rng(0), [0, 0, 1.0], 2.0, 20)
+    with pytest.raises(ValueError, match=match):
+        ransac_plane(pts, **kwargs)
+
+
+@pytest.mark.parametrize("points, match", [
+    (np.zeros((5, 2)), r"\(N, 3\)"), (np.zeros((2, 3)), "at least 3"), (np.full((4, 3), np.inf), "non-finite"),
+    (np.outer(np.arange(8.0), [1, -1, 2]) + 1, "collinear")])
+def test_ransac_rejects_bad_points(points, match):
+    with pytest.raises(ValueError, match=match):
+        ransac_plane(points, 0.01)
+
+
+# ---------------------------------------------------------------- find_planes
+
+def check_hallway(results, pts, labels, truth, *, recall=0.97, precision=0.97):
+    """Names, planes and masks against the truth; ``precision`` allows for points near where a surface
+    meets another (within the band of both), which go to the nearer plane."""
+    names = hallway_names([r.plane for r in results])
+    assert sorted(names) == sorted(truth)
+    for name, r in zip(names, results):
+        assert r.plane.angle_to(truth[name]) < 1.0, name
+        assert abs(r.plane.offset - truth[name].offset) < 0.01, name
+        k = list(truth).index(name)
+        assert np.mean(r.inliers[labels == k]) >= recall, name
+        assert np.mean(labels[r.inliers] == k) >= precision, name
+    assert np.sum([r.inliers for r in results], axis=0).max() <= 1  # masks do not overlap
+
+
+def test_find_planes_clean_synthetic_hallway():
+    pts, labels, truth = hallway(np.random.default_rng(1), clutter=False)
+    results = find_planes(pts, 4)
+    check_hallway(results, pts, labels, truth)
+    assert [r.count for r in results] == sorted((r.count for r in results), reverse=True)
+
+
+def test_find_planes_prefers_the_hallway_over_larger_clutter():
+    pts, labels, truth = hallway(np.random.default_rng(2))
+    assert np.sum(labels == 4) > np.sum(labels == 3)  # the box face is a larger patch than the right wall
+    check_hallway(find_planes(pts, 4), pts, labels, truth, precision=0.93)
+
+
+def test_find_planes_is_equivariant_and_deterministic():
+    rng = np.random.default_rng(3)
+    pts, labels, truth = hallway(rng)
+    a, b = find_planes(pts, 4, threshold=0.03, seed=4), find_planes(pts, 4, threshold=0.03, seed=4)
+    assert all(np.array_equal(x.inliers, y.inliers) and x.plane.offset == y.plane.offset for x, y in zip(a, b))
+    rot, shift = random_rotation(rng), rng.uniform(-2, 2, 3)
+    moved = find_planes(pts @ rot.T + shift, 4, threshold=0.03, seed=4)
+    for r in moved:  # each found plane is the image of a true plane, and its points are that surface's
+        name = min(truth, key=lambda nm: r.plane.angle_to(truth[nm].transformed(rot, shift))
+                   + abs(r.plane.offset - truth[nm].transformed(rot, shift).offset))
+        image = truth[name].transformed(rot, shift)
+        assert r.plane.angle_to(image) < 1.0 and abs(r.plane.offset - image.offset) < 0.01
+        assert np.mean(labels[r.inliers] == list(truth).index(name)) > 0.93
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"count": 0}, "count"), ({"count": 7}, "count"), ({"count": 2.0}, "count"),
+    ({"count": 4, "threshold": 0.0}, "threshold"), ({"count": 4, "min_support": 2}, "min_support"),
+    ({"count": 4, "max_candidates": 3}, "max_candidates")])
+def test_find_planes_rejects_bad_arguments(kwargs, match):
+    pts, _, _ = hallway(np.random.default_rng(0), clutter=False)
+    with pytest.raises(ValueError, match=match):
+        find_planes(pts, **kwargs)
+
+
+def test_find_planes_rejects_counts_the_data_cannot_support():
+    rng = np.random.default_rng(0)
+    one = plane_points(rng, [0, 0, 1.0], 2.0, 500, sigma=0.002)
+    with pytest.raises(ValueError, match="count"):
+        find_planes(one, 2)  # a single plane has no second one
+    with pytest.raises(ValueError, match="count"):
+        find_planes(one[:20], 4, min_support=10)  # 4 x 10 points cannot come from 20
+    pts, _, _ = hallway(rng, clutter=False)
+    with pytest.raises(ValueError, match="count"):
+        find_planes(pts, 6)  # no third pair of facing planes
+    with pytest.raises(ValueError, match="collinear"):
+        find_planes(np.outer(np.arange(50.0), [1, 2, 3]), 1)
+
+
+def test_hallway_names():
+    planes = [Plane([0, -1.0, 0], 1), Plane([0, 1.0, 0], 1), Plane([1.0, 0, 0], 1), Plane([-1.0, 0, 0], 1),
+              Plane([0, 0, -1.0], 5)]
+    assert hallway_names(planes) == ["floor", "ceiling", "left wall", "right wall", "far wall"]
+    with pytest.raises(ValueError, match="up, right"):
+        hallway_names(planes, up=(1, 1, 0))
+    with pytest.raises(ValueError, match="planes"):
+        hallway_names([(0, 1, 0, 1)])
