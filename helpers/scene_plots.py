@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from helpers.camera import Camera, Sensor
+from helpers.display import Table, table
 from helpers.plotting import COLORS, SURFACE_COLORS, figure, label
 
 
@@ -66,13 +67,14 @@ def labelled_cloud(points, labels, names, *, title: str = "Points by surface", a
     span = np.ptp(p, axis=0)
     ax.set_box_aspect((span[0], span[2], span[1]))
     ax.view_init(elev=elev, azim=azim)
+    ax.locator_params(nbins=5)
     label(ax, title, "x (m, right)", "z (m, forward)", zlabel="-y (m, up)", legend=False)
-    ax.legend(loc="upper left", fontsize=7, markerscale=6, frameon=False)
+    ax.legend(loc="center left", bbox_to_anchor=(1.18, 0.5), fontsize=7, markerscale=6, frameon=False)
     return fig, ax
 
 
 def noise_curve(sensor: Sensor | None = None, *, depths=None, measured=None, ax=None,
-                incidences_deg=(0.0, 60.0, 75.0)):
+                incidences_deg=(0.0, 70.0, 80.0)):
     """The model's axial sigma (mm) against depth for a few incidence angles, the depth step, and
     optionally ``measured`` = (depths, sigmas) in metres, e.g. from simulated flat walls."""
     s = Sensor() if sensor is None else sensor
@@ -87,3 +89,27 @@ def noise_curve(sensor: Sensor | None = None, *, depths=None, measured=None, ax=
         ax.plot(mz, 1e3 * ms, "o", color=COLORS["fit"], label="measured on simulated walls")
     label(ax, "Kinect-v1 depth noise against range", "depth z (m)", "standard deviation (mm)")
     return fig, ax
+
+
+def overview(points, labels, names, *, title: str, camera: Camera | None = None):
+    """A depth image (left) and the 3D view coloured by surface (right) of one scan."""
+    fig, axes = figure(2, 1, size=(11.0, 4.2))
+    depth_image(points, camera=camera, ax=axes[0], title=f"{title}: depth image")
+    axes[1].remove()
+    ax3 = fig.add_subplot(1, 2, 2, projection="3d")
+    labelled_cloud(points, labels, names, ax=ax3, title=f"{title}: points by true surface")
+    return fig, (axes[0], ax3)
+
+
+def surface_table(truth, *, caption: str = "", min_points: int = 1) -> Table:
+    """The ground-truth surfaces with at least ``min_points`` points: count, plane (n, d), roughness."""
+    counts = truth.counts()
+    rows = []
+    for s, n in zip(truth.surfaces, counts):
+        if n < min_points:
+            continue
+        plane = ("-", "-") if s.normal is None else (
+            "(" + ", ".join(f"{round(v, 3) + 0.0:+.3f}" for v in s.normal) + ")", f"{s.offset:.3f}")
+        rows.append((s.name, int(n), "yes" if s.planar else "no", *plane, f"{1e3 * s.roughness:.1f}"))
+    return table(["surface", "points", "planar", "normal n (camera frame)", "offset d (m)", "roughness (mm)"],
+                 rows, caption=caption)

@@ -199,6 +199,14 @@ def _cluttered_hallway() -> Scene:
     return Scene("cluttered_hallway", tuple(parts), cam, Sensor(max_depth=5.4, dropout=0.01), stride=4)
 
 
+def flat_wall(distance: float, sensor: Sensor | None = None, stride: int = 2) -> Scene:
+    """A large smooth wall facing the camera at ``distance`` m (every pixel's true depth is ``distance``)."""
+    if not distance > 0:
+        raise ValueError(f"distance: need a positive distance in metres, got {distance!r}")
+    wall = Part(Rectangle([0, 0, distance], [50, 0, 0], [0, 50, 0]), "wall")
+    return Scene(f"wall at {distance:g} m", (wall,), Camera(), Sensor() if sensor is None else sensor, stride=stride)
+
+
 def scene(name: str) -> Scene:
     """The scene called ``name`` (one of :data:`SCENE_NAMES`)."""
     builders = {"clear_table": lambda: _table_scene("clear_table", False),
@@ -322,7 +330,8 @@ def _area_samples(sc: Scene, shapes, rng):
 # ---------------------------------------------------------------- files
 
 def _g(x: float) -> float:
-    return float(f"{x:.10g}")
+    """x to 10 significant digits; rounding residue below 1e-12 (e.g. a normal's zero component) is 0."""
+    return 0.0 if abs(x) < 1e-12 else float(f"{x:.10g}")
 
 
 def truth_json(truth: Truth, scene_name: str, seed: int) -> str:
