@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import nbformat
+from nbclient.exceptions import CellExecutionError
 
 from helpers.site import (ASSETS, FIGURE_DIR, THUMB_DIR, github_math_problems, index_document, notebook_page,
                           page_document, raw_tex, stylesheet, visible_text)
@@ -64,7 +65,11 @@ def execute(path: Path) -> nbformat.NotebookNode:
     km.kernel_spec.argv[0] = sys.executable  # this interpreter, not whatever 'python' is on PATH
     client = NotebookClient(nb, km=km, timeout=CELL_TIMEOUT, record_timing=False,
                             resources={"metadata": {"path": str(path.parent)}})
-    client.execute()
+    try:
+        client.execute()
+    finally:  # the client does not stop a kernel it was handed
+        if km.has_kernel:
+            km.shutdown_kernel(now=True)
     for cell in nb.cells:  # keep stored notebooks free of per-run noise
         cell.metadata.pop("execution", None)
     return nb
@@ -150,7 +155,12 @@ def build_site(out: Path, paths: list[Path], figures: Path | None = None, *, run
             stale.unlink()
     def load(path: Path) -> nbformat.NotebookNode:
         print(f"{'executing' if run else 'reading stored outputs of'} {path.name} …", flush=True)
-        return execute(path) if run else nbformat.read(path, as_version=4)
+        if not run:
+            return nbformat.read(path, as_version=4)
+        try:
+            return execute(path)
+        except CellExecutionError as exc:
+            raise RuntimeError(f"{path.name}: a cell failed\n{exc}") from None
 
     if jobs < 1:
         raise ValueError(f"jobs: need at least 1 kernel at a time, got {jobs}")
@@ -207,7 +217,11 @@ def main(argv: list[str] | None = None) -> int:
     figures = args.figures
     if figures is None and args.notebooks.resolve() == NOTEBOOK_DIR:
         figures = FIGURES_DIR
-    index = build_site(args.out, paths, figures, run=not args.stored, jobs=args.jobs)
+    try:
+        index = build_site(args.out, paths, figures, run=not args.stored, jobs=args.jobs)
+    except (ValueError, RuntimeError) as exc:
+        print(f"python -m helpers.render: {exc}", file=sys.stderr)
+        return 1
     print(f"site written: {index}")
     if figures is not None:
         print(f"README figures: {figures}")

@@ -88,6 +88,7 @@ def _normalise_tex(tex: str) -> str:
     tex = re.sub(r"\\(begin|end)\{(aligned|gather\*?|gathered)\}", r"\\\1{align*}", tex)
     tex = _OPERATORNAME_SPACED.sub(r"\\mathrm{\1}", tex)
     tex = tex.replace(r"\operatorname*{", r"\operatorname{")
+    tex = re.sub(r"\\arg(?![A-Za-z])", r"\\operatorname{arg}", tex)
     if r"\\" in tex and r"\begin" not in tex:  # several display lines without an environment
         tex = r"\begin{align*}" + tex + r"\end{align*}"
     return tex
@@ -213,12 +214,46 @@ def latex_output_html(latex: str) -> Rendered:
     return typeset_html(f"<p>{html.escape(text, quote=False)}</p>")
 
 
+_SUB = str.maketrans("0123456789+-−=()aeoxhklmnpstij", "₀₁₂₃₄₅₆₇₈₉₊₋₋₌₍₎ₐₑₒₓₕₖₗₘₙₚₛₜᵢⱼ")
+_SUP = str.maketrans("0123456789+-−=()ni", "⁰¹²³⁴⁵⁶⁷⁸⁹⁺⁻⁻⁼⁽⁾ⁿⁱ")
+_SPACED_OPERATORS = set("=<>≤≥≈≠+−×·→∈")
+
+
+def _plain(element: ElementTree.Element) -> str:
+    """Plain text of a MathML element: Unicode sub/superscripts where they exist, spaced operators."""
+    tag = element.tag.split("}")[-1]
+    children = list(element)
+    if tag in ("msub", "msup") and len(children) == 2:
+        base, script = _plain(children[0]), _plain(children[1]).replace(" ", "")
+        table, mark = (_SUB, "_") if tag == "msub" else (_SUP, "^")
+        if script and all(ord(c) in table for c in script):
+            return base + script.translate(table)
+        return f"{base}{mark}{script}"
+    if tag == "mfrac" and len(children) == 2:
+        return f"{_plain(children[0])}/{_plain(children[1])}"
+    if tag == "msqrt":
+        return "√" + "".join(_plain(child) for child in children)
+    if tag == "mspace":
+        return " "
+    if tag == "mo":
+        text = (element.text or "").strip()
+        return f" {text} " if text in _SPACED_OPERATORS and element.get("form") != "prefix" else (
+            f"{text} " if text == "," else text)
+    if tag in ("mi", "mn", "mtext"):
+        text = element.text or ""
+        return f"{text} " if len(text) > 1 and tag == "mi" else text
+    return "".join(_plain(child) for child in children)
+
+
 def plain_title(title: str) -> str:
-    """``title`` with its ``$…$`` math reduced to plain text (for ``<title>`` and navigation)."""
-    def strip(m: re.Match) -> str:
-        tex = re.sub(r"\\([A-Za-z]+)\s*", r"\1 ", m.group(1) or m.group(2))
-        return re.sub(r"[{}\\]", "", tex).strip()
-    return _DOLLAR_MATH.sub(strip, title).strip()
+    """``title`` with its ``$…$`` math as plain Unicode text (for ``<title>``, alt text, navigation)."""
+    def plain(m: re.Match) -> str:
+        try:
+            root = ElementTree.fromstring(tex_to_mathml(m.group(1) or m.group(2)))
+        except ValueError:
+            return m.group(0)
+        return re.sub(r"\s+", " ", _plain(root)).strip()
+    return _DOLLAR_MATH.sub(plain, title).strip()
 
 
 # --- notebooks -----------------------------------------------------------------------------
@@ -346,12 +381,13 @@ def page_document(page: Page, previous: Page | None, following: Page | None, sit
         if other is None:
             return f'<span class="{rel} none"></span>'
         text = html.escape(plain_title(other.title))
-        label = f"{arrow} {text}" if rel == "prev" else f"{text} {arrow}"
-        return f'<a class="{rel}" rel="{rel}" href="{html.escape(other.filename)}">{label}</a>'
+        label = f'<span class="t">{text}</span>'
+        label = f"{arrow} {label}" if rel == "prev" else f"{label} {arrow}"
+        return f'<a class="{rel}" rel="{rel}" href="{html.escape(other.filename)}" title="{text}">{label}</a>'
 
-    nav = (f'<nav class="bar"><a class="home" href="index.html">{html.escape(site_title)}</a>'
-           f'{link(previous, "prev", "←")}<a class="index" href="index.html">Index</a>'
-           f'{link(following, "next", "→")}</nav>')
+    nav = (f'<nav class="bar"><a class="home" href="index.html">Index</a>'
+           f'<span class="site">{html.escape(site_title)}</span>'
+           f'{link(previous, "prev", "←")}{link(following, "next", "→")}</nav>')
     return _template("page.html").substitute(
         title=html.escape(plain_title(page.title)), site_title=html.escape(site_title), nav=nav,
         body=page.body, formulas=page.formulas, figures=len(page.figures))

@@ -92,6 +92,12 @@ def test_function_power_is_not_broken_apart():
         assert len(sup) == 2  # base and exponent only
 
 
+@pytest.mark.parametrize("tex", [r"\arg\min_x f", r"\operatorname*{arg\,min}_x f", r"\begin{gather} a \\ b \end{gather}"])
+def test_constructs_latex2mathml_lacks_are_rewritten(tex):
+    root = ElementTree.fromstring(tex_to_mathml(tex))
+    assert "\\" not in "".join(root.itertext()) and "linebreak" not in tex_to_mathml(tex)
+
+
 @pytest.mark.parametrize("tex", ["", "   ", None, 3])
 def test_empty_or_non_string_tex_is_rejected(tex):
     with pytest.raises(ValueError, match="tex"):
@@ -147,8 +153,14 @@ def test_latex_outputs_are_one_displayed_formula(latex):
     assert [m.get("display") for m in math_elements(r.html)] == ["block"]
 
 
-def test_plain_title_drops_the_tex():
-    assert plain_title("Approximating $\\sinh x$ on $[-2, 2]$") == "Approximating sinh x on [-2, 2]"
+@pytest.mark.parametrize("title, plain", [
+    ("Approximating $\\sinh x$ on $[-2, 2]$", "Approximating sinh x on [−2, 2]"),
+    ("Polynomials from $\\cos n\\theta$", "Polynomials from cos nθ"),
+    ("Deriving $T_n$ and $x^2$, $T_{n+1}$, $x^{p}$", "Deriving Tₙ and x², Tₙ₊₁, x^p"),
+    ("$\\frac{1}{2}$ and $\\sqrt{2}$", "1/2 and √2"),
+    ("No math", "No math")])
+def test_plain_title_turns_the_tex_into_text(title, plain):
+    assert plain_title(title) == plain
 
 
 # --- pages and the index ----------------------------------------------------------------------
@@ -205,7 +217,7 @@ def test_notebook_without_figures_has_no_cover():
 def test_page_document_navigation_and_math_count():
     pages = [notebook_page(notebook(title=f"Part {k}"), f"0{k}_part") for k in range(3)]
     doc = page_document(pages[1], pages[0], pages[2], "Companion")
-    assert doc.count('href="index.html"') == 4  # site title and "Index", in the top and bottom bars
+    assert doc.count('href="index.html"') == 2  # "Index", in the top and bottom bars
     assert 'rel="prev" href="00_part.html"' in doc and 'rel="next" href="02_part.html"' in doc
     meta = int(re.search(r'name="companion-formulas" content="(\d+)"', doc).group(1))
     assert meta == doc.count("<math ")
@@ -281,6 +293,16 @@ def test_build_site_refuses_raw_tex(tmp_path):
     nbformat.write(nb, folder / "00_bad.ipynb")
     with pytest.raises(ValueError, match="00_bad.html: TeX left untypeset"):
         render.build_site(tmp_path / "site", render.notebook_paths(folder), run=False)
+
+
+def test_cli_reports_a_bad_page_and_fails(tmp_path, capsys):
+    folder = tmp_path / "nbs"
+    folder.mkdir()
+    nb = notebook()
+    nb.cells.append(new_markdown_cell("Unknown $\\foo$."))
+    nbformat.write(nb, folder / "00_bad.ipynb")
+    assert render.main(["--notebooks", str(folder), "--out", str(tmp_path / "site"), "--stored"]) == 1
+    assert "00_bad cell 5" in capsys.readouterr().err
 
 
 def test_build_site_needs_notebooks(tmp_path):
