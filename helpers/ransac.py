@@ -19,12 +19,15 @@ from helpers.planes import Plane, as_points, noise_threshold
 #: Relative size of the scatter matrix's middle eigenvalue below which points count as collinear.
 COLLINEAR_TOL = 1e-12
 
-#: Hypotheses scored per matrix product.
-BATCH = 128
+#: Hypotheses scored per matrix product (64 x 4 x 1024 stays under OpenBLAS's threading threshold: small
+#: products run on one thread, so there is no wait for busy cores).
+BATCH = 64
 #: Hypotheses are first scored on a random subset of at most this many points ...
 SUBSET = 1024
-#: ... and the best this many of them are then scored on all points.
+#: ... and the best this many of them are then scored on all points ...
 FINALISTS = 8
+#: ... and the best this many of those polished by local optimisation.
+POLISHED = 3
 #: At most this many refit-and-reselect rounds in the local optimisation.
 LO_ROUNDS = 8
 
@@ -91,10 +94,15 @@ def _tls_weighted(q: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, float
     weights the same plane as the SVD of the centred inliers).
     """
     k = weights.sum()
-    c = q @ weights / k
+    c = np.einsum("ij,j->i", q, weights) / k
     scatter = (q * weights) @ q.T - k * np.outer(c, c)
     normal = np.linalg.eigh(scatter)[1][:, 0]
     return normal, -float(normal @ c)
+
+
+def _dot(normal: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """``normal @ q`` for q of shape (3, N), elementwise (no multi-threaded BLAS call for a 3-vector)."""
+    return normal[0] * q[0] + normal[1] * q[1] + normal[2] * q[2]
 
 
 def _polish(q: np.ndarray, t: np.ndarray, normal: np.ndarray, offset: float) -> tuple[np.ndarray, float, np.ndarray]:
@@ -102,13 +110,13 @@ def _polish(q: np.ndarray, t: np.ndarray, normal: np.ndarray, offset: float) -> 
 
     Inliers are weighted by ``1 / t_i^2`` (inverse noise variance when ``t`` is proportional to the noise),
     which for one common threshold is the plain TLS fit of the inliers."""
-    mask = np.abs(normal @ q + offset) <= t
+    mask = np.abs(_dot(normal, q) + offset) <= t
     best = (normal, offset, mask, -1)
     for _ in range(LO_ROUNDS):
         if np.count_nonzero(mask) < 3:
             break
         normal, offset = _tls_weighted(q, mask / t ** 2)
-        new = np.abs(normal @ q + offset) <= t
+        new = np.abs(_dot(normal, q) + offset) <= t
         count = int(np.count_nonzero(new))
         if count > best[3]:
             best = (normal, offset, new, count)
@@ -125,8 +133,10 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     Samples of three points are drawn with ``numpy.random.default_rng(seed)``; collinear samples are rejected.
     ``BATCH`` hypotheses at a time are scored by one matrix product on a random subset of ``SUBSET`` points; the
     sampling stops after ``required_iterations(w, probability)`` samples, ``w`` the best inlier ratio so far
-    (or after ``max_iterations``).  The ``FINALISTS`` best are scored on all points, and the winner is refit
-    by total least squares on its inliers and its inliers reselected until they stop changing.
+    (or after ``max_iterations``).  The ``FINALISTS`` best are scored on all points; the ``POLISHED`` best of
+    those on different surfaces (sharing < 90 % of inliers with one already polished) are refit by total
+    least squares on their inliers with the inliers reselected until they stop changing (local
+    optimisation), and the one with most inliers wins.
     Same input and seed give the same result.
     """
     p = as_points(points)
@@ -171,9 +181,15 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
         needed = required_iterations(min(1.0, top_counts[0] / len(sub)), probability)
     if len(top_counts) == 0:
         raise ValueError("points: every sample drawn was degenerate (collinear); no plane hypothesis")
-    full = np.count_nonzero(np.abs(top[:, :3] @ q + top[:, 3:]) <= t, axis=1)
-    best = int(np.argmax(full))
-    normal, offset, mask = _polish(q, t, top[best, :3], float(top[best, 3]))
+    full = [np.abs(_dot(h[:3], q) + h[3]) <= t for h in top]
+    polished = []
+    for k in np.argsort([-np.count_nonzero(m) for m in full], kind="stable"):
+        if len(polished) == POLISHED:
+            break
+        if any(np.count_nonzero(full[k] & r[2]) > 0.9 * np.count_nonzero(full[k]) for r in polished):
+            continue  # the same surface as one already polished: local optimisation would end alike
+        polished.append(_polish(q, t, top[k, :3], float(top[k, 3])))
+    normal, offset, mask = max(polished, key=lambda r: np.count_nonzero(r[2]))  # first of equals
     return PlaneResult(Plane.through(centre - offset * normal, normal), mask, drawn)
 
 
