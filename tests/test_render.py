@@ -10,6 +10,7 @@ from __future__ import annotations
 import base64
 import io
 import re
+import sys
 from xml.etree import ElementTree
 
 import nbformat
@@ -332,3 +333,46 @@ def test_site_intro_reads_the_readme(tmp_path):
     readme.write_text("# The title\n\nFirst paragraph,\nstill first.\n\nSecond.\n", encoding="utf-8")
     assert render.site_intro(readme) == render.Intro("The title", "First paragraph,\nstill first.")
     assert render.site_intro(tmp_path / "missing.md") == render.Intro(render.DEFAULT_TITLE, "")
+
+
+# --- the browser check itself (only where Debian's chromium and chromedriver are installed) -----
+
+def load_browser_check():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "tools" / "browser_check.py"
+    spec = importlib.util.spec_from_file_location("browser_check", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up there
+    spec.loader.exec_module(module)
+    return module
+
+
+browser_check = load_browser_check()
+needs_chromium = pytest.mark.skipif(not (browser_check.CHROMIUM.exists() and browser_check.CHROMEDRIVER.exists()),
+                                    reason="needs /usr/bin/chromium and /usr/bin/chromedriver")
+
+
+@needs_chromium
+def test_browser_check_passes_a_built_page_and_catches_each_fault(tmp_path):
+    paths = render.notebook_paths(write_notebooks(tmp_path / "nbs"))
+    site = tmp_path / "site"
+    render.build_site(site, paths, run=False)
+    # one browser session: 00_part stays as built (must pass), 01_part gets one of each fault
+    page = site / "01_part.html"
+    text = page.read_text(encoding="utf-8")
+    text = text.replace("<p>The error", "<p>Raw $x^2$ and \\frac{a}{b}. The error", 1)
+    text = text.replace("figures/01_part-1.png", "figures/missing.png")
+    text = text.replace('rel="prev" href="00_part.html"', 'rel="prev" href="gone.html"')
+    text = text.replace("</head>", '<link rel="stylesheet" href="http://cdn.example.org/x.css"></head>')
+    page.write_text(text, encoding="utf-8")
+    (site / "02_orphan.html").write_text((site / "00_part.html").read_text(encoding="utf-8"), encoding="utf-8")
+    bad = {r.page: " | ".join(r.problems) for r in browser_check.check_site(site)}
+    assert "raw TeX" in bad["01_part.html"] and "\\frac" in bad["01_part.html"]
+    assert "images that did not load" in bad["01_part.html"]
+    assert "broken link: gone.html" in bad["01_part.html"]
+    assert "resources from outside the site" in bad["01_part.html"]
+    assert "pages not linked from the index: ['02_orphan.html']" in bad["index.html"]
+    assert bad["00_part.html"] == ""  # the page as built passes
+    assert (site / "screenshots" / "00_part.png").read_bytes()[:4] == b"\x89PNG"

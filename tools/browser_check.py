@@ -39,7 +39,7 @@ import time
 import urllib.error
 import urllib.parse
 import urllib.request
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from helpers.site import raw_tex
@@ -139,11 +139,13 @@ class WebDriver:
             pass
 
 
-@dataclass
+@dataclass(frozen=True)
 class Report:
+    """What the check found on one page: its ``problems`` (none when it passed) and its screenshot."""
+
     page: str
-    problems: list[str] = field(default_factory=list)
-    screenshot: Path | None = None
+    problems: tuple[str, ...]
+    screenshot: Path
 
 
 def _free_port() -> int:
@@ -170,33 +172,32 @@ def _status(url: str) -> int:
         return exc.code
 
 
-def check_page(driver: WebDriver, origin: str, name: str, shots: Path) -> tuple[Report, dict]:
-    """Open ``name`` and return its problems (and the probe's findings)."""
-    report = Report(name)
+def check_page(driver: WebDriver, origin: str, name: str, shot: Path) -> tuple[list[str], dict]:
+    """Open ``name``, screenshot it to ``shot``, and return its problems and the probe's findings."""
+    problems = []
     driver.open(f"{origin}/{name}")
     found = driver.run_async(PROBE)
     leftover = raw_tex(found["text"])
     if leftover:
-        report.problems.append(f"raw TeX in the visible text: {leftover[:5]}")
+        problems.append(f"raw TeX in the visible text: {leftover[:5]}")
     if found["expectedMaths"] is None:
-        report.problems.append("no companion-formulas meta tag")
+        problems.append("no companion-formulas meta tag")
     elif found["maths"] != found["expectedMaths"]:
-        report.problems.append(f"{found['maths']} <math> elements, expected {found['expectedMaths']}")
+        problems.append(f"{found['maths']} <math> elements, expected {found['expectedMaths']}")
     if found["badMath"]:
-        report.problems.append(f"math not laid out by the MathML engine: {found['badMath'][:3]}")
+        problems.append(f"math not laid out by the MathML engine: {found['badMath'][:3]}")
     if found["badFrac"]:
-        report.problems.append(f"fractions not stacked: {found['badFrac'][:3]}")
+        problems.append(f"fractions not stacked: {found['badFrac'][:3]}")
     broken = [i["src"] for i in found["images"] if i["width"] == 0]
     if broken:
-        report.problems.append(f"images that did not load: {broken}")
+        problems.append(f"images that did not load: {broken}")
     if found["expectedFigures"] is not None and len(found["images"]) != found["expectedFigures"]:
-        report.problems.append(f"{len(found['images'])} images, expected {found['expectedFigures']}")
+        problems.append(f"{len(found['images'])} images, expected {found['expectedFigures']}")
     foreign = [r for r in found["resources"] if not r.startswith(origin + "/")]
     if foreign:
-        report.problems.append(f"resources from outside the site: {foreign[:3]}")
-    report.screenshot = shots / (Path(name).stem + ".png")
-    driver.screenshot(report.screenshot, found["height"])
-    return report, found
+        problems.append(f"resources from outside the site: {foreign[:3]}")
+    driver.screenshot(shot, found["height"])
+    return problems, found
 
 
 def check_site(site: Path) -> list[Report]:
@@ -221,29 +222,28 @@ def check_site(site: Path) -> list[Report]:
             except OSError:
                 time.sleep(0.1)
         driver = WebDriver(port, profile)
-        pages = sorted(p.name for p in site.glob("*.html") if p.name != "index.html")
-        reports, ids, links = [], {}, {}
-        for name in ["index.html", *pages]:
-            report, found = check_page(driver, origin, name, shots)
-            reports.append(report)
+        pages = ["index.html", *sorted(p.name for p in site.glob("*.html") if p.name != "index.html")]
+        problems, ids, links = {}, {}, {}
+        for name in pages:
+            problems[name], found = check_page(driver, origin, name, shots / (Path(name).stem + ".png"))
             ids[name], links[name] = set(found["ids"]), found["links"]
-        for report in reports:  # links, once every page's anchors are known
-            for link in links[report.page]:
+        for name in pages:  # links, once every page's anchors are known
+            for link in links[name]:
                 if not link.startswith(origin + "/"):
                     continue  # external links are not followed offline
                 parts = urllib.parse.urlsplit(link)
                 target = parts.path.lstrip("/") or "index.html"
                 if _status(f"{origin}/{target}") != 200:
-                    report.problems.append(f"broken link: {target}")
+                    problems[name].append(f"broken link: {target}")
                 elif parts.fragment and target in ids and parts.fragment not in ids[target]:
-                    report.problems.append(f"broken anchor: {target}#{parts.fragment}")
+                    problems[name].append(f"broken anchor: {target}#{parts.fragment}")
         linked = {urllib.parse.urlsplit(u).path.lstrip("/") for u in links["index.html"]}
-        missing = [p for p in pages if p not in linked]
+        missing = [p for p in pages[1:] if p not in linked]
         if missing:
-            reports[0].problems.append(f"pages not linked from the index: {missing}")
-        if not pages:
-            reports[0].problems.append("the site has no notebook pages")
-        return reports
+            problems["index.html"].append(f"pages not linked from the index: {missing}")
+        if len(pages) == 1:
+            problems["index.html"].append("the site has no notebook pages")
+        return [Report(name, tuple(problems[name]), shots / (Path(name).stem + ".png")) for name in pages]
     finally:
         if driver is not None:
             driver.quit()
