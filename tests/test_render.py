@@ -365,7 +365,8 @@ def test_browser_check_passes_a_built_page_and_catches_each_fault(tmp_path):
     text = text.replace("<p>The error", "<p>Raw $x^2$ and \\frac{a}{b}. The error", 1)
     text = text.replace("figures/01_part-1.png", "figures/missing.png")
     text = text.replace('rel="prev" href="00_part.html"', 'rel="prev" href="gone.html"')
-    text = text.replace("</head>", '<link rel="stylesheet" href="http://cdn.example.org/x.css"></head>')
+    text = text.replace("</head>", '<link rel="stylesheet" href="http://cdn.example.org/x.css"><style>@font-face '
+                        '{font-family: Gone; src: url(fonts/gone.otf)} p {font-family: Gone}</style></head>')
     page.write_text(text, encoding="utf-8")
     (site / "02_orphan.html").write_text((site / "00_part.html").read_text(encoding="utf-8"), encoding="utf-8")
     bad = {r.page: " | ".join(r.problems) for r in browser_check.check_site(site)}
@@ -373,6 +374,7 @@ def test_browser_check_passes_a_built_page_and_catches_each_fault(tmp_path):
     assert "images that did not load" in bad["01_part.html"]
     assert "broken link: gone.html" in bad["01_part.html"]
     assert "resources from outside the site" in bad["01_part.html"]
+    assert "fonts that did not load: ['Gone']" in bad["01_part.html"]
     assert "pages not linked from the index: ['02_orphan.html']" in bad["index.html"]
     assert bad["00_part.html"] == ""  # the page as built passes
     assert (site / "screenshots" / "00_part.png").read_bytes()[:4] == b"\x89PNG"

@@ -14,6 +14,7 @@ asserts:
   text outside code; as many ``<math>`` elements as the page's ``companion-formulas`` meta tag
   announces, each laid out with a non-zero box by the browser's MathML engine (``display:
   math``, fraction numerators above denominators);
+- the math font loaded (the site's own STIX Math, or the reader's STIX Two Math);
 - every ``<img>`` loaded (``naturalWidth > 0``), and as many as ``companion-figures`` announces;
 - every resource came from the local server (nothing was fetched from elsewhere);
 - every same-site link resolves (HTTP 200, and its ``#fragment`` exists), and the index
@@ -90,6 +91,7 @@ Promise.all([...document.images].map(i => i.complete ? null :
     resources: performance.getEntriesByType('resource').map(e => e.name),
     links: [...document.querySelectorAll('a[href]')].map(a => a.href),
     ids: [...document.querySelectorAll('[id]')].map(e => e.id),
+    fonts: [...document.fonts].map(f => ({family: f.family, status: f.status})),
     height: Math.ceil(document.documentElement.scrollHeight),
   });
 });
@@ -193,6 +195,11 @@ def check_page(driver: WebDriver, origin: str, name: str, shot: Path) -> tuple[l
         problems.append(f"images that did not load: {broken}")
     if found["expectedFigures"] is not None and len(found["images"]) != found["expectedFigures"]:
         problems.append(f"{len(found['images'])} images, expected {found['expectedFigures']}")
+    failed_fonts = [f["family"] for f in found["fonts"] if f["status"] == "error"]
+    if failed_fonts:
+        problems.append(f"fonts that did not load: {failed_fonts}")
+    if found["maths"] and not any(f["status"] == "loaded" for f in found["fonts"]):
+        problems.append("no math font loaded (the site's STIX Math should be)")
     foreign = [r for r in found["resources"] if not r.startswith(origin + "/")]
     if foreign:
         problems.append(f"resources from outside the site: {foreign[:3]}")
