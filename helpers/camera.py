@@ -246,12 +246,13 @@ class Camera:
         return (self.width / 2 / np.tan(np.radians(self.fov_deg[0]) / 2),
                 self.height / 2 / np.tan(np.radians(self.fov_deg[1]) / 2))
 
-    def pixel_rays(self, stride: int = 1) -> np.ndarray:
-        """Unit ray directions (camera frame) through every ``stride``-th pixel centre, row by row."""
-        if int(stride) != stride or stride < 1:
-            raise ValueError(f"stride: need a positive integer, got {stride!r}")
-        (fx, fy), s = self.focal, int(stride)
-        v, u = np.mgrid[s / 2:self.height:s, s / 2:self.width:s]
+    def pixel_rays(self, stride: float = 1) -> np.ndarray:
+        """Unit ray directions (camera frame) on a grid of pixel positions ``stride`` pixels apart,
+        starting half a stride from the corner, row by row; stride 1 gives every pixel centre."""
+        if not (isinstance(stride, (int, float, np.integer, np.floating)) and stride >= 1):
+            raise ValueError(f"stride: need a number >= 1 (pixels), got {stride!r}")
+        (fx, fy), s = self.focal, float(stride)
+        v, u = np.meshgrid(np.arange(s / 2, self.height, s), np.arange(s / 2, self.width, s), indexing="ij")
         d = np.stack([(u.ravel() - self.width / 2) / fx, (v.ravel() - self.height / 2) / fy,
                       np.ones(u.size)], axis=1)
         return _unit(d)

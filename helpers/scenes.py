@@ -41,14 +41,15 @@ class Part:
 
 @dataclass(frozen=True)
 class Scene:
-    """Parts in the world frame, a camera and a sensor.  ``stride`` samples every stride-th pixel;
+    """Parts in the world frame, a camera and a sensor.  Rays go through a grid of pixel positions
+    ``stride`` pixels apart (1 = every pixel; a fractional stride gives an in-between point count);
     ``density`` (points/m^2), if given, instead samples the planar parts uniformly by area."""
 
     name: str
     parts: tuple[Part, ...]
     camera: Camera
     sensor: Sensor
-    stride: int = 1
+    stride: float = 1
     density: float | None = None
 
 
@@ -195,11 +196,11 @@ def _cluttered_hallway() -> Scene:
     parts += box_faces("box 2", [L + 0.3, -0.25, 3.6], [0.6, 0.5, 0.6], {"right": "front", "near": "side", "top": "top"})
     parts += box_faces("box 3", [L + 0.25, -0.7, 3.62], [0.4, 0.4, 0.4], {"right": "front", "near": "side", "top": "top"},
                        yaw_deg=8.0)
-    cam = Camera(position=[0.1, -1.05, 0.0], rotation=rotation(yaw_deg=0.0, pitch_deg=2.0, roll_deg=-1.5))
-    return Scene("cluttered_hallway", tuple(parts), cam, Sensor(max_depth=5.4, dropout=0.01), stride=4)
+    cam = Camera(position=[0.1, -1.05, 0.0], rotation=rotation(yaw_deg=0.0, pitch_deg=1.2, roll_deg=-1.5))
+    return Scene("cluttered_hallway", tuple(parts), cam, Sensor(max_depth=5.4, dropout=0.01), stride=3.9)
 
 
-def flat_wall(distance: float, sensor: Sensor | None = None, stride: int = 2) -> Scene:
+def flat_wall(distance: float, sensor: Sensor | None = None, stride: float = 2) -> Scene:
     """A large smooth wall facing the camera at ``distance`` m (every pixel's true depth is ``distance``)."""
     if not distance > 0:
         raise ValueError(f"distance: need a positive distance in metres, got {distance!r}")
