@@ -1,8 +1,9 @@
 """The companion's static site as HTML: one page per notebook, the index, and math as MathML.
 
 Math is converted from TeX to MathML at build time with ``latex2mathml``, so the pages need no
-script, no font download and no network: Chromium (109 and later), Firefox and Safari render
-MathML Core natively.  Both ``$…$`` (inline) and ``$$…$$`` (display) are typeset, in markdown
+script and no network: Chromium (109 and later), Firefox and Safari render MathML Core natively,
+in the STIX Math font that the site carries (``site_assets/fonts/``, SIL Open Font License) when
+the reader's system has no math font of its own.  Both ``$…$`` (inline) and ``$$…$$`` (display) are typeset, in markdown
 cells, in HTML outputs (table headers) and in ``text/latex`` outputs.  A page that would still
 show TeX source is an error, found by :func:`raw_tex` on the page's :func:`visible_text`.
 
@@ -100,15 +101,79 @@ _FUNCTION = re.compile(  # a function name (or its power, sin^2) applied to an a
     rf"((?<!<msup>)(?<!<msub>)(?<!<msubsup>)<mi>{_NAMES}</mi>"
     rf"|<msup><mi>{_NAMES}</mi>(?:<mn>[^<]*</mn>|<mrow><mn>[^<]*</mn></mrow>)</msup>)"
     r"(?=(?:<mrow>)*<(?:mi|mn|msub|msup|mfrac|msqrt)\b)")
-_UNARY = re.compile(r"((?:<mrow>|<mo[^>]*>(?:&#x0002[8C];|&#x0005B;|&#x0007B;|&#x0003D;|&#x0003[CE];|&#x0226[45];|"
+_UNARY = re.compile(r"((?:<mrow>|<mspace[^>]*/>|</mspace>|<mo[^>]*>(?:&#x0002[8C];|&#x0005B;|&#x0007B;|&#x0003D;|&#x0003[CE];|&#x0226[45];|"
                     r"[(\[,=<>])</mo>))<mo>(&#x02212;|&#x0002B;|&#x000B1;)</mo>")
+
+
+_MATHML_NS = "http://www.w3.org/1998/Math/MathML"
+_TALL = {"mfrac", "mtable", "munderover", "munder", "mover", "msubsup", "msqrt", "mroot", "mstyle"}
+
+
+def _local(element: ElementTree.Element) -> str:
+    return element.tag.rpartition("}")[2]
+
+
+def _xml(element: ElementTree.Element, root: bool = True) -> str:
+    """Serialise a MathML element tree (as HTML's foreign content: default namespace on ``<math>``)."""
+    attrs = "".join(f' {k}="{html.escape(v)}"' for k, v in element.attrib.items())
+    if root:
+        attrs = f' xmlns="{_MATHML_NS}"' + attrs
+    inner = html.escape(element.text or "", quote=False) + "".join(_xml(c, False) for c in element)
+    tail = html.escape(element.tail or "", quote=False) if not root else ""
+    return f"<{_local(element)}{attrs}>{inner}</{_local(element)}>{tail}"
+
+
+def _unstretch_small_fences(root: ElementTree.Element) -> None:
+    """``\\left( s_2 \\right)`` around one line of content: keep the parentheses at their normal size.
+
+    Chromium pads stretched fences even when they stretch to nothing, which TeX does not."""
+    def is_fence(e: ElementTree.Element, form: str) -> bool:
+        return _local(e) == "mo" and e.get("stretchy") == "true" and e.get("form") == form
+
+    for row in root.iter(f"{{{_MATHML_NS}}}mrow"):
+        kids = list(row)
+        if len(kids) >= 2 and is_fence(kids[0], "prefix") and is_fence(kids[-1], "postfix"):
+            if not any(_local(d) in _TALL for k in kids[1:-1] for d in k.iter()):
+                kids[0].set("stretchy", "false")
+                kids[-1].set("stretchy", "false")
+
+
+def _inline_primes(root: ElementTree.Element) -> None:
+    """``f'`` is ``f`` followed by a prime glyph, as in TeX, not a prime raised as a superscript."""
+    for parent in root.iter():
+        for i, child in enumerate(list(parent)):
+            kids = list(child)
+            if (_local(child) == "msup" and len(kids) == 2 and _local(kids[1]) in ("mi", "mo")
+                    and (kids[1].text or "") in ("\u2032", "\u2033", "\u2034")):
+                row = ElementTree.Element(f"{{{_MATHML_NS}}}mrow")
+                row.append(kids[0])
+                prime = ElementTree.SubElement(row, f"{{{_MATHML_NS}}}mo", lspace="0", rspace="0")
+                prime.text = kids[1].text
+                row.tail = child.tail
+                parent.remove(child)
+                parent.insert(i, row)
 
 
 def _polish(mathml: str) -> str:
     """TeX's spacing where MathML Core has none: ``sinh x`` gets a thin space, the minus of
-    ``[-2, 2]`` is unary (prefix) rather than binary."""
+    ``[-2, 2]`` is unary (prefix) rather than binary, fences around one line do not stretch,
+    primes sit beside their symbol."""
     mathml = _FUNCTION.sub(r'\1<mspace width="0.167em"></mspace>', mathml)
-    return _UNARY.sub(r'\1<mo form="prefix">\2</mo>', mathml)
+    mathml = _UNARY.sub(r'\1<mo form="prefix">\2</mo>', mathml)
+    root = ElementTree.fromstring(mathml)
+    _unstretch_small_fences(root)
+    _inline_primes(root)
+    return _xml(root)
+
+
+_MTEXT = re.compile(r"(<mtext[^>]*>)(.*?)(</mtext>)", re.S)
+
+
+def _escape_mtext(m: re.Match) -> str:
+    """latex2mathml copies ``\\text{…}`` verbatim: resolve TeX escapes, then escape for XML."""
+    text = re.sub(r"\\([&%$_{}#])", r"\1", m.group(2))
+    text = re.sub(r"&(?!#x?[0-9A-Fa-f]+;)", "&amp;", text).replace("<", "&lt;").replace(">", "&gt;")
+    return m.group(1) + text + m.group(3)
 
 
 def tex_to_mathml(tex: str, display: bool = False) -> str:
@@ -123,6 +188,7 @@ def tex_to_mathml(tex: str, display: bool = False) -> str:
         mathml = _latex2mathml(_normalise_tex(tex.strip()), display="block" if display else "inline")
     except Exception as exc:  # latex2mathml raises its own exception types
         raise ValueError(f"tex: cannot typeset {tex!r}: {exc or type(exc).__name__}") from exc
+    mathml = _MTEXT.sub(_escape_mtext, mathml)
     try:
         ElementTree.fromstring(mathml)
     except ElementTree.ParseError as exc:

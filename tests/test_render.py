@@ -99,6 +99,30 @@ def test_constructs_latex2mathml_lacks_are_rewritten(tex):
     assert "\\" not in "".join(root.itertext()) and "linebreak" not in tex_to_mathml(tex)
 
 
+def test_primes_sit_beside_their_symbol():
+    root = ElementTree.fromstring(tex_to_mathml("e'(x) + f''' = 0"))
+    assert root.find(f".//{MATHML}msup") is None
+    primes = [e.text for e in root.iter(MATHML + "mo") if e.text in ("\u2032", "\u2034")]
+    assert primes == ["\u2032", "\u2034"]
+
+
+def test_minus_after_a_space_is_unary():
+    root = ElementTree.fromstring(tex_to_mathml(r"a, \qquad -b"))
+    assert [e.get("form") for e in root.iter(MATHML + "mo") if e.text == "\u2212"] == ["prefix"]
+
+
+def test_text_in_math_is_escaped():
+    root = ElementTree.fromstring(tex_to_mathml(r"\text{a \& b < c, 5\%}"))
+    assert "".join(root.itertext()).replace("\xa0", " ") == "a & b < c, 5%"
+
+
+def test_fences_around_one_line_keep_their_size_and_stretch_around_fractions():
+    flat = ElementTree.fromstring(tex_to_mathml(r"\cosh{\left(s_{2} \right)}"))
+    tall = ElementTree.fromstring(tex_to_mathml(r"\left(\frac{1}{2}\right)"))
+    fences = lambda root: [e.get("stretchy") for e in root.iter(MATHML + "mo") if e.get("fence") == "true"]  # noqa: E731
+    assert fences(flat) == ["false", "false"] and fences(tall) == ["true", "true"]
+
+
 @pytest.mark.parametrize("tex", ["", "   ", None, 3])
 def test_empty_or_non_string_tex_is_rejected(tex):
     with pytest.raises(ValueError, match="tex"):
