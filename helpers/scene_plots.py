@@ -34,7 +34,7 @@ def depth_image(points, *, camera: Camera | None = None, title: str = "Depth ima
     cam = Camera() if camera is None else camera
     fig, ax = _axes(ax)
     uv = cam.project(p)
-    art = ax.scatter(uv[:, 0], uv[:, 1], c=p[:, 2], s=2, marker="s", cmap="viridis", linewidths=0)
+    art = ax.scatter(uv[:, 0], uv[:, 1], c=p[:, 2], s=5, marker="s", cmap="viridis", linewidths=0)
     ax.set_xlim(0, cam.width)
     ax.set_ylim(cam.height, 0)  # image rows grow downward
     ax.set_aspect("equal")

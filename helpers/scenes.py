@@ -38,6 +38,14 @@ class Part:
     surface: str
     roughness: float = 0.0
 
+    def __post_init__(self):
+        if not hasattr(self.shape, "intersect"):
+            raise ValueError(f"shape: need a Rectangle, Triangle, Ellipsoid or Capsule, got {self.shape!r}")
+        if not isinstance(self.surface, str) or not self.surface:
+            raise ValueError(f"surface: need a non-empty name, got {self.surface!r}")
+        if not self.roughness >= 0:
+            raise ValueError(f"roughness: need an RMS height >= 0 (m), got {self.roughness!r}")
+
 
 @dataclass(frozen=True)
 class Scene:
@@ -51,6 +59,14 @@ class Scene:
     sensor: Sensor
     stride: float = 1
     density: float | None = None
+
+    def __post_init__(self):
+        if not self.parts or not all(isinstance(p, Part) for p in self.parts):
+            raise ValueError("parts: need a non-empty tuple of Part")
+        if not self.stride >= 1:
+            raise ValueError(f"stride: need a number >= 1 (pixels), got {self.stride!r}")
+        if self.density is not None and not self.density > 0:
+            raise ValueError(f"density: need a positive number of points per m^2, got {self.density!r}")
 
 
 @dataclass(frozen=True)
@@ -117,16 +133,18 @@ def box_faces(name: str, center, size, faces, yaw_deg: float = 0.0) -> list[Part
     return parts
 
 
-def cat(paw_center, heading_deg: float = 0.0, size: float = 1.0, up=(0.0, -1.0, 0.0)) -> list[Part]:
-    """A cat standing at ``paw_center`` (between its four paws, on the support), facing ``heading_deg``
-    about the up axis (0 = facing +x): ellipsoid body, sphere-ish head, triangle ears, capsule legs
-    and an S-shaped capsule tail.  ``size`` 1 is a 45 cm long, 30 cm tall cat."""
-    R = rotation(-heading_deg)  # yaw about the world's vertical; x forward along the cat's spine
+def cat(paw_center, heading_deg: float = 0.0, size: float = 1.0) -> list[Part]:
+    """A cat standing on a level support at ``paw_center`` (the point between its four paws), facing
+    ``heading_deg`` about the vertical (0 = toward +x, 90 = toward +z, i.e. away from a forward-looking
+    camera): ellipsoid body, head and muzzle, triangle ears, capsule legs and an S-shaped capsule tail.
+    ``size`` 1 is a cat with a 0.42 m long body whose ear tips are 0.37 m above its paws."""
+    if not size > 0:
+        raise ValueError(f"size: need a positive scale, got {size!r}")
+    R = rotation(-heading_deg)  # cat frame: x forward along the spine, z to its left, up = -y
     base = np.asarray(paw_center, dtype=float)
-    up = np.asarray(up, dtype=float)
 
-    def at(x, h, z):  # cat frame: x forward, h height above paws, z to its left
-        return base + size * (R @ np.array([x, 0.0, z]) + h * up)
+    def at(x, h, z):  # cat-frame offsets in metres (h = height above the paws), scaled by size
+        return base + size * (R @ np.array([x, -h, z]))
 
     s = size
     parts = [Ellipsoid(at(0, 0.19, 0), s * np.array([0.21, 0.085, 0.09]), R),  # body
@@ -192,10 +210,10 @@ def _cluttered_hallway() -> Scene:
              _wall_x("right wall", R_, H, 0.0, z0, z1, 0.002)]
     # Clutter: a tall cabinet and a box against the right wall, a stack of boxes against the left.
     parts += box_faces("cabinet", [R_ - 0.225, -0.9, 2.9], [0.45, 1.8, 1.0], {"left": "front", "near": "side"})
-    parts += box_faces("box 1", [R_ - 0.3, -0.25, 4.6], [0.6, 0.5, 0.6], {"left": "front", "near": "side", "top": "top"})
-    parts += box_faces("box 2", [L + 0.3, -0.25, 3.6], [0.6, 0.5, 0.6], {"right": "front", "near": "side", "top": "top"})
-    parts += box_faces("box 3", [L + 0.25, -0.7, 3.62], [0.4, 0.4, 0.4], {"right": "front", "near": "side", "top": "top"},
-                       yaw_deg=8.0)
+    right_box, left_box = {"left": "front", "near": "side", "top": "top"}, {"right": "front", "near": "side", "top": "top"}
+    parts += box_faces("box 1", [R_ - 0.3, -0.25, 4.6], [0.6, 0.5, 0.6], right_box)
+    parts += box_faces("box 2", [L + 0.3, -0.25, 3.6], [0.6, 0.5, 0.6], left_box)
+    parts += box_faces("box 3", [L + 0.25, -0.7, 3.62], [0.4, 0.4, 0.4], left_box, yaw_deg=8.0)
     cam = Camera(position=[0.1, -1.05, 0.0], rotation=rotation(yaw_deg=0.0, pitch_deg=1.2, roll_deg=-1.5))
     return Scene("cluttered_hallway", tuple(parts), cam, Sensor(max_depth=5.4, dropout=0.01), stride=3.9)
 

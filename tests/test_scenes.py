@@ -219,6 +219,18 @@ def test_simulate_rejects_bad_input():
         scenes.simulate("clear_table", seed=-1)
     with pytest.raises(ValueError, match="scene_name"):
         scenes.simulate(3)
+    with pytest.raises(ValueError, match="size"):
+        scenes.cat([0, 0, 2], size=0)
+    with pytest.raises(ValueError, match="distance"):
+        scenes.flat_wall(0.0)
+    wall = scenes.Part(Rectangle([0, 0, 2], [1, 0, 0], [0, 1, 0]), "wall")
+    for kwargs, match in [({"parts": ()}, "parts"), ({"stride": 0.5}, "stride"), ({"density": -1.0}, "density")]:
+        with pytest.raises(ValueError, match=match):
+            scenes.Scene(**{"name": "x", "parts": (wall,), "camera": Camera(), "sensor": Sensor(), **kwargs})
+    for kwargs, match in [({"shape": "box"}, "shape"), ({"surface": ""}, "surface"),
+                          ({"roughness": -1.0}, "roughness")]:
+        with pytest.raises(ValueError, match=match):
+            scenes.Part(**{"shape": wall.shape, "surface": "wall", **kwargs})
 
 
 # ---------------------------------------------------------------- figures (helpers.scene_plots)
