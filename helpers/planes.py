@@ -170,3 +170,19 @@ def noise_threshold(points, *, k: float = 3.0) -> np.ndarray:
     if not k > 0:
         raise ValueError(f"k: need a positive number of standard deviations, got {k!r}")
     return k * kinect_sigma(as_points(points, minimum=1)[:, 2])
+
+
+def sensor_rms(points, plane: Plane) -> float:
+    """RMS point-to-plane distance (m) that the Kinect's depth noise alone would cause.
+
+    A point is ``p = z rho`` with ``rho = p / z`` along its viewing ray, so a depth error ``dz`` moves it by
+    ``dz rho`` and its distance to the plane by ``dz (n . rho)``: the expected spread of point ``i`` is
+    ``sigma_z(z_i) |n . p_i| / z_i`` (:func:`kinect_sigma`), small where the rays graze the surface.
+    """
+    if not isinstance(plane, Plane):
+        raise ValueError(f"plane: need a Plane, got {type(plane).__name__}")
+    p = as_points(points, minimum=1)
+    if np.any(p[:, 2] <= 0):
+        raise ValueError("points: need positive depths z (points in front of the camera)")
+    spread = kinect_sigma(p[:, 2]) * np.abs(p @ plane.normal) / p[:, 2]
+    return float(np.sqrt(np.mean(spread ** 2)))

@@ -226,7 +226,8 @@ def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[P
             own = owner == k
             if np.count_nonzero(own) >= 3:  # inverse-variance weighted TLS on its points
                 c = np.ones(np.count_nonzero(own)) @ p[own] / np.count_nonzero(own)
-                normal, offset = _tls_weighted(np.ascontiguousarray((p[own] - c).T), 1 / bands[k][own] ** 2)
+                u = planes[k].distance(p[own]) / bands[k][own]  # Tukey biweight: strips crossing the band count less
+                normal, offset = _tls_weighted(np.ascontiguousarray((p[own] - c).T), (1 - u ** 2) ** 2 / bands[k][own] ** 2)
                 planes[k] = Plane.through(c - offset * normal, normal)
                 s = 1.4826 * np.median(np.abs(planes[k].distance(p[own])))  # robust: clutter strips touch walls
                 bands[k] = np.maximum(t, 3 * s)

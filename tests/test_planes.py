@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from helpers.planes import Plane, covariance_rms, fit_plane, kinect_sigma, noise_threshold, rms_distance, smoothness
+from helpers.planes import (Plane, covariance_rms, fit_plane, kinect_sigma, noise_threshold, rms_distance, sensor_rms,
+                            smoothness)
 
 
 def random_rotation(rng):
@@ -188,3 +189,21 @@ def test_noise_model_rejects_bad_input():
         noise_threshold(np.ones((3, 3)), k=0)
     with pytest.raises(ValueError, match="points"):
         noise_threshold(np.ones((3, 2)))
+
+
+def test_sensor_rms_projects_depth_noise_onto_the_normal():
+    rng = np.random.default_rng(7)
+    facing = np.c_[rng.uniform(-0.5, 0.5, (100, 2)), np.full(100, 2.5)]  # the plane z = 2.5, seen head-on
+    assert sensor_rms(facing, Plane([0, 0, 1.0], -2.5)) == pytest.approx(float(kinect_sigma(2.5)))
+    # a plane through the camera contains its own viewing rays: depth noise does not leave it
+    through = np.c_[rng.uniform(-1, 1, 100), np.zeros(100), rng.uniform(1, 4, 100)]
+    assert sensor_rms(through, Plane([0, 1.0, 0], 0.0)) == pytest.approx(0.0, abs=1e-15)
+    # simulated: depth noise along the rays gives that spread about a wall seen obliquely
+    wall = np.c_[np.full(20000, -1.2), rng.uniform(-1, 1, 20000), rng.uniform(1, 4, 20000)]
+    noisy = wall * (1 + rng.normal(size=(20000, 1)) * kinect_sigma(wall[:, 2])[:, None] / wall[:, 2:])
+    plane = Plane([1.0, 0, 0], 1.2)
+    assert rms_distance(noisy, plane) == pytest.approx(sensor_rms(wall, plane), rel=0.03)
+    with pytest.raises(ValueError, match="depths"):
+        sensor_rms(-facing, plane)
+    with pytest.raises(ValueError, match="plane"):
+        sensor_rms(facing, None)

@@ -217,3 +217,47 @@ def test_hallway_names():
         hallway_names(planes, up=(1, 1, 0))
     with pytest.raises(ValueError, match="planes"):
         hallway_names([(0, 1, 0, 1)])
+
+
+# ---------------------------------------------------------------- against the simulator's ground truth
+
+from helpers.planes import fit_plane, noise_threshold  # noqa: E402
+from helpers.scenes import simulate  # noqa: E402
+
+
+def true_plane(truth, name):
+    s = truth.surfaces[truth.index(name)]
+    return Plane(s.normal, s.offset)
+
+
+def test_tables_against_simulator_truth():
+    clear, cat = simulate("clear_table"), simulate("cluttered_table")
+    plane = true_plane(clear.truth, "table")
+    fit = fit_plane(clear.points)
+    assert fit.angle_to(plane) < 1 and abs(fit.offset - plane.offset) < 0.01
+    on_table = cat.truth.labels == cat.truth.index("table")
+    assert fit_plane(cat.points).angle_to(plane) > 1  # the plain fit is tilted by the cat ...
+    robust = ransac_plane(cat.points, noise_threshold(cat.points))  # ... RANSAC is not
+    assert robust.plane.angle_to(true_plane(cat.truth, "table")) < 1
+    assert abs(robust.plane.offset - true_plane(cat.truth, "table").offset) < 0.01
+    assert np.mean(robust.inliers[on_table]) > 0.97 and np.mean(on_table[robust.inliers]) > 0.97
+
+
+@pytest.mark.parametrize("scene, recall, precision", [("clean_hallway", 0.97, 0.97), ("cluttered_hallway", 0.95, 0.85)])
+def test_hallways_against_simulator_truth(scene, recall, precision):
+    """Angles within a degree; the fitted plane within a centimetre of the true one where the surface's
+    points are (the offset itself is an extrapolation to the camera: a wall seen only 4-5 m away has its
+    offset off by a few cm for a tenth of a degree); labels recovered."""
+    scan = simulate(scene)
+    results = find_planes(scan.points, 4)
+    names = hallway_names([r.plane for r in results])
+    assert sorted(names) == ["ceiling", "floor", "left wall", "right wall"]
+    for name, r in zip(names, results):
+        plane, mine = true_plane(scan.truth, name), scan.truth.labels == scan.truth.index(name)
+        assert r.plane.angle_to(plane) < 1.0, name
+        on_surface = scan.points[mine] - np.outer(plane.distance(scan.points[mine]), plane.normal)
+        assert np.abs(r.plane.distance(on_surface.mean(axis=0))) < 0.01, name
+        if scene == "clean_hallway":
+            assert abs(r.plane.offset - plane.offset) < 0.01, name
+        assert np.mean(r.inliers[mine]) >= recall, name
+        assert np.mean(mine[r.inliers]) >= precision, name
