@@ -154,15 +154,30 @@ def _inline_primes(root: ElementTree.Element) -> None:
                 parent.insert(i, row)
 
 
+_LIMIT_OPERATORS = {"min", "max", "lim", "sup", "inf", "liminf", "limsup", "det", "gcd", "Pr"}
+_UNDER = {"msub": "munder", "msubsup": "munderover"}
+
+
+def _movable_limits(root: ElementTree.Element) -> None:
+    """``\\min_{x}``, ``\\lim_{n}``…: limits under the operator in display math, as a subscript inline."""
+    for element in root.iter():
+        kids = list(element)
+        if (_local(element) in _UNDER and kids and _local(kids[0]) == "mo"
+                and (kids[0].text or "") in _LIMIT_OPERATORS):
+            element.tag = f"{{{_MATHML_NS}}}{_UNDER[_local(element)]}"
+            kids[0].set("movablelimits", "true")
+
+
 def _polish(mathml: str) -> str:
     """TeX's spacing where MathML Core has none: ``sinh x`` gets a thin space, the minus of
     ``[-2, 2]`` is unary (prefix) rather than binary, fences around one line do not stretch,
-    primes sit beside their symbol."""
+    primes sit beside their symbol, limits of min/max/lim go under them in display math."""
     mathml = _FUNCTION.sub(r'\1<mspace width="0.167em"></mspace>', mathml)
     mathml = _UNARY.sub(r'\1<mo form="prefix">\2</mo>', mathml)
     root = ElementTree.fromstring(mathml)
     _unstretch_small_fences(root)
     _inline_primes(root)
+    _movable_limits(root)
     return _xml(root)
 
 

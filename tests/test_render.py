@@ -111,6 +111,13 @@ def test_minus_after_a_space_is_unary():
     assert [e.get("form") for e in root.iter(MATHML + "mo") if e.text == "\u2212"] == ["prefix"]
 
 
+def test_limits_of_min_and_lim_are_movable():
+    root = ElementTree.fromstring(tex_to_mathml(r"\min_{x} f + \lim_{n \to \infty} a_n", display=True))
+    unders = root.findall(f".//{MATHML}munder")
+    assert [u[0].text for u in unders] == ["min", "lim"]
+    assert all(u[0].get("movablelimits") == "true" for u in unders)
+
+
 def test_text_in_math_is_escaped():
     root = ElementTree.fromstring(tex_to_mathml(r"\text{a \& b < c, 5\%}"))
     assert "".join(root.itertext()).replace("\xa0", " ") == "a & b < c, 5%"
