@@ -283,7 +283,6 @@ def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int
     floor = 2 * (n + 2) * EPS * fnorm  # round-off level of e = f - p (measured: 1-10 eps max|f|)
     signs = (-1.0) ** np.arange(m)
     ref = _chebyshev_points(m)
-    history = []
     for iteration in range(1, max_iterations + 1):
         system = np.column_stack([C.chebvander(ref, n), signs])
         solution = np.linalg.solve(system, fx(ref))
@@ -302,7 +301,6 @@ def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int
         if len(new_ref) < m:
             raise RuntimeError(f"minimax: found only {len(new_ref)} alternating extrema of the error, need {m} "
                                f"(degree {n}); f may be too rough to resolve on the sampling grid")
-        history.append(level)
         ref = new_ref
     raise RuntimeError(f"minimax: no convergence in {max_iterations} iterations (degree {n}): levelled error "
                        f"{level:.6g} vs max error {norm:.6g}")
@@ -325,23 +323,25 @@ class LeastSquares:
 def least_squares(f: Function, a: float, b: float, degree: int) -> LeastSquares:
     """Continuous L2-best polynomial of degree <= ``degree`` to ``f`` on [a, b], by Legendre projection.
 
-    With x = (a + b)/2 + (b - a)/2 t, c_k = (2k + 1)/2 integral_{-1}^{1} f(x(t)) P_k(t) dt, computed for all k at
-    once by adaptive vector quadrature (``scipy.integrate.quad_vec``), so kinks in f are resolved too.
+    With x = (a + b)/2 + (b - a)/2 t, c_k = (2k + 1)/2 integral_{-1}^{1} f(x(t)) P_k(t) dt for all k at once:
+    by Gauss-Legendre quadrature once rules of N and 2N points agree to 1e-14 (smooth f), else by adaptive
+    vector quadrature (``scipy.integrate.quad_vec``), which resolves kinks in f.
     """
     a, b = check_interval(a, b)
     n = check_degree(degree)
     half, mid = (b - a) / 2, (a + b) / 2
-    weights = 2 * np.arange(n + 1) + 1.0
-
-    def integrand(t):
-        return evaluate(f, np.array([mid + half * t]))[0] * L.legvander(np.array([t]), n)[0]
-
-    moments, _ = integrate.quad_vec(integrand, -1.0, 1.0, epsabs=1e-14 * max(1.0, _scale(f, a, b)),
-                                    epsrel=1e-13, norm="max", limit=2000)
-    poly = Legendre(weights / 2 * moments, domain=[a, b])
+    ft = lambda t: evaluate(f, mid + half * np.asarray(t, dtype=float))  # noqa: E731
+    scale = max(1.0, float(np.max(np.abs(ft(_chebyshev_points(33))))))
+    previous, moments = None, None
+    for m in max(64, 2 * n + 8) * 2 ** np.arange(4):  # Gauss-Legendre rules of m and 2m points until they agree
+        t, w = L.leggauss(int(m))
+        current = (L.legvander(t, n) * (w * ft(t))[:, None]).sum(axis=0)
+        if previous is not None and np.max(np.abs(current - previous)) <= 1e-14 * scale:
+            moments = current
+            break
+        previous = current
+    if moments is None:  # not smooth enough for Gauss rules: adaptive quadrature
+        moments, _ = integrate.quad_vec(lambda t: ft(np.array([t]))[0] * L.legvander(np.array([t]), n)[0],
+                                        -1.0, 1.0, epsabs=1e-14 * scale, epsrel=1e-13, norm="max", limit=2000)
+    poly = Legendre((2 * np.arange(n + 1) + 1.0) / 2 * moments, domain=[a, b])
     return LeastSquares(poly, l2_norm(lambda x: evaluate(f, x) - poly(x), a, b))
-
-
-def _scale(f: Function, a: float, b: float) -> float:
-    """A rough size of |f| on [a, b] from 33 Chebyshev samples (sets absolute quadrature tolerances)."""
-    return float(np.max(np.abs(evaluate(f, _resolution_grid(a, b, 33)))))

@@ -9,6 +9,8 @@ from numpy.polynomial import Chebyshev, Polynomial
 from scipy import integrate, optimize
 
 from helpers.approx import least_squares, l2_norm, minimax, sup_norm
+from helpers.approx_plots import (plot_error_vs_degree, plot_errors, plot_functions, plot_grid_convergence,
+                                  polynomial_text, power_coefficients as series_power_coefficients)
 
 
 def power_coefficients(poly, degree):
@@ -97,6 +99,29 @@ def test_polynomial_of_the_degree_is_reproduced():
     r = minimax(f, -1, 2, 3)
     assert np.allclose(power_coefficients(r.poly, 3), [3, -2, 0, 0.5], atol=1e-12)
     assert r.error < 1e-13
+
+
+def test_constant_function_is_reproduced():
+    r = minimax(lambda x: 2.5, 0, 1, 3)  # a scalar result is broadcast
+    assert np.allclose(power_coefficients(r.poly, 3), [2.5, 0, 0, 0]) and r.error == 0
+
+
+@pytest.mark.parametrize("n", range(1, 9))
+def test_oscillation_beyond_reach_leaves_the_trend(n):
+    # cos(10x) equioscillates at x = k pi/10, k = 0..9, in [0, 3]: for n + 2 <= 10 the best p for cos(10x) + x is x
+    r = minimax(lambda x: np.cos(10 * x) + x, 0, 3, n)
+    assert np.allclose(power_coefficients(r.poly, n), [0, 1] + [0] * (n - 1), atol=1e-9)
+    assert r.error == pytest.approx(1, abs=1e-12)
+
+
+def test_degree_zero_needs_non_adjacent_extrema():
+    # the best constant is the mid-range; the global max and min of f are separated by other extrema
+    f = lambda x: np.cos(10 * x) + x  # noqa: E731
+    x = np.linspace(0, 3, 3_000_001)
+    top, bottom = f(x).max(), f(x).min()
+    r = minimax(f, 0, 3, 0)
+    assert r.error == pytest.approx((top - bottom) / 2, abs=1e-9)
+    assert power_coefficients(r.poly, 0)[0] == pytest.approx((top + bottom) / 2, abs=1e-9)
 
 
 # ---------------------------------------------------------------------------------- the alternation property
@@ -295,3 +320,40 @@ def test_results_are_frozen():
         r.error = 0.0
     with pytest.raises(AttributeError):
         least_squares(np.exp, 0, 1, 1).poly = None
+
+
+# ------------------------------------------------------------------ helpers.approx_plots (notebook 01's figures)
+def test_polynomial_text_is_stable_under_round_off():
+    assert polynomial_text(Polynomial([1e-17, 1.60023345, -2e-17])) == "1.6002 x"
+    assert polynomial_text(Polynomial([-1e-17, 1.60023345, 2e-17])) == "1.6002 x"
+    assert polynomial_text(Chebyshev([0.5, -1, 0.25])) == "0.2500 - 1.0000 x + 0.5000 x^2"  # 0.5 - x + 0.25 (2x^2 - 1)
+    assert polynomial_text(Polynomial([-2.0]), digits=1) == "-2.0"
+    assert polynomial_text(Polynomial([0.0])) == "0"
+
+
+def test_series_power_coefficients_pad_and_check_degree():
+    p = Chebyshev([1, 0, 1], domain=[0, 2])  # T2(x - 1) = 2(x - 1)^2 - 1
+    assert np.allclose(series_power_coefficients(p, 3), [2, -4, 2, 0])
+    with pytest.raises(ValueError, match="degree"):
+        series_power_coefficients(p, 1)
+
+
+def test_plot_functions_draw_and_check_input():
+    import matplotlib.pyplot as plt
+
+    fig, ax = plot_functions({"f": np.sin, "g": np.cos}, 0, 1, title="t", ylabel="v")
+    assert [line.get_label() for line in ax.get_lines()[:2]] == ["f", "g"]
+    fig2, ax2 = plot_errors({"e": np.sin}, 0, 3, title="t", points={"e": np.array([np.pi / 2])}, levels={"e": 1})
+    assert any(line.get_label().startswith("alternation points") for line in ax2.get_lines())
+    fig3, ax3 = plot_error_vs_degree([0, 1, 2], {"E": [1, 0.1, 0.01]}, title="t")
+    assert ax3.get_yscale() == "log"
+    fig4, ax4 = plot_grid_convergence([0.1, 0.01], {"d": [1e-2, 1e-3]}, title="t", ylabel="d")
+    assert ax4.get_xscale() == "log"
+    with pytest.raises(ValueError, match="curves"):
+        plot_functions({}, 0, 1, title="t", ylabel="v")
+    with pytest.raises(ValueError, match="a, b"):
+        plot_errors({"e": np.sin}, 1, 0, title="t")
+    with pytest.raises(ValueError, match="errors"):
+        plot_error_vs_degree([0, 1], {"E": [1.0]}, title="t")
+    for f in (fig, fig2, fig3, fig4):
+        plt.close(f)
