@@ -1,8 +1,9 @@
 """Figures for notebook 04: point clouds with their planes, 2D projections, residual histograms.
 
 Clouds are in a depth camera's frame (x right, y down, z forward); every figure shows them with x to the
-right, z (depth) into the picture and -y up, so floors are at the bottom.  Surface ``i`` of a figure is
-always drawn in ``SURFACE_COLORS[i]``, its points and its translucent plane alike; unexplained points are grey.
+right, z (depth) into the picture and -y up, so floors are at the bottom.  A surface's colour follows its
+name (:data:`NAMED`: the floor or a table is always blue, the ceiling red, ...; other names take the
+remaining colours in order, see :func:`surface_colors`), for its points and its translucent plane alike; unexplained points are grey.
 """
 
 from __future__ import annotations
@@ -14,6 +15,18 @@ from helpers.planes import Plane, as_points
 from helpers.plotting import COLORS, SURFACE_COLORS, figure, label
 
 _AXES = {"x": (0, 1.0, "x, right (m)"), "y": (1, -1.0, "height -y, up (m)"), "z": (2, 1.0, "depth z, forward (m)")}
+
+
+#: Fixed colour (index into SURFACE_COLORS) of the surfaces every notebook names.
+NAMED = {"floor": 0, "table": 0, "ceiling": 1, "left wall": 2, "right wall": 3, "far wall": 4, "near wall": 5}
+
+
+def surface_colors(names) -> list[str]:
+    """Colours of the surfaces ``names`` of one figure: a name in NAMED has its fixed colour; the others take,
+    in order, the colours of SURFACE_COLORS that no named surface of the figure uses."""
+    fixed = {NAMED[n] for n in names if n in NAMED}
+    free = iter([k for k in range(len(SURFACE_COLORS)) if k not in fixed])
+    return [SURFACE_COLORS[NAMED[n]] if n in NAMED else SURFACE_COLORS[next(free)] for n in names]
 
 
 _SEEN = {("x", "z"): "seen from above", ("x", "y"): "seen along the view", ("z", "y"): "seen from the side"}
@@ -52,7 +65,7 @@ def _patch(plane: Plane, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np
 
 def cloud_3d(points, masks, names, planes=None, *, title: str, others: str = "other points",
              elev: float = 20.0, azim: float = -60.0, size: tuple[float, float] = (7.0, 5.5)) -> Figure:
-    """3D scatter: points of ``masks[i]`` in ``SURFACE_COLORS[i]`` named ``names[i]``, the rest grey, and
+    """3D scatter: points of ``masks[i]`` named ``names[i]`` in ``surface_colors(names)[i]``, the rest grey, and
     (if given) ``planes[i]`` as a translucent patch spanning its own points."""
     p, masks = _check(points, masks, names)
     if planes is not None and len(planes) != len(masks):
@@ -62,10 +75,10 @@ def cloud_3d(points, masks, names, planes=None, *, title: str, others: str = "ot
     view = _view(p)
     if rest.any():
         ax.scatter(*view[rest].T, s=1, color=COLORS["muted"], alpha=0.35, label=others)
-    for i, (m, name) in enumerate(zip(masks, names)):
-        ax.scatter(*view[m].T, s=1, color=SURFACE_COLORS[i], alpha=0.6, label=f"{name} ({m.sum()} points)")
+    for i, (m, name, colour) in enumerate(zip(masks, names, surface_colors(names))):
+        ax.scatter(*view[m].T, s=1, color=colour, alpha=0.6, label=f"{name} ({m.sum()} points)")
         if planes is not None and m.sum() >= 3:
-            ax.plot_surface(*_patch(planes[i], p[m]), color=SURFACE_COLORS[i], alpha=0.25, linewidth=0)
+            ax.plot_surface(*_patch(planes[i], p[m]), color=colour, alpha=0.25, linewidth=0)
     ax.view_init(elev=elev, azim=azim)
     ax.set_box_aspect(np.ptp(view, axis=0) + 1e-9)
     label(ax, title, _AXES["x"][2], _AXES["z"][2], zlabel=_AXES["y"][2], legend=False)
@@ -78,19 +91,19 @@ def projections(points, masks, names, *, title: str, views=(("x", "z"), ("z", "y
     """2D projections (default: from above, x against depth; from the side, height against depth), the
     surfaces coloured as in :func:`cloud_3d`; these show what a 3D view hides behind the nearest surface."""
     p, masks = _check(points, masks, names)
-    fig, axes = figure(len(views), size=(4.4 * len(views), 4.0))
+    fig, axes = figure(len(views), size=(4.4 * len(views) + 1.4, 4.0))
     axes = axes if isinstance(axes, list) else [axes]
     rest = ~np.any(masks, axis=0) if masks else np.ones(len(p), dtype=bool)
     for ax, (h, v) in zip(axes, views):
         (ih, sh, lh), (iv, sv, lv) = _AXES[h], _AXES[v]
-        for i, (m, name) in enumerate(zip(masks, names)):
-            ax.scatter(sh * p[m, ih], sv * p[m, iv], s=1, color=SURFACE_COLORS[i], alpha=0.6, label=name)
+        for m, name, colour in zip(masks, names, surface_colors(names)):
+            ax.scatter(sh * p[m, ih], sv * p[m, iv], s=1, color=colour, alpha=0.6, label=name)
         if rest.any():  # on top: the points no surface explains are what these views are for
             ax.scatter(sh * p[rest, ih], sv * p[rest, iv], s=1, color=COLORS["muted"], alpha=0.5, label=others)
         ax.set_aspect("equal", adjustable="datalim")
         seen = _SEEN.get((h, v), f"{v} against {h}")
         label(ax, f"{title}, {seen}", lh, lv, legend=False)
-    axes[-1].legend(frameon=False, markerscale=8, fontsize=8, loc="best")
+    fig.legend(*axes[-1].get_legend_handles_labels(), frameon=False, markerscale=8, fontsize=8, loc="outside right center")
     return fig
 
 

@@ -22,12 +22,17 @@ COLLINEAR_TOL = 1e-12
 #: Hypotheses scored per matrix product (64 x 4 x 1024 stays under OpenBLAS's threading threshold: small
 #: products run on one thread, so there is no wait for busy cores).
 BATCH = 64
+#: The first batch is smaller (the batches double up to BATCH): when most points are inliers it is enough.
+FIRST_BATCH = 16
 #: Hypotheses are first scored on a random subset of at most this many points ...
 SUBSET = 1024
-#: ... and the best this many of them are then scored on all points ...
+#: ... the best this many of them are kept ...
 FINALISTS = 8
-#: ... and the best this many of those polished by local optimisation.
+#: ... and the best this many of those on different surfaces are polished by local optimisation.
 POLISHED = 3
+#: Two hypotheses are on the same surface if their normals are within 5 degrees and their offsets within
+#: twice the (median) threshold.
+COS_SAME = math.cos(math.radians(5.0))
 #: At most this many refit-and-reselect rounds in the local optimisation.
 LO_ROUNDS = 8
 
@@ -69,10 +74,13 @@ def required_iterations(inlier_ratio: float, probability: float = 0.999, sample_
     return max(1.0, math.log(1 - probability) / math.log1p(-good))
 
 
-def _thresholds(threshold, n: int) -> np.ndarray:
+def _thresholds(threshold, n: int, *, expand: bool = True) -> np.ndarray | float:
+    """The threshold as one per point (or, with ``expand=False``, a common one stays a float)."""
     t = np.asarray(threshold, dtype=float)
     if t.ndim == 0:
-        t = np.full(n, float(t))
+        if not (np.isfinite(t) and t > 0):
+            raise ValueError("threshold: need positive finite distances (metres)")
+        return np.full(n, float(t)) if expand else float(t)
     if t.shape != (n,):
         raise ValueError(f"threshold: need a number or one per point (shape ({n},)), got shape {t.shape}")
     if not np.all(np.isfinite(t)) or not np.all(t > 0):
@@ -106,7 +114,7 @@ def _dot(normal: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 
 def _polish(q: np.ndarray, t: np.ndarray, normal: np.ndarray, offset: float) -> tuple[np.ndarray, float, np.ndarray]:
-    """Local optimisation: refit by TLS on the inliers and reselect, keeping the refit with most inliers.
+    """Local optimisation: refit by TLS on the inliers and reselect, while that gains inliers.
 
     Inliers are weighted by ``1 / t_i^2`` (inverse noise variance when ``t`` is proportional to the noise),
     which for one common threshold is the plain TLS fit of the inliers."""
@@ -115,13 +123,12 @@ def _polish(q: np.ndarray, t: np.ndarray, normal: np.ndarray, offset: float) -> 
     for _ in range(LO_ROUNDS):
         if np.count_nonzero(mask) < 3:
             break
-        normal, offset = _tls_weighted(q, mask / t ** 2)
+        normal, offset = _tls_weighted(q, mask.astype(float) if np.ndim(t) == 0 else mask / t ** 2)
         new = np.abs(_dot(normal, q) + offset) <= t
         count = int(np.count_nonzero(new))
-        if count > best[3]:
-            best = (normal, offset, new, count)
-        if np.array_equal(new, mask):
+        if count <= best[3]:  # no more points gained: the refits have settled
             break
+        best = (normal, offset, new, count)
         mask = new
     return best[0], best[1], best[2]
 
@@ -131,35 +138,34 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     """The plane with most points within ``threshold`` (metres; a number or one per point) of it.
 
     Samples of three points are drawn with ``numpy.random.default_rng(seed)``; collinear samples are rejected.
-    ``BATCH`` hypotheses at a time are scored by one matrix product on a random subset of ``SUBSET`` points; the
+    Batches of hypotheses (``FIRST_BATCH`` = 16, doubling up to ``BATCH`` = 64) are scored by one matrix product
+    each, on a random subset of ``SUBSET`` points; the
     sampling stops after ``required_iterations(w, probability)`` samples, ``w`` the best inlier ratio so far
-    (or after ``max_iterations``).  The ``FINALISTS`` best are scored on all points; the ``POLISHED`` best of
-    those on different surfaces (sharing < 90 % of inliers with one already polished) are refit by total
-    least squares on their inliers with the inliers reselected until they stop changing (local
-    optimisation), and the one with most inliers wins.
+    (or after ``max_iterations``).  Of the ``FINALISTS`` best, the ``POLISHED`` best on different surfaces
+    (``COS_SAME``) are refit by total least squares on their inliers among all points, with the inliers
+    reselected while that gains points (local optimisation), and the one with most inliers wins.
     Same input and seed give the same result.
     """
     p = as_points(points)
-    t = _thresholds(threshold, len(p))
+    t = _thresholds(threshold, len(p), expand=False)
     if not 0 < probability < 1:
         raise ValueError(f"probability: need a number strictly between 0 and 1, got {probability!r}")
     if not (isinstance(max_iterations, (int, np.integer)) and max_iterations >= 1):
         raise ValueError(f"max_iterations: need a positive integer, got {max_iterations!r}")
     n = len(p)
     centre = np.ones(n) @ p / n
-    q = np.ascontiguousarray((p - centre).T)  # (3, N), centred: planes are found for q, shifted back at the end
-    _check_not_collinear(q)
+    q = np.subtract(p.T, centre[:, None], order="C")  # (3, N) rows contiguous, centred: planes are found for q, shifted back at the end
     rng = np.random.default_rng(seed)
     sub = rng.integers(0, n, size=SUBSET) if n > SUBSET else np.arange(n)  # with replacement: cheap, unbiased
     # scored in float32, homogeneous: |[n, d] . [q, 1]| <= t for a whole batch by one matrix product
     qs = np.vstack([q[:, sub], np.ones(len(sub))]).astype(np.float32)
-    ts = t[sub].astype(np.float32)
+    ts = np.float32(t) if np.ndim(t) == 0 else t[sub].astype(np.float32)
     ones = np.ones(len(sub), dtype=np.float32)
     top = np.empty((0, 4))
     top_counts = np.empty(0)
     drawn, needed = 0, float(max_iterations)
     while drawn < min(needed, max_iterations):
-        k = min(BATCH, max_iterations - drawn)
+        k = min(FIRST_BATCH << min(drawn // FIRST_BATCH, 8), BATCH, max_iterations - drawn)  # 16, 32, 64, 64 ...
         idx = rng.integers(0, n, size=(3, k))
         drawn += k
         a = q[:, idx[0]]
@@ -180,15 +186,17 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
         top, top_counts = top[keep], top_counts[keep]
         needed = required_iterations(min(1.0, top_counts[0] / len(sub)), probability)
     if len(top_counts) == 0:
+        _check_not_collinear(q)  # collinear data make every sample degenerate: say so
         raise ValueError("points: every sample drawn was degenerate (collinear); no plane hypothesis")
-    full = [np.abs(_dot(h[:3], q) + h[3]) <= t for h in top]
-    polished = []
-    for k in np.argsort([-np.count_nonzero(m) for m in full], kind="stable"):
+    polished, seen = [], []
+    reach = 2 * float(np.median(t))
+    for h in top:  # best first by their count on the subset
         if len(polished) == POLISHED:
             break
-        if any(np.count_nonzero(full[k] & r[2]) > 0.9 * np.count_nonzero(full[k]) for r in polished):
+        if any(abs(h[:3] @ g[:3]) > COS_SAME and abs(h[3] - np.sign(h[:3] @ g[:3]) * g[3]) < reach for g in seen):
             continue  # the same surface as one already polished: local optimisation would end alike
-        polished.append(_polish(q, t, top[k, :3], float(top[k, 3])))
+        seen.append(h)
+        polished.append(_polish(q, t, h[:3], float(h[3])))
     normal, offset, mask = max(polished, key=lambda r: np.count_nonzero(r[2]))  # first of equals
     return PlaneResult(Plane.through(centre - offset * normal, normal), mask, drawn)
 

@@ -26,12 +26,13 @@ def scene():
 
 def test_cloud_3d_colours_points_and_planes(scene):
     pts, masks, planes = scene
-    fig = plane_plots.cloud_3d(pts, masks, ["floor", "wall"], planes, title="T")
+    fig = plane_plots.cloud_3d(pts, masks, ["wall", "floor"], planes, title="T")
     ax = fig.axes[0]
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert labels == ["other points", "floor (200 points)", "wall (100 points)"]
+    assert labels == ["other points", "wall (200 points)", "floor (100 points)"]
     colours = [to_hex(c.get_facecolor()[0], keep_alpha=False) for c in ax.collections[:1] + ax.collections[1::2]]
-    assert colours[1:] == SURFACE_COLORS[:2]
+    assert colours[1:] == [SURFACE_COLORS[1], SURFACE_COLORS[0]]  # "floor" by name, "wall" the first free one
+    assert plane_plots.surface_colors(["box", "ceiling", "cat", "table"]) == [SURFACE_COLORS[k] for k in (2, 1, 3, 0)]
     assert len(ax.collections) == 1 + 2 * 2  # rest, then points and a translucent plane per surface
     assert ax.get_title() == "T" and "(m)" in ax.get_xlabel()
     plt.close(fig)
@@ -48,6 +49,7 @@ def test_projections_and_histogram(scene):
     pts, masks, _ = scene
     fig = plane_plots.projections(pts, masks, ["floor", "wall"], title="T")
     assert len(fig.axes) == 2 and fig.axes[0].get_title() == "T, seen from above"
+    assert [t.get_text() for t in fig.legends[0].get_texts()] == ["floor", "wall", "other points"]
     fig2 = plane_plots.residual_histogram(np.linspace(-0.01, 0.01, 100), title="H", sigma=0.004)
     ax = fig2.axes[0]
     assert ax.get_xlabel() == "signed distance (mm)" and len(ax.lines) == 1

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from helpers.planes import Plane, kinect_sigma
-from helpers.ransac import BATCH, PlaneResult, find_planes, hallway_names, ransac_plane, required_iterations
+from helpers.ransac import BATCH, FIRST_BATCH, PlaneResult, find_planes, hallway_names, ransac_plane, required_iterations
 from tests.test_planes import plane_points, random_rotation
 
 
@@ -97,7 +97,7 @@ def test_ransac_is_deterministic_per_seed():
 def test_ransac_iteration_count_follows_the_formula():
     rng = np.random.default_rng(6)
     exact = plane_points(rng, [0, 0, 1.0], 2.0, 3000)
-    assert ransac_plane(exact, 0.01).iterations == BATCH  # w = 1: one batch suffices
+    assert ransac_plane(exact, 0.01).iterations == FIRST_BATCH  # w = 1: the first batch suffices
     pts, _, _ = outlier_scene(rng, 0.75, n=4000)  # w = 0.25: about 438 samples for p = 0.999
     it = ransac_plane(pts, 0.01, probability=0.999).iterations
     assert required_iterations(0.25, 0.999) <= it <= required_iterations(0.25, 0.999) * 1.6 + BATCH
