@@ -65,7 +65,8 @@ def plot_errors(errors: Mapping[str, Function], a: float, b: float, *, title: st
                     label=f"alternation points ({len(p)})")
     ax.axhline(0, color=COLORS["muted"], linewidth=0.7)
     label(ax, title, "x", ylabel, legend=False)
-    ax.legend(frameon=False, loc="upper center")  # the ends carry the extreme errors
+    ax.legend(frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncols=3)  # below: the curve
+    # reaches the top and bottom of the axes at the alternation points
     return fig, ax
 
 
