@@ -124,12 +124,17 @@ def _xml(element: ElementTree.Element, root: bool = True) -> str:
 
 
 def _unstretch_small_fences(root: ElementTree.Element) -> None:
-    """``\\left( s_2 \\right)`` around one line of content: keep the parentheses at their normal size.
+    """``\\left( s_2 \\right)`` (or ``\\big(``) around one line: keep the parentheses at their normal size.
 
     Chromium pads stretched fences even when they stretch to nothing, which TeX does not."""
     def is_fence(e: ElementTree.Element, form: str) -> bool:
         return _local(e) == "mo" and e.get("stretchy") == "true" and e.get("form") == form
 
+    for mo in root.iter(f"{{{_MATHML_NS}}}mo"):  # \big( is hardly bigger than (: draw it as one
+        if mo.get("minsize") == "1.2em":
+            mo.attrib.pop("minsize")
+            mo.attrib.pop("maxsize", None)
+            mo.set("stretchy", "false")
     for row in root.iter(f"{{{_MATHML_NS}}}mrow"):
         kids = list(row)
         if len(kids) >= 2 and is_fence(kids[0], "prefix") and is_fence(kids[-1], "postfix"):

@@ -128,6 +128,8 @@ def test_fences_around_one_line_keep_their_size_and_stretch_around_fractions():
     tall = ElementTree.fromstring(tex_to_mathml(r"\left(\frac{1}{2}\right)"))
     fences = lambda root: [e.get("stretchy") for e in root.iter(MATHML + "mo") if e.get("fence") == "true"]  # noqa: E731
     assert fences(flat) == ["false", "false"] and fences(tall) == ["true", "true"]
+    big = ElementTree.fromstring(tex_to_mathml(r"\big( x \big)^2"))
+    assert [(e.get("stretchy"), e.get("minsize")) for e in big.iter(MATHML + "mo")] == [("false", None)] * 2
 
 
 @pytest.mark.parametrize("tex", ["", "   ", None, 3])
