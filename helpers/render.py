@@ -6,6 +6,7 @@ Usage::
     python -m helpers.render --out DIR       # the same, into DIR
     python -m helpers.render --notebooks DIR # render the notebooks of another folder
     python -m helpers.render --stored        # render the stored outputs, without executing (preview)
+    python -m helpers.render --figures DIR   # write the README figures to DIR (default docs/figures/)
     python -m helpers.render --refresh [NB …] # re-execute notebooks in place, storing fresh outputs for nbval
 
 The site (``index.html``, one page per notebook, ``style.css``, ``figures/``, ``thumbs/``,

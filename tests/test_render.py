@@ -361,6 +361,18 @@ def test_cli_renders_another_folder_without_touching_readme_figures(tmp_path, ca
     assert "README figures" not in capsys.readouterr().out
 
 
+def test_math_github_may_not_render_is_reported_per_cell(tmp_path, capsys):
+    folder = tmp_path / "nbs"
+    folder.mkdir()
+    nb = notebook()
+    nb.cells.append(new_markdown_cell("Fine $x$.\n\nInline display $$y$$ here."))
+    nbformat.write(nb, folder / "00_warn.ipynb")
+    assert render.check_math([folder / "00_warn.ipynb"]) == [
+        "00_warn.ipynb cell 5 line 3: `$$` not on a line of its own"]
+    assert render.main(["--notebooks", str(folder), "--out", str(tmp_path / "site"), "--stored"]) == 0
+    assert "warning: 00_warn.ipynb cell 5 line 3" in capsys.readouterr().err
+
+
 def test_site_intro_reads_the_readme(tmp_path):
     readme = tmp_path / "README.md"
     readme.write_text("# The title\n\nFirst paragraph,\nstill first.\n\nSecond.\n", encoding="utf-8")
