@@ -10,7 +10,6 @@ from __future__ import annotations
 import base64
 import io
 import re
-import sys
 from xml.etree import ElementTree
 
 import nbformat
@@ -18,7 +17,7 @@ import pytest
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
 from PIL import Image
 
-from helpers import render
+from helpers import browser_check, render
 from helpers.site import (github_math_problems, index_document, latex_output_html, markdown_html,
                           notebook_page, page_document, plain_title, raw_tex, tex_to_mathml, typeset_html,
                           visible_text)
@@ -382,19 +381,6 @@ def test_site_intro_reads_the_readme(tmp_path):
 
 # --- the browser check itself (only where Debian's chromium and chromedriver are installed) -----
 
-def load_browser_check():
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parent.parent / "tools" / "browser_check.py"
-    spec = importlib.util.spec_from_file_location("browser_check", path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up there
-    spec.loader.exec_module(module)
-    return module
-
-
-browser_check = load_browser_check()
 needs_chromium = pytest.mark.skipif(not (browser_check.CHROMIUM.exists() and browser_check.CHROMEDRIVER.exists()),
                                     reason="needs /usr/bin/chromium and /usr/bin/chromedriver")
 

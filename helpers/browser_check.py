@@ -2,7 +2,7 @@
 
 Usage::
 
-    python tools/browser_check.py [SITE]      # default: site/
+    python -m helpers.browser_check [SITE]      # default: site/
 
 Serves SITE on 127.0.0.1 with ``http.server``, starts Debian's ``chromedriver`` and drives
 ``/usr/bin/chromium`` through the W3C WebDriver HTTP API with ``urllib`` alone (no Selenium,
