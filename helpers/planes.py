@@ -4,7 +4,9 @@ A plane is the set of points p with ``n . p + d = 0`` for a unit normal ``n`` an
 Point clouds here are in a depth camera's frame (x right, y down, z forward, metres, camera at the origin),
 so every :class:`Plane` is stored in one canonical orientation: **the normal points toward the camera**, i.e.
 the origin lies on the positive side and ``d >= 0``.  This makes printed normals independent of the sign an
-SVD happens to return.  Robust fitting (RANSAC) and multi-plane extraction live in :mod:`helpers.ransac`.
+SVD happens to return.  Robust fitting (RANSAC) lives in :mod:`helpers.ransac` and the planes of a hallway
+in :mod:`helpers.hallway`; their entry points are re-exported at the end of this module, so the whole API of
+problem 4 can be imported from ``helpers.planes``.
 """
 
 from __future__ import annotations
@@ -186,3 +188,12 @@ def sensor_rms(points, plane: Plane) -> float:
         raise ValueError("points: need positive depths z (points in front of the camera)")
     spread = kinect_sigma(p[:, 2]) * np.abs(p @ plane.normal) / p[:, 2]
     return float(np.sqrt(np.mean(spread ** 2)))
+
+
+# The rest of the API, re-exported (imported last: those modules build on the definitions above).
+from helpers.ransac import PlaneResult, ransac_plane, required_iterations  # noqa: E402
+from helpers.hallway import find_planes, hallway_names  # noqa: E402
+
+__all__ = ["Plane", "PlaneResult", "as_points", "covariance_rms", "find_planes", "fit_plane", "hallway_names",
+           "kinect_sigma", "noise_threshold", "ransac_plane", "required_iterations", "rms_distance", "sensor_rms",
+           "smoothness"]

@@ -1,20 +1,18 @@
-"""Robust plane fitting: RANSAC for one dominant plane, and the planes of a hallway.
+"""Robust plane fitting: RANSAC for the dominant plane of a point cloud.
 
 :func:`ransac_plane` draws minimal samples of three points, scores many hypotheses per matrix product, stops
 when the adaptive bound ``N = log(1 - p) / log(1 - w^3)`` is reached, and polishes the winner by total least
-squares on its inliers (a local optimisation).  :func:`find_planes` extracts candidate planar patches one after
-another and chooses among them the arrangement that makes a hallway a hallway.
+squares on its inliers (a local optimisation).  Several planes (a hallway) are found by :mod:`helpers.hallway`.
 """
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from helpers.planes import Plane, as_points, noise_threshold
+from helpers.planes import Plane, as_points
 
 #: Relative size of the scatter matrix's middle eigenvalue below which points count as collinear.
 COLLINEAR_TOL = 1e-12
@@ -189,7 +187,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
         _check_not_collinear(q)  # collinear data make every sample degenerate: say so
         raise ValueError("points: every sample drawn was degenerate (collinear); no plane hypothesis")
     polished, seen = [], []
-    reach = 2 * float(np.median(t))
+    reach = 2 * (t if np.ndim(t) == 0 else float(np.median(t)))
     for h in top:  # best first by their count on the subset
         if len(polished) == POLISHED:
             break
@@ -199,215 +197,3 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
         polished.append(_polish(q, t, h[:3], float(h[3])))
     normal, offset, mask = max(polished, key=lambda r: np.count_nonzero(r[2]))  # first of equals
     return PlaneResult(Plane.through(centre - offset * normal, normal), mask, drawn)
-
-
-# ---------------------------------------------------------------- several planes: the hallway
-
-#: Two planes count as parallel when their normals are within this angle (degrees), perpendicular when
-#: within this angle of 90 degrees.
-ANGLE_TOL = 10.0
-#: At most this many planes face each other in perpendicular pairs (three pairs: a box-shaped room).
-MAX_COUNT = 6
-#: Default inlier threshold of find_planes, in Kinect noise standard deviations at each point's depth.
-HALLWAY_SIGMAS = 2.0
-
-
-def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[Plane, np.ndarray]]:
-    """Split the points among ``planes`` and grow each plane's band to its own roughness.
-
-    A point belongs to the plane it is nearest to in units of that plane's band half-width, if within it.
-    Each plane is refit by TLS weighted by ``1 / band_i^2`` on its points.  The band is ``max(t_i, 3 s)``, ``s = 1.4826 median |residual|`` over the plane's own points (the
-    Gaussian standard deviation, estimated robustly because boxes touching a wall put strips of their faces
-    into its band), so a surface rougher than the threshold allows keeps its rough points; each plane is
-    refit by TLS on its points, until the split stops changing.
-    """
-    bands = [t] * len(planes)
-    owner = None
-    for _ in range(12):
-        scaled = np.array([np.abs(pl.distance(p)) / b for pl, b in zip(planes, bands)])
-        scaled[scaled > 1] = np.inf
-        new = np.where(np.isfinite(scaled.min(axis=0)), np.argmin(scaled, axis=0), -1)
-        if owner is not None and np.array_equal(new, owner):
-            break
-        owner = new
-        for k in range(len(planes)):
-            own = owner == k
-            if np.count_nonzero(own) >= 3:  # inverse-variance weighted TLS on its points
-                c = np.ones(np.count_nonzero(own)) @ p[own] / np.count_nonzero(own)
-                u = planes[k].distance(p[own]) / bands[k][own]  # Tukey biweight: strips crossing the band count less
-                normal, offset = _tls_weighted(np.ascontiguousarray((p[own] - c).T), (1 - u ** 2) ** 2 / bands[k][own] ** 2)
-                planes[k] = Plane.through(c - offset * normal, normal)
-                s = 1.4826 * np.median(np.abs(planes[k].distance(p[own])))  # robust: clutter strips touch walls
-                bands[k] = np.maximum(t, 3 * s)
-    return [(pl, owner == k) for k, pl in enumerate(planes)]
-
-
-def _tls(points: np.ndarray) -> Plane:
-    c = np.ones(len(points)) @ points / len(points)
-    normal, offset = _tls_weighted(np.ascontiguousarray((points - c).T), np.ones(len(points)))
-    return Plane.through(c - offset * normal, normal)
-
-
-def _candidates(p, t, min_support, max_candidates, rng):
-    """Planar patches found one after another by RANSAC on the points not yet explained.
-
-    A patch parallel to an earlier one and within twice the threshold of it (median over its points) is the
-    rest of that surface's noise or roughness, not a surface of its own: its points are set aside."""
-    left = np.arange(len(p))
-    found = []
-    while len(found) < max_candidates and len(left) >= max(min_support, 3):
-        try:
-            r = ransac_plane(p[left], t[left], seed=int(rng.integers(2**32)))
-        except ValueError:  # the rest is degenerate (collinear)
-            break
-        if r.count < min_support:
-            break
-        members = left[r.inliers]
-        reach = 2 * np.median(t[members])
-        duplicate = any(pl.angle_to(r.plane) < ANGLE_TOL and np.median(np.abs(pl.distance(p[members]))) <= reach
-                        for pl, _ in found)
-        if not duplicate:
-            found.append((r.plane, r.iterations))
-        left = left[~r.inliers]
-    return found
-
-
-def _partners(p, t, plane: Plane, min_support: int, peaks: int = 4) -> list[Plane]:
-    """Planes parallel to ``plane`` where the points are densest across from it (the other side of a
-    hallway): peaks of the count of points within ``t_i`` of the offset ``u_i = n . p_i`` (n turned inward),
-    each polished like a RANSAC winner (TLS refit on its points and reselection).  ``p`` should hold only
-    points not on surfaces perpendicular to ``plane`` (those cross every parallel slab)."""
-    n = plane.normal if np.mean(plane.distance(p)) >= 0 else -plane.normal
-    base = float(plane.offset if n is plane.normal else -plane.offset)
-    u = p @ n + base  # distance from ``plane``, positive inside the cloud
-    far = u > 4 * t
-    order = np.argsort(u[far], kind="stable")
-    us, ts = u[far][order], t[far][order]
-    found = []
-    alive = np.ones(len(us), dtype=bool)
-    for _ in range(peaks):
-        cum = np.concatenate([[0], np.cumsum(alive)])
-        counts = cum[np.searchsorted(us, us + ts, side="right")] - cum[np.searchsorted(us, us - ts, side="left")]
-        counts[~alive] = 0
-        j = int(np.argmax(counts)) if len(counts) else 0
-        if not len(counts) or counts[j] < min_support:
-            break
-        centre = np.ones(len(p)) @ p / len(p)
-        q = np.ascontiguousarray((p - centre).T)
-        normal, offset, _ = _polish(q, t, n, base - us[j] + float(n @ centre))
-        found.append(Plane.through(centre - offset * normal, normal))
-        alive &= np.abs(us - us[j]) > 3 * ts[j]
-    return found
-
-
-def _arrangement(planes: list[Plane], inward: np.ndarray, on: np.ndarray, behind: np.ndarray, count: int):
-    """Indices of the ``count`` planes that best make a hallway (or box room), or ``None``.
-
-    ``inward`` (+-1 per plane) turns each normal toward the inside of the cloud; ``on[k]`` and ``behind[k]``
-    mark the points within the threshold of plane k and clearly behind it.  Admissible: every two planes
-    parallel or perpendicular (``ANGLE_TOL``), ``count // 2`` parallel pairs facing each other (opposite
-    inward normals), and the surfaces meet at their edges: at most 1 % of the chosen surfaces' points lie
-    behind another chosen plane (no floor beyond a wall).  Best: most points on, less all points behind.
-    """
-    normals = np.array([pl.normal for pl in planes]) * inward[:, None]
-    cos = normals @ normals.T
-    facing = cos <= -np.cos(np.radians(ANGLE_TOL))  # parallel, inward normals opposite: the data is between
-    square = np.abs(cos) <= np.sin(np.radians(ANGLE_TOL))  # perpendicular
-    support, beyond = on.sum(axis=1), behind.sum(axis=1)
-    crossing = on.astype(float) @ behind.T.astype(float)  # [j, k]: points on j that are behind k
-    pairs = [(i, j) for i, j in itertools.combinations(range(len(planes)), 2) if facing[i, j]]
-    best, best_score = None, -math.inf
-    for chosen_pairs in itertools.combinations(pairs, count // 2):
-        paired = [k for pair in chosen_pairs for k in pair]
-        if len(set(paired)) < len(paired):
-            continue
-        singles = [k for k in range(len(planes)) if k not in paired] if count % 2 else [None]
-        for single in singles:
-            combo = paired + ([] if single is None else [single])
-            if not all(square[i, j] for (i, j) in itertools.combinations(combo, 2) if not facing[i, j]):
-                continue
-            if crossing[np.ix_(combo, combo)].sum() > 0.01 * support[combo].sum():
-                continue
-            score = float(sum(support[k] - beyond[k] for k in combo))
-            if score > best_score:
-                best, best_score = tuple(combo), score
-    return best
-
-
-def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_support: int | None = None,
-                max_candidates: int = 16) -> list[PlaneResult]:
-    """The ``count`` planes that bound a hallway (floor, ceiling, two walls for ``count = 4``), largest first.
-
-    1. Candidates: planar patches of at least ``min_support`` points (default 1 % of the points) found one
-       after another by :func:`ransac_plane` on the points not yet explained, and, for each patch, the
-       planes parallel to it where the points are densest across from it (``_partners``: a small wall seen
-       far away is found from the big wall facing it).
-    2. Choice: a hallway is two pairs of parallel surfaces facing each other (normals turned toward the
-       cloud's centroid are opposite: the data lies between them), the pairs perpendicular, surfaces that
-       meet at their edges (no floor extends behind a wall: that is what the extents say), and everything
-       lies in front of its surfaces.  Among all sets of ``count`` candidates whose planes are pairwise
-       parallel or perpendicular (``ANGLE_TOL``), form ``count // 2`` facing pairs and meet at their edges
-       (see ``_arrangement``), the one with most points on it, less the points behind it, wins; so a box face
-       in front of a wall, or a box top above the floor, loses to the wall or floor.
-    3. The points are split among the chosen planes, each band widened to the surface's own roughness and
-       each plane refit by TLS on its points (see ``_surfaces``); the masks do not overlap.
-
-    ``threshold`` (metres, a number or one per point) defaults to ``noise_threshold(points, k=2)``, twice the
-    Kinect depth noise at each point's depth, so it grows with range (1.2 cm at 2 m, 8 cm at 5 m): 2 rather
-    than 3 standard deviations because far away a 3-sigma slab is thick enough to let a slightly tilted plane
-    through a wall and a recessed door outscore the wall itself; rough surfaces widen their own band later.
-    """
-    p = as_points(points)
-    _check_not_collinear(np.ascontiguousarray((p - p.mean(axis=0)).T))
-    if not (isinstance(count, (int, np.integer)) and 1 <= count <= MAX_COUNT):
-        raise ValueError(f"count: need an integer from 1 to {MAX_COUNT}, got {count!r}")
-    t = noise_threshold(p, k=HALLWAY_SIGMAS) if threshold is None else _thresholds(threshold, len(p))
-    if min_support is None:
-        min_support = max(3, math.ceil(0.01 * len(p)))
-    if not (isinstance(min_support, (int, np.integer)) and min_support >= 3):
-        raise ValueError(f"min_support: need an integer >= 3, got {min_support!r}")
-    if not (isinstance(max_candidates, (int, np.integer)) and max_candidates >= count):
-        raise ValueError(f"max_candidates: need an integer >= count = {count}, got {max_candidates!r}")
-    if len(p) < count * min_support:
-        raise ValueError(f"count: {count} planes of {min_support} points each need more than {len(p)} points")
-    rng = np.random.default_rng(seed)
-    found = _candidates(p, t, min_support, max_candidates, rng)
-    if len(found) < count:
-        raise ValueError(f"count: found only {len(found)} planar patches of >= {min_support} points, "
-                         f"fewer than count = {count}")
-    on_found = np.array([np.abs(pl.distance(p)) <= t for pl, _ in found])
-    for pl, it in list(found):  # complete the hallway: parallel surfaces across from each patch
-        across = [k for k, (q, _) in enumerate(found[:len(on_found)]) if abs(q.normal @ pl.normal) < 0.5]
-        pool = ~on_found[across].any(axis=0) if across else np.ones(len(p), dtype=bool)
-        found += [(partner, it) for partner in _partners(p[pool], t[pool], pl, min_support, peaks=2)]
-    planes = [pl for pl, _ in found]
-    dist = np.array([pl.distance(p) for pl in planes])
-    inward = np.where(dist.mean(axis=1) >= 0, 1.0, -1.0)  # the side the centroid of the cloud is on
-    dist *= inward[:, None]
-    chosen = _arrangement(planes, inward, np.abs(dist) <= t, dist < -2 * t, count)
-    if chosen is None:
-        raise ValueError(f"count: no {count} of the {len(planes)} planar patches form {count // 2} facing "
-                         "parallel pairs with all planes parallel or perpendicular")
-    fits = _surfaces(p, t, [planes[k] for k in chosen])
-    results = [PlaneResult(pl, mask, found[k][1]) for (pl, mask), k in zip(fits, chosen)]
-    return sorted(results, key=lambda r: -r.count)
-
-
-def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0)) -> list[str]:
-    """Names by the direction each (camera-facing) normal points: up -> "floor", down -> "ceiling",
-    right -> "left wall", left -> "right wall", toward the camera -> "far wall", away -> "near wall".
-
-    ``up`` and ``right`` are directions in the cloud's frame (defaults: a camera's y down, x right)."""
-    up, right = np.asarray(up, dtype=float), np.asarray(right, dtype=float)
-    if up.shape != (3,) or right.shape != (3,) or abs(up @ right) > 1e-6 * np.linalg.norm(up) * np.linalg.norm(right):
-        raise ValueError("up, right: need two perpendicular 3-vectors")
-    up, right = up / np.linalg.norm(up), right / np.linalg.norm(right)
-    back = np.cross(right, up)  # toward the camera in a right-handed x right, y down, z forward frame
-    names = []
-    for pl in planes:
-        if not isinstance(pl, Plane):
-            raise ValueError(f"planes: need Plane objects, got {type(pl).__name__}")
-        scores = [pl.normal @ up, pl.normal @ right, pl.normal @ back]
-        k = int(np.argmax(np.abs(scores)))
-        names.append([("floor", "ceiling"), ("left wall", "right wall"), ("far wall", "near wall")][k][int(scores[k] < 0)])
-    return names

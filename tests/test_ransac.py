@@ -5,32 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from helpers.planes import Plane, kinect_sigma
-from helpers.ransac import BATCH, FIRST_BATCH, PlaneResult, find_planes, hallway_names, ransac_plane, required_iterations
+from helpers.planes import Plane
+from helpers.ransac import BATCH, FIRST_BATCH, PlaneResult, ransac_plane, required_iterations
 from tests.test_planes import plane_points, random_rotation
-
-
-def rect(rng, n, centre, u, v):
-    s = rng.uniform(-1, 1, (n, 2))
-    return np.asarray(centre, float) + s[:, :1] * np.asarray(u, float) + s[:, 1:] * np.asarray(v, float)
-
-
-def hallway(rng, clutter=True):
-    """A synthetic hallway with known planes: floor y = 1.2, ceiling y = -1.3, walls x = -1, x = 1.1,
-    noise along the viewing rays from the Kinect model.  Returns (points, labels, true planes)."""
-    parts = [rect(rng, 3000, [0, 1.2, 3.5], [1.0, 0, 0], [0, 0, 3]), rect(rng, 3000, [0, -1.3, 3.5], [1.0, 0, 0], [0, 0, 3]),
-             rect(rng, 1200, [-1, 0, 3.5], [0, 1.2, 0], [0, 0, 3]), rect(rng, 1000, [1.1, 0, 3.5], [0, 1.2, 0], [0, 0, 3])]
-    if clutter:  # a box against the right wall (face parallel to it, larger than the wall), a box top
-        parts += [rect(rng, 1500, [0.6, 0.3, 2.5], [0, 0.9, 0], [0, 0, 1.0]),
-                  rect(rng, 300, [0.85, 0.3, 1.5], [0.25, 0, 0], [0, 0.9, 0]),
-                  rect(rng, 400, [-0.6, 0.7, 4.0], [0.4, 0, 0], [0, 0, 0.5])]
-    pts = np.vstack(parts)
-    labels = np.repeat(np.arange(len(parts)), [len(x) for x in parts])
-    rays = pts / np.linalg.norm(pts, axis=1, keepdims=True)
-    pts = pts + rng.normal(size=(len(pts), 1)) * kinect_sigma(pts[:, 2])[:, None] * rays
-    truth = {"floor": Plane([0, -1.0, 0], 1.2), "ceiling": Plane([0, 1.0, 0], 1.3),
-             "left wall": Plane([1.0, 0, 0], 1.0), "right wall": Plane([-1.0, 0, 0], 1.1)}
-    return pts, labels, truth
 
 
 # ---------------------------------------------------------------- required_iterations
@@ -141,84 +118,6 @@ def test_ransac_rejects_bad_points(points, match):
         ransac_plane(points, 0.01)
 
 
-# ---------------------------------------------------------------- find_planes
-
-def check_hallway(results, pts, labels, truth, *, recall=0.97, precision=0.97):
-    """Names, planes and masks against the truth; ``precision`` allows for points near where a surface
-    meets another (within the band of both), which go to the nearer plane."""
-    names = hallway_names([r.plane for r in results])
-    assert sorted(names) == sorted(truth)
-    for name, r in zip(names, results):
-        assert r.plane.angle_to(truth[name]) < 1.0, name
-        assert abs(r.plane.offset - truth[name].offset) < 0.01, name
-        k = list(truth).index(name)
-        assert np.mean(r.inliers[labels == k]) >= recall, name
-        assert np.mean(labels[r.inliers] == k) >= precision, name
-    assert np.sum([r.inliers for r in results], axis=0).max() <= 1  # masks do not overlap
-
-
-def test_find_planes_clean_synthetic_hallway():
-    pts, labels, truth = hallway(np.random.default_rng(1), clutter=False)
-    results = find_planes(pts, 4)
-    check_hallway(results, pts, labels, truth)
-    assert [r.count for r in results] == sorted((r.count for r in results), reverse=True)
-
-
-def test_find_planes_prefers_the_hallway_over_larger_clutter():
-    pts, labels, truth = hallway(np.random.default_rng(2))
-    assert np.sum(labels == 4) > np.sum(labels == 3)  # the box face is a larger patch than the right wall
-    check_hallway(find_planes(pts, 4), pts, labels, truth, precision=0.93)
-
-
-def test_find_planes_is_equivariant_and_deterministic():
-    rng = np.random.default_rng(3)
-    pts, labels, truth = hallway(rng)
-    a, b = find_planes(pts, 4, threshold=0.03, seed=4), find_planes(pts, 4, threshold=0.03, seed=4)
-    assert all(np.array_equal(x.inliers, y.inliers) and x.plane.offset == y.plane.offset for x, y in zip(a, b))
-    rot, shift = random_rotation(rng), rng.uniform(-2, 2, 3)
-    moved = find_planes(pts @ rot.T + shift, 4, threshold=0.03, seed=4)
-    for r in moved:  # each found plane is the image of a true plane, and its points are that surface's
-        name = min(truth, key=lambda nm: r.plane.angle_to(truth[nm].transformed(rot, shift))
-                   + abs(r.plane.offset - truth[nm].transformed(rot, shift).offset))
-        image = truth[name].transformed(rot, shift)
-        assert r.plane.angle_to(image) < 1.0 and abs(r.plane.offset - image.offset) < 0.01
-        assert np.mean(labels[r.inliers] == list(truth).index(name)) > 0.93
-
-
-@pytest.mark.parametrize("kwargs, match", [
-    ({"count": 0}, "count"), ({"count": 7}, "count"), ({"count": 2.0}, "count"),
-    ({"count": 4, "threshold": 0.0}, "threshold"), ({"count": 4, "min_support": 2}, "min_support"),
-    ({"count": 4, "max_candidates": 3}, "max_candidates")])
-def test_find_planes_rejects_bad_arguments(kwargs, match):
-    pts, _, _ = hallway(np.random.default_rng(0), clutter=False)
-    with pytest.raises(ValueError, match=match):
-        find_planes(pts, **kwargs)
-
-
-def test_find_planes_rejects_counts_the_data_cannot_support():
-    rng = np.random.default_rng(0)
-    one = plane_points(rng, [0, 0, 1.0], 2.0, 500, sigma=0.002)
-    with pytest.raises(ValueError, match="count"):
-        find_planes(one, 2)  # a single plane has no second one
-    with pytest.raises(ValueError, match="count"):
-        find_planes(one[:20], 4, min_support=10)  # 4 x 10 points cannot come from 20
-    pts, _, _ = hallway(rng, clutter=False)
-    with pytest.raises(ValueError, match="count"):
-        find_planes(pts, 6)  # no third pair of facing planes
-    with pytest.raises(ValueError, match="collinear"):
-        find_planes(np.outer(np.arange(50.0), [1, 2, 3]), 1)
-
-
-def test_hallway_names():
-    planes = [Plane([0, -1.0, 0], 1), Plane([0, 1.0, 0], 1), Plane([1.0, 0, 0], 1), Plane([-1.0, 0, 0], 1),
-              Plane([0, 0, -1.0], 5)]
-    assert hallway_names(planes) == ["floor", "ceiling", "left wall", "right wall", "far wall"]
-    with pytest.raises(ValueError, match="up, right"):
-        hallway_names(planes, up=(1, 1, 0))
-    with pytest.raises(ValueError, match="planes"):
-        hallway_names([(0, 1, 0, 1)])
-
-
 # ---------------------------------------------------------------- against the simulator's ground truth
 
 from helpers.planes import fit_plane, noise_threshold  # noqa: E402
@@ -241,23 +140,3 @@ def test_tables_against_simulator_truth():
     assert robust.plane.angle_to(true_plane(cat.truth, "table")) < 1
     assert abs(robust.plane.offset - true_plane(cat.truth, "table").offset) < 0.01
     assert np.mean(robust.inliers[on_table]) > 0.97 and np.mean(on_table[robust.inliers]) > 0.97
-
-
-@pytest.mark.parametrize("scene, recall, precision", [("clean_hallway", 0.97, 0.97), ("cluttered_hallway", 0.95, 0.85)])
-def test_hallways_against_simulator_truth(scene, recall, precision):
-    """Angles within a degree; the fitted plane within a centimetre of the true one where the surface's
-    points are (the offset itself is an extrapolation to the camera: a wall seen only 4-5 m away has its
-    offset off by a few cm for a tenth of a degree); labels recovered."""
-    scan = simulate(scene)
-    results = find_planes(scan.points, 4)
-    names = hallway_names([r.plane for r in results])
-    assert sorted(names) == ["ceiling", "floor", "left wall", "right wall"]
-    for name, r in zip(names, results):
-        plane, mine = true_plane(scan.truth, name), scan.truth.labels == scan.truth.index(name)
-        assert r.plane.angle_to(plane) < 1.0, name
-        on_surface = scan.points[mine] - np.outer(plane.distance(scan.points[mine]), plane.normal)
-        assert np.abs(r.plane.distance(on_surface.mean(axis=0))) < 0.01, name
-        if scene == "clean_hallway":
-            assert abs(r.plane.offset - plane.offset) < 0.01, name
-        assert np.mean(r.inliers[mine]) >= recall, name
-        assert np.mean(mine[r.inliers]) >= precision, name
