@@ -123,18 +123,26 @@ def _xml(element: ElementTree.Element, root: bool = True) -> str:
     return f"<{_local(element)}{attrs}>{inner}</{_local(element)}>{tail}"
 
 
+def _bars_and_big(root: ElementTree.Element) -> None:
+    """``|x|`` and ``\\|x\\|``: bars hug their content as in TeX; ``\\big(``, hardly bigger than ``(``,
+    is drawn as one (Chromium pads stretched fences)."""
+    for mo in root.iter(f"{{{_MATHML_NS}}}mo"):
+        if mo.text in ("|", "\u2016") and mo.get("lspace") is None:
+            mo.set("lspace", "0")
+            mo.set("rspace", "0")
+        if mo.get("minsize") == "1.2em":
+            mo.attrib.pop("minsize")
+            mo.attrib.pop("maxsize", None)
+            mo.set("stretchy", "false")
+
+
 def _unstretch_small_fences(root: ElementTree.Element) -> None:
-    """``\\left( s_2 \\right)`` (or ``\\big(``) around one line: keep the parentheses at their normal size.
+    """``\\left( s_2 \\right)`` around one line: keep the parentheses at their normal size.
 
     Chromium pads stretched fences even when they stretch to nothing, which TeX does not."""
     def is_fence(e: ElementTree.Element, form: str) -> bool:
         return _local(e) == "mo" and e.get("stretchy") == "true" and e.get("form") == form
 
-    for mo in root.iter(f"{{{_MATHML_NS}}}mo"):  # \big( is hardly bigger than (: draw it as one
-        if mo.get("minsize") == "1.2em":
-            mo.attrib.pop("minsize")
-            mo.attrib.pop("maxsize", None)
-            mo.set("stretchy", "false")
     for row in root.iter(f"{{{_MATHML_NS}}}mrow"):
         kids = list(row)
         if len(kids) >= 2 and is_fence(kids[0], "prefix") and is_fence(kids[-1], "postfix"):
@@ -180,6 +188,7 @@ def _polish(mathml: str) -> str:
     mathml = _FUNCTION.sub(r'\1<mspace width="0.167em"></mspace>', mathml)
     mathml = _UNARY.sub(r'\1<mo form="prefix">\2</mo>', mathml)
     root = ElementTree.fromstring(mathml)
+    _bars_and_big(root)
     _unstretch_small_fences(root)
     _inline_primes(root)
     _movable_limits(root)

@@ -117,6 +117,11 @@ def test_limits_of_min_and_lim_are_movable():
     assert all(u[0].get("movablelimits") == "true" for u in unders)
 
 
+def test_absolute_value_bars_are_not_spaced_like_operators():
+    root = ElementTree.fromstring(tex_to_mathml(r"\max |f - p|"))
+    assert [(e.get("lspace"), e.get("rspace")) for e in root.iter(MATHML + "mo") if e.text == "|"] == [("0", "0")] * 2
+
+
 def test_text_in_math_is_escaped():
     root = ElementTree.fromstring(tex_to_mathml(r"\text{a \& b < c, 5\%}"))
     assert "".join(root.itertext()).replace("\xa0", " ") == "a & b < c, 5%"
