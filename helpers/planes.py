@@ -190,9 +190,19 @@ def sensor_rms(points, plane: Plane) -> float:
     return float(np.sqrt(np.mean(spread ** 2)))
 
 
-# The rest of the API, re-exported (imported last: those modules build on the definitions above).
-from helpers.ransac import PlaneResult, ransac_plane, required_iterations  # noqa: E402
-from helpers.hallway import find_planes, hallway_names  # noqa: E402
+# The rest of the API, re-exported lazily (PEP 562): those modules import this one, so they load on first use.
+_ELSEWHERE = {"PlaneResult": "helpers.ransac", "ransac_plane": "helpers.ransac",
+              "required_iterations": "helpers.ransac", "find_planes": "helpers.hallway",
+              "hallway_names": "helpers.hallway"}
+
+
+def __getattr__(name: str):
+    if name in _ELSEWHERE:
+        import importlib
+
+        return getattr(importlib.import_module(_ELSEWHERE[name]), name)
+    raise AttributeError(f"module 'helpers.planes' has no attribute {name!r}")
+
 
 __all__ = ["Plane", "PlaneResult", "as_points", "covariance_rms", "find_planes", "fit_plane", "hallway_names",
            "kinect_sigma", "noise_threshold", "ransac_plane", "required_iterations", "rms_distance", "sensor_rms",

@@ -100,15 +100,10 @@ def _tls_weighted(q: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, float
     weights the same plane as the SVD of the centred inliers).
     """
     k = weights.sum()
-    c = np.einsum("ij,j->i", q, weights) / k
+    c = q @ weights / k
     scatter = (q * weights) @ q.T - k * np.outer(c, c)
     normal = np.linalg.eigh(scatter)[1][:, 0]
     return normal, -float(normal @ c)
-
-
-def _dot(normal: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """``normal @ q`` for q of shape (3, N), elementwise (no multi-threaded BLAS call for a 3-vector)."""
-    return normal[0] * q[0] + normal[1] * q[1] + normal[2] * q[2]
 
 
 def _polish(q: np.ndarray, t: np.ndarray, normal: np.ndarray, offset: float) -> tuple[np.ndarray, float, np.ndarray]:
@@ -116,13 +111,13 @@ def _polish(q: np.ndarray, t: np.ndarray, normal: np.ndarray, offset: float) -> 
 
     Inliers are weighted by ``1 / t_i^2`` (inverse noise variance when ``t`` is proportional to the noise),
     which for one common threshold is the plain TLS fit of the inliers."""
-    mask = np.abs(_dot(normal, q) + offset) <= t
+    mask = np.abs(normal @ q + offset) <= t
     best = (normal, offset, mask, -1)
     for _ in range(LO_ROUNDS):
         if np.count_nonzero(mask) < 3:
             break
         normal, offset = _tls_weighted(q, mask.astype(float) if np.ndim(t) == 0 else mask / t ** 2)
-        new = np.abs(_dot(normal, q) + offset) <= t
+        new = np.abs(normal @ q + offset) <= t
         count = int(np.count_nonzero(new))
         if count <= best[3]:  # no more points gained: the refits have settled
             break

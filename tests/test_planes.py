@@ -207,3 +207,14 @@ def test_sensor_rms_projects_depth_noise_onto_the_normal():
         sensor_rms(-facing, plane)
     with pytest.raises(ValueError, match="plane"):
         sensor_rms(facing, None)
+
+
+@pytest.mark.parametrize("first", ["helpers.ransac", "helpers.hallway", "helpers.planes"])
+def test_the_whole_api_imports_from_helpers_planes_in_any_order(first):
+    import subprocess
+    import sys
+
+    code = (f"import {first}\nfrom helpers.planes import find_planes, ransac_plane, PlaneResult, hallway_names\n"
+            "from helpers.hallway import find_planes as f\nfrom helpers.ransac import ransac_plane as r\n"
+            "assert f is find_planes and r is ransac_plane")
+    subprocess.run([sys.executable, "-c", code], check=True)
