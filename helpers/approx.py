@@ -62,7 +62,7 @@ def evaluate(f: Function, x: np.ndarray, name: str = "f") -> np.ndarray:
     x = np.asarray(x, dtype=float)
     try:
         y = f(x)
-    except TypeError as exc:
+    except (TypeError, ValueError) as exc:  # math.sin(array), "truth value of an array is ambiguous", ...
         raise ValueError(f"{name}: must accept a numpy array (be vectorised); calling it failed: {exc}") from exc
     y = np.asarray(y)
     if y.dtype.kind not in "biuf":
@@ -176,6 +176,7 @@ def l2_norm(g: Function, a: float, b: float) -> float:
     squared norm; kinks are handled by its adaptive bisection.
     """
     a, b = check_interval(a, b)
+    evaluate(g, _resolution_grid(a, b, 33), "g")  # g must be vectorised (quad below calls it point by point)
     square = lambda t: float(evaluate(g, np.array([t]), "g")[0] ** 2)  # noqa: E731
     out = integrate.quad(square, a, b, epsabs=1e-300, epsrel=1e-13, limit=1000, full_output=1)
     value, abserr = out[0], out[1]

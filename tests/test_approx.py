@@ -283,6 +283,7 @@ def test_bad_interval(call, a, b, match):
     (lambda x: np.stack([x, x]), "shape"),
     (lambda x: x + 1j, "real"),
     (lambda x: math.sin(x), "vectorised"),
+    (lambda x: 1.0 if x > 0.5 else 0.0, "vectorised"),
     ("sin", "callable"),
 ])
 def test_bad_function(call, f, match):
