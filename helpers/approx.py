@@ -75,7 +75,7 @@ def evaluate(f: Function, x: np.ndarray, name: str = "f") -> np.ndarray:
     y = y.astype(float)
     bad = ~np.isfinite(y)
     if bad.any():
-        raise ValueError(f"{name}: returned a non-finite value {y[bad][0]} at x = {x[bad][0]!r}")
+        raise ValueError(f"{name}: returned a non-finite value {y[bad][0]} at x = {float(x[bad][0])!r}")
     return y
 
 
