@@ -166,8 +166,9 @@ def kinect_sigma(depth) -> np.ndarray:
 def noise_threshold(points, *, k: float = 3.0) -> np.ndarray:
     """Per-point inlier threshold ``k * sigma_z(z_i)`` (metres) from :func:`kinect_sigma`.
 
-    A point's orthogonal distance error is at most its depth error (the error lies along the viewing ray), so
-    ``k = 3`` keeps about 99.7 % of a surface's points under Gaussian depth noise, at any range.
+    The depth error moves a point along its viewing ray, changing its distance to a plane by at most
+    ``|p| / z`` (<= 1.2 in a Kinect's field of view) times the depth error (see :func:`sensor_rms`), so ``k = 3``
+    keeps practically all of a flat surface's points under Gaussian depth noise, at any range.
     """
     if not k > 0:
         raise ValueError(f"k: need a positive number of standard deviations, got {k!r}")
