@@ -64,9 +64,11 @@ def _patch(plane: Plane, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np
 
 
 def cloud_3d(points, masks, names, planes=None, *, title: str, others: str = "other points",
-             elev: float = 20.0, azim: float = -60.0, size: tuple[float, float] = (7.0, 5.5)) -> Figure:
-    """3D scatter: points of ``masks[i]`` named ``names[i]`` in ``surface_colors(names)[i]``, the rest grey, and
-    (if given) ``planes[i]`` as a translucent patch spanning its own points."""
+             emphasise_others: bool = False, elev: float = 20.0, azim: float = -60.0,
+             size: tuple[float, float] = (7.0, 5.5)) -> Figure:
+    """3D scatter: points of ``masks[i]`` named ``names[i]`` in ``surface_colors(names)[i]``, the rest grey (or,
+    with ``emphasise_others``, larger and in the accent colour: outliers), and (if given) ``planes[i]`` as a
+    translucent patch spanning its own points."""
     p, masks = _check(points, masks, names)
     if planes is not None and len(planes) != len(masks):
         raise ValueError(f"planes: need one plane per mask, got {len(planes)} for {len(masks)}")
@@ -74,7 +76,9 @@ def cloud_3d(points, masks, names, planes=None, *, title: str, others: str = "ot
     rest = ~np.any(masks, axis=0) if masks else np.ones(len(p), dtype=bool)
     view = _view(p)
     if rest.any():
-        ax.scatter(*view[rest].T, s=1, color=COLORS["muted"], alpha=0.35, label=others)
+        style = dict(s=4, color=COLORS["accent"], alpha=0.8) if emphasise_others else \
+            dict(s=1, color=COLORS["muted"], alpha=0.35)
+        ax.scatter(*view[rest].T, label=others, **style)
     for i, (m, name, colour) in enumerate(zip(masks, names, surface_colors(names))):
         ax.scatter(*view[m].T, s=1, color=colour, alpha=0.6, label=f"{name} ({m.sum()} points)")
         if planes is not None and m.sum() >= 3:

@@ -10,7 +10,7 @@ from matplotlib.colors import to_hex  # noqa: E402
 
 from helpers import plane_plots  # noqa: E402
 from helpers.planes import Plane  # noqa: E402
-from helpers.plotting import SURFACE_COLORS  # noqa: E402
+from helpers.plotting import COLORS, SURFACE_COLORS  # noqa: E402
 
 
 @pytest.fixture
@@ -35,7 +35,9 @@ def test_cloud_3d_colours_points_and_planes(scene):
     assert plane_plots.surface_colors(["box", "ceiling", "cat", "table"]) == [SURFACE_COLORS[k] for k in (2, 1, 3, 0)]
     assert len(ax.collections) == 1 + 2 * 2  # rest, then points and a translucent plane per surface
     assert ax.get_title() == "T" and "(m)" in ax.get_xlabel()
-    plt.close(fig)
+    fig = plane_plots.cloud_3d(pts, masks, ["wall", "floor"], title="T", emphasise_others=True)
+    assert to_hex(fig.axes[0].collections[0].get_facecolor()[0], keep_alpha=False) == COLORS["accent"]
+    plt.close("all")
 
 
 def test_plane_patch_lies_on_the_plane(scene):
