@@ -1,0 +1,202 @@
+"""The dictionary of candidate functions for identifying a function from samples, and how sums of them print.
+
+For samples spanning [a, b] the dictionary holds the powers ``1, x, x**2, ..., x**D`` and the sinusoids
+``cos(k*pi*(x - a)/(b - a))``, ``sin(k*pi*(x - a)/(b - a))`` for ``k = 1..K`` (on [0, 1]: the course's
+hint basis 1, x, x**2, ..., cos(pi x), sin(pi x), cos(2 pi x), ...).  Each function is an :class:`Atom`.
+A :class:`Piece` is such a sum on an interval; it prints as plain text or LaTeX, with coefficients
+written as simple fractions when they are one (``-37.5`` prints as ``-75/2``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+from types import MappingProxyType
+from typing import Mapping, Sequence
+
+import numpy as np
+import sympy
+
+KINDS = ("power", "cos", "sin")
+
+
+@dataclass(frozen=True)
+class Atom:
+    """One dictionary function of x: ``x**k`` (kind "power") or ``cos``/``sin`` of ``k*pi*(x - a)/(b - a)``.
+
+    ``a`` and ``b`` (same units as x) fix the period of the sinusoids: 2(b - a)/k; powers ignore them.
+    """
+
+    kind: str
+    k: int
+    a: float = 0.0
+    b: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS:
+            raise ValueError(f"kind: must be one of {KINDS}, got {self.kind!r}")
+        if not isinstance(self.k, (int, np.integer)) or self.k < (0 if self.kind == "power" else 1):
+            raise ValueError(f"k: must be an integer >= {0 if self.kind == 'power' else 1}, got {self.k!r}")
+        if not (math.isfinite(self.a) and math.isfinite(self.b) and self.b > self.a):
+            raise ValueError(f"a, b: need finite a < b, got a={self.a!r}, b={self.b!r}")
+
+    @property
+    def omega(self) -> float:
+        """Angular frequency k*pi/(b - a) of a sinusoid, in radians per unit of x (0 for a power)."""
+        return 0.0 if self.kind == "power" else self.k * math.pi / (self.b - self.a)
+
+    def __call__(self, x: np.ndarray | float) -> np.ndarray:
+        return self.derivative(x, 0)
+
+    def derivative(self, x: np.ndarray | float, order: int = 1) -> np.ndarray:
+        """The ``order``-th derivative at x: k!/(k-m)! x**(k-m) for a power, omega**m cos/sin(phase + m pi/2)."""
+        if not isinstance(order, (int, np.integer)) or order < 0:
+            raise ValueError(f"order: must be an integer >= 0, got {order!r}")
+        x = np.asarray(x, dtype=float)
+        if self.kind == "power":
+            if order > self.k:
+                return np.zeros_like(x)
+            return math.perm(self.k, order) * x ** (self.k - order)
+        phase = self.omega * (x - self.a) + order * math.pi / 2
+        return self.omega**order * (np.cos(phase) if self.kind == "cos" else np.sin(phase))
+
+    def _argument(self, latex: bool) -> str:
+        """The sinusoid's argument, e.g. ``2*pi*(x - 5)/5`` or ``\\frac{2\\pi (x - 5)}{5}``."""
+        pi = r"\pi" if latex else "pi"
+        num = (f"{self.k}{'' if latex else '*'}{pi}" if self.k != 1 else pi)
+        shift = "x" if self.a == 0 else f"(x {'-' if self.a > 0 else '+'} {_number(abs(self.a))})"
+        num = f"{num} {shift}" if latex else f"{num}*{shift}"
+        width = self.b - self.a
+        if width == 1:
+            return num
+        return rf"\frac{{{num}}}{{{_number(width)}}}" if latex else f"{num}/{_number(width)}"
+
+    @property
+    def label(self) -> str:
+        """Readable name: ``1``, ``x``, ``x^3``, ``sin(pi*x)``, ``cos(2*pi*(x - 5)/5)``."""
+        if self.kind == "power":
+            return "1" if self.k == 0 else "x" if self.k == 1 else f"x^{self.k}"
+        return f"{self.kind}({self._argument(False)})"
+
+    def latex(self) -> str:
+        """LaTeX of the atom: ``x^{3}``, ``\\sin\\left(\\frac{\\pi x}{5}\\right)``."""
+        if self.kind == "power":
+            return "1" if self.k == 0 else "x" if self.k == 1 else f"x^{{{self.k}}}"
+        return rf"\{self.kind}\left({self._argument(True)}\right)"
+
+    def sympy(self, x: sympy.Symbol) -> sympy.Expr:
+        """The atom as a sympy expression in ``x`` (a and b as exact rationals when they are simple)."""
+        if self.kind == "power":
+            return x**self.k
+        a, b = (sympy.nsimplify(v, rational=True, tolerance=1e-12) for v in (self.a, self.b))
+        fn = sympy.cos if self.kind == "cos" else sympy.sin
+        return fn(self.k * sympy.pi * (x - a) / (b - a))
+
+
+def dictionary(a: float, b: float, max_degree: int = 8, max_frequency: int = 10) -> tuple[Atom, ...]:
+    """The atoms for samples spanning [a, b]: x**0..x**max_degree, then cos and sin for k = 1..max_frequency."""
+    for name, v, low in (("max_degree", max_degree, 0), ("max_frequency", max_frequency, 0)):
+        if not isinstance(v, (int, np.integer)) or v < low:
+            raise ValueError(f"{name}: must be an integer >= {low}, got {v!r}")
+    a, b = float(a), float(b)
+    if not (math.isfinite(a) and math.isfinite(b) and b > a):
+        raise ValueError(f"a, b: need finite a < b, got a={a!r}, b={b!r}")
+    powers = [Atom("power", j, a, b) for j in range(max_degree + 1)]
+    waves = [Atom(kind, k, a, b) for k in range(1, max_frequency + 1) for kind in ("cos", "sin")]
+    return tuple(powers + waves)
+
+
+def design_matrix(atoms: Sequence[Atom], x: np.ndarray) -> np.ndarray:
+    """The n-by-N matrix A with A[i, j] = atoms[j](x[i])."""
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1:
+        raise ValueError(f"x: must be one-dimensional, got shape {x.shape}")
+    if not atoms:
+        return np.empty((x.size, 0))
+    return np.column_stack([atom(x) for atom in atoms])
+
+
+def as_fraction(c: float, *, max_denominator: int = 100, rtol: float = 1e-9) -> Fraction | None:
+    """The simple fraction p/q (q <= max_denominator) that c is, if |c - p/q| <= rtol*max(1, |c|); else None."""
+    if not math.isfinite(c):
+        raise ValueError(f"c: must be finite, got {c!r}")
+    if max_denominator < 1:
+        raise ValueError(f"max_denominator: must be >= 1, got {max_denominator!r}")
+    f = Fraction(c).limit_denominator(max_denominator)
+    return f if abs(c - float(f)) <= rtol * max(1.0, abs(c)) else None
+
+
+def _number(v: float) -> str:
+    """A plain number for labels: 5.0 -> '5', 0.25 -> '0.25' (12 significant digits hide float dust)."""
+    return format(float(v), ".12g")
+
+
+def _magnitude(c: float, latex: bool) -> tuple[str, bool]:
+    """(text of |c|, whether it is exactly 1) with |c| as a fraction when simple."""
+    f = as_fraction(abs(c))
+    if f is not None:
+        if f.denominator == 1:
+            return str(f.numerator), f == 1
+        return (rf"\frac{{{f.numerator}}}{{{f.denominator}}}" if latex else f"{f.numerator}/{f.denominator}"), False
+    text = _number(abs(c))
+    if latex and "e" in text:
+        mant, exp = text.split("e")
+        text = rf"{mant} \cdot 10^{{{int(exp)}}}"
+    return text, False
+
+
+def format_sum(atoms: Sequence[Atom], coefficients: Sequence[float], *, latex: bool = False) -> str:
+    """sum_j c_j atom_j as text (``10*x - x^2``) or LaTeX (``10 x - x^{2}``), in dictionary order."""
+    if len(atoms) != len(coefficients):
+        raise ValueError(f"coefficients: need one per atom, got {len(coefficients)} for {len(atoms)} atoms")
+    parts = []
+    for atom, c in zip(atoms, coefficients):
+        if c == 0:
+            continue
+        mag, is_one = _magnitude(float(c), latex)
+        name = atom.latex() if latex else atom.label
+        if atom.kind == "power" and atom.k == 0:
+            body = mag
+        elif is_one:
+            body = name
+        else:
+            body = f"{mag} {name}" if latex else f"{mag}*{name}"
+        sign = "-" if c < 0 else "+"
+        parts.append((sign, body))
+    if not parts:
+        return "0"
+    head = ("-" if parts[0][0] == "-" else "") + parts[0][1]
+    return " ".join([head] + [f"{s} {b}" for s, b in parts[1:]])
+
+
+@dataclass(frozen=True)
+class Piece:
+    """sum_j coefficients[j] * atoms[j](x) on [lo, hi], fitted to samples first..last (indices, inclusive)."""
+
+    lo: float
+    hi: float
+    atoms: tuple[Atom, ...]
+    coefficients: tuple[float, ...]
+    rms_residual: float
+    first: int
+    last: int
+
+    @property
+    def terms(self) -> Mapping[str, float]:
+        """Term label -> coefficient, e.g. {'x': 10.0, 'x^2': -1.0}."""
+        return MappingProxyType({a.label: c for a, c in zip(self.atoms, self.coefficients)})
+
+    def __call__(self, x: np.ndarray | float) -> np.ndarray:
+        return self.derivative(x, 0)
+
+    def derivative(self, x: np.ndarray | float, order: int = 1) -> np.ndarray:
+        """The ``order``-th derivative of the piece's formula at x (also outside [lo, hi])."""
+        x = np.asarray(x, dtype=float)
+        return sum((c * a.derivative(x, order) for a, c in zip(self.atoms, self.coefficients)), np.zeros_like(x))
+
+    def __str__(self) -> str:
+        return format_sum(self.atoms, self.coefficients)
+
+    def latex(self) -> str:
+        return format_sum(self.atoms, self.coefficients, latex=True)

@@ -1,0 +1,261 @@
+"""Identify the simplest analytic description of samples: breakpoints, then a sparse dictionary fit per piece.
+
+``identify(x, y)`` finds where a low-order finite difference of the samples jumps (a breakpoint), and on
+each piece picks the fewest functions of :func:`helpers.dictionary.dictionary` (powers and sinusoids)
+whose least-squares combination reproduces the samples to the data's precision
+(:func:`helpers.sparse.sparse_fit`).  Also here: reading a samples file in the course's format.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import sympy
+from scipy.optimize import brentq
+
+from helpers.dictionary import Piece, as_fraction, dictionary
+from helpers.sparse import SAFETY, exact_tolerance, sparse_fit
+
+MIN_PIECE = 10  # fewest samples a piece (and the data) may have
+MIN_CONTRAST = 10.0  # a break must stand out this much above the differences' background
+
+
+def load_samples(path: str | Path) -> np.ndarray:
+    """The numbers in a text file in the course's format (values separated by white space, any lines)."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: sample file not found")
+    values = []
+    for lineno, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+        for token in line.split():
+            try:
+                v = float(token)
+            except ValueError:
+                raise ValueError(f"{path}, line {lineno}: {token!r} is not a number") from None
+            if not math.isfinite(v):
+                raise ValueError(f"{path}, line {lineno}: {token!r} is not a finite number")
+            values.append(v)
+    if not values:
+        raise ValueError(f"{path}: the file holds no numbers")
+    return np.array(values)
+
+
+def sample_points(n: int, x0: float = 0.0, step: float = 0.1) -> np.ndarray:
+    """The grid x_i = x0 + i*step, i = 0..n-1 (units of x)."""
+    if not isinstance(n, (int, np.integer)) or n < 1:
+        raise ValueError(f"n: must be a positive integer, got {n!r}")
+    if not (math.isfinite(x0) and math.isfinite(step) and step > 0):
+        raise ValueError(f"x0, step: need finite x0 and step > 0, got x0={x0!r}, step={step!r}")
+    return x0 + step * np.arange(n)
+
+
+def check_samples(x: Sequence[float], y: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
+    """x and y as float arrays, after checking: 1-D, equal lengths, >= 10 samples, finite, x increasing."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    for name, v in (("x", x), ("y", y)):
+        if v.ndim != 1:
+            raise ValueError(f"{name}: must be one-dimensional, got shape {v.shape}")
+    if x.size != y.size:
+        raise ValueError(f"x, y: lengths differ ({x.size} x values, {y.size} y values)")
+    if x.size < MIN_PIECE:
+        raise ValueError(f"x, y: need at least {MIN_PIECE} samples, got {x.size}")
+    for name, v in (("x", x), ("y", y)):
+        bad = np.flatnonzero(~np.isfinite(v))
+        if bad.size:
+            raise ValueError(f"{name}: non-finite value {v[bad[0]]} at index {bad[0]}")
+    steps = np.diff(x)
+    if np.any(steps <= 0):
+        i = int(np.flatnonzero(steps <= 0)[0])
+        raise ValueError(f"x: must be strictly increasing, but x[{i}] = {x[i]} >= x[{i + 1}] = {x[i + 1]}")
+    return x, y
+
+
+@dataclass(frozen=True)
+class BreakEstimate:
+    """Where the samples' finite differences jump most: the stencil y[index..index+order] straddles a break.
+
+    ``contrast`` = |D^m y| there / (its largest value on the flanks + noise of D^m y), at the best order m.
+    """
+
+    index: int
+    order: int
+    contrast: float
+
+
+def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8) -> BreakEstimate:
+    """The most isolated jump of the m-th differences D^m y_i = sum_k (-1)^(m-k) C(m, k) y_(i+k), m = 1..max_order.
+
+    A smooth piece sampled at spacing h has D^m y ~ (omega h)^m, shrinking with m when omega h < 1, while a
+    jump of the j-th derivative gives D^m y ~ 2^m h^j at the m stencils that straddle it.  Each |D^m y_i| is
+    compared with the largest |D^m y| on its flanks -- the 2(m + 1) values on each side beyond the m + 1
+    nearest (the smooth background; other breaks further away do not interfere) -- plus the rounding noise
+    sqrt(C(2m, m)) * 0.5*10**(1 - digits) * max|y|.  The order and index of the largest ratio win.
+    """
+    y = np.asarray(y, dtype=float)
+    if y.ndim != 1 or y.size < 4:
+        raise ValueError(f"y: need a 1-D array of at least 4 samples, got shape {y.shape}")
+    if not (isinstance(max_order, (int, np.integer)) and max_order >= 1):
+        raise ValueError(f"max_order: must be an integer >= 1, got {max_order!r}")
+    noise = exact_tolerance(y, digits) / SAFETY
+    best = BreakEstimate(0, 1, 0.0)
+    for m in range(1, min(max_order, y.size - 3) + 1):
+        d = np.abs(np.diff(y, m))
+        gap, width = m + 1, 2 * (m + 1)
+        padded = np.r_[np.zeros(gap + width), d, np.zeros(gap + width)]
+        windows = np.lib.stride_tricks.sliding_window_view(padded, width).max(axis=1)  # windows[k]: padded[k:k+width]
+        left, right = windows[:d.size], windows[2 * gap + width + 1:][:d.size]  # d[i-gap-width:i-gap], d[i+gap+1:...]
+        flanks = np.maximum(left, np.r_[right, np.zeros(d.size - right.size)])
+        ratio = d / (flanks + noise * math.sqrt(math.comb(2 * m, m)) + 1e-300)
+        i = int(np.argmax(ratio))
+        if ratio[i] > best.contrast:
+            best = BreakEstimate(i, m, float(ratio[i]))
+    return best
+
+
+@dataclass(frozen=True)
+class IdentifiedFunction:
+    """A piecewise sum of dictionary functions; piece k covers (lo_k, hi_k], the first also its lo."""
+
+    pieces: tuple[Piece, ...]
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        """The x where one piece hands over to the next (units of x)."""
+        return tuple(p.hi for p in self.pieces[:-1])
+
+    @property
+    def n_terms(self) -> int:
+        return sum(len(p.atoms) for p in self.pieces)
+
+    def piece_index(self, x: np.ndarray | float) -> np.ndarray:
+        """Which piece covers each x; x beyond the samples goes to the first or last piece."""
+        return np.searchsorted(np.array(self.breakpoints), np.asarray(x, dtype=float), side="left")
+
+    def derivative(self, x: np.ndarray | float, order: int = 1) -> np.ndarray:
+        """The ``order``-th derivative of the piece covering each x (at a breakpoint: the left piece's)."""
+        x = np.asarray(x, dtype=float)
+        k = self.piece_index(x)
+        out = np.zeros_like(x)
+        for i, piece in enumerate(self.pieces):
+            out = np.where(k == i, piece.derivative(x, order), out)
+        return out
+
+    def __call__(self, x: np.ndarray | float) -> np.ndarray:
+        return self.derivative(x, 0)
+
+    def _interval(self, i: int, latex: bool) -> str:
+        p, le = self.pieces[i], (r"\le" if latex else "<=")
+        lo, hi = (format(float(v), ".12g") for v in (p.lo, p.hi))
+        return f"{lo} {le if i == 0 else '<'} x {le} {hi}"
+
+    def __str__(self) -> str:
+        formulas = [str(p) for p in self.pieces]
+        width = max(len(f) for f in formulas)
+        return "\n".join(f"{f.ljust(width)}   for {self._interval(i, False)}" for i, f in enumerate(formulas))
+
+    def latex(self) -> str:
+        """``f(x) = ...`` in LaTeX, a ``cases`` environment when there are several pieces."""
+        if len(self.pieces) == 1:
+            return rf"f(x) = {self.pieces[0].latex()}, \quad {self._interval(0, True)}"
+        rows = r" \\ ".join(f"{p.latex()} & {self._interval(i, True)}" for i, p in enumerate(self.pieces))
+        return rf"f(x) = \begin{{cases}} {rows} \end{{cases}}"
+
+    def _repr_latex_(self) -> str:
+        return f"$$ {self.latex()} $$"
+
+    def sympy(self, x: sympy.Symbol) -> list[sympy.Expr]:
+        """Each piece's formula as a sympy expression, coefficients as exact rationals where they are simple."""
+        def coef(c: float) -> sympy.Expr:
+            f = as_fraction(c)
+            return sympy.Rational(f.numerator, f.denominator) if f is not None else sympy.Float(c, 15)
+
+        return [sum((coef(c) * a.sympy(x) for a, c in zip(p.atoms, p.coefficients)), sympy.Integer(0))
+                for p in self.pieces]
+
+
+def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_degree: int = 8,
+             max_frequency: int = 10, max_terms: int = 10, max_pieces: int = 4) -> IdentifiedFunction:
+    """The simplest piecewise description of samples (x_i, y_i) by dictionary functions.
+
+    Try one sparse fit on all samples; if no subset of <= max_terms atoms is exact, split where the finite
+    differences jump (:func:`locate_break`), trying the break at each sample near the jump (both pieces
+    share it: the function is continuous there) and in each gap between samples (a jump in value), and
+    recurse on both sides.  The best split has the fewest pieces, then the fewest terms, then shared samples.
+    Each piece uses the dictionary of the samples it covers.  Raises ValueError when no description exists.
+    """
+    x, y = check_samples(x, y)
+    exact_tolerance(y, digits)  # validates digits
+    for name, v, low in (("max_terms", max_terms, 1), ("max_pieces", max_pieces, 1)):
+        if not isinstance(v, (int, np.integer)) or v < low:
+            raise ValueError(f"{name}: must be an integer >= {low}, got {v!r}")
+    fits: dict[tuple[int, int], Piece | None] = {}
+    found: dict[tuple[int, int], tuple[Piece, ...] | None] = {}
+
+    def fit(i: int, j: int) -> Piece | None:
+        if (i, j) not in fits:
+            xs, ys = x[i:j + 1], y[i:j + 1]
+            atoms = dictionary(xs[0], xs[-1], max_degree, max_frequency)
+            p = sparse_fit(xs, ys, atoms, tol=exact_tolerance(ys, digits), max_terms=max_terms)
+            fits[i, j] = None if p is None else replace(p, first=i, last=j)
+        return fits[i, j]
+
+    def solve(i: int, j: int) -> tuple[Piece, ...] | None:
+        """Best pieces for samples i..j (inclusive), or None."""
+        if (i, j) in found:
+            return found[i, j]
+        found[i, j] = None if (single := fit(i, j)) is None else (single,)
+        if single is None and max_pieces > 1 and j - i + 1 >= 2 * MIN_PIECE - 1:
+            _require_uniform(x[i:j + 1])
+            est = locate_break(y[i:j + 1], digits=digits)
+            if est.contrast < MIN_CONTRAST:
+                return None  # the differences show no isolated jump: there is no break to split at
+            start, best_score = i + est.index, None
+            for p in range(start - 1, start + est.order + 1):
+                for q in (p, p + 1):  # q == p: shared sample, q == p + 1: break between samples
+                    if p - i + 1 < MIN_PIECE or j - q + 1 < MIN_PIECE or (q == p and p < start):
+                        continue
+                    left = solve(i, p)
+                    right = None if left is None else solve(q, j)
+                    if right is None or len(left) + len(right) > max_pieces:
+                        continue
+                    score = (len(left) + len(right), sum(len(t.atoms) for t in left + right), q - p,
+                             sum(t.rms_residual for t in left + right))
+                    if best_score is None or score < best_score:
+                        found[i, j], best_score = left + right, score
+        return found[i, j]
+
+    pieces = solve(0, x.size - 1)
+    if pieces is None:
+        raise ValueError(
+            f"y: no sparse description found: no combination of <= {max_terms} dictionary functions "
+            f"(powers up to x^{max_degree}, sin/cos up to k = {max_frequency}) on <= {max_pieces} pieces "
+            f"reproduces the samples to {digits} significant digits")
+    return IdentifiedFunction(_join(pieces, x))
+
+
+def _require_uniform(x: np.ndarray, rtol: float = 1e-6) -> None:
+    """Finite differences need equal spacing: raise ValueError when steps differ by more than rtol*mean step."""
+    steps = np.diff(x)
+    if np.max(np.abs(steps - steps.mean())) > rtol * steps.mean():
+        raise ValueError(f"x: samples must be uniformly spaced to locate a breakpoint by finite differences, "
+                         f"but the spacing ranges from {steps.min():.6g} to {steps.max():.6g}")
+
+
+def _join(pieces: tuple[Piece, ...], x: np.ndarray) -> tuple[Piece, ...]:
+    """Set each piece's [lo, hi]: a shared sample is the breakpoint; in a gap, where the pieces cross, else its middle."""
+    out = list(pieces)
+    for k in range(len(out) - 1):
+        left, right = out[k], out[k + 1]
+        if right.first == left.last:
+            at = float(x[left.last])
+        else:
+            a, b = float(x[left.last]), float(x[right.first])
+            gap = lambda t: float(left(t) - right(t))  # noqa: E731
+            at = brentq(gap, a, b) if gap(a) * gap(b) < 0 else 0.5 * (a + b)
+        out[k], out[k + 1] = replace(left, hi=at), replace(right, lo=at)
+    out[0], out[-1] = replace(out[0], lo=float(x[0])), replace(out[-1], hi=float(x[-1]))
+    return tuple(out)

@@ -1,0 +1,94 @@
+"""Figures for notebook 02 (identifying a function from samples), in the companion's style.
+
+Each function draws one figure and returns it; the notebook ends the cell with ``plt.show()``.
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Sequence
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from helpers.plotting import COLORS, figure, label
+
+Curve = Callable[[np.ndarray], np.ndarray]
+
+
+def _mark_breaks(ax, breaks: Sequence[float]) -> None:
+    for i, b in enumerate(breaks):
+        ax.axvline(b, color=COLORS["accent"], ls="--", lw=1, label="breakpoint" if i == 0 else None)
+
+
+def plot_samples(x: np.ndarray, y: np.ndarray, *, title: str = "The samples") -> Figure:
+    """The samples (x_i, y_i) as dots."""
+    fig, ax = figure()
+    ax.plot(x, y, ".", color=COLORS["data"], label=f"{len(x)} samples")
+    label(ax, title, "x", "f(x)")
+    return fig
+
+
+def plot_differences(x: np.ndarray, y: np.ndarray, orders: Sequence[int] = (1, 2, 3), *,
+                     breaks: Sequence[float] = ()) -> Figure:
+    """The m-th differences D^m y_i, one panel per order, drawn at the stencil centres x_i + m h / 2."""
+    fig, axes = figure(1, len(orders), size=(7.0, 2.3 * len(orders)))
+    axes = axes if len(orders) > 1 else [axes]
+    h = x[1] - x[0]
+    for ax, m in zip(axes, orders):
+        d = np.diff(y, m)
+        ax.plot(x[:-m] + m * h / 2, d, ".-", ms=3, color=COLORS["data"], label=f"$\\Delta^{m} y$")
+        _mark_breaks(ax, breaks)
+        label(ax, f"Differences of order {m}", "x (stencil centre)", f"$\\Delta^{m} y$")
+    return fig
+
+
+def plot_fit_beyond(x: np.ndarray, y: np.ndarray, fits: dict[str, Curve], *, margin: float = 1.0,
+                    ylim: tuple[float, float] | None = None) -> Figure:
+    """Samples and fitted curves evaluated densely on [x_0 - margin, x_n + margin]: between and beyond the samples."""
+    fig, ax = figure()
+    t = np.linspace(x[0] - margin, x[-1] + margin, 2401)
+    ax.plot(x, y, ".", color=COLORS["data"], label="samples")
+    for (name, f), color in zip(fits.items(), (COLORS["fit"], COLORS["alt"], COLORS["extra"])):
+        ax.plot(t, f(t), color=color, lw=1.2, label=name)
+    ax.axvspan(x[0], x[-1], color=COLORS["muted"], alpha=0.08, lw=0)
+    if ylim is not None:
+        ax.set_ylim(*ylim)
+    label(ax, "Fits between and beyond the samples (shaded: the sampled range)", "x", "f(x)")
+    return fig
+
+
+def plot_gap_error(x: np.ndarray, errors: dict[str, Curve], *, per_gap: int = 20) -> Figure:
+    """|fit - reference| on a dense grid inside [x_0, x_n] (log scale): the error between the samples."""
+    fig, ax = figure()
+    t = np.linspace(x[0], x[-1], per_gap * (len(x) - 1) + 1)
+    for (name, e), color in zip(errors.items(), (COLORS["fit"], COLORS["alt"], COLORS["extra"])):
+        ax.semilogy(t, np.maximum(np.abs(e(t)), 1e-17), color=color, lw=1, label=name)
+    label(ax, "Error between the samples", "x", "|fit - identified f| (units of f)")
+    return fig
+
+
+def plot_singular_values(spectra: dict[str, np.ndarray]) -> Figure:
+    """Singular values sigma_k / sigma_1 of design matrices (log scale), with the float64 round-off level."""
+    fig, ax = figure()
+    for (name, s), color in zip(spectra.items(), (COLORS["fit"], COLORS["alt"], COLORS["extra"])):
+        ax.semilogy(np.arange(1, len(s) + 1), s / s[0], "o-", ms=3, color=color, label=name)
+    ax.axhline(np.finfo(float).eps, color=COLORS["muted"], ls=":", label="machine epsilon")
+    label(ax, "Singular values of the design matrix", "index k", r"$\sigma_k / \sigma_1$")
+    return fig
+
+
+def plot_identified(x: np.ndarray, y: np.ndarray, model: Curve, *, breaks: Sequence[float] = (),
+                    title: str = "Samples and the identified function") -> Figure:
+    """Top: samples and the identified function on a dense grid.  Bottom: residual at the samples."""
+    fig, (top, bottom) = figure(1, 2, size=(7.0, 6.0))
+    t = np.linspace(x[0], x[-1], 2001)
+    top.plot(x, y, ".", color=COLORS["data"], label="samples")
+    top.plot(t, model(t), color=COLORS["fit"], lw=1.2, label="identified f(x)")
+    _mark_breaks(top, breaks)
+    label(top, title, "x", "f(x)")
+    r = y - model(x)
+    bottom.plot(x, r, ".", color=COLORS["fit"], label="y_i - f(x_i)")
+    _mark_breaks(bottom, breaks)
+    bottom.ticklabel_format(axis="y", style="sci", scilimits=(0, 0))
+    label(bottom, "Residual at the samples", "x", "residual (units of f)")
+    return fig

@@ -1,0 +1,105 @@
+import math
+from fractions import Fraction
+
+import numpy as np
+import pytest
+import sympy
+
+from helpers.dictionary import Atom, Piece, as_fraction, design_matrix, dictionary, format_sum
+
+
+def test_atoms_evaluate_their_closed_forms():
+    x = np.linspace(5, 10, 11)
+    assert np.array_equal(Atom("power", 3)(x), x**3)
+    np.testing.assert_allclose(Atom("sin", 2, 5, 10)(x), np.sin(2 * np.pi * (x - 5) / 5), atol=1e-15)
+    np.testing.assert_allclose(Atom("cos", 3, 5, 10)(x), np.cos(3 * np.pi * (x - 5) / 5), atol=1e-15)
+    assert Atom("cos", 1, 0, 2).omega == pytest.approx(np.pi / 2)
+
+
+@pytest.mark.parametrize("atom", [Atom("power", 4), Atom("power", 1), Atom("sin", 3, -1, 2), Atom("cos", 2, 5, 10)])
+def test_derivatives_match_sympy(atom):
+    X = sympy.Symbol("x")
+    x = np.linspace(-1, 10, 23)
+    for order in range(5):
+        expected = sympy.lambdify(X, sympy.diff(atom.sympy(X), X, order), "numpy")(x)
+        np.testing.assert_allclose(atom.derivative(x, order), np.broadcast_to(expected, x.shape),
+                                   rtol=1e-12, atol=1e-9)
+
+
+def test_labels_and_latex():
+    assert [Atom("power", k).label for k in range(3)] == ["1", "x", "x^2"]
+    assert Atom("sin", 1, 0, 1).label == "sin(pi*x)"
+    assert Atom("cos", 2, 5, 10).label == "cos(2*pi*(x - 5)/5)"
+    assert Atom("sin", 3, -1, 2).label == "sin(3*pi*(x + 1)/3)"
+    assert Atom("power", 3).latex() == "x^{3}"
+    assert Atom("sin", 1, 0, 5).latex() == r"\sin\left(\frac{\pi x}{5}\right)"
+
+
+def test_dictionary_holds_powers_then_sinusoids():
+    atoms = dictionary(0, 1, max_degree=3, max_frequency=2)
+    assert [a.label for a in atoms] == ["1", "x", "x^2", "x^3", "cos(pi*x)", "sin(pi*x)", "cos(2*pi*x)",
+                                        "sin(2*pi*x)"]
+    assert len(dictionary(5, 10)) == 9 + 20
+    A = design_matrix(atoms, np.array([0.0, 0.5]))
+    np.testing.assert_allclose(A[1], [1, 0.5, 0.25, 0.125, 0, 1, -1, 0], atol=1e-15)
+
+
+@pytest.mark.parametrize("value, expected", [(-37.5, Fraction(-75, 2)), (4 / 7, Fraction(4, 7)),
+                                             (0.1 + 0.2, Fraction(3, 10)), (10.0, Fraction(10)),
+                                             (-7.499999999999, Fraction(-15, 2))])
+def test_simple_fractions_are_recognised(value, expected):
+    assert as_fraction(value) == expected
+
+
+@pytest.mark.parametrize("value", [math.pi, math.sqrt(2), 1 / 997, 0.123456])
+def test_other_numbers_are_not_fractions(value):
+    assert as_fraction(value) is None
+
+
+def test_format_sum_writes_the_2015_pieces():
+    right = dictionary(5, 10, 3, 0)
+    assert format_sum(right, [-37.5, 37.5, -7.5, 0.5]) == "-75/2 + 75/2*x - 15/2*x^2 + 1/2*x^3"
+    assert format_sum(right, [-37.5, 37.5, -7.5, 0.5], latex=True) == \
+        r"-\frac{75}{2} + \frac{75}{2} x - \frac{15}{2} x^{2} + \frac{1}{2} x^{3}"
+    assert format_sum(right[1:3], [10.0, -1.0]) == "10*x - x^2"
+    assert format_sum(right[:1], [0.0]) == "0"
+    assert format_sum([Atom("sin", 1)], [math.pi]) == "3.14159265359*sin(pi*x)"
+
+
+def test_piece_maps_labels_to_coefficients_and_evaluates():
+    atoms = (Atom("power", 1), Atom("cos", 1))
+    p = Piece(0.0, 1.0, atoms, (2.0, -0.5), 0.0, 0, 10)
+    assert dict(p.terms) == {"x": 2.0, "cos(pi*x)": -0.5}
+    assert p(0.5) == pytest.approx(1.0)
+    assert p.derivative(0.5) == pytest.approx(2 + 0.5 * np.pi)
+    assert str(p) == "2*x - 1/2*cos(pi*x)"
+    with pytest.raises(TypeError):
+        p.terms["x"] = 3.0  # read-only
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"kind": "tan", "k": 1}, "kind"), ({"kind": "power", "k": -1}, "k"), ({"kind": "sin", "k": 0}, "k"),
+    ({"kind": "sin", "k": 1, "a": 1.0, "b": 1.0}, "a, b"), ({"kind": "cos", "k": 1, "b": math.inf}, "a, b"),
+    ({"kind": "power", "k": 1.5}, "k")])
+def test_bad_atoms(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        Atom(**kwargs)
+
+
+def test_bad_inputs():
+    with pytest.raises(ValueError, match="max_degree"):
+        dictionary(0, 1, max_degree=-1)
+    with pytest.raises(ValueError, match="max_frequency"):
+        dictionary(0, 1, max_frequency=2.5)
+    with pytest.raises(ValueError, match="a, b"):
+        dictionary(1, 0)
+    with pytest.raises(ValueError, match="x"):
+        design_matrix(dictionary(0, 1), np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="order"):
+        Atom("power", 2).derivative(1.0, -1)
+    with pytest.raises(ValueError, match="c"):
+        as_fraction(math.nan)
+    with pytest.raises(ValueError, match="max_denominator"):
+        as_fraction(0.5, max_denominator=0)
+    with pytest.raises(ValueError, match="coefficients"):
+        format_sum(dictionary(0, 1, 1, 0), [1.0])

@@ -1,0 +1,256 @@
+import importlib.util
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy
+
+from helpers.dictionary import Atom, dictionary
+from helpers.fitting import check_samples, identify, load_samples, locate_break, sample_points
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = ROOT / "data" / "problem2.txt"
+
+
+def rounded(v, digits=15):
+    return np.array([float(f"{t:.{digits - 1}e}") for t in v])
+
+
+def f_2015(x):
+    """The published 2015 answer, written independently of the data script."""
+    x = np.asarray(x, dtype=float)
+    return np.where(x <= 5, 10 * x - x**2, -37.5 + 37.5 * x - 7.5 * x**2 + 0.5 * x**3)
+
+
+def random_sparse(rng, a, b, max_terms=4):
+    atoms = dictionary(a, b, 4, 5)
+    idx = rng.choice(len(atoms), size=int(rng.integers(1, max_terms + 1)), replace=False)
+    coef = rng.choice([-1, 1], size=idx.size) * rng.uniform(0.5, 3, size=idx.size)
+    return {atoms[i]: c for i, c in zip(idx, coef)}
+
+
+def evaluate(terms, x):
+    return sum((c * f(x) for f, c in terms.items()), np.zeros_like(x))
+
+
+# --- the data file -------------------------------------------------------------------------------------
+
+def test_data_file_holds_the_2015_function():
+    text = DATA.read_text()
+    assert text.count("\n") == 1 and len(text.split()) == 101
+    assert all(len(t.split("e")[0].replace("-", "").replace(".", "")) == 15 for t in text.split())
+    for i, token in enumerate(text.split()):  # these values are exact decimals: compare as rationals
+        x = Fraction(i, 10)
+        exact = 10 * x - x**2 if x <= 5 else Fraction(-75, 2) + Fraction(75, 2) * x - Fraction(15, 2) * x**2 + x**3 / 2
+        assert Fraction(token) == exact
+    np.testing.assert_allclose(load_samples(DATA), f_2015(np.arange(101) / 10), rtol=5e-15, atol=0)
+
+
+def test_data_script_regenerates_the_file_byte_for_byte():
+    spec = importlib.util.spec_from_file_location("make_problem2", ROOT / "data" / "make_problem2.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert module.contents() == DATA.read_text()
+    assert module.format_sig(Fraction(1, 3)) == "3.33333333333333e-01"
+    assert module.format_sig(Fraction(-87, 1)) == "-8.70000000000000e+01"
+
+
+# --- the 2015 answer -------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def answer():
+    return identify(sample_points(101, 0.0, 0.1), load_samples(DATA))
+
+
+def test_the_2015_answer(answer):
+    left, right = answer.pieces
+    assert answer.breakpoints == (5.0,)
+    assert (left.lo, left.hi, right.lo, right.hi) == (0.0, 5.0, 5.0, 10.0)
+    assert set(left.terms) == {"x", "x^2"} and set(right.terms) == {"1", "x", "x^2", "x^3"}
+    np.testing.assert_allclose([left.terms["x"], left.terms["x^2"]], [10, -1], rtol=1e-12)
+    np.testing.assert_allclose([right.terms[k] for k in ("1", "x", "x^2", "x^3")], [-37.5, 37.5, -7.5, 0.5],
+                               rtol=1e-10)
+    assert max(p.rms_residual for p in answer.pieces) < 1e-12
+
+
+def test_the_2015_answer_prints_with_fractions(answer):
+    assert str(answer) == ("10*x - x^2                            for 0 <= x <= 5\n"
+                           "-75/2 + 75/2*x - 15/2*x^2 + 1/2*x^3   for 5 < x <= 10")
+    assert answer.latex() == (r"f(x) = \begin{cases} 10 x - x^{2} & 0 \le x \le 5 \\ -\frac{75}{2} + "
+                              r"\frac{75}{2} x - \frac{15}{2} x^{2} + \frac{1}{2} x^{3} & 5 < x \le 10 \end{cases}")
+    assert answer._repr_latex_() == f"$$ {answer.latex()} $$"
+
+
+def test_the_2015_answer_is_smooth_at_the_break(answer):
+    X = sympy.Symbol("x")
+    left, right = answer.sympy(X)
+    assert sympy.expand(left - (10 * X - X**2)) == 0
+    assert sympy.expand(right - (25 + (X - 5) ** 3 / 2)) == 0  # value 25, slope 0, curvature 0 at x = 5
+    assert answer.derivative(5.0 - 1e-12, 2) == pytest.approx(-2)
+    assert answer.derivative(5.0 + 1e-12, 2) == pytest.approx(0, abs=1e-9)
+
+
+def test_the_2015_answer_between_and_beyond_the_samples(answer):
+    t = np.linspace(0, 10, 1001) + 0.0037
+    np.testing.assert_allclose(answer(t[t <= 10]), f_2015(t[t <= 10]), rtol=1e-11, atol=1e-11)
+    assert answer(11.0) == pytest.approx(-37.5 + 37.5 * 11 - 7.5 * 121 + 0.5 * 1331)  # last piece extends
+    assert answer(-1.0) == pytest.approx(-11.0)
+
+
+def test_locate_break_points_at_x_5():
+    y = load_samples(DATA)
+    est = locate_break(y)
+    assert est.index <= 50 <= est.index + est.order and est.contrast > 1e6
+    assert locate_break(np.sin(np.linspace(0, 1, 101))).contrast < 10  # smooth: no isolated jump
+
+
+# --- generality --------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("seed", range(6))
+def test_single_random_functions_on_other_intervals(seed):
+    rng = np.random.default_rng(100 + seed)
+    for a, b, n in [(0.0, 1.0, 101), (-1.0, 2.0, 61), (2.0, 4.0, 81)]:
+        x = np.linspace(a, b, n)
+        truth = random_sparse(rng, a, b, 5)
+        model = identify(x, rounded(evaluate(truth, x)))
+        assert len(model.pieces) == 1 and set(model.pieces[0].atoms) == set(truth)
+        t = np.linspace(a, b, 7 * n)  # between the samples
+        np.testing.assert_allclose(model(t), evaluate(truth, t), rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_piecewise_random_functions(seed):
+    rng = np.random.default_rng(200 + seed)
+    a, b, n = [(0.0, 1.0, 101), (0.0, 10.0, 101), (-1.0, 2.0, 61)][seed % 3]
+    x = np.linspace(a, b, n)
+    p = int(rng.integers(25, n - 25))
+    shared = seed % 2 == 0  # continuous at the sample x_p, or a jump between x_p and x_p+1
+    q = p if shared else p + 1
+    left, right = random_sparse(rng, x[0], x[p]), random_sparse(rng, x[q], x[-1])
+    if shared:  # shift the right piece so that it passes through the left one's value at x_p
+        one = Atom("power", 0, x[q], x[-1])
+        right[one] = right.get(one, 0.0) + evaluate(left, x[p:p + 1])[0] - evaluate(right, x[p:p + 1])[0]
+    y = np.where(np.arange(n) <= p, evaluate(left, x), evaluate(right, x))
+    model = identify(x, rounded(y))
+    got_left, got_right = model.pieces
+    assert (got_left.last, got_right.first) == (p, q)
+    assert set(got_left.atoms) == set(left)
+    assert set(got_right.atoms) == {f for f, c in right.items() if abs(c) > 1e-12}
+    t = np.linspace(a, b, 9 * n)
+    truth = np.where(t <= model.breakpoints[0], evaluate(left, t), evaluate(right, t))
+    np.testing.assert_allclose(model(t), truth, rtol=1e-8, atol=1e-8)
+
+
+def test_three_pieces_with_a_jump():
+    x = np.linspace(0, 3, 91)
+    y = np.select([x <= 1, x <= 2], [x**2, 5 - x], np.sin(np.pi * (x - x[61]) / (3 - x[61])))
+    model = identify(x, rounded(y))
+    assert [str(p) for p in model.pieces] == ["x^2", "5 - x", f"sin(pi*(x - {x[61]:.12g})/{3 - x[61]:.12g})"]
+    assert model.breakpoints == pytest.approx(((x[30] + x[31]) / 2, (x[60] + x[61]) / 2))  # no crossings
+    assert [(p.first, p.last) for p in model.pieces] == [(0, 30), (31, 60), (61, 90)]
+
+
+def test_value_jump_breakpoint_sits_between_the_samples():
+    x = np.linspace(0, 1, 101)
+    model = identify(x, np.where(x <= 0.5, 2 + x, 3 * x))
+    assert model.breakpoints[0] == pytest.approx(0.505)  # the lines cross at x = 1, not in (0.5, 0.51): middle
+    assert model(0.504) == pytest.approx(2.504) and model(0.506) == pytest.approx(1.518)
+    model = identify(x, np.where(x <= 0.5, 1 + x, 3 * x - 0.006))
+    assert model.breakpoints[0] == pytest.approx(0.503, abs=1e-12)  # where the two pieces cross
+
+
+def test_kink_at_a_sample_is_shared_by_both_pieces():
+    x = np.linspace(0, 1, 101)
+    model = identify(x, np.where(x <= 0.5, 1 + x, 3 * x))  # continuous at x = 0.5
+    assert model.breakpoints == (0.5,)
+    assert (model.pieces[0].last, model.pieces[1].first) == (50, 50)
+
+
+def test_rounded_data_is_identified_at_its_own_precision():
+    x = np.linspace(0, 1, 101)
+    y = rounded(x**3 / 3 + np.sin(np.pi * x), digits=10)
+    with pytest.raises(ValueError, match="no sparse description"):
+        identify(x, y)  # taken as 15-digit data, the rounding to 10 digits is no exact fit
+    model = identify(x, y, digits=10)
+    assert str(model) == "1/3*x^3 + sin(pi*x)   for 0 <= x <= 1"
+
+
+def test_non_uniform_samples_are_fine_without_a_break():
+    x = np.sort(np.random.default_rng(3).uniform(0, 1, 60))
+    model = identify(x, 2 * x**3 - np.cos(np.pi * (x - x[0]) / (x[-1] - x[0])))
+    assert set(model.pieces[0].terms) == {"x^3", f"cos(pi*(x - {x[0]:.12g})/{x[-1] - x[0]:.12g})"}
+
+
+# --- bad input -----------------------------------------------------------------------------------------
+
+def test_no_sparse_description_found():
+    x = np.linspace(0, 1, 101)
+    with pytest.raises(ValueError, match="no sparse description found"):
+        identify(x, np.exp(x))
+    with pytest.raises(ValueError, match="no sparse description found"):
+        identify(x, np.random.default_rng(0).normal(size=101))
+
+
+@pytest.mark.parametrize("x, y, match", [
+    (np.linspace(0, 1, 20), np.zeros(19), "lengths differ"),
+    (np.linspace(0, 1, 9), np.zeros(9), "at least 10"),
+    (np.linspace(0, 1, 20), np.r_[np.zeros(19), np.nan], "y: non-finite"),
+    (np.r_[np.linspace(0, 1, 19), np.inf], np.zeros(20), "x: non-finite"),
+    (np.r_[np.linspace(0, 1, 19), 0.5], np.zeros(20), "strictly increasing"),
+    (np.zeros((4, 5)), np.zeros((4, 5)), "one-dimensional"),
+])
+def test_bad_samples(x, y, match):
+    with pytest.raises(ValueError, match=match):
+        identify(x, y)
+    with pytest.raises(ValueError, match=match):
+        check_samples(x, y)
+
+
+def test_non_uniform_spacing_is_refused_when_a_break_is_needed():
+    x = np.linspace(0, 1, 101) ** 1.3
+    with pytest.raises(ValueError, match="uniformly spaced"):
+        identify(x, np.abs(x - 0.4))
+
+
+@pytest.mark.parametrize("kwargs, match", [({"digits": 0}, "digits"), ({"max_terms": 0}, "max_terms"),
+                                           ({"max_pieces": 0}, "max_pieces"), ({"max_degree": -1}, "max_degree")])
+def test_bad_options(kwargs, match):
+    x = np.linspace(0, 1, 20)
+    with pytest.raises(ValueError, match=match):
+        identify(x, x + 1, **kwargs)
+
+
+def test_loader_errors_name_file_and_line(tmp_path):
+    good = tmp_path / "good.txt"
+    good.write_text("1 2.5e0\n\n  -3\n")
+    np.testing.assert_array_equal(load_samples(good), [1, 2.5, -3])
+    bad = tmp_path / "bad.txt"
+    bad.write_text("1 2\n3 x4 5\n")
+    with pytest.raises(ValueError, match=r"bad\.txt, line 2: 'x4' is not a number"):
+        load_samples(bad)
+    nan = tmp_path / "nan.txt"
+    nan.write_text("1\n2\nnan\n")
+    with pytest.raises(ValueError, match=r"nan\.txt, line 3: 'nan' is not a finite number"):
+        load_samples(nan)
+    empty = tmp_path / "empty.txt"
+    empty.write_text("  \n")
+    with pytest.raises(ValueError, match="no numbers"):
+        load_samples(empty)
+    with pytest.raises(FileNotFoundError, match="missing.txt"):
+        load_samples(tmp_path / "missing.txt")
+
+
+def test_sample_points_and_their_bad_inputs():
+    np.testing.assert_allclose(sample_points(101, 0.0, 0.1), np.arange(101) / 10, rtol=1e-15, atol=1e-15)
+    with pytest.raises(ValueError, match="n"):
+        sample_points(0)
+    with pytest.raises(ValueError, match="step"):
+        sample_points(5, 0.0, -0.1)
+
+
+def test_locate_break_bad_inputs():
+    with pytest.raises(ValueError, match="y"):
+        locate_break(np.zeros(3))
+    with pytest.raises(ValueError, match="max_order"):
+        locate_break(np.zeros(10), max_order=0)
