@@ -107,7 +107,8 @@ def _tls_weighted(q: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, float
 
 
 def _polish(q: np.ndarray, t: np.ndarray, normal: np.ndarray, offset: float) -> tuple[np.ndarray, float, np.ndarray]:
-    """Local optimisation: refit by TLS on the inliers and reselect, while that gains inliers.
+    """Local optimisation: refit by TLS on the inliers and reselect, until the inliers settle (change by at most
+    0.1 %) or stop gaining; returns the last refit that gained, with its inliers.
 
     Inliers are weighted by ``1 / t_i^2`` (inverse noise variance when ``t`` is proportional to the noise),
     which for one common threshold is the plain TLS fit of the inliers."""
@@ -119,9 +120,11 @@ def _polish(q: np.ndarray, t: np.ndarray, normal: np.ndarray, offset: float) -> 
         normal, offset = _tls_weighted(q, mask.astype(float) if np.ndim(t) == 0 else mask / t ** 2)
         new = np.abs(normal @ q + offset) <= t
         count = int(np.count_nonzero(new))
-        if count <= best[3]:  # no more points gained: the refits have settled
+        if count <= best[3]:  # no more points gained
             break
         best = (normal, offset, new, count)
+        if np.count_nonzero(new ^ mask) <= 0.001 * count:  # settled
+            break
         mask = new
     return best[0], best[1], best[2]
 
@@ -151,7 +154,9 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     rng = np.random.default_rng(seed)
     sub = rng.integers(0, n, size=SUBSET) if n > SUBSET else np.arange(n)  # with replacement: cheap, unbiased
     # scored in float32, homogeneous: |[n, d] . [q, 1]| <= t for a whole batch by one matrix product
-    qs = np.vstack([q[:, sub], np.ones(len(sub))]).astype(np.float32)
+    qs = np.empty((4, len(sub)), dtype=np.float32)
+    qs[:3] = q[:, sub]
+    qs[3] = 1.0
     ts = np.float32(t) if np.ndim(t) == 0 else t[sub].astype(np.float32)
     ones = np.ones(len(sub), dtype=np.float32)
     top = np.empty((0, 4))
