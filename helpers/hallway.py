@@ -26,13 +26,14 @@ HALLWAY_SIGMAS = 2.0
 
 
 def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[Plane, np.ndarray]]:
-    """Split the points among ``planes`` and grow each plane's band to its own roughness.
+    """Split the points among ``planes``, let each plane's band grow to its surface's roughness, refit.
 
     A point belongs to the plane it is nearest to in units of that plane's band half-width, if within it.
-    Each plane is refit by TLS weighted by ``1 / band_i^2`` on its points.  The band is ``max(t_i, 3 s)``, ``s = 1.4826 median |residual|`` over the plane's own points (the
-    Gaussian standard deviation, estimated robustly because boxes touching a wall put strips of their faces
-    into its band), so a surface rougher than the threshold allows keeps its rough points; each plane is
-    refit by TLS on its points, until the split stops changing.
+    The band is ``max(t_i, 3 s)`` with ``s = 1.4826 median |residual|`` over the plane's own points (a robust
+    Gaussian standard deviation: boxes touching a wall put strips of their faces into its band), so a
+    surface rougher than the threshold allows keeps its rough points.  Each plane is refit by TLS on its
+    points weighted by ``(1 - (r_i / band_i)^2)^2 / band_i^2`` (inverse noise variance, times Tukey's
+    biweight so that strips crossing the band pull less), until the split stops changing.
     """
     bands = [t] * len(planes)
     owner = None
@@ -45,20 +46,15 @@ def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[P
         owner = new
         for k in range(len(planes)):
             own = owner == k
-            if np.count_nonzero(own) >= 3:  # inverse-variance weighted TLS on its points
-                c = np.ones(np.count_nonzero(own)) @ p[own] / np.count_nonzero(own)
-                u = planes[k].distance(p[own]) / bands[k][own]  # Tukey biweight: strips crossing the band count less
-                normal, offset = _tls_weighted(np.ascontiguousarray((p[own] - c).T), (1 - u ** 2) ** 2 / bands[k][own] ** 2)
-                planes[k] = Plane.through(c - offset * normal, normal)
-                s = 1.4826 * np.median(np.abs(planes[k].distance(p[own])))  # robust: clutter strips touch walls
-                bands[k] = np.maximum(t, 3 * s)
+            if np.count_nonzero(own) < 3:
+                continue
+            mine, band = p[own], bands[k][own]
+            c = np.ones(len(mine)) @ mine / len(mine)
+            r = planes[k].distance(mine) / band
+            normal, offset = _tls_weighted(np.ascontiguousarray((mine - c).T), (1 - r ** 2) ** 2 / band ** 2)
+            planes[k] = Plane.through(c - offset * normal, normal)
+            bands[k] = np.maximum(t, 3 * 1.4826 * np.median(np.abs(planes[k].distance(mine))))
     return [(pl, owner == k) for k, pl in enumerate(planes)]
-
-
-def _tls(points: np.ndarray) -> Plane:
-    c = np.ones(len(points)) @ points / len(points)
-    normal, offset = _tls_weighted(np.ascontiguousarray((points - c).T), np.ones(len(points)))
-    return Plane.through(c - offset * normal, normal)
 
 
 def _candidates(p, t, min_support, max_candidates, rng):
@@ -85,28 +81,30 @@ def _candidates(p, t, min_support, max_candidates, rng):
     return found
 
 
-def _partners(p, t, plane: Plane, min_support: int, peaks: int = 4) -> list[Plane]:
+def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plane]:
     """Planes parallel to ``plane`` where the points are densest across from it (the other side of a
-    hallway): peaks of the count of points within ``t_i`` of the offset ``u_i = n . p_i`` (n turned inward),
-    each polished like a RANSAC winner (TLS refit on its points and reselection).  ``p`` should hold only
-    points not on surfaces perpendicular to ``plane`` (those cross every parallel slab)."""
-    n = plane.normal if np.mean(plane.distance(p)) >= 0 else -plane.normal
-    base = float(plane.offset if n is plane.normal else -plane.offset)
+    hallway): the ``peaks`` highest peaks, of at least ``min_support``, of the count of points within ``t_i``
+    of each offset ``u_i = n . p_i + d`` (n turned toward the inside), each polished like a RANSAC winner.
+    ``p`` should hold only points off the surfaces perpendicular to ``plane`` (those cross every slab)."""
+    side = 1.0 if np.mean(plane.distance(p)) >= 0 else -1.0
+    n, base = side * plane.normal, side * plane.offset
     u = p @ n + base  # distance from ``plane``, positive inside the cloud
     far = u > 4 * t
     order = np.argsort(u[far], kind="stable")
     us, ts = u[far][order], t[far][order]
+    centre = np.ones(len(p)) @ p / len(p)
+    q = np.ascontiguousarray((p - centre).T)
     found = []
     alive = np.ones(len(us), dtype=bool)
     for _ in range(peaks):
+        if not len(us):
+            break
         cum = np.concatenate([[0], np.cumsum(alive)])
         counts = cum[np.searchsorted(us, us + ts, side="right")] - cum[np.searchsorted(us, us - ts, side="left")]
         counts[~alive] = 0
-        j = int(np.argmax(counts)) if len(counts) else 0
-        if not len(counts) or counts[j] < min_support:
+        j = int(np.argmax(counts))
+        if counts[j] < min_support:
             break
-        centre = np.ones(len(p)) @ p / len(p)
-        q = np.ascontiguousarray((p - centre).T)
         normal, offset, _ = _polish(q, t, n, base - us[j] + float(n @ centre))
         found.append(Plane.through(centre - offset * normal, normal))
         alive &= np.abs(us - us[j]) > 3 * ts[j]
@@ -163,7 +161,10 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
        (see ``_arrangement``), the one with most points on it, less the points behind it, wins; so a box face
        in front of a wall, or a box top above the floor, loses to the wall or floor.
     3. The points are split among the chosen planes, each band widened to the surface's own roughness and
-       each plane refit by TLS on its points (see ``_surfaces``); the masks do not overlap.
+       each plane refit by weighted TLS on its points (see ``_surfaces``); the masks do not overlap.
+
+    Each result's ``iterations`` is the number of samples drawn by the RANSAC that found its patch (for a
+    partner plane: the patch across from it).
 
     ``threshold`` (metres, a number or one per point) defaults to ``noise_threshold(points, k=2)``, twice the
     Kinect depth noise at each point's depth, so it grows with range (1.2 cm at 2 m, 8 cm at 5 m): 2 rather
@@ -189,10 +190,12 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
         raise ValueError(f"count: found only {len(found)} planar patches of >= {min_support} points, "
                          f"fewer than count = {count}")
     on_found = np.array([np.abs(pl.distance(p)) <= t for pl, _ in found])
-    for pl, it in list(found):  # complete the hallway: parallel surfaces across from each patch
-        across = [k for k, (q, _) in enumerate(found[:len(on_found)]) if abs(q.normal @ pl.normal) < 0.5]
+    partners = []
+    for pl, it in found:  # complete the hallway: parallel surfaces across from each patch
+        across = [k for k, (other, _) in enumerate(found) if abs(other.normal @ pl.normal) < 0.5]
         pool = ~on_found[across].any(axis=0) if across else np.ones(len(p), dtype=bool)
-        found += [(partner, it) for partner in _partners(p[pool], t[pool], pl, min_support, peaks=2)]
+        partners += [(partner, it) for partner in _partners(p[pool], t[pool], pl, min_support)]
+    found += partners
     planes = [pl for pl, _ in found]
     dist = np.array([pl.distance(p) for pl in planes])
     inward = np.where(dist.mean(axis=1) >= 0, 1.0, -1.0)  # the side the centroid of the cloud is on
@@ -212,7 +215,8 @@ def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0)) -> list[st
 
     ``up`` and ``right`` are directions in the cloud's frame (defaults: a camera's y down, x right)."""
     up, right = np.asarray(up, dtype=float), np.asarray(right, dtype=float)
-    if up.shape != (3,) or right.shape != (3,) or abs(up @ right) > 1e-6 * np.linalg.norm(up) * np.linalg.norm(right):
+    if up.shape != (3,) or right.shape != (3,) or not np.linalg.norm(up) * np.linalg.norm(right) > 0 \
+            or abs(up @ right) > 1e-6 * np.linalg.norm(up) * np.linalg.norm(right):
         raise ValueError("up, right: need two perpendicular 3-vectors")
     up, right = up / np.linalg.norm(up), right / np.linalg.norm(right)
     back = np.cross(right, up)  # toward the camera in a right-handed x right, y down, z forward frame
@@ -222,5 +226,6 @@ def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0)) -> list[st
             raise ValueError(f"planes: need Plane objects, got {type(pl).__name__}")
         scores = [pl.normal @ up, pl.normal @ right, pl.normal @ back]
         k = int(np.argmax(np.abs(scores)))
-        names.append([("floor", "ceiling"), ("left wall", "right wall"), ("far wall", "near wall")][k][int(scores[k] < 0)])
+        pair = [("floor", "ceiling"), ("left wall", "right wall"), ("far wall", "near wall")][k]
+        names.append(pair[int(scores[k] < 0)])
     return names

@@ -3,7 +3,8 @@
 Clouds are in a depth camera's frame (x right, y down, z forward); every figure shows them with x to the
 right, z (depth) into the picture and -y up, so floors are at the bottom.  A surface's colour follows its
 name (:data:`NAMED`: the floor or a table is always blue, the ceiling red, ...; other names take the
-remaining colours in order, see :func:`surface_colors`), for its points and its translucent plane alike; unexplained points are grey.
+remaining colours in order, see :func:`surface_colors`), for its points and its translucent plane alike;
+unexplained points are grey.
 """
 
 from __future__ import annotations
@@ -107,7 +108,8 @@ def projections(points, masks, names, *, title: str, views=(("x", "z"), ("z", "y
         ax.set_aspect("equal", adjustable="datalim")
         seen = _SEEN.get((h, v), f"{v} against {h}")
         label(ax, f"{title}, {seen}", lh, lv, legend=False)
-    fig.legend(*axes[-1].get_legend_handles_labels(), frameon=False, markerscale=8, fontsize=8, loc="outside right center")
+    fig.legend(*axes[-1].get_legend_handles_labels(), frameon=False, markerscale=8, fontsize=8,
+               loc="outside right center")
     return fig
 
 

@@ -150,7 +150,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
         raise ValueError(f"max_iterations: need a positive integer, got {max_iterations!r}")
     n = len(p)
     centre = np.ones(n) @ p / n
-    q = np.subtract(p.T, centre[:, None], order="C")  # (3, N) rows contiguous, centred: planes are found for q, shifted back at the end
+    q = np.subtract(p.T, centre[:, None], order="C")  # (3, N), rows contiguous, centred (shifted back at the end)
     rng = np.random.default_rng(seed)
     sub = rng.integers(0, n, size=SUBSET) if n > SUBSET else np.arange(n)  # with replacement: cheap, unbiased
     # scored in float32, homogeneous: |[n, d] . [q, 1]| <= t for a whole batch by one matrix product

@@ -18,8 +18,10 @@ def rect(rng, n, centre, u, v):
 def hallway(rng, clutter=True):
     """A synthetic hallway with known planes: floor y = 1.2, ceiling y = -1.3, walls x = -1, x = 1.1,
     noise along the viewing rays from the Kinect model.  Returns (points, labels, true planes)."""
-    parts = [rect(rng, 3000, [0, 1.2, 3.5], [1.0, 0, 0], [0, 0, 3]), rect(rng, 3000, [0, -1.3, 3.5], [1.0, 0, 0], [0, 0, 3]),
-             rect(rng, 1200, [-1, 0, 3.5], [0, 1.2, 0], [0, 0, 3]), rect(rng, 1000, [1.1, 0, 3.5], [0, 1.2, 0], [0, 0, 3])]
+    parts = [rect(rng, 3000, [0, 1.2, 3.5], [1.0, 0, 0], [0, 0, 3]),  # floor
+             rect(rng, 3000, [0, -1.3, 3.5], [1.0, 0, 0], [0, 0, 3]),  # ceiling
+             rect(rng, 1200, [-1, 0, 3.5], [0, 1.2, 0], [0, 0, 3]),  # left wall
+             rect(rng, 1000, [1.1, 0, 3.5], [0, 1.2, 0], [0, 0, 3])]  # right wall
     if clutter:  # a box against the right wall (face parallel to it, larger than the wall), a box top
         parts += [rect(rng, 1500, [0.6, 0.3, 2.5], [0, 0.9, 0], [0, 0, 1.0]),
                   rect(rng, 300, [0.85, 0.3, 1.5], [0.25, 0, 0], [0, 0.9, 0]),

@@ -78,7 +78,8 @@ def test_repr_is_stable():
 
 
 @pytest.mark.parametrize("normal, offset, match", [
-    ([0, 0, 0], 1.0, "normal"), ([1, 0], 1.0, "normal"), ([np.nan, 0, 1], 1.0, "normal"), ([0, 0, 1], np.inf, "offset")])
+    ([0, 0, 0], 1.0, "normal"), ([1, 0], 1.0, "normal"), ([np.nan, 0, 1], 1.0, "normal"),
+    ([0, 0, 1], np.inf, "offset")])
 def test_plane_rejects_bad_input(normal, offset, match):
     with pytest.raises(ValueError, match=match):
         Plane(normal, offset)

@@ -19,7 +19,8 @@ def test_required_iterations_closed_form():
     assert required_iterations(0.5, 0.99, sample_size=2) == pytest.approx(math.log(0.01) / math.log(0.75))
 
 
-@pytest.mark.parametrize("args, match", [((1.5,), "inlier_ratio"), ((-0.1,), "inlier_ratio"), ((0.5, 1.0), "probability"),
+@pytest.mark.parametrize("args, match", [((1.5,), "inlier_ratio"), ((-0.1,), "inlier_ratio"),
+                                         ((0.5, 1.0), "probability"),
                                          ((0.5, 0.0), "probability"), ((0.5, 0.9, 0), "sample_size")])
 def test_required_iterations_rejects_bad_input(args, match):
     with pytest.raises(ValueError, match=match):
@@ -103,7 +104,8 @@ def test_ransac_accepts_per_point_thresholds():
 @pytest.mark.parametrize("kwargs, match", [
     ({"threshold": 0.0}, "threshold"), ({"threshold": -1.0}, "threshold"), ({"threshold": np.nan}, "threshold"),
     ({"threshold": np.ones(3)}, "threshold"), ({"threshold": 0.01, "probability": 1.0}, "probability"),
-    ({"threshold": 0.01, "max_iterations": 0}, "max_iterations"), ({"threshold": 0.01, "max_iterations": 2.5}, "max_iterations")])
+    ({"threshold": 0.01, "max_iterations": 0}, "max_iterations"),
+    ({"threshold": 0.01, "max_iterations": 2.5}, "max_iterations")])
 def test_ransac_rejects_bad_arguments(kwargs, match):
     pts = plane_points(np.random.default_rng(0), [0, 0, 1.0], 2.0, 20)
     with pytest.raises(ValueError, match=match):
