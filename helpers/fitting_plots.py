@@ -29,8 +29,11 @@ def plot_samples(x: np.ndarray, y: np.ndarray, *, title: str = "The samples") ->
 
 
 def plot_differences(x: np.ndarray, y: np.ndarray, orders: Sequence[int] = (1, 2, 3), *,
-                     breaks: Sequence[float] = ()) -> Figure:
-    """The m-th differences D^m y_i, one panel per order, drawn at the stencil centres x_i + m h / 2."""
+                     breaks: Sequence[float] = (), shade: tuple[float, float] | None = None) -> Figure:
+    """The m-th differences D^m y_i, one panel per order, drawn at the stencil centres x_i + m h / 2.
+
+    ``shade`` = (x_lo, x_hi) highlights a range, e.g. the stencil that straddles a break.
+    """
     fig, axes = figure(1, len(orders), size=(7.0, 2.3 * len(orders)))
     axes = axes if len(orders) > 1 else [axes]
     h = x[1] - x[0]
@@ -38,6 +41,8 @@ def plot_differences(x: np.ndarray, y: np.ndarray, orders: Sequence[int] = (1, 2
         d = np.diff(y, m)
         ax.plot(x[:-m] + m * h / 2, d, ".-", ms=3, color=COLORS["data"], label=f"$\\Delta^{m} y$")
         _mark_breaks(ax, breaks)
+        if shade is not None:
+            ax.axvspan(*shade, color=COLORS["accent"], alpha=0.15, lw=0, label="stencil with the largest jump")
         label(ax, f"Differences of order {m}", "x (stencil centre)", f"$\\Delta^{m} y$")
     return fig
 
@@ -91,4 +96,18 @@ def plot_identified(x: np.ndarray, y: np.ndarray, model: Curve, *, breaks: Seque
     _mark_breaks(bottom, breaks)
     bottom.ticklabel_format(axis="y", style="sci", scilimits=(0, 0))
     label(bottom, "Residual at the samples", "x", "residual (units of f)")
+    return fig
+
+
+def plot_coefficient_errors(labels: Sequence[str], errors: dict[str, np.ndarray]) -> Figure:
+    """|computed - exact| per coefficient (log scale), one bar group per method."""
+    fig, ax = figure()
+    k = np.arange(len(labels))
+    width = 0.8 / len(errors)
+    for i, ((name, e), color) in enumerate(zip(errors.items(), (COLORS["fit"], COLORS["alt"], COLORS["extra"]))):
+        ax.bar(k + (i - (len(errors) - 1) / 2) * width, np.maximum(np.abs(e), 1e-17), width, color=color, label=name)
+    ax.set_yscale("log")
+    ax.set_xticks(k, [f"${s}$" for s in labels])
+    label(ax, "Coefficient errors: SVD least squares vs normal equations", "term",
+          "|computed - exact coefficient|")
     return fig
