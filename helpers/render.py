@@ -150,10 +150,6 @@ def build_site(out: Path, paths: list[Path], figures: Path | None = None, *, run
     out = Path(out)
     if not paths:
         raise ValueError("paths: no notebooks to render")
-    for sub in (FIGURE_DIR, THUMB_DIR):
-        (out / sub).mkdir(parents=True, exist_ok=True)
-        for stale in (out / sub).glob("*.png"):
-            stale.unlink()
     def load(path: Path) -> nbformat.NotebookNode:
         print(f"{'executing' if run else 'reading stored outputs of'} {path.name} …", flush=True)
         if not run:
@@ -178,6 +174,10 @@ def build_site(out: Path, paths: list[Path], figures: Path | None = None, *, run
         leftover = raw_tex(visible_text(document))
         if leftover:
             raise ValueError(f"{name}: TeX left untypeset in the page: {leftover[:5]}")
+    for sub in (FIGURE_DIR, THUMB_DIR):  # only now that every page is sound: replace the old site
+        (out / sub).mkdir(parents=True, exist_ok=True)
+        for stale in (out / sub).glob("*.png"):
+            stale.unlink()
     for page in pages:
         for figure in page.figures:
             (out / FIGURE_DIR / figure.name).write_bytes(figure.png)

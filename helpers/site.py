@@ -24,6 +24,7 @@ from typing import Sequence
 from xml.etree import ElementTree
 
 import mistune
+from mistune.plugins.math import INLINE_MATH_PATTERN, parse_inline_math
 from latex2mathml.converter import convert as _latex2mathml
 from pygments import highlight
 from pygments.formatters import HtmlFormatter
@@ -252,6 +253,11 @@ class _Renderer(mistune.HTMLRenderer):
         return super().link(text, url, title)
 
 
+# mistune's inline math, but allowed to continue over a line break inside its paragraph (as in Jupyter)
+_INLINE_MATH = INLINE_MATH_PATTERN.replace(r"[^$\\\n]", r"[^$\\]")
+assert _INLINE_MATH != INLINE_MATH_PATTERN, "mistune's inline math pattern changed"
+
+
 def markdown_html(source: str) -> Rendered:
     """HTML for a markdown cell's ``source``, with its ``$…$`` and ``$$…$$`` math as MathML."""
     count = [0]
@@ -266,6 +272,7 @@ def markdown_html(source: str) -> Rendered:
 
     md = mistune.create_markdown(renderer=_Renderer(escape=False),
                                  plugins=["math", "table", "strikethrough", "url"])
+    md.inline.register("inline_math", _INLINE_MATH, parse_inline_math, before="codespan")
     md.renderer.register("block_math", block)
     md.renderer.register("inline_math", inline)
     return Rendered(md(source), count[0])
@@ -568,4 +575,7 @@ def github_math_problems(source: str) -> list[str]:
             problems.append(f"line {number}: custom macro ({_MACRO.search(line).group(0)})")
         if re.search(r"\\[(\[]", line):
             problems.append(f"line {number}: `\\(` or `\\[` delimiters (use `$` and `$$`)")
+        singles = re.sub(r"`[^`]*`|\\\$|\$\$", "", line).count("$")
+        if singles % 2:
+            problems.append(f"line {number}: inline `$` math runs over the end of the line")
     return problems

@@ -160,6 +160,12 @@ def test_markdown_inline_and_display_math_are_counted_and_typeset():
     assert "<code>$x$</code>" in r.html
 
 
+def test_inline_math_may_continue_over_a_line_break():
+    r = markdown_html("and $a +\nb$ on $(5, 10]$ — costs 5 and $6 here")
+    assert r.formulas == 2
+    assert "".join(math_elements(r.html)[0].itertext()) == "a+b"
+
+
 def test_display_math_inside_a_paragraph_keeps_the_paragraph_valid():
     r = markdown_html("Before $$x^2$$ after.")
     assert "<div" not in r.html and r.formulas == 1
@@ -294,8 +300,9 @@ def test_visible_text_skips_code_math_and_head():
 
 def test_github_math_problems():
     assert github_math_problems("text\n\n$$\nx\n$$\n\nand $y$.") == []
-    problems = github_math_problems("a $$x$$ b\n\\newcommand{\\R}{x}\n\\(z\\)")
-    assert [p.split(":")[0] for p in problems] == ["line 1", "line 2", "line 3"]
+    problems = github_math_problems("a $$x$$ b\n\\newcommand{\\R}{x}\n\\(z\\)\nthe $y +\nz$ and `$` and \\$5")
+    assert [p.split(":")[0] for p in problems] == ["line 1", "line 2", "line 3", "line 4", "line 5"]
+    assert "runs over the end of the line" in problems[-1]
 
 
 # --- the whole build, from stored outputs --------------------------------------------------------
@@ -329,8 +336,12 @@ def test_build_site_refuses_raw_tex(tmp_path):
     nb = notebook()
     nb.cells.append(new_markdown_cell("A formula with a space: $ x $ is left raw."))
     nbformat.write(nb, folder / "00_bad.ipynb")
+    site = tmp_path / "site"
+    (site / "figures").mkdir(parents=True)
+    (site / "figures" / "old.png").write_bytes(b"an earlier build")
     with pytest.raises(ValueError, match="00_bad.html: TeX left untypeset"):
-        render.build_site(tmp_path / "site", render.notebook_paths(folder), run=False)
+        render.build_site(site, render.notebook_paths(folder), run=False)
+    assert (site / "figures" / "old.png").is_file()  # a failed build leaves the previous site alone
 
 
 def test_cli_reports_a_bad_page_and_fails(tmp_path, capsys):
