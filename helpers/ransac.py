@@ -99,32 +99,44 @@ def _tls_weighted(q: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, float
     eigenvector of the scatter matrix ``sum w_i (q_i - c)(q_i - c)^T`` with the smallest eigenvalue (for 0/1
     weights the same plane as the SVD of the centred inliers).
     """
-    k = weights.sum()
-    c = q @ weights / k
-    scatter = (q * weights) @ q.T - k * np.outer(c, c)
-    normal = np.linalg.eigh(scatter)[1][:, 0]
+    return _plane_from_moments(weights.sum(), q @ weights, (q * weights) @ q.T)
+
+
+def _plane_from_moments(k: float, first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, float]:
+    """The weighted TLS plane from the moments ``k = sum w_i``, ``first = sum w_i q_i``, ``second = sum w_i q_i
+    q_i^T``: centroid ``c = first / k``, scatter ``second - k c c^T``, normal its eigenvector of least eigenvalue."""
+    c = first / k
+    normal = np.linalg.eigh(second - k * np.outer(c, c))[1][:, 0]
     return normal, -float(normal @ c)
 
 
-def _polish(q: np.ndarray, t: np.ndarray, normal: np.ndarray, offset: float) -> tuple[np.ndarray, float, np.ndarray]:
+def _polish(q: np.ndarray, t, normal: np.ndarray, offset: float) -> tuple[np.ndarray, float, np.ndarray]:
     """Local optimisation: refit by TLS on the inliers and reselect, until the inliers settle (change by at most
     0.1 %) or stop gaining; returns the last refit that gained, with its inliers.
 
     Inliers are weighted by ``1 / t_i^2`` (inverse noise variance when ``t`` is proportional to the noise),
-    which for one common threshold is the plain TLS fit of the inliers."""
+    which for one common threshold is the plain TLS fit of the inliers.  After the first refit only the points
+    that changed side are added to or taken from the moments, so each further round costs one distance pass."""
+    weights = None if np.ndim(t) == 0 else 1.0 / t ** 2
     mask = np.abs(normal @ q + offset) <= t
+    w = mask.astype(float) if weights is None else mask * weights
+    k, first, second = w.sum(), q @ w, (q * w) @ q.T
     best = (normal, offset, mask, -1)
     for _ in range(LO_ROUNDS):
         if np.count_nonzero(mask) < 3:
             break
-        normal, offset = _tls_weighted(q, mask.astype(float) if np.ndim(t) == 0 else mask / t ** 2)
+        normal, offset = _plane_from_moments(k, first, second)
         new = np.abs(normal @ q + offset) <= t
         count = int(np.count_nonzero(new))
         if count <= best[3]:  # no more points gained
             break
         best = (normal, offset, new, count)
-        if np.count_nonzero(new ^ mask) <= 0.001 * count:  # settled
+        changed = np.flatnonzero(new ^ mask)
+        if len(changed) <= 0.001 * count:  # settled
             break
+        dw = np.where(new[changed], 1.0, -1.0) * (1.0 if weights is None else weights[changed])
+        qc = q[:, changed]
+        k, first, second = k + dw.sum(), first + qc @ dw, second + (qc * dw) @ qc.T
         mask = new
     return best[0], best[1], best[2]
 
@@ -162,6 +174,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     top = np.empty((0, 4))
     top_counts = np.empty(0)
     drawn, needed = 0, float(max_iterations)
+    log_miss = math.log(1 - probability)  # needed = log(1 - p) / log(1 - w^3), as in required_iterations
     while drawn < min(needed, max_iterations):
         k = min(FIRST_BATCH << min(drawn // FIRST_BATCH, 8), BATCH, max_iterations - drawn)  # 16, 32, 64, 64 ...
         idx = rng.integers(0, n, size=(3, k))
@@ -169,31 +182,35 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
         a = q[:, idx[0]]
         u, v = q[:, idx[1]] - a, q[:, idx[2]] - a
         normals = np.stack([u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]])
-        length = np.sqrt(np.einsum("ij,ij->j", normals, normals))
-        ok = length > 1e-6 * np.sqrt(np.einsum("ij,ij->j", u, u) * np.einsum("ij,ij->j", v, v))
-        if not np.any(ok):
-            continue
-        normals = normals[:, ok] / length[ok]
-        hyp = np.vstack([normals, -np.einsum("ij,ij->j", normals, a[:, ok])]).T  # (K, 4)
+        square = np.einsum("ij,ij->j", normals, normals)
+        ok = square > 1e-12 * np.einsum("ij,ij->j", u, u) * np.einsum("ij,ij->j", v, v)  # sine > 1e-6
+        if not ok.all():
+            if not ok.any():
+                continue
+            normals, square, a = normals[:, ok], square[ok], a[:, ok]
+        hyp = np.empty((len(square), 4))  # rows (n, d) with |n| = 1
+        hyp[:, :3] = (normals / np.sqrt(square)).T
+        hyp[:, 3] = -np.einsum("ij,ji->i", hyp[:, :3], a)
         d = hyp.astype(np.float32) @ qs
         np.abs(d, out=d)
         np.less_equal(d, ts, out=d)
-        top = np.vstack([top, hyp])
-        top_counts = np.concatenate([top_counts, d @ ones])
-        keep = np.argsort(-top_counts, kind="stable")[:FINALISTS]
-        top, top_counts = top[keep], top_counts[keep]
-        needed = required_iterations(min(1.0, top_counts[0] / len(sub)), probability)
+        counts = d @ ones
+        if len(top_counts):
+            hyp, counts = np.vstack([top, hyp]), np.concatenate([top_counts, counts])
+        keep = np.argsort(-counts, kind="stable")[:FINALISTS]
+        top, top_counts = hyp[keep], counts[keep]
+        w3 = min(1.0, top_counts[0] / len(sub)) ** 3
+        needed = math.inf if w3 == 0 else 1.0 if w3 >= 1 else max(1.0, log_miss / math.log1p(-w3))
     if len(top_counts) == 0:
         _check_not_collinear(q)  # collinear data make every sample degenerate: say so
         raise ValueError("points: every sample drawn was degenerate (collinear); no plane hypothesis")
-    polished, seen = [], []
+    polished = []
     reach = 2 * (t if np.ndim(t) == 0 else float(np.median(t)))
-    for h in top:  # best first by their count on the subset
-        if len(polished) == POLISHED:
-            break
-        if any(abs(h[:3] @ g[:3]) > COS_SAME and abs(h[3] - np.sign(h[:3] @ g[:3]) * g[3]) < reach for g in seen):
-            continue  # the same surface as one already polished: local optimisation would end alike
-        seen.append(h)
+    left = top  # best first by their count on the subset
+    while len(left) and len(polished) < POLISHED:
+        h = left[0]
         polished.append(_polish(q, t, h[:3], float(h[3])))
+        cos = left[:, :3] @ h[:3]  # the same surface as h: local optimisation would end alike
+        left = left[~((np.abs(cos) > COS_SAME) & (np.abs(left[:, 3] - np.sign(cos) * h[3]) < reach))]
     normal, offset, mask = max(polished, key=lambda r: np.count_nonzero(r[2]))  # first of equals
     return PlaneResult(Plane.through(centre - offset * normal, normal), mask, drawn)
