@@ -152,7 +152,7 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, tol: floa
     bound = np.array([1.0 if a.kind != "power" else float(np.max(np.abs(x))) ** a.k for a in atoms])
     usable = scale > MIN_DISTANCE * math.sqrt(x.size) * bound  # e.g. sin(k*pi*t) vanishing at every sample
     A = np.where(usable, raw / np.where(usable, scale, 1.0), 0.0)
-    limit = x.size - 3  # keep at least 3 more samples than terms, so an exact fit is evidence
+    limit = (x.size - 1) // 2  # at least as many samples to spare as terms: an exact fit is then evidence
     powers = sorted((j for j in range(len(atoms)) if atoms[j].kind == "power" and usable[j]), key=lambda j: atoms[j].k)
     candidates = [j for j in range(len(atoms)) if usable[j]]
     others = np.array([j for j in range(len(atoms)) if atoms[j].kind != "power" and usable[j]], dtype=int)
