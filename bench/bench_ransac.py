@@ -23,7 +23,7 @@ THRESHOLD = 0.01  # metres
 SEEDS = range(7)
 
 
-def run(names=SCENE_NAMES, repeats: int = 5) -> list[dict]:
+def run(names=SCENE_NAMES, repeats: int = 5, alternate: bool = True) -> list[dict]:
     rows = []
     for name in names:
         points = load_points(locate_scan(name).path)
@@ -31,17 +31,28 @@ def run(names=SCENE_NAMES, repeats: int = 5) -> list[dict]:
         ours_t, theirs_t, ours_n, theirs_n = [], [], [], []
         ransac_plane(points, THRESHOLD)  # warm-up (imports, caches)
         cloud.segment_plane(THRESHOLD, 3, 1000)
+        def theirs(seed):
+            o3d.utility.random.seed(seed)
+            t0 = time.perf_counter()
+            _, idx = cloud.segment_plane(distance_threshold=THRESHOLD, ransac_n=3, num_iterations=1000)
+            theirs_t.append(time.perf_counter() - t0)
+            return len(idx)
+
+        def ours(seed):
+            t0 = time.perf_counter()
+            result = ransac_plane(points, THRESHOLD, seed=seed)
+            ours_t.append(time.perf_counter() - t0)
+            return result.count
+
         for seed in SEEDS:
-            for _ in range(repeats):  # alternate the two, so drifts in machine load hit both alike
-                o3d.utility.random.seed(seed)
-                t0 = time.perf_counter()
-                _, idx = cloud.segment_plane(distance_threshold=THRESHOLD, ransac_n=3, num_iterations=1000)
-                theirs_t.append(time.perf_counter() - t0)
-                t0 = time.perf_counter()
-                result = ransac_plane(points, THRESHOLD, seed=seed)
-                ours_t.append(time.perf_counter() - t0)
-            theirs_n.append(len(idx))
-            ours_n.append(result.count)
+            if alternate:  # alternate the two, so drifts in machine load hit both alike
+                for _ in range(repeats):
+                    n_theirs, n_ours = theirs(seed), ours(seed)
+            else:  # in blocks: no Open3D worker threads still busy when ours starts
+                n_theirs = [theirs(seed) for _ in range(repeats)][-1]
+                n_ours = [ours(seed) for _ in range(repeats)][-1]
+            theirs_n.append(n_theirs)
+            ours_n.append(n_ours)
         ours, theirs = statistics.median(ours_t), statistics.median(theirs_t)
         rows.append({"scan": name, "points": len(points), "ours_ms": 1e3 * ours, "open3d_ms": 1e3 * theirs,
                      "ratio": ours / theirs, "ours_min": min(ours_n), "ours_max": max(ours_n),
@@ -53,11 +64,14 @@ def run(names=SCENE_NAMES, repeats: int = 5) -> list[dict]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5, help="timed runs per seed (default 5)")
+    parser.add_argument("--blocks", action="store_true",
+                        help="time each library's runs for a seed in a block instead of alternating call by call")
     args = parser.parse_args()
     print(f"open3d {o3d.__version__}, numpy {np.__version__}; threshold {THRESHOLD} m, seeds {list(SEEDS)}")
+    print("calls alternate one by one" if not args.blocks else "calls in blocks of --repeats per library and seed")
     print(f"{'scan':18s} {'points':>6s} {'ours ms':>8s} {'open3d ms':>9s} {'ratio':>6s} "
           f"{'ours inliers':>13s} {'open3d inliers':>15s}  target")
-    for r in run(repeats=args.repeats):
+    for r in run(repeats=args.repeats, alternate=not args.blocks):
         print(f"{r['scan']:18s} {r['points']:6d} {r['ours_ms']:8.2f} {r['open3d_ms']:9.2f} {r['ratio']:6.2f} "
               f"{r['ours_min']:6d}-{r['ours_max']:<6d} {r['open3d_min']:7d}-{r['open3d_max']:<7d}  "
               f"{'met' if r['met'] else 'NOT met'}")
