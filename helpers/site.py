@@ -3,9 +3,10 @@
 Math is converted from TeX to MathML at build time with ``latex2mathml``, so the pages need no
 script and no network: Chromium (109 and later), Firefox and Safari render MathML Core natively,
 in the STIX Math font that the site carries (``site_assets/fonts/``, SIL Open Font License) when
-the reader's system has no math font of its own.  Both ``$…$`` (inline) and ``$$…$$`` (display) are typeset, in markdown
-cells, in HTML outputs (table headers) and in ``text/latex`` outputs.  A page that would still
-show TeX source is an error, found by :func:`raw_tex` on the page's :func:`visible_text`.
+the reader's system has no math font of its own.  Both ``$…$`` (inline) and ``$$…$$`` (display)
+are typeset, in markdown cells, in HTML outputs (table headers) and in ``text/latex`` outputs.
+A page that would still show TeX source is an error, found by :func:`raw_tex` on the page's
+:func:`visible_text`.
 
 The page and index layouts are the templates ``page.html`` and ``index.html`` in
 ``helpers/site_assets/``, beside the shared ``style.css``.
@@ -102,8 +103,10 @@ _FUNCTION = re.compile(  # a function name (or its power, sin^2) applied to an a
     rf"((?<!<msup>)(?<!<msub>)(?<!<msubsup>)<mi>{_NAMES}</mi>"
     rf"|<msup><mi>{_NAMES}</mi>(?:<mn>[^<]*</mn>|<mrow><mn>[^<]*</mn></mrow>)</msup>)"
     r"(?=(?:<mrow>)*<(?:mi|mn|msub|msup|mfrac|msqrt)\b)")
-_UNARY = re.compile(r"((?:<mrow>|<mspace[^>]*/>|</mspace>|<mo[^>]*>(?:&#x0002[8C];|&#x0005B;|&#x0007B;|&#x0003D;|&#x0003[CE];|&#x0226[45];|"
-                    r"[(\[,=<>])</mo>))<mo>(&#x02212;|&#x0002B;|&#x000B1;)</mo>")
+_UNARY = re.compile(  # a sign right after an opening bracket, a relation, a comma or a space
+    r"((?:<mrow>|<mspace[^>]*/>|</mspace>|<mo[^>]*>"
+    r"(?:&#x0002[8C];|&#x0005B;|&#x0007B;|&#x0003D;|&#x0003[CE];|&#x0226[45];|[(\[,=<>])</mo>))"
+    r"<mo>(&#x02212;|&#x0002B;|&#x000B1;)</mo>")
 
 
 _MATHML_NS = "http://www.w3.org/1998/Math/MathML"
