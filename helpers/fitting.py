@@ -246,7 +246,7 @@ def _require_uniform(x: np.ndarray, rtol: float = 1e-6) -> None:
 
 
 def _join(pieces: tuple[Piece, ...], x: np.ndarray) -> tuple[Piece, ...]:
-    """Set each piece's [lo, hi]: a shared sample is the breakpoint; in a gap, where the pieces cross, else its middle."""
+    """Each piece's [lo, hi]: a shared sample is the breakpoint; in a gap, where the pieces cross, else the middle."""
     out = list(pieces)
     for k in range(len(out) - 1):
         left, right = out[k], out[k + 1]

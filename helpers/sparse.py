@@ -106,13 +106,13 @@ def _prune(A: np.ndarray, y: np.ndarray, support: tuple[int, ...], tol: float) -
 
 
 def _improve(A: np.ndarray, y: np.ndarray, support: tuple[int, ...], tol: float,
-             candidates: Sequence[int]) -> tuple[int, ...]:
+             candidates: Sequence[int], limit: int) -> tuple[int, ...]:
     """Forward-backward steps: add one atom, prune; keep the result whenever it has fewer atoms."""
     improved = True
     while improved:
         improved = False
         for j in candidates:
-            if j in support or len(support) + 1 >= A.shape[0] - 2:
+            if j in support or len(support) + 1 > limit:
                 continue
             if int(np.argmin(_removal_growth(A, y, support + (j,)))) == len(support):
                 continue  # j itself would be pruned first, leading back to the (pruned) support
@@ -131,8 +131,11 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, tol: floa
     sparse polynomial often has large cancelling coefficients (-37.5 + 37.5x - 7.5x^2 + 0.5x^3 = 25 + (x-5)^3/2)
     that no greedy path reaches: for degree d = -1, 0, 1, ... all of 1..x^d are taken, and a beam search adds
     the other atoms (sinusoids), keeping the ``beam_width`` supports of each size with the smallest residual
-    after refitting.  The first degree with an exact support is pruned backwards (every atom whose removal
-    keeps the residual <= tol is dropped).  Columns are scaled to unit norm; coefficients come from the SVD.
+    after refitting; a degree is skipped at once when not even all its atoms together are exact.  Each exact
+    support is pruned backwards (every atom whose removal keeps the residual <= tol is dropped); the smallest
+    over all degrees then takes forward-backward steps (add any atom, prune) while they remove atoms.  A
+    support uses at most (n - 1)/2 atoms, so that an exact fit is evidence.  Columns are scaled to unit norm
+    and atoms within MIN_DISTANCE of the span of those chosen are skipped; coefficients come from the SVD.
     """
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     if x.ndim != 1 or y.shape != x.shape or x.size < 4:
@@ -197,11 +200,11 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, tol: floa
         if support is not None:
             support = tuple(sorted(_prune(A, y, support, tol)))
             res = _refit(A, y, support)[1]
-            if best is None or (len(support), res) < best[:2]:
+            if res <= tol and (best is None or (len(support), res) < best[:2]):
                 best = (len(support), res, support)
     if best is None:
         return None
-    support = _improve(A, y, best[2], tol, candidates)
+    support = _improve(A, y, best[2], tol, candidates, limit)
     if len(support) > max_terms:
         return None
     c, res = _refit(A, y, support)
