@@ -2,15 +2,36 @@
 
 One module per concept, each importable on its own:
 
-- ``helpers.approx``     best uniform (Remez) and least-squares polynomial approximation, norms, Taylor series
-- ``helpers.fitting``    identification of sparse (piecewise) polynomial/trigonometric functions from samples
-- ``helpers.chebyshev``  Chebyshev polynomials derived symbolically, the weighted inner product
-- ``helpers.scenes``     a Kinect-v1-like depth camera simulator and the bundled scans
-- ``helpers.io``         loading point clouds in the course's format
-- ``helpers.planes``     plane fitting, RANSAC, multi-plane extraction, smoothness
-- ``helpers.plotting``   the companion's one figure style
-- ``helpers.display``    small tables and LaTeX for notebook output
-- ``helpers.render``     execute the notebooks and write the static site
+Problem 1 — approximation
+- ``helpers.approx``          best uniform (Remez) and least-squares (Legendre) polynomials, sup and L2 norms
+- ``helpers.taylor``          Taylor series with a symbolic general term and exact partial sums (sympy)
+- ``helpers.approx_plots``    the figures of notebook 01
+
+Problem 2 — identifying a function from samples
+- ``helpers.dictionary``      the candidate functions (powers, sines, cosines) on an interval
+- ``helpers.fitting``         breakpoints, sparse SVD fits, the piecewise model, the samples loader
+- ``helpers.fitting_plots``   the figures of notebook 02
+
+Problem 3 — Chebyshev polynomials
+- ``helpers.chebyshev``       Tₙ derived from cos nθ, the weighted inner product, lengths (sympy)
+- ``helpers.chebyshev_plots`` the figures of notebook 03
+
+Problem 4 — planes in point clouds
+- ``helpers.camera``          a Kinect-v1-like depth camera: rays, shapes, exact intersections, sensor noise
+- ``helpers.scenes``          the four simulated scenes, their ground truth, ``python -m helpers.scenes``
+- ``helpers.io``              loading point clouds in the course's format, locating the course's own files
+- ``helpers.scene_plots``     the figures of notebook 00
+- ``helpers.planes``          the plane, total-least-squares fits, smoothness, the sensor-noise threshold
+- ``helpers.ransac``          RANSAC for one dominant plane
+- ``helpers.hallway``         the floor, ceiling and walls of a hallway
+- ``helpers.plane_plots``     the figures of notebook 04
+
+Shared
+- ``helpers.plotting``        the companion's one figure style
+- ``helpers.display``         small tables and LaTeX for notebook output
+- ``helpers.render``          execute the notebooks, refresh their stored outputs, write the static site
+- ``helpers.site``            notebook → HTML pages with math as MathML
+- ``helpers.browser_check``   the headless-Chromium check of the site
 """
 
-__all__ = []
+__all__: list[str] = []
