@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
-from scipy.linalg import solve_triangular
 
 from helpers.dictionary import Atom, Piece, design_matrix
 
@@ -90,7 +89,7 @@ def _removal_growth(A: np.ndarray, y: np.ndarray, support: tuple[int, ...]) -> n
     With A_S = QR, c = R^-1 Q^T y and the diagonal is the squared row norms of R^-1 (no normal equations).
     """
     Q, R = np.linalg.qr(A[:, list(support)])
-    Rinv = solve_triangular(R, np.eye(len(support)))
+    Rinv = np.linalg.solve(R, np.eye(len(support)))  # R is small and triangular
     return (Rinv @ (Q.T @ y)) ** 2 / np.sum(Rinv**2, axis=1)
 
 
