@@ -2,8 +2,8 @@
 
 Clouds are in a depth camera's frame (x right, y down, z forward); every figure shows them with x to the
 right, z (depth) into the picture and -y up, so floors are at the bottom.  A surface's colour follows its
-name (:data:`NAMED`: the floor or a table is always blue, the ceiling red, ...; other names take the
-remaining colours in order, see :func:`surface_colors`), for its points and its translucent plane alike;
+name (:data:`helpers.plotting.NAMED`: the floor or a table is always blue, the ceiling red, ...; other names take the
+remaining colours in order, see :func:`helpers.plotting.surface_colors`), for its points and its translucent plane alike;
 unexplained points are grey.
 """
 
@@ -13,21 +13,9 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from helpers.planes import Plane, as_points
-from helpers.plotting import COLORS, SURFACE_COLORS, figure, label
+from helpers.plotting import COLORS, NAMED, SURFACE_COLORS, figure, label, surface_colors  # noqa: F401
 
 _AXES = {"x": (0, 1.0, "x, right (m)"), "y": (1, -1.0, "height -y, up (m)"), "z": (2, 1.0, "depth z, forward (m)")}
-
-
-#: Fixed colour (index into SURFACE_COLORS) of the surfaces every notebook names.
-NAMED = {"floor": 0, "table": 0, "ceiling": 1, "left wall": 2, "right wall": 3, "far wall": 4, "near wall": 5}
-
-
-def surface_colors(names) -> list[str]:
-    """Colours of the surfaces ``names`` of one figure: a name in NAMED has its fixed colour; the others take,
-    in order, the colours of SURFACE_COLORS that no named surface of the figure uses."""
-    fixed = {NAMED[n] for n in names if n in NAMED}
-    free = iter([k for k in range(len(SURFACE_COLORS)) if k not in fixed])
-    return [SURFACE_COLORS[NAMED[n]] if n in NAMED else SURFACE_COLORS[next(free)] for n in names]
 
 
 _SEEN = {("x", "z"): "seen from above", ("x", "y"): "seen along the view", ("z", "y"): "seen from the side"}

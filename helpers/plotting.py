@@ -25,6 +25,21 @@ COLORS = {
 #: Colour per surface, used by every point-cloud figure.
 SURFACE_COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"]
 
+#: Fixed colour (index into SURFACE_COLORS) of the surfaces every notebook names.
+NAMED = {"floor": 0, "table": 0, "ceiling": 1, "left wall": 2, "right wall": 3, "far wall": 4, "near wall": 5}
+
+
+def surface_colors(names) -> list[str]:
+    """Colours of the surfaces ``names`` of one figure: a name in NAMED has its fixed colour; the others take,
+    in order, the colours of SURFACE_COLORS that no named surface of the figure uses."""
+    names = list(names)
+    if len(names) > len(SURFACE_COLORS):
+        raise ValueError(f"names: at most {len(SURFACE_COLORS)} surfaces can be coloured, got {len(names)}")
+    fixed = {NAMED[n] for n in names if n in NAMED}
+    free = iter([k for k in range(len(SURFACE_COLORS)) if k not in fixed])
+    return [SURFACE_COLORS[NAMED[n]] if n in NAMED else SURFACE_COLORS[next(free)] for n in names]
+
+
 STYLE = {
     "figure.dpi": 100,
     "savefig.dpi": 100,

@@ -29,3 +29,17 @@ def test_label_sets_everything_and_legend():
 def test_figure_rejects_bad_grid():
     with pytest.raises(ValueError, match="ncols"):
         plotting.figure(0)
+
+
+def test_surface_colors_fixed_by_name_and_distinct():
+    names = ["box", "ceiling", "cat", "floor", "left wall"]
+    colours = plotting.surface_colors(names)
+    assert colours[1] == plotting.SURFACE_COLORS[plotting.NAMED["ceiling"]]
+    assert colours[3] == plotting.SURFACE_COLORS[plotting.NAMED["floor"]]
+    assert len(set(colours)) == len(names)  # unnamed surfaces avoid the named ones' colours
+    assert plotting.surface_colors(["ceiling"]) == [colours[1]]  # the same in every figure
+
+
+def test_surface_colors_rejects_too_many():
+    with pytest.raises(ValueError, match="names"):
+        plotting.surface_colors([f"s{i}" for i in range(len(plotting.SURFACE_COLORS) + 1)])
