@@ -9,7 +9,8 @@ Problem 1 — approximation
 
 Problem 2 — identifying a function from samples
 - ``helpers.dictionary``      the candidate functions (powers, sines, cosines) on an interval
-- ``helpers.fitting``         breakpoints, sparse SVD fits, the piecewise model, the samples loader
+- ``helpers.sparse``          SVD least squares and the search for the sparsest exact combination
+- ``helpers.fitting``         breakpoints, the piecewise model, the samples loader
 - ``helpers.fitting_plots``   the figures of notebook 02
 
 Problem 3 — Chebyshev polynomials
