@@ -21,6 +21,14 @@ import numpy as np
 _EPS = 1e-9
 
 
+def _real(value, name: str) -> float:
+    """``value`` as a finite float; ValueError naming ``name`` for a bool, a string, None, NaN or Inf."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) \
+            or not np.isfinite(value):
+        raise ValueError(f"{name}: need a finite number, got {value!r}")
+    return float(value)
+
+
 def _vec(value, name: str) -> np.ndarray:
     v = np.asarray(value, dtype=float)
     if v.shape != (3,) or not np.all(np.isfinite(v)):
@@ -40,8 +48,11 @@ def _facing(normal: np.ndarray, d: np.ndarray) -> np.ndarray:
 
 def rotation(yaw_deg: float = 0.0, pitch_deg: float = 0.0, roll_deg: float = 0.0) -> np.ndarray:
     """Camera-to-world rotation for a camera turned right by ``yaw``, tilted down by ``pitch``, rolled
-    clockwise (as the camera sees it) by ``roll``; all in degrees.  ``R @ [0, 0, 1]`` is the optical axis."""
-    y, p, r = np.radians([yaw_deg, pitch_deg, roll_deg])
+    clockwise (as the camera sees it) by ``roll``; all in degrees.  ``R @ [0, 0, 1]`` is the optical axis.
+
+    R = R_y(yaw) R_x(pitch) R_z(roll): turning about the vertical y, then tilting about the camera's x, then
+    rolling about its optical axis z."""
+    y, p, r = np.radians([_real(yaw_deg, "yaw_deg"), _real(pitch_deg, "pitch_deg"), _real(roll_deg, "roll_deg")])
     yaw = np.array([[np.cos(y), 0, np.sin(y)], [0, 1, 0], [-np.sin(y), 0, np.cos(y)]])
     pitch = np.array([[1, 0, 0], [0, np.cos(p), np.sin(p)], [0, -np.sin(p), np.cos(p)]])
     roll = np.array([[np.cos(r), -np.sin(r), 0], [np.sin(r), np.cos(r), 0], [0, 0, 1]])
@@ -197,15 +208,30 @@ class Capsule:
         return r, _facing(n, d)
 
 
-def cast(shapes, origin: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Nearest hit of unit rays ``d`` (N, 3) from ``origin`` among ``shapes``.
+@dataclass(frozen=True)
+class Hits:
+    """Where N rays first hit a scene: ``index`` (N,) of the shape hit (-1 for none), ``distance`` (N,) along
+    the ray (m; inf for none) and the unit ``normal`` (N, 3) there, facing the ray (zeros for none)."""
 
-    Returns ``(index, r, normal)``: the index of the shape hit (-1 for none), the distance along the
-    ray (inf for none) and the unit normal facing the ray.  Nearer shapes hide farther ones.
-    """
+    index: np.ndarray
+    distance: np.ndarray
+    normal: np.ndarray
+
+
+def cast(shapes, origin: np.ndarray, d: np.ndarray) -> Hits:
+    """Nearest hit of unit rays ``d`` (N, 3) from ``origin`` (3,) among ``shapes``, as :class:`Hits`.
+
+    Each shape's ``intersect`` gives its distance along every ray; the smallest wins, so nearer shapes
+    hide farther ones (occlusion)."""
+    origin = _vec(origin, "origin")
     d = np.asarray(d, dtype=float)
     if d.ndim != 2 or d.shape[1] != 3:
         raise ValueError(f"d: need an (N, 3) array of ray directions, got shape {d.shape}")
+    if not np.all(np.isfinite(d)) or not np.allclose(np.linalg.norm(d, axis=1), 1.0, atol=1e-9):
+        raise ValueError("d: need finite unit ray directions")
+    shapes = list(shapes)
+    if not all(hasattr(shape, "intersect") for shape in shapes):
+        raise ValueError("shapes: need Rectangle, Triangle, Ellipsoid or Capsule objects")
     best = np.full(len(d), np.inf)
     index = np.full(len(d), -1)
     normal = np.zeros_like(d)
@@ -213,7 +239,7 @@ def cast(shapes, origin: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndar
         r, n = shape.intersect(origin, d)
         closer = r < best
         best[closer], index[closer], normal[closer] = r[closer], k, n[closer]
-    return index, best, normal
+    return Hits(index, best, normal)
 
 
 # ---------------------------------------------------------------- camera and sensor
@@ -230,10 +256,17 @@ class Camera:
     rotation: np.ndarray = field(default_factory=lambda: np.eye(3))
 
     def __post_init__(self):
-        if self.width < 1 or self.height < 1:
-            raise ValueError(f"width, height: need positive pixel counts, got {self.width}, {self.height}")
-        if not all(0 < f < 180 for f in self.fov_deg):
+        for name in ("width", "height"):
+            value = getattr(self, name)
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < 1:
+                raise ValueError(f"{name}: need a positive whole number of pixels, got {value!r}")
+        fov = self.fov_deg
+        if isinstance(fov, (str, bytes)) or not hasattr(fov, "__len__") or len(fov) != 2:
+            raise ValueError(f"fov_deg: need two angles (horizontal, vertical) in degrees, got {fov!r}")
+        fov = tuple(_real(f, "fov_deg") for f in fov)
+        if not all(0 < f < 180 for f in fov):
             raise ValueError(f"fov_deg: need angles in (0, 180) degrees, got {self.fov_deg}")
+        object.__setattr__(self, "fov_deg", fov)
         object.__setattr__(self, "position", _vec(self.position, "position"))
         rot = np.asarray(self.rotation, dtype=float)
         if rot.shape != (3, 3) or not np.allclose(rot.T @ rot, np.eye(3), atol=1e-9):
@@ -283,6 +316,13 @@ class Sensor:
     quantise: bool = True
 
     def __post_init__(self):
+        for name in ("min_depth", "max_depth", "max_incidence_deg", "dropout", "step_coefficient"):
+            _real(getattr(self, name), name)
+        for name in ("noise", "quantise"):
+            if not isinstance(getattr(self, name), (bool, np.bool_)):
+                raise ValueError(f"{name}: need True or False, got {getattr(self, name)!r}")
+        if not self.step_coefficient > 0:
+            raise ValueError(f"step_coefficient: need a positive coefficient (1/m), got {self.step_coefficient!r}")
         if not 0 < self.min_depth < self.max_depth:
             raise ValueError(f"min_depth, max_depth: need 0 < min < max, got {self.min_depth}, {self.max_depth}")
         if not 0 < self.max_incidence_deg < 90:
@@ -292,8 +332,13 @@ class Sensor:
 
     @staticmethod
     def axial_sigma(z, incidence=0.0) -> np.ndarray:
-        """Nguyen et al.: sigma_z = 0.0012 + 0.0019 (z-0.4)^2 + 0.0001/sqrt(z) th^2/(pi/2-th)^2 (m; th rad)."""
+        """Nguyen et al.: sigma_z = 0.0012 + 0.0019 (z-0.4)^2 + 0.0001/sqrt(z) th^2/(pi/2-th)^2 (m), for
+        depths z > 0 (m) and incidence angles 0 <= th < pi/2 (rad; edge-on, th = pi/2, sigma is infinite)."""
         z, th = np.asarray(z, dtype=float), np.asarray(incidence, dtype=float)
+        if not np.all(np.isfinite(z) & (z > 0)):
+            raise ValueError("z: need finite depths > 0 (m)")
+        if not np.all(np.isfinite(th) & (th >= 0) & (th < np.pi / 2)):
+            raise ValueError("incidence: need angles in [0, pi/2) radians")
         return 0.0012 + 0.0019 * (z - 0.4) ** 2 + 0.0001 / np.sqrt(z) * th ** 2 / (np.pi / 2 - th) ** 2
 
     def depth_step(self, z) -> np.ndarray:

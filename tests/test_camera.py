@@ -1,7 +1,9 @@
+import warnings
+
 import numpy as np
 import pytest
 
-from helpers.camera import Camera, Capsule, Ellipsoid, Rectangle, Sensor, Triangle, cast, rotation
+from helpers.camera import Camera, Capsule, Ellipsoid, Hits, Rectangle, Sensor, Triangle, cast, rotation
 
 O = np.zeros(3)
 
@@ -20,6 +22,17 @@ def test_rotation_points_the_optical_axis():
     r = rotation(10, 20, 30)
     np.testing.assert_allclose(r.T @ r, np.eye(3), atol=1e-12)
     assert np.linalg.det(r) == pytest.approx(1.0)
+    # yaw 90 then pitch 90: looking down regardless of the yaw, the camera's x axis turned to -z
+    np.testing.assert_allclose(rotation(90, 90) @ [0, 0, 1], [0, 1, 0], atol=1e-12)
+    np.testing.assert_allclose(rotation(90, 90) @ [1, 0, 0], [0, 0, -1], atol=1e-12)
+
+
+@pytest.mark.parametrize("kwargs, match", [({"yaw_deg": np.nan}, "yaw_deg"), ({"pitch_deg": np.inf}, "pitch_deg"),
+                                           ({"roll_deg": "3"}, "roll_deg"), ({"yaw_deg": None}, "yaw_deg"),
+                                           ({"pitch_deg": True}, "pitch_deg")])
+def test_rotation_rejects_bad_angles(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        rotation(**kwargs)
 
 
 def test_camera_rays_span_the_field_of_view():
@@ -44,6 +57,11 @@ def test_camera_frames_round_trip():
 
 
 @pytest.mark.parametrize("kwargs, match", [({"width": 0}, "width"), ({"fov_deg": (57, 190)}, "fov_deg"),
+                                           ({"width": 640.5}, "width"), ({"width": "640"}, "width"),
+                                           ({"height": True}, "height"), ({"height": None}, "height"),
+                                           ({"fov_deg": (57,)}, "fov_deg"), ({"fov_deg": 57}, "fov_deg"),
+                                           ({"fov_deg": "57"}, "fov_deg"), ({"fov_deg": (57, "43")}, "fov_deg"),
+                                           ({"fov_deg": (np.nan, 43)}, "fov_deg"),
                                            ({"position": [0, 0]}, "position"),
                                            ({"rotation": np.ones((3, 3))}, "rotation")])
 def test_camera_rejects_bad_input(kwargs, match):
@@ -135,13 +153,30 @@ def test_cast_nearest_hit_wins_and_casts_a_shadow():
     wall = Rectangle([0, 0, 4], [2, 0, 0], [0, 2, 0])
     board = Rectangle([0, 0, 2], [0.5, 0, 0], [0, 0.5, 0])
     d = np.vstack([unit(0, 0, 1), unit(0.2, 0, 4), unit(0.3, 0, 2), unit(1.5, 0, 4), unit(3, 0, 4)])
-    index, r, _ = cast([wall, board], O, d)
+    hits = cast([wall, board], O, d)
+    assert isinstance(hits, Hits)
     # (0.2, 0, 4) lies in the board's shadow (the ray crosses z = 2 at x = 0.1); (0.3, 0, 2) is the board's edge
-    assert index.tolist() == [1, 1, 1, 0, -1]
-    np.testing.assert_allclose(r[:4], [2.0, np.sqrt(0.01 + 4), np.sqrt(0.09 + 4), np.sqrt(2.25 + 16)])
-    assert np.isinf(r[4])
-    with pytest.raises(ValueError, match="d:"):
-        cast([wall], O, np.zeros(3))
+    assert hits.index.tolist() == [1, 1, 1, 0, -1]
+    np.testing.assert_allclose(hits.distance[:4], [2.0, np.sqrt(0.01 + 4), np.sqrt(0.09 + 4), np.sqrt(2.25 + 16)])
+    assert np.isinf(hits.distance[4])
+    np.testing.assert_allclose(hits.normal[:4], np.tile([0, 0, -1], (4, 1)))  # both boards face the camera
+    np.testing.assert_array_equal(hits.normal[4], 0)
+    # the order of the shapes does not matter: the nearest wins either way
+    np.testing.assert_array_equal(cast([board, wall], O, d).index, [0, 0, 0, 1, -1])
+    with pytest.raises(AttributeError):
+        hits.index = None  # frozen
+
+
+@pytest.mark.parametrize("args, match", [((np.zeros(3),), "d:"), ((np.ones((2, 3)),), "d:"),
+                                         ((np.array([[0, 0, np.nan]]),), "d:"),
+                                         ((unit(0, 0, 1), [0, 0]), "origin"), ((unit(0, 0, 1), [0, np.nan, 0]), "origin")])
+def test_cast_rejects_bad_input(args, match):
+    wall = Rectangle([0, 0, 4], [2, 0, 0], [0, 2, 0])
+    d, origin = args[0], (args[1] if len(args) > 1 else O)
+    with pytest.raises(ValueError, match=match):
+        cast([wall], origin, d)
+    with pytest.raises(ValueError, match="shapes"):
+        cast([wall, "box"], O, unit(0, 0, 1))
 
 
 # ---------------------------------------------------------------- the sensor
@@ -153,6 +188,16 @@ def test_axial_sigma_is_nguyens_formula():
     th = np.radians(60)
     assert s.axial_sigma(1.0, th) - s.axial_sigma(1.0) == pytest.approx(1e-4 * th ** 2 / (np.pi / 2 - th) ** 2)
     assert s.depth_step(2.0) == pytest.approx(2.85e-3 * 4)
+
+
+@pytest.mark.parametrize("z, incidence, match", [(0.0, 0.0, "z"), (-1.0, 0.0, "z"), (np.nan, 0.0, "z"),
+                                                  (1.0, np.pi / 2, "incidence"), (1.0, -0.1, "incidence"),
+                                                  (1.0, 2.0, "incidence"), (1.0, np.nan, "incidence")])
+def test_axial_sigma_rejects_depths_and_angles_outside_the_model(z, incidence, match):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a ValueError, not a RuntimeWarning and a nan or inf
+        with pytest.raises(ValueError, match=match):
+            Sensor.axial_sigma(z, incidence)
 
 
 def test_quantised_depths_sit_on_the_disparity_grid():
@@ -187,7 +232,12 @@ def test_missing_returns_out_of_range_and_at_grazing():
 
 
 @pytest.mark.parametrize("kwargs, match", [({"min_depth": 6}, "min_depth"), ({"max_incidence_deg": 95}, "incidence"),
-                                           ({"dropout": 1.0}, "dropout")])
+                                           ({"dropout": 1.0}, "dropout"), ({"step_coefficient": -1}, "step_coefficient"),
+                                           ({"step_coefficient": 0}, "step_coefficient"),
+                                           ({"step_coefficient": np.inf}, "step_coefficient"),
+                                           ({"min_depth": "0.5"}, "min_depth"), ({"max_depth": None}, "max_depth"),
+                                           ({"dropout": np.nan}, "dropout"), ({"noise": 1}, "noise"),
+                                           ({"quantise": "yes"}, "quantise")])
 def test_sensor_rejects_bad_parameters(kwargs, match):
     with pytest.raises(ValueError, match=match):
         Sensor(**kwargs)
