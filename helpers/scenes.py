@@ -2,7 +2,9 @@
 
 ``simulate(name, seed)`` returns a :class:`Scan` (points in the camera frame, metres, and the ground
 :class:`Truth`); ``python -m helpers.scenes --out DIR`` writes ``NAME.txt`` (the course's format) and
-``NAME.truth.json`` for the four scenes, byte-identical to the files in ``data/``.
+``NAME.truth.json`` for the four scenes, byte-identical to the files in ``data/``.  Reading and writing
+those files is :mod:`helpers.scan_files` (``load_truth``, ``truth_json``, ``write_scan`` and ``main`` are
+also reachable from here, for compatibility).
 
 Ground truth: ``labels[i]`` is the index in ``surfaces`` of the surface point ``i`` was measured on.
 Every point lies on some surface, so no label is -1 in these scans (-1 is reserved for "unknown").
@@ -15,19 +17,20 @@ the simulated bumps (a sum of random plane waves, wavelengths 5-50 cm), 0 for a 
 
 from __future__ import annotations
 
-import argparse
-import json
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from helpers.camera import Camera, Capsule, Ellipsoid, Rectangle, Sensor, Triangle, cast, rotation
-from helpers.io import DATA_DIR, format_points
 
 SCENE_NAMES = ("clear_table", "cluttered_table", "clean_hallway", "cluttered_hallway")
 SEEDS = {"clear_table": 3537, "cluttered_table": 3888, "clean_hallway": 16524, "cluttered_hallway": 14594}
 _WAVES = 24  # plane waves per rough surface
+
+
+def _is_number(value) -> bool:
+    """True for a real number (int or float, not a bool, not a string)."""
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
 
 
 @dataclass(frozen=True)
@@ -43,7 +46,7 @@ class Part:
             raise ValueError(f"shape: need a Rectangle, Triangle, Ellipsoid or Capsule, got {self.shape!r}")
         if not isinstance(self.surface, str) or not self.surface:
             raise ValueError(f"surface: need a non-empty name, got {self.surface!r}")
-        if not self.roughness >= 0:
+        if not (_is_number(self.roughness) and 0 <= self.roughness < np.inf):
             raise ValueError(f"roughness: need an RMS height >= 0 (m), got {self.roughness!r}")
 
 
@@ -61,11 +64,17 @@ class Scene:
     density: float | None = None
 
     def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"name: need a non-empty scene name, got {self.name!r}")
         if not self.parts or not all(isinstance(p, Part) for p in self.parts):
             raise ValueError("parts: need a non-empty tuple of Part")
-        if not self.stride >= 1:
+        if not isinstance(self.camera, Camera):
+            raise ValueError(f"camera: need a helpers.camera.Camera, got {self.camera!r}")
+        if not isinstance(self.sensor, Sensor):
+            raise ValueError(f"sensor: need a helpers.camera.Sensor, got {self.sensor!r}")
+        if not (_is_number(self.stride) and 1 <= self.stride < np.inf):
             raise ValueError(f"stride: need a number >= 1 (pixels), got {self.stride!r}")
-        if self.density is not None and not self.density > 0:
+        if self.density is not None and not (_is_number(self.density) and 0 < self.density < np.inf):
             raise ValueError(f"density: need a positive number of points per m^2, got {self.density!r}")
 
 
@@ -98,6 +107,14 @@ class Truth:
                 return k
         raise ValueError(f"name: no surface {name!r}; surfaces are {[s.name for s in self.surfaces]}")
 
+    def surface(self, name: str) -> Surface:
+        """The surface called ``name`` (its plane, planarity and roughness)."""
+        return self.surfaces[self.index(name)]
+
+    def mask(self, name: str) -> np.ndarray:
+        """Boolean mask of the points labelled with the surface called ``name``."""
+        return self.labels == self.index(name)
+
 
 @dataclass(frozen=True)
 class Scan:
@@ -111,14 +128,28 @@ class Scan:
 
 # ---------------------------------------------------------------- building blocks
 
+def _point(value, name: str) -> np.ndarray:
+    """``value`` as 3 finite floats (a point or a size, m); ValueError naming ``name`` otherwise."""
+    try:
+        v = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        v = np.empty(0)
+    if v.shape != (3,) or not np.all(np.isfinite(v)):
+        raise ValueError(f"{name}: need 3 finite numbers (m), got {value!r}")
+    return v
+
+
 def box_faces(name: str, center, size, faces, yaw_deg: float = 0.0) -> list[Part]:
     """Faces of an upright box (``size`` = width x, height y, depth z, in m; turned by ``yaw_deg``)
     as rectangles, each a planar surface of its own.  ``faces`` maps the box's faces - "left"/"right"
     (-x/+x), "top"/"bottom" (-y/+y, y is down), "near"/"far" (-z/+z) - to the surface names to use
     after ``name`` (e.g. {"left": "front"} names the -x face "<name> front").  Faces left out are not
     built: a face against a wall or the floor is never seen."""
-    c = np.asarray(center, dtype=float)
-    hx, hy, hz = np.asarray(size, dtype=float) / 2
+    c = _point(center, "center")
+    size = _point(size, "size")
+    if not np.all(size > 0):
+        raise ValueError(f"size: need three positive edge lengths (m), got {size}")
+    hx, hy, hz = size / 2
     R = rotation(yaw_deg)
     ex, ey, ez = R[:, 0], R[:, 1], R[:, 2]
     table = {"left": (-hx * ex, hz * ez, hy * ey), "right": (hx * ex, hz * ez, hy * ey),
@@ -138,10 +169,10 @@ def cat(paw_center, heading_deg: float = 0.0, size: float = 1.0) -> list[Part]:
     ``heading_deg`` about the vertical (0 = toward +x, 90 = toward +z, i.e. away from a forward-looking
     camera): ellipsoid body, head and muzzle, triangle ears, capsule legs and an S-shaped capsule tail.
     ``size`` 1 is a cat with a 0.42 m long body whose ear tips are 0.37 m above its paws."""
-    if not size > 0:
+    if not (_is_number(size) and 0 < size < np.inf):
         raise ValueError(f"size: need a positive scale, got {size!r}")
     R = rotation(-heading_deg)  # cat frame: x forward along the spine, z to its left, up = -y
-    base = np.asarray(paw_center, dtype=float)
+    base = _point(paw_center, "paw_center")
 
     def at(x, h, z):  # cat-frame offsets in metres (h = height above the paws), scaled by size
         return base + size * (R @ np.array([x, -h, z]))
@@ -195,32 +226,37 @@ def _clean_hallway() -> Scene:
 
 
 def _cluttered_hallway() -> Scene:
-    # World: floor y = 0, ceiling y = -2.3, left wall x = -1.4 (rough plaster), right wall x = +1.6.
-    L, R_, H = -1.6, 1.8, -2.1
+    # World (y down): floor y = 0, ceiling y = -2.1, left wall x = -1.6 (rough plaster), right wall x = +1.8.
+    left_x, right_x, ceiling_y = -1.6, 1.8, -2.1
     z0, z1 = -0.5, 14.0
     door = (4.3, 5.2, -1.95)  # z from, z to, top height of a door recessed 0.15 m into the left wall
-    rough = 0.012
-    jamb = lambda z: Part(Rectangle([L - 0.075, door[2] / 2, z], [0.075, 0, 0], [0, -door[2] / 2, 0]),  # noqa: E731
-                          "door recess")
-    parts = [_wall_y("floor", 0.0, L, R_, z0, z1, 0.001), _wall_y("ceiling", H, L, R_, z0, z1, 0.0015),
-             _wall_x("left wall", L, H, 0.0, z0, door[0], rough), _wall_x("left wall", L, H, 0.0, door[1], z1, rough),
-             _wall_x("left wall", L, H, door[2], door[0], door[1], rough),
-             _wall_x("door", L - 0.15, door[2], 0.0, door[0], door[1], 0.0005), jamb(door[0]), jamb(door[1]),
-             _wall_y("door recess", door[2], L - 0.15, L, door[0], door[1]),
-             _wall_x("right wall", R_, H, 0.0, z0, z1, 0.002)]
+    plaster = 0.012  # RMS roughness of the left wall (m)
+
+    def jamb(z):  # a side of the door's recess, from the wall plane to the door, at depth z
+        return Part(Rectangle([left_x - 0.075, door[2] / 2, z], [0.075, 0, 0], [0, -door[2] / 2, 0]), "door recess")
+
+    parts = [_wall_y("floor", 0.0, left_x, right_x, z0, z1, 0.001),
+             _wall_y("ceiling", ceiling_y, left_x, right_x, z0, z1, 0.0015),
+             _wall_x("left wall", left_x, ceiling_y, 0.0, z0, door[0], plaster),
+             _wall_x("left wall", left_x, ceiling_y, 0.0, door[1], z1, plaster),
+             _wall_x("left wall", left_x, ceiling_y, door[2], door[0], door[1], plaster),
+             _wall_x("door", left_x - 0.15, door[2], 0.0, door[0], door[1], 0.0005), jamb(door[0]), jamb(door[1]),
+             _wall_y("door recess", door[2], left_x - 0.15, left_x, door[0], door[1]),
+             _wall_x("right wall", right_x, ceiling_y, 0.0, z0, z1, 0.002)]
     # Clutter: a tall cabinet and a box against the right wall, a stack of boxes against the left.
-    parts += box_faces("cabinet", [R_ - 0.225, -0.9, 2.9], [0.45, 1.8, 1.0], {"left": "front", "near": "side"})
-    right_box, left_box = {"left": "front", "near": "side", "top": "top"}, {"right": "front", "near": "side", "top": "top"}
-    parts += box_faces("box 1", [R_ - 0.3, -0.25, 4.6], [0.6, 0.5, 0.6], right_box)
-    parts += box_faces("box 2", [L + 0.3, -0.25, 3.6], [0.6, 0.5, 0.6], left_box)
-    parts += box_faces("box 3", [L + 0.25, -0.7, 3.62], [0.4, 0.4, 0.4], left_box, yaw_deg=8.0)
+    parts += box_faces("cabinet", [right_x - 0.225, -0.9, 2.9], [0.45, 1.8, 1.0], {"left": "front", "near": "side"})
+    right_box = {"left": "front", "near": "side", "top": "top"}
+    left_box = {"right": "front", "near": "side", "top": "top"}
+    parts += box_faces("box 1", [right_x - 0.3, -0.25, 4.6], [0.6, 0.5, 0.6], right_box)
+    parts += box_faces("box 2", [left_x + 0.3, -0.25, 3.6], [0.6, 0.5, 0.6], left_box)
+    parts += box_faces("box 3", [left_x + 0.25, -0.7, 3.62], [0.4, 0.4, 0.4], left_box, yaw_deg=8.0)
     cam = Camera(position=[0.1, -1.05, 0.0], rotation=rotation(yaw_deg=0.0, pitch_deg=1.2, roll_deg=-1.5))
     return Scene("cluttered_hallway", tuple(parts), cam, Sensor(max_depth=5.4, dropout=0.01), stride=3.9)
 
 
 def flat_wall(distance: float, sensor: Sensor | None = None, stride: float = 2) -> Scene:
     """A large smooth wall facing the camera at ``distance`` m (every pixel's true depth is ``distance``)."""
-    if not distance > 0:
+    if not (_is_number(distance) and 0 < distance < np.inf):
         raise ValueError(f"distance: need a positive distance in metres, got {distance!r}")
     wall = Part(Rectangle([0, 0, distance], [50, 0, 0], [0, 50, 0]), "wall")
     return Scene(f"wall at {distance:g} m", (wall,), Camera(), Sensor() if sensor is None else sensor, stride=stride)
@@ -231,7 +267,7 @@ def scene(name: str) -> Scene:
     builders = {"clear_table": lambda: _table_scene("clear_table", False),
                 "cluttered_table": lambda: _table_scene("cluttered_table", True),
                 "clean_hallway": _clean_hallway, "cluttered_hallway": _cluttered_hallway}
-    if name not in builders:
+    if not isinstance(name, str) or name not in builders:
         raise ValueError(f"scene_name: unknown scene {name!r}; choose one of {SCENE_NAMES}")
     return builders[name]()
 
@@ -294,7 +330,7 @@ def simulate(scene_name: str | Scene, seed: int | None = None) -> Scan:
         raise ValueError(f"scene_name: need a scene name or a Scene, got {scene_name!r}")
     if seed is None:
         seed = SEEDS.get(sc.name, 0)
-    if int(seed) != seed or seed < 0:
+    if not (_is_number(seed) and isinstance(seed, (int, np.integer)) and seed >= 0):
         raise ValueError(f"seed: need a non-negative integer, got {seed!r}")
     rng = np.random.default_rng(seed)
     cam, shapes = sc.camera, [p.shape for p in sc.parts]
@@ -303,7 +339,8 @@ def simulate(scene_name: str | Scene, seed: int | None = None) -> Scan:
     label_of_part = np.array([names.index(p.surface) for p in sc.parts])
     if sc.density is None:
         d_cam = cam.pixel_rays(sc.stride)
-        idx, r, n = cast(shapes, cam.position, cam.to_world(d_cam))
+        hits = cast(shapes, cam.position, cam.to_world(d_cam))
+        idx, r, n = hits.index, hits.distance, hits.normal
     else:
         d_cam, idx, r, n = _area_samples(sc, shapes, rng)
     d_w = cam.to_world(d_cam)
@@ -331,79 +368,39 @@ def _area_samples(sc: Scene, shapes, rng):
             continue
         p = part.shape.sample(int(round(sc.density * part.shape.area)), rng)
         d_w = p - cam.position
-        rng_len = np.linalg.norm(d_w, axis=1)
-        d_w = d_w / rng_len[:, None]
+        ray_length = np.linalg.norm(d_w, axis=1)
+        d_w = d_w / ray_length[:, None]
         d_cam = d_w @ cam.rotation
         uv = cam.project(np.where(d_cam[:, 2:] > 0, d_cam, 1.0))
         inside = ((d_cam[:, 2] > 0) & (uv[:, 0] >= 0) & (uv[:, 0] < cam.width)
                   & (uv[:, 1] >= 0) & (uv[:, 1] < cam.height))
-        idx, r, n = cast(shapes, cam.position, d_w[inside])
-        seen = (idx == k) & (np.abs(r - rng_len[inside]) < 1e-6)
-        rays.append(d_cam[inside][seen]); index.append(idx[seen]); dist.append(r[seen]); normal.append(n[seen])
+        hits = cast(shapes, cam.position, d_w[inside])
+        seen = (hits.index == k) & (np.abs(hits.distance - ray_length[inside]) < 1e-6)
+        rays.append(d_cam[inside][seen])
+        index.append(hits.index[seen])
+        dist.append(hits.distance[seen])
+        normal.append(hits.normal[seen])
     d_cam, idx, r, n = (np.concatenate(a) for a in (rays, index, dist, normal))
     uv = cam.project(d_cam)
     order = np.lexsort((uv[:, 0], np.floor(uv[:, 1])))
     return d_cam[order], idx[order], r[order], n[order]
 
 
-# ---------------------------------------------------------------- files
+# ---------------------------------------------------------------- files (helpers.scan_files)
 
-def _g(x: float) -> float:
-    """x to 10 significant digits; rounding residue below 1e-12 (e.g. a normal's zero component) is 0."""
-    return 0.0 if abs(x) < 1e-12 else float(f"{x:.10g}")
+_FILE_FUNCTIONS = ("load_truth", "truth_json", "write_scan", "main")
 
 
-def truth_json(truth: Truth, scene_name: str, seed: int) -> str:
-    """The ground truth as JSON text (floats to 10 significant digits, so the file is reproducible)."""
-    surfaces = [{"name": s.name, "planar": s.planar,
-                 "normal": None if s.normal is None else [_g(v) for v in s.normal],
-                 "offset": None if s.offset is None else _g(s.offset), "roughness": _g(s.roughness)}
-                for s in truth.surfaces]
-    head = json.dumps({"scene": scene_name, "seed": seed, "points": int(len(truth.labels)),
-                       "surfaces": surfaces}, indent=1)
-    return head[:-2] + ',\n "labels": ' + json.dumps([int(v) for v in truth.labels]) + "\n}\n"
-
-
-def load_truth(name_or_path: str | Path) -> Truth:
-    """Ground truth of a bundled scan (a name from SCENE_NAMES) or of a ``.truth.json`` file."""
-    path = DATA_DIR / f"{name_or_path}.truth.json" if name_or_path in SCENE_NAMES else Path(name_or_path)
-    if not path.is_file():
-        raise FileNotFoundError(f"{path}: no such ground-truth file")
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-        surfaces = tuple(Surface(s["name"], None if s["normal"] is None else np.array(s["normal"], float),
-                                 s["offset"], bool(s["planar"]), float(s["roughness"])) for s in doc["surfaces"])
-        labels = np.array(doc["labels"], dtype=np.int64)
-    except (ValueError, KeyError, TypeError) as exc:
-        raise ValueError(f"{path}: not a ground-truth file ({exc})") from None
-    if labels.ndim != 1 or labels.size and (labels.min() < -1 or labels.max() >= len(surfaces)):
-        raise ValueError(f"{path}: labels must be integers in [-1, {len(surfaces)})")
-    for s in surfaces:
-        if s.planar != (s.normal is not None) or (s.normal is not None and abs(np.linalg.norm(s.normal) - 1) > 1e-6):
-            raise ValueError(f"{path}: surface {s.name!r} needs a unit normal exactly when planar")
-    return Truth(labels, surfaces)
-
-
-def write_scan(scan: Scan, out_dir: str | Path) -> tuple[Path, Path]:
-    """Write ``<scene>.txt`` (x y z per line, 5 significant digits) and ``<scene>.truth.json``."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    txt, js = out / f"{scan.scene}.txt", out / f"{scan.scene}.truth.json"
-    txt.write_text(format_points(scan.points), encoding="utf-8", newline="\n")
-    js.write_text(truth_json(scan.truth, scan.scene, scan.seed), encoding="utf-8", newline="\n")
-    return txt, js
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m helpers.scenes", description="Write the bundled scans.")
-    parser.add_argument("--out", type=Path, default=DATA_DIR, help="output folder (default: data/)")
-    parser.add_argument("--scene", action="append", choices=SCENE_NAMES, help="only this scene (repeatable)")
-    args = parser.parse_args(argv)
-    for name in args.scene or SCENE_NAMES:
-        txt, _ = write_scan(simulate(name), args.out)
-        print(f"{txt.name}: {len(txt.read_text().splitlines())} points")
-    return 0
+def __getattr__(name: str):
+    """``helpers.scenes.load_truth`` etc. live in :mod:`helpers.scan_files` (imported on first use: that
+    module imports this one, so a top-level import here would be circular)."""
+    if name in _FILE_FUNCTIONS:
+        from helpers import scan_files
+        return getattr(scan_files, name)
+    raise AttributeError(f"module 'helpers.scenes' has no attribute {name!r}")
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    from helpers.scan_files import main as _main
+
+    raise SystemExit(_main())

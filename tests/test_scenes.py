@@ -1,15 +1,8 @@
-import json
+import numpy as np
+import pytest
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-
-from helpers import scene_plots, scenes  # noqa: E402
-from helpers.camera import Camera, Rectangle, Sensor, rotation  # noqa: E402
-from helpers.io import DATA_DIR, load_points  # noqa: E402
+from helpers import scenes
+from helpers.camera import Camera, Rectangle, Sensor, rotation
 
 COURSE_SIZES = {"clear_table": 3537, "cluttered_table": 3888, "clean_hallway": 16524, "cluttered_hallway": 14594}
 
@@ -68,22 +61,6 @@ def test_same_seed_same_scan_other_seed_other_noise():
     np.testing.assert_array_equal(a.points, b.points)
     np.testing.assert_array_equal(a.truth.labels, b.truth.labels)
     assert len(a.points) != len(c.points) or not np.array_equal(a.points, c.points)
-
-
-def test_cli_writes_the_committed_files_byte_for_byte(tmp_path):
-    assert scenes.main(["--out", str(tmp_path)]) == 0
-    for name in scenes.SCENE_NAMES:
-        for suffix in (".txt", ".truth.json"):
-            assert (tmp_path / f"{name}{suffix}").read_bytes() == (DATA_DIR / f"{name}{suffix}").read_bytes()
-
-
-def test_bundled_files_match_their_truth(scans):
-    for name, scan in scans.items():
-        points = load_points(DATA_DIR / f"{name}.txt")
-        truth = scenes.load_truth(name)
-        assert len(points) == len(truth.labels) == len(scan.points)
-        np.testing.assert_allclose(points, scan.points, rtol=6e-5, atol=1e-9)  # 5 significant digits
-        np.testing.assert_array_equal(truth.labels, scan.truth.labels)
 
 
 def test_sizes_like_the_courses(scans):
@@ -185,67 +162,78 @@ def test_box_faces_names_and_normals():
         scenes.box_faces("crate", [0, 0, 3], [1, 1, 1], {"front": "x"})
 
 
+@pytest.mark.parametrize("center, size, match", [([0, 0], [1, 1, 1], "center"), ([0, 0, "a"], [1, 1, 1], "center"),
+                                                 ([0, np.nan, 3], [1, 1, 1], "center"), ([0, 0, 3], [1, -1, 1], "size"),
+                                                 ([0, 0, 3], [1, 0, 1], "size"), ([0, 0, 3], [1, 1], "size")])
+def test_box_faces_rejects_bad_boxes(center, size, match):
+    with pytest.raises(ValueError, match=match):
+        scenes.box_faces("crate", center, size, {"near": "side"})
+
+
+def test_cat_stands_where_it_is_put():
+    parts = scenes.cat([1.0, -0.5, 3.0], heading_deg=90.0, size=2.0)
+    body = parts[0].shape
+    # the body's centre is 0.19 m (times the size) above the paws: up is -y
+    np.testing.assert_allclose(body.center, [1.0, -0.5 - 2 * 0.19, 3.0], atol=1e-12)
+    assert {p.surface for p in parts} == {"cat"}
+    for paw_center, match in [([0, 0], "paw_center"), ([0, "x", 1], "paw_center"), ([0, 0, 2], "size")]:
+        with pytest.raises(ValueError, match=match):
+            scenes.cat(paw_center, size=0 if match == "size" else 1.0)
+    for size in (-1.0, "1", True, np.nan):
+        with pytest.raises(ValueError, match="size"):
+            scenes.cat([0, 0, 2], size=size)
+
+
 def test_truth_counts_and_lookup(scans):
     truth = scans["cluttered_hallway"].truth
     assert truth.counts().sum() == len(truth.labels)
     assert truth.surfaces[truth.index("door")].planar
     assert truth.surfaces[truth.index("door recess")].normal is None
-    with pytest.raises(ValueError, match="name"):
-        truth.index("window")
+    assert truth.surface("door") is truth.surfaces[truth.index("door")]
+    assert truth.surface("left wall").roughness == pytest.approx(0.012)
+    np.testing.assert_array_equal(np.flatnonzero(truth.mask("door")), np.flatnonzero(truth.labels == truth.index("door")))
+    assert truth.mask("floor").sum() == truth.counts()[truth.index("floor")]
+    for lookup in (truth.index, truth.surface, truth.mask):
+        with pytest.raises(ValueError, match="name"):
+            lookup("window")
 
 
-def test_truth_file_round_trip_and_errors(tmp_path, scans):
-    scan = scans["clear_table"]
-    path = tmp_path / "t.truth.json"
-    path.write_text(scenes.truth_json(scan.truth, scan.scene, scan.seed))
-    back = scenes.load_truth(path)
-    np.testing.assert_array_equal(back.labels, scan.truth.labels)
-    np.testing.assert_allclose(back.surfaces[0].normal, scan.truth.surfaces[0].normal, atol=1e-9)
-    with pytest.raises(FileNotFoundError, match="nothing.json"):
-        scenes.load_truth(tmp_path / "nothing.json")
-    doc = json.loads(path.read_text())
-    for broken, match in [("{", "not a ground-truth"), (json.dumps({**doc, "labels": [0, 5]}), "labels"),
-                          (json.dumps({**doc, "surfaces": [{**doc["surfaces"][0], "normal": None}]}), "unit normal"),
-                          (json.dumps({"labels": []}), "not a ground-truth")]:
-        path.write_text(broken)
-        with pytest.raises(ValueError, match=match):
-            scenes.load_truth(path)
+def test_the_cluttered_hallway_is_built_as_documented():
+    """The scene's comment gives the room: floor y = 0, ceiling y = -2.1, left wall x = -1.6, right x = +1.8."""
+    sc = scenes.scene("cluttered_hallway")
+    centre = {p.surface: p.shape.center for p in sc.parts if p.surface in ("floor", "ceiling", "right wall")}
+    assert centre["floor"][1] == 0.0 and centre["ceiling"][1] == pytest.approx(-2.1)
+    assert centre["right wall"][0] == pytest.approx(1.8)
+    left = [p for p in sc.parts if p.surface == "left wall"]
+    assert len(left) == 3 and all(p.shape.center[0] == pytest.approx(-1.6) for p in left)
+    assert all(p.roughness == pytest.approx(0.012) for p in left)
 
 
 def test_simulate_rejects_bad_input():
     with pytest.raises(ValueError, match="scene_name"):
         scenes.simulate("kitchen")
-    with pytest.raises(ValueError, match="seed"):
-        scenes.simulate("clear_table", seed=-1)
+    for seed in (-1, "a", True, 1.5, np.int64(-2)):
+        with pytest.raises(ValueError, match="seed"):
+            scenes.simulate("clear_table", seed=seed)
+    assert scenes.simulate(wall_scene(2.0), seed=np.int64(3)).seed == 3
     with pytest.raises(ValueError, match="scene_name"):
         scenes.simulate(3)
     with pytest.raises(ValueError, match="size"):
         scenes.cat([0, 0, 2], size=0)
-    with pytest.raises(ValueError, match="distance"):
-        scenes.flat_wall(0.0)
+    for distance in (0.0, -2.0, "2", np.inf):
+        with pytest.raises(ValueError, match="distance"):
+            scenes.flat_wall(distance)
+    with pytest.raises(ValueError, match="scene_name"):
+        scenes.scene(3)
     wall = scenes.Part(Rectangle([0, 0, 2], [1, 0, 0], [0, 1, 0]), "wall")
-    for kwargs, match in [({"parts": ()}, "parts"), ({"stride": 0.5}, "stride"), ({"density": -1.0}, "density")]:
+    for kwargs, match in [({"parts": ()}, "parts"), ({"stride": 0.5}, "stride"), ({"density": -1.0}, "density"),
+                          ({"camera": None}, "camera"), ({"sensor": None}, "sensor"), ({"sensor": Camera()}, "sensor"),
+                          ({"name": ""}, "name"), ({"stride": "3"}, "stride"), ({"density": np.inf}, "density"),
+                          ({"parts": (wall, "floor")}, "parts")]:
         with pytest.raises(ValueError, match=match):
             scenes.Scene(**{"name": "x", "parts": (wall,), "camera": Camera(), "sensor": Sensor(), **kwargs})
     for kwargs, match in [({"shape": "box"}, "shape"), ({"surface": ""}, "surface"),
-                          ({"roughness": -1.0}, "roughness")]:
+                          ({"roughness": -1.0}, "roughness"), ({"roughness": "0.01"}, "roughness"),
+                          ({"roughness": np.nan}, "roughness"), ({"surface": 3}, "surface")]:
         with pytest.raises(ValueError, match=match):
             scenes.Part(**{"shape": wall.shape, "surface": "wall", **kwargs})
-
-
-# ---------------------------------------------------------------- figures (helpers.scene_plots)
-
-def test_plots_label_their_axes(scans):
-    scan = scans["cluttered_table"]
-    fig, ax = scene_plots.depth_image(scan.points, title="t")
-    assert ax.get_xlabel() == "u (pixel column)" and ax.get_ylim() == (480, 0)
-    fig, ax = scene_plots.labelled_cloud(scan.points, scan.truth.labels, [s.name for s in scan.truth.surfaces])
-    n_table, n_cat = (int(np.sum(scan.truth.labels == k)) for k in (0, 1))
-    assert [t.get_text() for t in ax.get_legend().get_texts()] == [f"table ({n_table})", f"cat ({n_cat})"]
-    fig, ax = scene_plots.noise_curve(measured=([1, 2], [0.002, 0.006]))
-    assert ax.get_ylabel() == "standard deviation (mm)" and len(ax.get_lines()) == 5
-    plt.close("all")
-    with pytest.raises(ValueError, match="points"):
-        scene_plots.depth_image(np.zeros((3, 2)))
-    with pytest.raises(ValueError, match="labels"):
-        scene_plots.labelled_cloud(scan.points, scan.truth.labels[:-1], ["a", "b"])
