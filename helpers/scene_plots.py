@@ -1,8 +1,10 @@
 """Figures for point clouds and the simulated sensor: depth image, labelled 3D view, noise curve.
 
 Point clouds are in the camera frame (x right, y down, z forward, metres).  3D views show "up" as up:
-the vertical axis is -y.  Every function draws into ``ax`` if given (else a new companion figure) and
-returns ``(fig, ax)``.
+they plot (x, z, -y), see :func:`view_coordinates`; :func:`scatter_3d` and :func:`frame_3d` are the one
+3D-scatter implementation, also used by :mod:`helpers.plane_plots`.  A surface's colour follows its name
+(:func:`helpers.plotting.surface_colors`).  Every figure function draws into ``ax`` if given (else a new
+companion figure) and returns ``(fig, ax)``.
 """
 
 from __future__ import annotations
@@ -11,7 +13,10 @@ import numpy as np
 
 from helpers.camera import Camera, Sensor
 from helpers.display import Table, table
-from helpers.plotting import COLORS, SURFACE_COLORS, figure, label
+from helpers.plotting import COLORS, SURFACE_COLORS, figure, label, surface_colors
+
+#: Axis labels of the 3D view: plotted x, y, z are the camera's x, z and -y.
+VIEW_LABELS = ("x, right (m)", "depth z, forward (m)", "height -y, up (m)")
 
 
 def _points(points) -> np.ndarray:
@@ -24,7 +29,38 @@ def _points(points) -> np.ndarray:
 def _axes(ax, projection=None):
     if ax is None:
         return figure(projection=projection)
+    if projection == "3d" and getattr(ax, "name", None) != "3d":
+        raise ValueError("ax: need 3D axes (projection='3d')")
     return ax.figure, ax
+
+
+def view_coordinates(points) -> np.ndarray:
+    """Camera-frame points (N, 3) to the 3D view's coordinates (x, z, -y): right, forward, up."""
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 3:
+        raise ValueError(f"points: need an (N, 3) array, got shape {p.shape}")
+    return np.column_stack([p[:, 0], p[:, 2], -p[:, 1]])
+
+
+def scatter_3d(ax, points, **style):
+    """Scatter camera-frame ``points`` on the 3D axes ``ax`` in view coordinates (x, z, -y); ``style`` goes
+    to ``ax.scatter`` (s, color, alpha, label, ...).  Returns the scatter's PathCollection."""
+    if getattr(ax, "name", None) != "3d":
+        raise ValueError("ax: need 3D axes (projection='3d')")
+    return ax.scatter(*view_coordinates(points).T, **style)
+
+
+def frame_3d(ax, points, title: str, *, elev: float = 20.0, azim: float = -60.0):
+    """Finish a 3D view of camera-frame ``points``: equal scale on all axes (box aspect = the points'
+    extent), the viewing angles ``elev``, ``azim`` (degrees), the title and the axis labels with units."""
+    if getattr(ax, "name", None) != "3d":
+        raise ValueError("ax: need 3D axes (projection='3d')")
+    view = view_coordinates(_points(points))
+    ax.set_box_aspect(np.ptp(view, axis=0) + 1e-9)
+    ax.view_init(elev=elev, azim=azim)
+    ax.locator_params(nbins=5)
+    label(ax, title, VIEW_LABELS[0], VIEW_LABELS[1], zlabel=VIEW_LABELS[2], legend=False)
+    return ax
 
 
 def depth_image(points, *, camera: Camera | None = None, title: str = "Depth image", ax=None,
@@ -32,6 +68,8 @@ def depth_image(points, *, camera: Camera | None = None, title: str = "Depth ima
     """The points re-projected into the camera's image (pixels), coloured by depth z (m)."""
     p = _points(points)
     cam = Camera() if camera is None else camera
+    if not isinstance(cam, Camera):
+        raise ValueError(f"camera: need a helpers.camera.Camera, got {camera!r}")
     fig, ax = _axes(ax)
     uv = cam.project(p)
     art = ax.scatter(uv[:, 0], uv[:, 1], c=p[:, 2], s=5, marker="s", cmap="viridis", linewidths=0)
@@ -45,30 +83,30 @@ def depth_image(points, *, camera: Camera | None = None, title: str = "Depth ima
 
 
 def labelled_cloud(points, labels, names, *, title: str = "Points by surface", ax=None,
-                   elev: float = 20.0, azim: float = -70.0, top: int = 8):
+                   elev: float = 20.0, azim: float = -70.0, top: int = len(SURFACE_COLORS)):
     """3D scatter of the points coloured by ``labels`` (index into ``names``; -1 = unlabelled).
 
-    The ``top`` largest surfaces get their own colour and legend entry; the rest are grey ("other")."""
+    The ``top`` largest surfaces (at most len(SURFACE_COLORS)) get their own colour, by name as in every
+    point-cloud figure (:func:`helpers.plotting.surface_colors`), and a legend entry, largest first; the
+    rest are grey ("other")."""
     p = _points(points)
     labels = np.asarray(labels)
-    if labels.shape != (len(p),):
-        raise ValueError(f"labels: need one label per point ({len(p)}), got shape {labels.shape}")
+    names = list(names)
+    if labels.shape != (len(p),) or not np.issubdtype(labels.dtype, np.integer):
+        raise ValueError(f"labels: need one integer label per point ({len(p)}), got {labels.dtype} {labels.shape}")
+    if labels.size and (labels.min() < -1 or labels.max() >= len(names)):
+        raise ValueError(f"labels: need indices into names (0 to {len(names) - 1}) or -1")
+    if isinstance(top, bool) or not isinstance(top, (int, np.integer)) or not 1 <= top <= len(SURFACE_COLORS):
+        raise ValueError(f"top: need a whole number from 1 to {len(SURFACE_COLORS)}, got {top!r}")
     fig, ax = _axes(ax, projection="3d")
     counts = np.bincount(labels[labels >= 0], minlength=len(names))
     order = [k for k in np.argsort(-counts, kind="stable")[:top] if counts[k] > 0]
     shown = np.isin(labels, order)
     if np.any(~shown):
-        q = p[~shown]
-        ax.scatter(q[:, 0], q[:, 2], -q[:, 1], s=1, color=COLORS["muted"], alpha=0.5,
-                   label=f"other ({int(np.sum(~shown))})")
-    for colour, k in zip(SURFACE_COLORS, order):
-        q = p[labels == k]
-        ax.scatter(q[:, 0], q[:, 2], -q[:, 1], s=1, color=colour, label=f"{names[k]} ({counts[k]})")
-    span = np.ptp(p, axis=0)
-    ax.set_box_aspect((span[0], span[2], span[1]))
-    ax.view_init(elev=elev, azim=azim)
-    ax.locator_params(nbins=5)
-    label(ax, title, "x (m, right)", "z (m, forward)", zlabel="-y (m, up)", legend=False)
+        scatter_3d(ax, p[~shown], s=1, color=COLORS["muted"], alpha=0.5, label=f"other ({int(np.sum(~shown))})")
+    for colour, k in zip(surface_colors([names[k] for k in order]), order):
+        scatter_3d(ax, p[labels == k], s=1, color=colour, label=f"{names[k]} ({counts[k]})")
+    frame_3d(ax, p, title, elev=elev, azim=azim)
     ax.legend(loc="center left", bbox_to_anchor=(1.18, 0.5), fontsize=7, markerscale=6, frameon=False)
     return fig, ax
 
@@ -78,6 +116,8 @@ def noise_curve(sensor: Sensor | None = None, *, depths=None, measured=None, ax=
     """The model's axial sigma (mm) against depth for a few incidence angles, the depth step, and
     optionally ``measured`` = (depths, sigmas) in metres, e.g. from simulated flat walls."""
     s = Sensor() if sensor is None else sensor
+    if not isinstance(s, Sensor):
+        raise ValueError(f"sensor: need a helpers.camera.Sensor, got {sensor!r}")
     z = np.linspace(s.min_depth, s.max_depth, 200) if depths is None else np.asarray(depths, dtype=float)
     fig, ax = _axes(ax)
     for colour, th in zip(("data", "alt", "extra"), incidences_deg):
@@ -86,6 +126,8 @@ def noise_curve(sensor: Sensor | None = None, *, depths=None, measured=None, ax=
     ax.plot(z, 1e3 * s.depth_step(z), color=COLORS["muted"], linestyle="--", label="depth step (quantisation)")
     if measured is not None:
         mz, ms = (np.asarray(a, dtype=float) for a in measured)
+        if mz.ndim != 1 or mz.shape != ms.shape:
+            raise ValueError("measured: need (depths, sigmas), two equally long 1-D sequences in metres")
         ax.plot(mz, 1e3 * ms, "o", color=COLORS["fit"], label="measured on simulated walls")
     label(ax, "Kinect-v1 depth noise against range", "depth z (m)", "standard deviation (mm)")
     return fig, ax
@@ -103,6 +145,8 @@ def overview(points, labels, names, *, title: str, camera: Camera | None = None)
 
 def surface_table(truth, *, caption: str = "", min_points: int = 1) -> Table:
     """The ground-truth surfaces with at least ``min_points`` points: count, plane (n, d), roughness."""
+    if not (hasattr(truth, "counts") and hasattr(truth, "surfaces")):
+        raise ValueError(f"truth: need a helpers.scenes.Truth, got {type(truth).__name__}")
     counts = truth.counts()
     rows = []
     for s, n in zip(truth.surfaces, counts):

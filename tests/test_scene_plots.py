@@ -1,0 +1,126 @@
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.colors import to_hex  # noqa: E402
+
+from helpers import scene_plots, scenes  # noqa: E402
+from helpers.camera import Camera, Sensor  # noqa: E402
+from helpers.plotting import COLORS, NAMED, SURFACE_COLORS, figure  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def table_scan():
+    return scenes.simulate("cluttered_table")
+
+
+@pytest.fixture(autouse=True)
+def close_figures():
+    yield
+    plt.close("all")
+
+
+def test_view_coordinates_put_up_up():
+    p = np.array([[1.0, 2.0, 3.0], [-0.5, -1.0, 4.0]])  # camera frame: y down
+    np.testing.assert_array_equal(scene_plots.view_coordinates(p), [[1.0, 3.0, -2.0], [-0.5, 4.0, 1.0]])
+    with pytest.raises(ValueError, match="points"):
+        scene_plots.view_coordinates(np.zeros((2, 2)))
+
+
+def test_scatter_3d_draws_view_coordinates_and_frame_3d_sets_equal_scale():
+    p = np.array([[0.0, 0.0, 1.0], [2.0, -1.0, 5.0], [1.0, 0.5, 3.0]])
+    fig, ax = figure(projection="3d")
+    art = scene_plots.scatter_3d(ax, p, s=2, color="k", label="pts")
+    xs, ys, zs = art._offsets3d
+    np.testing.assert_array_equal(np.column_stack([xs, ys, zs]), scene_plots.view_coordinates(p))
+    assert art.get_label() == "pts"
+    scene_plots.frame_3d(ax, p, "a title", elev=10.0, azim=-30.0)
+    assert (ax.elev, ax.azim) == (10.0, -30.0)
+    assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel()) == scene_plots.VIEW_LABELS
+    assert ax.get_title() == "a title"
+    aspect = ax.get_box_aspect()
+    np.testing.assert_allclose(aspect / aspect[0], [1.0, 2.0, 0.75])  # extents 2 (x), 4 (z), 1.5 (-y)
+    flat, ax2 = figure()
+    for call in (lambda: scene_plots.scatter_3d(ax2, p), lambda: scene_plots.frame_3d(ax2, p, "t")):
+        with pytest.raises(ValueError, match="ax"):
+            call()
+
+
+def test_depth_image_puts_points_at_their_pixels(table_scan):
+    cam = Camera()
+    fig, ax = scene_plots.depth_image(table_scan.points, title="t")
+    assert ax.get_xlabel() == "u (pixel column)" and ax.get_ylim() == (480, 0)
+    np.testing.assert_allclose(ax.collections[0].get_offsets(), cam.project(table_scan.points))
+    with pytest.raises(ValueError, match="points"):
+        scene_plots.depth_image(np.zeros((3, 2)))
+    with pytest.raises(ValueError, match="points"):
+        scene_plots.depth_image(np.zeros((0, 3)))
+
+
+def test_labelled_cloud_colours_surfaces_by_name(table_scan):
+    names = [s.name for s in table_scan.truth.surfaces]
+    fig, ax = scene_plots.labelled_cloud(table_scan.points, table_scan.truth.labels, names)
+    n_table, n_cat = table_scan.truth.counts()[[names.index("table"), names.index("cat")]]
+    texts = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert texts == [f"table ({n_table})", f"cat ({n_cat})"]
+    colours = {c.get_label(): to_hex(c.get_facecolor()[0]) for c in ax.collections}
+    assert colours[texts[0]] == SURFACE_COLORS[NAMED["table"]]  # the table is the table's colour in every figure
+    assert colours[texts[1]] not in (SURFACE_COLORS[NAMED["table"]], COLORS["muted"])
+
+
+def test_labelled_cloud_colour_does_not_depend_on_size_rank():
+    # the floor keeps its colour whether it is the largest surface or not
+    rng = np.random.default_rng(0)
+    p = rng.normal([0, 0, 3], 0.3, size=(60, 3))
+    for labels in (np.r_[np.zeros(40, int), np.ones(20, int)], np.r_[np.zeros(20, int), np.ones(40, int)]):
+        fig, ax = scene_plots.labelled_cloud(p, labels, ["ceiling", "floor"])
+        colours = {c.get_label().split(" (")[0]: to_hex(c.get_facecolor()[0]) for c in ax.collections}
+        assert colours == {"floor": SURFACE_COLORS[NAMED["floor"]], "ceiling": SURFACE_COLORS[NAMED["ceiling"]]}
+
+
+def test_labelled_cloud_greys_what_is_beyond_top():
+    p = np.random.default_rng(1).normal([0, 0, 3], 0.3, size=(30, 3))
+    labels = np.repeat([0, 1, 2], 10)
+    labels[:3] = -1
+    fig, ax = scene_plots.labelled_cloud(p, labels, ["a", "b", "c"], top=1)
+    texts = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert texts == ["other (20)", "b (10)"]  # b and c tie at 10, the first wins; grey: 3 unlabelled, 7 a, 10 c
+    assert to_hex(ax.collections[0].get_facecolor()[0]) == COLORS["muted"]
+
+
+@pytest.mark.parametrize("labels, names, top, match", [
+    (np.zeros(9, int), ["a"], 8, "labels"), (np.zeros(10), ["a"], 8, "labels"), (np.full(10, 2), ["a"], 8, "labels"),
+    (np.full(10, -2), ["a"], 8, "labels"), (np.zeros(10, int), ["a"], 0, "top"), (np.zeros(10, int), ["a"], 9, "top"),
+    (np.zeros(10, int), ["a"], True, "top")])
+def test_labelled_cloud_rejects_bad_input(labels, names, top, match):
+    with pytest.raises(ValueError, match=match):
+        scene_plots.labelled_cloud(np.ones((10, 3)), labels, names, top=top)
+    fig, flat = figure()
+    with pytest.raises(ValueError, match="ax"):
+        scene_plots.labelled_cloud(np.ones((10, 3)), np.zeros(10, int), ["a"], ax=flat)
+
+
+def test_noise_curve_draws_the_model(table_scan):
+    sensor = Sensor()
+    fig, ax = scene_plots.noise_curve(sensor, measured=([1, 2], [0.002, 0.006]))
+    assert ax.get_ylabel() == "standard deviation (mm)" and len(ax.get_lines()) == 5
+    z, mm = ax.get_lines()[0].get_data()
+    np.testing.assert_allclose(mm, 1e3 * (0.0012 + 0.0019 * (z - 0.4) ** 2))  # incidence 0: Nguyen's curve
+    with pytest.raises(ValueError, match="sensor"):
+        scene_plots.noise_curve("kinect")
+    with pytest.raises(ValueError, match="measured"):
+        scene_plots.noise_curve(measured=([1, 2], [0.002]))
+
+
+def test_overview_and_surface_table(table_scan):
+    names = [s.name for s in table_scan.truth.surfaces]
+    fig, (ax_img, ax3) = scene_plots.overview(table_scan.points, table_scan.truth.labels, names, title="cat")
+    assert ax_img.get_title() == "cat: depth image" and ax3.name == "3d"
+    text = str(scene_plots.surface_table(table_scan.truth))
+    table = table_scan.truth.surface("table")
+    assert f"{table.offset:.3f}" in text and "cat" in text
+    assert "cat" not in str(scene_plots.surface_table(table_scan.truth, min_points=10 ** 6))
+    with pytest.raises(ValueError, match="truth"):
+        scene_plots.surface_table(table_scan)
