@@ -98,12 +98,18 @@ class ScanSource:
 
 def locate_scan(name: str, data_dir: str | os.PathLike | None = None) -> ScanSource:
     """Find scan ``name``: ``<data_dir>/course/<name>.txt`` (a student's copy of the course's file)
-    if present, else the bundled ``<data_dir>/<name>.txt``.  ``data_dir`` defaults to the repo's data/."""
+    if present, else the bundled ``<data_dir>/<name>.txt``.  ``data_dir`` defaults to the repo's data/;
+    it is resolved first (so ``"data/sub/.."`` is shown as ``data/...``)."""
     if not isinstance(name, str) or not _NAME.match(name):
         raise ValueError(f"name: need a plain scan name such as 'clear_table', got {name!r}")
-    data = DATA_DIR if data_dir is None else Path(data_dir)
+    if data_dir is not None and not isinstance(data_dir, (str, os.PathLike)):
+        raise ValueError(f"data_dir: need a folder path, got {data_dir!r}")
+    data = (DATA_DIR if data_dir is None else Path(data_dir)).resolve()
+    if not data.is_dir():
+        raise FileNotFoundError(f"data_dir: {data} is not a folder")
+    folder = data.name or str(data)
     for origin, rel in (("course", f"course/{name}.txt"), ("bundled", f"{name}.txt")):
         if (data / rel).is_file():
-            return ScanSource(name, data / rel, origin, f"{data.name}/{rel}")
-    raise FileNotFoundError(f"name: no scan {name!r}: neither {data.name}/course/{name}.txt "
-                            f"nor {data.name}/{name}.txt exists in {data.name}/")
+            return ScanSource(name, data / rel, origin, f"{folder}/{rel}")
+    raise FileNotFoundError(f"name: no scan {name!r}: neither {folder}/course/{name}.txt "
+                            f"nor {folder}/{name}.txt exists in {data}")

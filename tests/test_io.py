@@ -1,5 +1,3 @@
-import time
-
 import numpy as np
 import pytest
 
@@ -70,13 +68,12 @@ def test_binary_file_and_bad_argument(tmp_path):
         load_points(42)
 
 
-def test_sixteen_thousand_points_load_fast():
+def test_a_bundled_scan_reads_like_numpys_own_parser():
+    # (speed is measured by the benchmarks, not here: a wall-clock bound is flaky on a loaded machine)
     path = DATA_DIR / "clean_hallway.txt"
-    start = time.perf_counter()
     points = load_points(path)
-    elapsed = time.perf_counter() - start
-    assert len(points) > 16000
-    assert elapsed < 0.5  # milliseconds in practice (about 20 ms); np.loadtxt-style parsing is far slower
+    assert points.shape[0] > 16000
+    np.testing.assert_array_equal(points, np.loadtxt(path))
 
 
 def test_locate_scan_prefers_the_course_file(tmp_path):
@@ -84,10 +81,10 @@ def test_locate_scan_prefers_the_course_file(tmp_path):
     (data / "course").mkdir(parents=True)
     write(data, "1 2 3\n", "clear_table.txt")
     bundled = locate_scan("clear_table", data)
-    assert bundled == ScanSource("clear_table", data / "clear_table.txt", "bundled", "data/clear_table.txt")
+    assert bundled == ScanSource("clear_table", (data / "clear_table.txt").resolve(), "bundled", "data/clear_table.txt")
     write(data / "course", "1 2 3\n", "clear_table.txt")
     course = locate_scan("clear_table", data)
-    assert (course.origin, course.path) == ("course", data / "course" / "clear_table.txt")
+    assert (course.origin, course.path) == ("course", (data / "course" / "clear_table.txt").resolve())
     assert str(course) == "Using the course's own scan data/course/clear_table.txt."
     assert str(tmp_path) not in str(bundled) and "data/clear_table.txt" in str(bundled)
     assert "data/course/clear_table.txt" in str(bundled)  # tells the student where the course file goes
@@ -100,9 +97,25 @@ def test_locate_scan_default_folder_finds_the_bundled_scans():
         assert source.shown.startswith("data/")
 
 
+def test_locate_scan_shows_the_resolved_folder(tmp_path):
+    data = tmp_path / "data"
+    (data / "sub").mkdir(parents=True)
+    write(data, "1 2 3\n", "clear_table.txt")
+    source = locate_scan("clear_table", str(data / "sub" / ".."))
+    assert source.shown == "data/clear_table.txt" and source.path == (data / "clear_table.txt").resolve()
+    assert ".." not in str(source)
+
+
 def test_locate_scan_errors(tmp_path):
     with pytest.raises(FileNotFoundError, match="kitchen"):
         locate_scan("kitchen", tmp_path)
+    with pytest.raises(FileNotFoundError, match="data_dir"):
+        locate_scan("clear_table", tmp_path / "missing")
+    write(tmp_path, "1 2 3\n", "clear_table.txt")
+    with pytest.raises(FileNotFoundError, match="data_dir"):
+        locate_scan("clear_table", tmp_path / "clear_table.txt")  # a file, not a folder
+    with pytest.raises(ValueError, match="data_dir"):
+        locate_scan("clear_table", 3)
     for bad in ("../clear_table", "", "a/b", 3):
         with pytest.raises(ValueError, match="name"):
             locate_scan(bad, tmp_path)
