@@ -13,8 +13,9 @@ import math
 
 import numpy as np
 
-from helpers.planes import Plane, as_points, noise_threshold
-from helpers.ransac import PlaneResult, _check_not_collinear, _polish, _thresholds, _tls_weighted, ransac_plane
+from helpers.planes import (Plane, as_count, as_points, as_seed, as_thresholds, check_not_collinear, fit_plane_weighted,
+                            noise_threshold)
+from helpers.ransac import PlaneResult, _polish, ransac_plane
 
 #: Two planes count as parallel when their normals are within this angle (degrees), perpendicular when
 #: within this angle of 90 degrees.
@@ -49,10 +50,8 @@ def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[P
             if np.count_nonzero(own) < 3:
                 continue
             mine, band = p[own], bands[k][own]
-            c = np.ones(len(mine)) @ mine / len(mine)
             r = planes[k].distance(mine) / band
-            normal, offset = _tls_weighted(np.ascontiguousarray((mine - c).T), (1 - r ** 2) ** 2 / band ** 2)
-            planes[k] = Plane.through(c - offset * normal, normal)
+            planes[k] = fit_plane_weighted(mine, (1 - r ** 2) ** 2 / band ** 2)
             bands[k] = np.maximum(t, 3 * 1.4826 * np.median(np.abs(planes[k].distance(mine))))
     return [(pl, owner == k) for k, pl in enumerate(planes)]
 
@@ -166,22 +165,25 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
     Each result's ``iterations`` is the number of samples drawn by the RANSAC that found its patch (for a
     partner plane: the patch across from it).
 
+    ``points`` are in the camera frame (metres; x right, y down, z = depth forward, all z > 0) when
+    ``threshold`` is left to its default, which depends on the depth: for a moved cloud, compute the
+    thresholds before moving it and pass them.  Seen from elsewhere, the normals point toward the origin,
+    and :func:`hallway_names` needs the ``up`` and ``right`` of that frame.
+
     ``threshold`` (metres, a number or one per point) defaults to ``noise_threshold(points, k=2)``, twice the
     Kinect depth noise at each point's depth, so it grows with range (1.2 cm at 2 m, 8 cm at 5 m): 2 rather
     than 3 standard deviations because far away a 3-sigma slab is thick enough to let a slightly tilted plane
     through a wall and a recessed door outscore the wall itself; rough surfaces widen their own band later.
     """
     p = as_points(points)
-    _check_not_collinear(np.ascontiguousarray((p - p.mean(axis=0)).T))
-    if not (isinstance(count, (int, np.integer)) and 1 <= count <= MAX_COUNT):
+    check_not_collinear(p)
+    if not (isinstance(count, (int, np.integer)) and not isinstance(count, bool) and 1 <= count <= MAX_COUNT):
         raise ValueError(f"count: need an integer from 1 to {MAX_COUNT}, got {count!r}")
-    t = noise_threshold(p, k=HALLWAY_SIGMAS) if threshold is None else _thresholds(threshold, len(p))
-    if min_support is None:
-        min_support = max(3, math.ceil(0.01 * len(p)))
-    if not (isinstance(min_support, (int, np.integer)) and min_support >= 3):
-        raise ValueError(f"min_support: need an integer >= 3, got {min_support!r}")
-    if not (isinstance(max_candidates, (int, np.integer)) and max_candidates >= count):
-        raise ValueError(f"max_candidates: need an integer >= count = {count}, got {max_candidates!r}")
+    seed = as_seed(seed)
+    t = noise_threshold(p, k=HALLWAY_SIGMAS) if threshold is None else as_thresholds(threshold, len(p))
+    min_support = as_count(max(3, math.ceil(0.01 * len(p))) if min_support is None else min_support,
+                           "min_support", 3)
+    max_candidates = as_count(max_candidates, "max_candidates", count)
     if len(p) < count * min_support:
         raise ValueError(f"count: {count} planes of {min_support} points each need more than {len(p)} points")
     rng = np.random.default_rng(seed)

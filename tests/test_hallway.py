@@ -3,11 +3,10 @@
 import numpy as np
 import pytest
 
-from helpers.hallway import find_planes, hallway_names
-from helpers.planes import Plane, kinect_sigma
+from _builders import plane_points, random_rotation, true_plane
+from helpers.hallway import HALLWAY_SIGMAS, find_planes, hallway_names
+from helpers.planes import Plane, kinect_sigma, noise_threshold
 from helpers.scenes import simulate
-from tests.test_planes import plane_points, random_rotation
-from tests.test_ransac import true_plane
 
 
 def rect(rng, n, centre, u, v):
@@ -79,10 +78,31 @@ def test_find_planes_is_equivariant_and_deterministic():
         assert np.mean(labels[r.inliers] == list(truth).index(name)) > 0.93
 
 
+def test_find_planes_on_a_moved_simulated_scan():
+    """The real data path: per-point thresholds from the noise model in the camera frame, then any rigid
+    motion gives the moved planes and the same masks; the default threshold refuses points behind the camera."""
+    scan = simulate("cluttered_hallway")
+    t = noise_threshold(scan.points, k=HALLWAY_SIGMAS)
+    here = find_planes(scan.points, 4)
+    rng = np.random.default_rng(5)
+    for _ in range(2):
+        rot, shift = random_rotation(rng), rng.uniform(-3, 3, 3)
+        moved = find_planes(scan.points @ rot.T + shift, 4, threshold=t)
+        for a, b in zip(here, moved):
+            image = a.plane.transformed(rot, shift)
+            assert b.plane.angle_to(image) < 0.05 and abs(b.plane.offset - image.offset) < 0.002
+            assert np.mean(a.inliers == b.inliers) > 0.99
+    behind = scan.points @ np.diag([1.0, 1.0, -1.0])  # turned to face away: depths z < 0
+    with pytest.raises(ValueError, match="points"):
+        find_planes(behind, 4)
+
+
 @pytest.mark.parametrize("kwargs, match", [
     ({"count": 0}, "count"), ({"count": 7}, "count"), ({"count": 2.0}, "count"),
     ({"count": 4, "threshold": 0.0}, "threshold"), ({"count": 4, "min_support": 2}, "min_support"),
-    ({"count": 4, "max_candidates": 3}, "max_candidates")])
+    ({"count": 4, "max_candidates": 3}, "max_candidates"), ({"count": True}, "count"),
+    ({"count": 4, "seed": "x"}, "seed"), ({"count": 4, "seed": -1}, "seed"), ({"count": 4, "seed": True}, "seed"),
+    ({"count": 4, "threshold": "a"}, "threshold"), ({"count": 4, "min_support": True}, "min_support")])
 def test_find_planes_rejects_bad_arguments(kwargs, match):
     pts, _, _ = hallway(np.random.default_rng(0), clutter=False)
     with pytest.raises(ValueError, match=match):
@@ -91,7 +111,7 @@ def test_find_planes_rejects_bad_arguments(kwargs, match):
 
 def test_find_planes_rejects_counts_the_data_cannot_support():
     rng = np.random.default_rng(0)
-    one = plane_points(rng, [0, 0, 1.0], 2.0, 500, sigma=0.002)
+    one = plane_points(rng, [0, 0, 1.0], -2.0, 500, sigma=0.002)  # the plane z = 2
     with pytest.raises(ValueError, match="count"):
         find_planes(one, 2)  # a single plane has no second one
     with pytest.raises(ValueError, match="count"):
@@ -111,7 +131,6 @@ def test_hallway_names():
         hallway_names(planes, up=(1, 1, 0))
     with pytest.raises(ValueError, match="planes"):
         hallway_names([(0, 1, 0, 1)])
-
 
 
 @pytest.mark.parametrize("scene, recall, precision", [("clean_hallway", 0.97, 0.97), ("cluttered_hallway", 0.95, 0.85)])

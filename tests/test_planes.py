@@ -3,25 +3,11 @@
 import numpy as np
 import pytest
 
-from helpers.planes import (Plane, covariance_rms, fit_plane, kinect_sigma, noise_threshold, rms_distance, sensor_rms,
-                            smoothness)
-
-
-def random_rotation(rng):
-    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
-    q = q * np.sign(np.diag(r))
-    return q if np.linalg.det(q) > 0 else -q
-
-
-def plane_points(rng, normal, offset, n=500, half=1.0, sigma=0.0):
-    """Points on n . p + offset = 0 (uniform on a square of side 2 half), with Gaussian noise along n."""
-    normal = np.asarray(normal, float) / np.linalg.norm(normal)
-    u = np.cross(normal, [1.0, 0, 0] if abs(normal[0]) < 0.9 else [0, 1.0, 0])
-    u /= np.linalg.norm(u)
-    v = np.cross(normal, u)
-    s = rng.uniform(-half, half, (n, 2))
-    return -offset * normal + s[:, :1] * u + s[:, 1:] * v + rng.normal(0, sigma, (n, 1)) * normal if sigma else \
-        -offset * normal + s[:, :1] * u + s[:, 1:] * v
+from _builders import plane_points, random_rotation, true_plane
+from helpers.planes import (MAX_INCIDENCE_DEG, Plane, Roughness, as_count, as_seed, as_thresholds, check_not_collinear,
+                            covariance_rms, fit_graph_plane, fit_plane, fit_plane_weighted, kinect_sigma,
+                            noise_threshold, own_roughness, rms_distance, rotation_between, sensor_rms, smoothness)
+from helpers.scenes import load_truth
 
 
 # ---------------------------------------------------------------- Plane
@@ -73,13 +59,25 @@ def test_transformed_plane_contains_transformed_points():
     assert np.allclose(moved.distance(pts @ rot.T + shift), 0, atol=1e-12)
 
 
+def test_plane_from_a_simulated_surface():
+    truth = load_truth("clear_table")
+    s = truth.surfaces[truth.index("table")]
+    pl = true_plane(truth, "table")
+    assert np.allclose(pl.normal, s.normal) and pl.offset == pytest.approx(s.offset)
+    with pytest.raises(ValueError, match="surface"):
+        Plane.from_surface(load_truth("cluttered_table").surfaces[1])  # the cat is not planar
+    with pytest.raises(ValueError, match="surface"):
+        Plane.from_surface("floor")
+
+
 def test_repr_is_stable():
     assert repr(Plane([0, 0, 1.0], 1.0)) == "Plane(normal=(0.000000, 0.000000, 1.000000), offset=1.000000)"
 
 
 @pytest.mark.parametrize("normal, offset, match", [
     ([0, 0, 0], 1.0, "normal"), ([1, 0], 1.0, "normal"), ([np.nan, 0, 1], 1.0, "normal"),
-    ([0, 0, 1], np.inf, "offset")])
+    ([0, 0, 1], np.inf, "offset"), ([0, 0, 1], "a", "offset"), ([0, 0, 1], None, "offset"),
+    ([0, 0, 1], True, "offset")])
 def test_plane_rejects_bad_input(normal, offset, match):
     with pytest.raises(ValueError, match=match):
         Plane(normal, offset)
@@ -178,36 +176,163 @@ def test_kinect_sigma_values():
     assert kinect_sigma(2.0) == pytest.approx(0.0012 + 0.0019 * 1.6 ** 2)
     assert kinect_sigma([0.4, 5.0]) == pytest.approx([0.0012, 0.0012 + 0.0019 * 4.6 ** 2])
     assert kinect_sigma(0.1) == pytest.approx(0.0012)  # clipped below the model's range
+    assert kinect_sigma(1.5) == pytest.approx(0.0035, abs=5e-5)  # the docstring's "3.5 mm at 1.5 m"
+    th = np.pi / 3  # Nguyen's incidence term: 1e-4 / sqrt(z) theta^2 / (pi/2 - theta)^2 = 4e-4 / sqrt(z) at 60 deg
+    assert kinect_sigma(2.0, th) == pytest.approx(0.0012 + 0.0019 * 1.6 ** 2 + 4e-4 / np.sqrt(2.0))
     pts = np.array([[0, 0, 1.5], [1, 2, 3.0]])
     assert noise_threshold(pts) == pytest.approx(3 * kinect_sigma([1.5, 3.0]))
     assert noise_threshold(pts, k=2) == pytest.approx(2 * kinect_sigma([1.5, 3.0]))
 
 
-def test_noise_model_rejects_bad_input():
-    with pytest.raises(ValueError, match="depth"):
-        kinect_sigma([1.0, np.nan])
-    with pytest.raises(ValueError, match="k"):
-        noise_threshold(np.ones((3, 3)), k=0)
-    with pytest.raises(ValueError, match="points"):
-        noise_threshold(np.ones((3, 2)))
+@pytest.mark.parametrize("call, match", [
+    (lambda: kinect_sigma([1.0, np.nan]), "depth"), (lambda: kinect_sigma(-1.0), "depth"),
+    (lambda: kinect_sigma(0.0), "depth"), (lambda: kinect_sigma(2.0, np.pi / 2), "incidence"),
+    (lambda: kinect_sigma(2.0, -0.1), "incidence"), (lambda: noise_threshold(np.ones((3, 3)), k=0), "k"),
+    (lambda: noise_threshold(np.ones((3, 3)), k="3"), "k"), (lambda: noise_threshold(np.ones((3, 3)), k=True), "k"),
+    (lambda: noise_threshold(np.ones((3, 2))), "points"), (lambda: noise_threshold(-np.ones((3, 3))), "points")])
+def test_noise_model_rejects_bad_input(call, match):
+    with pytest.raises(ValueError, match=match):
+        call()
 
 
 def test_sensor_rms_projects_depth_noise_onto_the_normal():
     rng = np.random.default_rng(7)
     facing = np.c_[rng.uniform(-0.5, 0.5, (100, 2)), np.full(100, 2.5)]  # the plane z = 2.5, seen head-on
-    assert sensor_rms(facing, Plane([0, 0, 1.0], -2.5)) == pytest.approx(float(kinect_sigma(2.5)))
+    theta = np.arctan(np.hypot(facing[:, 0], facing[:, 1]) / 2.5)  # each ray's angle to the normal
+    sigma = 0.0012 + 0.0019 * 2.1 ** 2 + 1e-4 / np.sqrt(2.5) * theta ** 2 / (np.pi / 2 - theta) ** 2
+    assert sensor_rms(facing, Plane([0, 0, 1.0], -2.5)) == pytest.approx(np.sqrt(np.mean(sigma ** 2)), rel=1e-12)
     # a plane through the camera contains its own viewing rays: depth noise does not leave it
     through = np.c_[rng.uniform(-1, 1, 100), np.zeros(100), rng.uniform(1, 4, 100)]
     assert sensor_rms(through, Plane([0, 1.0, 0], 0.0)) == pytest.approx(0.0, abs=1e-15)
     # simulated: depth noise along the rays gives that spread about a wall seen obliquely
     wall = np.c_[np.full(20000, -1.2), rng.uniform(-1, 1, 20000), rng.uniform(1, 4, 20000)]
-    noisy = wall * (1 + rng.normal(size=(20000, 1)) * kinect_sigma(wall[:, 2])[:, None] / wall[:, 2:])
+    incidence = np.arccos(1.2 / np.linalg.norm(wall, axis=1))  # the wall's normal is the x axis
+    noisy = wall * (1 + rng.normal(size=(20000, 1)) * kinect_sigma(wall[:, 2], incidence)[:, None] / wall[:, 2:])
     plane = Plane([1.0, 0, 0], 1.2)
     assert rms_distance(noisy, plane) == pytest.approx(sensor_rms(wall, plane), rel=0.03)
-    with pytest.raises(ValueError, match="depths"):
+    assert MAX_INCIDENCE_DEG == 80.0  # grazing rays are clipped at the sensor's limit, so the spread stays finite
+    grazing = np.array([[-1.2, 0.0, 50.0], [-1.2, 0.1, 60.0], [-1.2, 0.0, 70.0]])
+    assert np.isfinite(sensor_rms(grazing, plane))
+    with pytest.raises(ValueError, match="points"):
         sensor_rms(-facing, plane)
     with pytest.raises(ValueError, match="plane"):
         sensor_rms(facing, None)
+
+
+def noisy_wall(rng, roughness, n=6000, strip=0):
+    """The wall x = -1.5 seen from the camera: sensor noise along the rays (Kinect model with incidence),
+    bumps of RMS ``roughness`` along the normal, and ``strip`` points of a perpendicular surface crossing it."""
+    wall = np.c_[np.full(n, -1.5), rng.uniform(-1, 1, n), rng.uniform(1.5, 4.5, n)]
+    incidence = np.arccos(1.5 / np.linalg.norm(wall, axis=1))
+    depth_error = rng.normal(size=n) * kinect_sigma(wall[:, 2], incidence)
+    pts = wall * (1 + depth_error / wall[:, 2])[:, None] + np.outer(rng.normal(0, roughness, n), [1.0, 0, 0])
+    jamb = np.c_[rng.uniform(-1.6, -1.45, strip), rng.uniform(-1, 1, strip), np.full(strip, 3.0)]  # crosses it
+    return np.vstack([pts, jamb]), Plane([1.0, 0, 0], 1.5)
+
+
+@pytest.mark.parametrize("roughness", [0.0, 0.004, 0.012])
+def test_own_roughness_recovers_the_simulated_bumps(roughness):
+    pts, plane = noisy_wall(np.random.default_rng(8), roughness, strip=150)
+    result = own_roughness(pts, plane)
+    assert isinstance(result, Roughness) and result.core <= len(pts)
+    assert abs(result.rms - roughness) <= max(result.resolution, 0.1 * roughness)
+    assert result.sensor == pytest.approx(sensor_rms(pts[:6000], plane), rel=0.05)
+    # the plain difference sqrt(RMS^2 - sensor^2) is pulled up by the strip crossing the wall
+    plain = np.sqrt(max(rms_distance(pts, plane) ** 2 - sensor_rms(pts, plane) ** 2, 0.0))
+    assert abs(plain - roughness) > abs(result.rms - roughness) + 0.001
+
+
+def test_own_roughness_resolution_shrinks_with_more_points():
+    rng = np.random.default_rng(9)
+    few, plane = noisy_wall(rng, 0.0, n=500)
+    many, _ = noisy_wall(rng, 0.0, n=8000)
+    assert own_roughness(many, plane).resolution < 0.6 * own_roughness(few, plane).resolution
+    assert own_roughness(few, plane).rms <= own_roughness(few, plane).resolution  # no false roughness
+
+
+def test_own_roughness_rejects_bad_input():
+    pts, plane = noisy_wall(np.random.default_rng(1), 0.0, n=50)
+    with pytest.raises(ValueError, match="plane"):
+        own_roughness(pts, None)
+    with pytest.raises(ValueError, match="sigmas"):
+        own_roughness(pts, plane, sigmas=0.5)
+    with pytest.raises(ValueError, match="sigmas"):
+        own_roughness(pts, plane, sigmas="3")
+    with pytest.raises(ValueError, match="points"):
+        own_roughness(pts[:2], plane)
+    with pytest.raises(ValueError, match="points"):
+        own_roughness(-pts, plane)
+    with pytest.raises(ValueError, match="points"):
+        own_roughness(pts + [0.5, 0, 0], plane)  # no point near the plane
+
+
+# ---------------------------------------------------------------- small tools
+
+def test_input_checks_name_the_argument():
+    assert as_thresholds(0.01, 3).tolist() == [0.01] * 3 and as_thresholds(0.01, 3, expand=False) == 0.01
+    for bad in ("a", None, True, 0.0, -1.0, np.inf, [0.01, 0.02], [0.01, 0.0, 0.01]):
+        with pytest.raises(ValueError, match="threshold"):
+            as_thresholds(bad, 3)
+    assert as_seed(np.int64(5)) == 5
+    for bad in ("x", -1, True, 1.5, None):
+        with pytest.raises(ValueError, match="seed"):
+            as_seed(bad)
+    assert as_count(4, "count") == 4
+    for bad in (True, 0, 2.0, "4"):
+        with pytest.raises(ValueError, match="count"):
+            as_count(bad, "count")
+    check_not_collinear(np.eye(3))
+    with pytest.raises(ValueError, match="collinear"):
+        check_not_collinear(np.outer(np.arange(5.0), [1, -2, 0.5]) + [3, 1, 2])
+    with pytest.raises(ValueError, match="collinear"):
+        covariance_rms(np.outer(np.arange(6.0), [1, 2, 3]))
+
+
+def test_weighted_fit():
+    rng = np.random.default_rng(12)
+    pts = np.vstack([plane_points(rng, [0.3, -1, 0.2], 1.4, 200, sigma=0.003), rng.uniform(-1, 1, (50, 3))])
+    chosen = np.arange(250) < 200
+    assert fit_plane_weighted(pts, chosen.astype(float)).angle_to(fit_plane(pts[chosen])) < 1e-9
+    # integer weights are repeated points
+    w = rng.integers(1, 4, 250).astype(float)
+    assert fit_plane_weighted(pts, w).angle_to(fit_plane(np.repeat(pts, w.astype(int), axis=0))) < 1e-9
+    for bad in (np.ones(3), -np.ones(250), np.zeros(250)):
+        with pytest.raises(ValueError, match="weights"):
+            fit_plane_weighted(pts, bad)
+
+
+def test_graph_plane_is_the_depth_regression():
+    rng = np.random.default_rng(13)
+    xy = rng.uniform(-1, 1, (100, 2))
+    pts = np.c_[xy, 0.3 * xy[:, 0] - 0.2 * xy[:, 1] + 2.0]  # exactly z = 0.3 x - 0.2 y + 2
+    assert fit_graph_plane(pts).angle_to(Plane([0.3, -0.2, -1.0], 2.0)) < 1e-9
+    noisy = pts + [0, 0, 1] * rng.normal(0, 0.01, (100, 1))
+    pl = fit_graph_plane(noisy)
+    z_fit = -(noisy[:, :2] @ pl.normal[:2] + pl.offset) / pl.normal[2]
+    coef = np.linalg.solve(np.c_[xy, np.ones(100)].T @ np.c_[xy, np.ones(100)], np.c_[xy, np.ones(100)].T @ noisy[:, 2])
+    assert np.allclose(z_fit, np.c_[xy, np.ones(100)] @ coef)  # the normal equations' solution
+    with pytest.raises(ValueError, match="collinear"):
+        fit_graph_plane(np.outer(np.arange(4.0), [1, 1, 1]))
+
+
+def test_rotation_between():
+    rng = np.random.default_rng(14)
+    for _ in range(5):
+        a, b = rng.normal(size=3), rng.normal(size=3)
+        r = rotation_between(a, b)
+        assert np.allclose(r @ r.T, np.eye(3)) and np.linalg.det(r) == pytest.approx(1.0)
+        assert np.allclose(r @ (a / np.linalg.norm(a)), b / np.linalg.norm(b))
+        axis = np.cross(a, b)
+        assert np.allclose(r @ axis, axis)  # the smallest turn is about a x b
+    for a in ([1.0, 0, 0], [0, 0, -2.0], [0.3, -0.4, 0.5]):
+        r = rotation_between(a, -np.asarray(a))  # opposite directions: a half turn
+        assert np.allclose(r @ a, -np.asarray(a)) and np.linalg.det(r) == pytest.approx(1.0)
+    assert np.allclose(rotation_between([0, 1.0, 0], [0, 3.0, 0]), np.eye(3))
+    for bad in ([0, 0, 0], [1, 0], [np.nan, 0, 1]):
+        with pytest.raises(ValueError, match="a"):
+            rotation_between(bad, [1, 0, 0])
+    with pytest.raises(ValueError, match="b"):
+        rotation_between([1, 0, 0], [0, 0, 0])
 
 
 @pytest.mark.parametrize("first", ["helpers.ransac", "helpers.hallway", "helpers.planes"])
