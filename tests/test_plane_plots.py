@@ -26,17 +26,31 @@ def scene():
 
 def test_cloud_3d_colours_points_and_planes(scene):
     pts, masks, planes = scene
-    fig = plane_plots.cloud_3d(pts, masks, ["wall", "floor"], planes, title="T")
-    ax = fig.axes[0]
+    fig, ax = plane_plots.cloud_3d(pts, masks, ["wall", "floor"], planes, title="T")
+    assert ax is fig.axes[0] and ax.name == "3d"
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert labels == ["other points", "wall (200 points)", "floor (100 points)"]
     colours = [to_hex(c.get_facecolor()[0], keep_alpha=False) for c in ax.collections[:1] + ax.collections[1::2]]
-    assert colours[1:] == [SURFACE_COLORS[1], SURFACE_COLORS[0]]  # "floor" by name, "wall" the first free one
-    assert plane_plots.surface_colors(["box", "ceiling", "cat", "table"]) == [SURFACE_COLORS[k] for k in (2, 1, 3, 0)]
+    assert colours == [COLORS["muted"], SURFACE_COLORS[1], SURFACE_COLORS[0]]  # "floor" by name, "wall" the first free
     assert len(ax.collections) == 1 + 2 * 2  # rest, then points and a translucent plane per surface
     assert ax.get_title() == "T" and "(m)" in ax.get_xlabel()
-    fig = plane_plots.cloud_3d(pts, masks, ["wall", "floor"], title="T", emphasise_others=True)
-    assert to_hex(fig.axes[0].collections[0].get_facecolor()[0], keep_alpha=False) == COLORS["accent"]
+    # the view is (x, z, -y): the points of masks[0] (on y = 1) are drawn at height -1, those of the wall x = -1
+    first, second = ax.collections[1]._offsets3d, ax.collections[3]._offsets3d
+    assert np.allclose(first[2], -1.0) and np.allclose(first[1], pts[:200, 2]) and np.allclose(second[0], -1.0)
+    plt.close("all")
+
+
+def test_outliers_are_grey_in_every_view(scene):
+    pts, masks, _ = scene
+    fig, ax = plane_plots.cloud_3d(pts, masks, ["wall", "floor"], title="T", emphasise_others=True)
+    quiet = plane_plots.cloud_3d(pts, masks, ["wall", "floor"], title="T")[1].collections[0]
+    loud = ax.collections[0]
+    assert to_hex(loud.get_facecolor()[0], keep_alpha=False) == COLORS["muted"]
+    assert loud.get_sizes()[0] > quiet.get_sizes()[0] and loud.get_alpha() > quiet.get_alpha()
+    fig, axes = plane_plots.projections(pts, masks, ["floor", "wall"], title="T", emphasise_others=True)
+    for ax in axes:
+        assert to_hex(ax.collections[-1].get_facecolor()[0], keep_alpha=False) == COLORS["muted"]
+        assert len(ax.collections[-1].get_offsets()) == 30  # the points on no surface, drawn last
     plt.close("all")
 
 
@@ -49,13 +63,19 @@ def test_plane_patch_lies_on_the_plane(scene):
 
 def test_projections_and_histogram(scene):
     pts, masks, _ = scene
-    fig = plane_plots.projections(pts, masks, ["floor", "wall"], title="T")
-    assert len(fig.axes) == 2 and fig.axes[0].get_title() == "T, seen from above"
+    fig, axes = plane_plots.projections(pts, masks, ["floor", "wall"], title="T")
+    assert len(axes) == 2 and axes[0].get_title() == "T, seen from above"
+    assert axes[1].get_xlabel().startswith("depth z") and axes[1].get_ylabel().startswith("height -y")
+    assert np.allclose(axes[1].collections[0].get_offsets()[:, 1], -1.0)  # the floor, at height -y = -1
     assert [t.get_text() for t in fig.legends[0].get_texts()] == ["floor", "wall", "other points"]
-    fig2 = plane_plots.residual_histogram(np.linspace(-0.01, 0.01, 100), title="H", sigma=0.004)
-    ax = fig2.axes[0]
-    assert ax.get_xlabel() == "signed distance (mm)" and len(ax.lines) == 1
+    fig2, ax = plane_plots.residual_histogram(np.linspace(-0.01, 0.01, 100), title="H",
+                                              gaussians={"measured": 0.004, "model": 0.003})
+    assert ax.get_xlabel() == "signed distance (mm)" and len(ax.lines) == 2
     assert sum(p.get_height() for p in ax.patches) == 100
+    assert "sigma = 3.00 mm" in ax.get_legend().get_texts()[-1].get_text()
+    # each curve is the Gaussian density times count and bin width: its area is about the count
+    x, y = ax.lines[0].get_data()
+    assert np.sum(np.diff(x) * y[1:]) / (ax.patches[0].get_width()) == pytest.approx(100 * 0.98, rel=0.03)
     plt.close("all")
 
 
@@ -65,11 +85,14 @@ def test_plots_reject_bad_input(scene):
         plane_plots.cloud_3d(pts, [np.ones(3, bool)], ["a"], title="T")
     with pytest.raises(ValueError, match="names"):
         plane_plots.projections(pts, masks, ["a"], title="T")
+    with pytest.raises(ValueError, match="views"):
+        plane_plots.projections(pts, masks, ["a", "b"], title="T", views=(("x", "w"),))
     with pytest.raises(ValueError, match="planes"):
         plane_plots.cloud_3d(pts, masks, ["a", "b"], planes[:1], title="T")
     with pytest.raises(ValueError, match="residuals"):
         plane_plots.residual_histogram([np.nan, 1.0], title="H")
-    with pytest.raises(ValueError, match="sigma"):
-        plane_plots.residual_histogram([0.0, 1.0], title="H", sigma=0)
+    with pytest.raises(ValueError, match="gaussians"):
+        plane_plots.residual_histogram([0.0, 1.0], title="H", gaussians={"a": 0})
     with pytest.raises(ValueError, match="masks"):
         plane_plots.cloud_3d(pts, [masks[0]] * 9, list("abcdefghi"), title="T")
+    plt.close("all")
