@@ -36,6 +36,19 @@ def _vec(value, name: str) -> np.ndarray:
     return v
 
 
+def _check_rng(rng) -> None:
+    if not isinstance(rng, np.random.Generator):
+        raise ValueError(f"rng: need a numpy random Generator (np.random.default_rng(seed)), got {rng!r}")
+
+
+def _rows(value, name: str) -> np.ndarray:
+    """``value`` as a finite (N, 3) float array; ValueError naming ``name`` otherwise."""
+    p = np.asarray(value, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 3 or not np.all(np.isfinite(p)):
+        raise ValueError(f"{name}: need a finite (N, 3) array, got shape {p.shape}")
+    return p
+
+
 def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
@@ -99,6 +112,9 @@ class Rectangle:
 
     def sample(self, count: int, rng: np.random.Generator) -> np.ndarray:
         """``count`` points uniform over the rectangle's area, (count, 3)."""
+        if isinstance(count, (bool, np.bool_)) or not isinstance(count, (int, np.integer)) or count < 0:
+            raise ValueError(f"count: need a whole number >= 0, got {count!r}")
+        _check_rng(rng)
         ab = rng.uniform(-1.0, 1.0, size=(count, 2))
         return self.center + ab[:, :1] * self.half_u + ab[:, 1:] * self.half_v
 
@@ -183,7 +199,7 @@ class Capsule:
     def __post_init__(self):
         object.__setattr__(self, "a", _vec(self.a, "a"))
         object.__setattr__(self, "b", _vec(self.b, "b"))
-        if not self.radius > 0 or np.allclose(self.a, self.b):
+        if not _real(self.radius, "radius") > 0 or np.allclose(self.a, self.b):
             raise ValueError("radius, a, b: need radius > 0 and a != b")
 
     def intersect(self, origin, d):
@@ -292,15 +308,26 @@ class Camera:
 
     def project(self, points: np.ndarray) -> np.ndarray:
         """Pixel coordinates (u, v) of camera-frame points (N, 3): u = fx x/z + W/2, v = fy y/z + H/2."""
-        p = np.asarray(points, dtype=float)
+        p = _rows(points, "points")
+        if not np.all(p[:, 2] > 0):
+            raise ValueError("points: need z > 0 (in front of the camera) to project")
         (fx, fy) = self.focal
         return np.stack([fx * p[:, 0] / p[:, 2] + self.width / 2, fy * p[:, 1] / p[:, 2] + self.height / 2], 1)
 
     def to_world(self, d_cam: np.ndarray) -> np.ndarray:
-        return d_cam @ self.rotation.T
+        """Directions (N, 3) from the camera frame to the world frame: R d (rotation only)."""
+        return _rows(d_cam, "d_cam") @ self.rotation.T
 
     def to_camera(self, p_world: np.ndarray) -> np.ndarray:
-        return (p_world - self.position) @ self.rotation
+        """Points (N, 3) from the world frame to the camera frame: R^T (p - position)."""
+        return (_rows(p_world, "p_world") - self.position) @ self.rotation
+
+
+def _depths(z) -> np.ndarray:
+    z = np.asarray(z, dtype=float)
+    if not np.all(np.isfinite(z) & (z > 0)):
+        raise ValueError("z: need finite depths > 0 (m)")
+    return z
 
 
 @dataclass(frozen=True)
@@ -334,21 +361,19 @@ class Sensor:
     def axial_sigma(z, incidence=0.0) -> np.ndarray:
         """Nguyen et al.: sigma_z = 0.0012 + 0.0019 (z-0.4)^2 + 0.0001/sqrt(z) th^2/(pi/2-th)^2 (m), for
         depths z > 0 (m) and incidence angles 0 <= th < pi/2 (rad; edge-on, th = pi/2, sigma is infinite)."""
-        z, th = np.asarray(z, dtype=float), np.asarray(incidence, dtype=float)
-        if not np.all(np.isfinite(z) & (z > 0)):
-            raise ValueError("z: need finite depths > 0 (m)")
+        z, th = _depths(z), np.asarray(incidence, dtype=float)
         if not np.all(np.isfinite(th) & (th >= 0) & (th < np.pi / 2)):
             raise ValueError("incidence: need angles in [0, pi/2) radians")
         return 0.0012 + 0.0019 * (z - 0.4) ** 2 + 0.0001 / np.sqrt(z) * th ** 2 / (np.pi / 2 - th) ** 2
 
     def depth_step(self, z) -> np.ndarray:
         """Spacing of the representable depths near z: step_coefficient * z^2 (m)."""
-        return self.step_coefficient * np.asarray(z, dtype=float) ** 2
+        return self.step_coefficient * _depths(z) ** 2
 
     def quantised(self, z) -> np.ndarray:
         """Nearest representable depth: 1/z rounded to a multiple of step_coefficient (disparity steps)."""
         c = self.step_coefficient
-        return 1.0 / (np.round(1.0 / (np.asarray(z, dtype=float) * c)) * c)
+        return 1.0 / (np.round(1.0 / (_depths(z) * c)) * c)
 
     def measure(self, z, incidence, rng: np.random.Generator) -> np.ndarray:
         """Measured depths for true depths ``z`` seen at ``incidence`` (rad); NaN where there is no return.
@@ -356,6 +381,11 @@ class Sensor:
         Nguyen's sigma is the total spread of real measurements, quantisation included, so the Gaussian
         part added before rounding has variance sigma^2 - step^2/12 (the rounding adds step^2/12 back)."""
         z, th = np.asarray(z, dtype=float), np.asarray(incidence, dtype=float)
+        _check_rng(rng)
+        if z.shape != th.shape:
+            raise ValueError(f"z, incidence: need arrays of one shape, got {z.shape} and {th.shape}")
+        if np.any(np.isnan(z) | (z <= 0)) or np.any(np.isnan(th) | (th < 0)):
+            raise ValueError("z, incidence: need depths > 0 (inf = no hit) and angles >= 0 (rad)")
         lost = rng.random(z.shape) < self.dropout
         gauss = rng.standard_normal(z.shape)
         valid = ((z >= self.min_depth) & (z <= self.max_depth) & ~lost

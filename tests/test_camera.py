@@ -169,7 +169,8 @@ def test_cast_nearest_hit_wins_and_casts_a_shadow():
 
 @pytest.mark.parametrize("args, match", [((np.zeros(3),), "d:"), ((np.ones((2, 3)),), "d:"),
                                          ((np.array([[0, 0, np.nan]]),), "d:"),
-                                         ((unit(0, 0, 1), [0, 0]), "origin"), ((unit(0, 0, 1), [0, np.nan, 0]), "origin")])
+                                         ((unit(0, 0, 1), [0, 0]), "origin"),
+                                         ((unit(0, 0, 1), [0, np.nan, 0]), "origin")])
 def test_cast_rejects_bad_input(args, match):
     wall = Rectangle([0, 0, 4], [2, 0, 0], [0, 2, 0])
     d, origin = args[0], (args[1] if len(args) > 1 else O)
@@ -232,7 +233,8 @@ def test_missing_returns_out_of_range_and_at_grazing():
 
 
 @pytest.mark.parametrize("kwargs, match", [({"min_depth": 6}, "min_depth"), ({"max_incidence_deg": 95}, "incidence"),
-                                           ({"dropout": 1.0}, "dropout"), ({"step_coefficient": -1}, "step_coefficient"),
+                                           ({"dropout": 1.0}, "dropout"),
+                                           ({"step_coefficient": -1}, "step_coefficient"),
                                            ({"step_coefficient": 0}, "step_coefficient"),
                                            ({"step_coefficient": np.inf}, "step_coefficient"),
                                            ({"min_depth": "0.5"}, "min_depth"), ({"max_depth": None}, "max_depth"),
@@ -241,3 +243,32 @@ def test_missing_returns_out_of_range_and_at_grazing():
 def test_sensor_rejects_bad_parameters(kwargs, match):
     with pytest.raises(ValueError, match=match):
         Sensor(**kwargs)
+
+
+def test_camera_and_shape_methods_reject_bad_input():
+    cam, rect, rng = Camera(), Rectangle([0, 0, 2], [1, 0, 0], [0, 1, 0]), np.random.default_rng(0)
+    for call, match in [(lambda: cam.project(np.zeros((2, 2))), "points"),
+                        (lambda: cam.project(np.array([[0.0, 0.0, 0.0]])), "z > 0"),
+                        (lambda: cam.project(np.array([[0.0, 0.0, -1.0]])), "z > 0"),
+                        (lambda: cam.to_world(np.zeros(3)), "d_cam"),
+                        (lambda: cam.to_camera(np.array([[np.nan, 0, 1]])), "p_world"),
+                        (lambda: rect.sample(-1, rng), "count"), (lambda: rect.sample(2.5, rng), "count"),
+                        (lambda: rect.sample(3, 0), "rng"),
+                        (lambda: Capsule([0, 0, 0], [1, 0, 0], "a"), "radius"),
+                        (lambda: Capsule([0, 0, 0], [1, 0, 0], -0.1), "radius")]:
+        with pytest.raises(ValueError, match=match):
+            call()
+
+
+def test_sensor_methods_reject_bad_input():
+    s, rng = Sensor(), np.random.default_rng(0)
+    for call, match in [(lambda: s.depth_step(0.0), "z"), (lambda: s.quantised([1.0, -1.0]), "z"),
+                        (lambda: s.quantised(np.inf), "z"),
+                        (lambda: s.measure(np.ones(3), np.zeros(3), 0), "rng"),
+                        (lambda: s.measure(np.ones(3), np.zeros(2), rng), "incidence"),
+                        (lambda: s.measure(np.array([1.0, np.nan]), np.zeros(2), rng), "z"),
+                        (lambda: s.measure(np.ones(2), np.array([0.0, -0.5]), rng), "incidence")]:
+        with pytest.raises(ValueError, match=match):
+            call()
+    # a missed ray (infinite depth) is allowed and gives no return
+    assert np.isnan(s.measure(np.array([np.inf]), np.array([np.pi / 2]), rng)).all()

@@ -79,10 +79,11 @@ def test_truth_file_round_trip_and_errors(tmp_path, scans):
     with pytest.raises(ValueError, match="name_or_path"):
         load_truth(None)
     doc = json.loads(path.read_text())
+    first = doc["surfaces"][0]
     for broken, match in [("{", "not a ground-truth"), (json.dumps({**doc, "labels": [0, 5]}), "labels"),
                           (json.dumps({**doc, "labels": [[0]]}), "labels"),
-                          (json.dumps({**doc, "surfaces": [{**doc["surfaces"][0], "normal": None}]}), "unit normal"),
-                          (json.dumps({**doc, "surfaces": [{**doc["surfaces"][0], "normal": [1, 1, 0]}]}), "unit normal"),
+                          (json.dumps({**doc, "surfaces": [{**first, "normal": None}]}), "unit normal"),
+                          (json.dumps({**doc, "surfaces": [{**first, "normal": [1, 1, 0]}]}), "unit normal"),
                           (json.dumps({"labels": []}), "not a ground-truth")]:
         path.write_text(broken)
         with pytest.raises(ValueError, match=match):

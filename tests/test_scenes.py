@@ -191,7 +191,9 @@ def test_truth_counts_and_lookup(scans):
     assert truth.surfaces[truth.index("door recess")].normal is None
     assert truth.surface("door") is truth.surfaces[truth.index("door")]
     assert truth.surface("left wall").roughness == pytest.approx(0.012)
-    np.testing.assert_array_equal(np.flatnonzero(truth.mask("door")), np.flatnonzero(truth.labels == truth.index("door")))
+    door = truth.mask("door")
+    assert door.dtype == bool
+    np.testing.assert_array_equal(np.flatnonzero(door), np.flatnonzero(truth.labels == truth.index("door")))
     assert truth.mask("floor").sum() == truth.counts()[truth.index("floor")]
     for lookup in (truth.index, truth.surface, truth.mask):
         with pytest.raises(ValueError, match="name"):
