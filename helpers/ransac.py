@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import lapack
 
 from helpers.planes import Plane, as_points
 
@@ -102,43 +103,84 @@ def _tls_weighted(q: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, float
     return _plane_from_moments(weights.sum(), q @ weights, (q * weights) @ q.T)
 
 
+def _least_eigenvector(scatter: np.ndarray) -> np.ndarray:
+    """Unit eigenvector of the symmetric 3x3 ``scatter`` with the smallest eigenvalue: LAPACK's symmetric
+    eigensolver ``dsyevd`` (the one behind ``numpy.linalg.eigh``) called directly, without eigh's overhead."""
+    _, vectors, info = lapack.dsyevd(scatter)
+    return vectors[:, 0] if info == 0 else np.linalg.eigh(scatter)[1][:, 0]
+
+
 def _plane_from_moments(k: float, first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, float]:
     """The weighted TLS plane from the moments ``k = sum w_i``, ``first = sum w_i q_i``, ``second = sum w_i q_i
     q_i^T``: centroid ``c = first / k``, scatter ``second - k c c^T``, normal its eigenvector of least eigenvalue."""
     c = first / k
-    normal = np.linalg.eigh(second - k * np.outer(c, c))[1][:, 0]
+    normal = _least_eigenvector(second - first[:, None] * c)
     return normal, -float(normal @ c)
 
 
-def _polish(q: np.ndarray, t, normal: np.ndarray, offset: float) -> tuple[np.ndarray, float, np.ndarray]:
-    """Local optimisation: refit by TLS on the inliers and reselect, until the inliers settle (change by at most
-    0.1 %) or stop gaining; returns the last refit that gained, with its inliers.
+def _plane_from_homogeneous_moments(moments: np.ndarray) -> np.ndarray:
+    """:func:`_plane_from_moments` for the 4x4 homogeneous moments ``[[second, first], [first^T, k]]``, as the
+    4-vector ``h = (n, d)``."""
+    first = moments[:3, 3]
+    c = first / moments[3, 3]
+    h = np.empty(4)
+    h[:3] = normal = _least_eigenvector(moments[:3, :3] - first[:, None] * c)
+    h[3] = -float(normal @ c)
+    return h
 
-    Inliers are weighted by ``1 / t_i^2`` (inverse noise variance when ``t`` is proportional to the noise),
-    which for one common threshold is the plain TLS fit of the inliers.  After the first refit only the points
-    that changed side are added to or taken from the moments, so each further round costs one distance pass."""
-    weights = None if np.ndim(t) == 0 else 1.0 / t ** 2
-    mask = np.abs(normal @ q + offset) <= t
-    w = mask.astype(float) if weights is None else mask * weights
-    k, first, second = w.sum(), q @ w, (q * w) @ q.T
-    best = (normal, offset, mask, -1)
+
+def _homogeneous(q: np.ndarray) -> np.ndarray:
+    """The (4, N) array ``[q; 1]`` of the (3, N) points ``q``: then ``h @ qh`` is ``n . q_i + d`` for a plane
+    ``h = (n, d)``, and ``(qh * w) @ qh.T`` holds all the moments ``[[sum w q q^T, sum w q], [., sum w]]``."""
+    qh = np.empty((4, q.shape[1]))
+    qh[:3] = q
+    qh[3] = 1.0
+    return qh
+
+
+def _refine(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
+    """Local optimisation of the plane ``h = (n, d)`` on the homogeneous points ``qh`` ((4, N)): refit by TLS
+    on the inliers ``|h . qh_i| <= t_i`` and reselect, until the inliers settle (change by at most 0.1 %) or stop
+    gaining.  Returns ``(h, inliers, count)`` of the last refit that gained.
+
+    ``weights`` (``None`` for all 1) weight the inliers in the fit.  The 4x4 moments of the inliers are formed
+    once; after that only the points that changed side are added to or taken from them (a rank-few update),
+    so each further round costs one distance pass over the points and a 3x3 eigenproblem."""
+    d = h @ qh
+    mask = np.abs(d, out=d) <= t
+    moments = (qh * (mask if weights is None else mask * weights)) @ qh.T
+    count = int(np.count_nonzero(mask))
+    best, best_count = (h, mask), -1
     for _ in range(LO_ROUNDS):
-        if np.count_nonzero(mask) < 3:
+        if count < 3:
             break
-        normal, offset = _plane_from_moments(k, first, second)
-        new = np.abs(normal @ q + offset) <= t
-        count = int(np.count_nonzero(new))
-        if count <= best[3]:  # no more points gained
+        h = _plane_from_homogeneous_moments(moments)
+        d = h @ qh
+        new = np.abs(d, out=d) <= t
+        changed = (new ^ mask).nonzero()[0]
+        entering = new[changed]
+        count += 2 * int(np.count_nonzero(entering)) - len(changed)
+        if count <= best_count:  # no more points gained
             break
-        best = (normal, offset, new, count)
-        changed = np.flatnonzero(new ^ mask)
+        best, best_count = (h, new), count
         if len(changed) <= 0.001 * count:  # settled
             break
-        dw = np.where(new[changed], 1.0, -1.0) * (1.0 if weights is None else weights[changed])
-        qc = q[:, changed]
-        k, first, second = k + dw.sum(), first + qc @ dw, second + (qc * dw) @ qc.T
+        dw = np.where(entering, 1.0, -1.0)
+        if weights is not None:
+            dw *= weights[changed]
+        qc = qh.take(changed, axis=1)
+        moments += (qc * dw) @ qc.T
         mask = new
-    return best[0], best[1], best[2]
+    return best[0], best[1], best_count
+
+
+def _polish(q: np.ndarray, t, normal: np.ndarray, offset: float) -> tuple[np.ndarray, float, np.ndarray]:
+    """Local optimisation (:func:`_refine`) of the plane ``(normal, offset)`` on the points ``q`` ((3, N)), its
+    inliers weighted by ``1 / t_i^2`` (inverse noise variance when ``t`` is proportional to the noise; for
+    one common threshold the plain TLS fit of the inliers).  Returns ``(normal, offset, inliers)``."""
+    weights = 1.0 / t ** 2 if isinstance(t, np.ndarray) else None
+    h, mask, _ = _refine(_homogeneous(q), t, weights, np.append(normal, offset))
+    return h[:3], float(h[3]), mask
 
 
 def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999,
@@ -161,56 +203,70 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     if not (isinstance(max_iterations, (int, np.integer)) and max_iterations >= 1):
         raise ValueError(f"max_iterations: need a positive integer, got {max_iterations!r}")
     n = len(p)
+    # homogeneous, (4, N), rows contiguous, centred (shifted back at the end): the distance of every point to
+    # a plane h = (n, d) is one product h @ qh
     centre = np.ones(n) @ p / n
-    q = np.subtract(p.T, centre[:, None], order="C")  # (3, N), rows contiguous, centred (shifted back at the end)
+    qh = np.empty((4, n))
+    q = qh[:3]
+    np.subtract(p.T, centre[:, None], out=q)
+    qh[3] = 1.0
     rng = np.random.default_rng(seed)
-    sub = rng.integers(0, n, size=SUBSET) if n > SUBSET else np.arange(n)  # with replacement: cheap, unbiased
+    k = min(FIRST_BATCH, max_iterations)
+    # one draw for the scoring subset (with replacement: cheap, unbiased) and the first batch's samples
+    draws = rng.integers(0, n, size=(SUBSET if n > SUBSET else 0) + 3 * k)
+    sub = draws[:SUBSET] if n > SUBSET else np.arange(n)
+    samples = draws[len(draws) - 3 * k:].reshape(3, k)
     # scored in float32, homogeneous: |[n, d] . [q, 1]| <= t for a whole batch by one matrix product
-    qs = np.empty((4, len(sub)), dtype=np.float32)
-    qs[:3] = q[:, sub]
-    qs[3] = 1.0
-    ts = np.float32(t) if np.ndim(t) == 0 else t[sub].astype(np.float32)
+    qs = qh.take(sub, axis=1).astype(np.float32)
+    ts = t[sub].astype(np.float32) if isinstance(t, np.ndarray) else np.float32(t)
     ones = np.ones(len(sub), dtype=np.float32)
-    top = np.empty((0, 4))
-    top_counts = np.empty(0)
+    top = top_counts = None
     drawn, needed = 0, float(max_iterations)
     log_miss = math.log(1 - probability)  # needed = log(1 - p) / log(1 - w^3), as in required_iterations
     while drawn < min(needed, max_iterations):
-        k = min(FIRST_BATCH << min(drawn // FIRST_BATCH, 8), BATCH, max_iterations - drawn)  # 16, 32, 64, 64 ...
-        idx = rng.integers(0, n, size=(3, k))
-        drawn += k
-        a = q[:, idx[0]]
-        u, v = q[:, idx[1]] - a, q[:, idx[2]] - a
-        normals = np.stack([u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]])
+        if samples is None:
+            k = min(FIRST_BATCH << min(drawn // FIRST_BATCH, 8), BATCH, max_iterations - drawn)  # 16, 32, 64 ...
+            samples = rng.integers(0, n, size=(3, k))
+        s = q.take(samples, axis=1)  # (3 coordinates, 3 corners a b c, k samples)
+        drawn, samples = drawn + k, None
+        uv = s[:, 1:] - s[:, :1]  # u = b - a, v = c - a
+        x, y = uv[[1, 2, 0]], uv[[2, 0, 1]]  # coordinates cycled: the cross product in three products
+        normals = x[:, 0] * y[:, 1] - y[:, 0] * x[:, 1]  # u x v
         square = np.einsum("ij,ij->j", normals, normals)
-        ok = square > 1e-12 * np.einsum("ij,ij->j", u, u) * np.einsum("ij,ij->j", v, v)  # sine > 1e-6
+        lengths = np.einsum("ijk,ijk->jk", uv, uv)  # |u|^2, |v|^2
+        ok = square > 1e-12 * lengths[0] * lengths[1]  # sine of the angle at a > 1e-6
+        a = s[:, 0]
         if not ok.all():
             if not ok.any():
                 continue
             normals, square, a = normals[:, ok], square[ok], a[:, ok]
+        normals /= np.sqrt(square)
         hyp = np.empty((len(square), 4))  # rows (n, d) with |n| = 1
-        hyp[:, :3] = (normals / np.sqrt(square)).T
-        hyp[:, 3] = -np.einsum("ij,ji->i", hyp[:, :3], a)
+        hyp[:, :3] = normals.T
+        hyp[:, 3] = -np.einsum("ij,ij->j", normals, a)
         d = hyp.astype(np.float32) @ qs
         np.abs(d, out=d)
         np.less_equal(d, ts, out=d)
         counts = d @ ones
-        if len(top_counts):
-            hyp, counts = np.vstack([top, hyp]), np.concatenate([top_counts, counts])
-        keep = np.argsort(-counts, kind="stable")[:FINALISTS]
+        if top is not None:
+            hyp, counts = np.concatenate([top, hyp]), np.concatenate([top_counts, counts])
+        keep = (-counts).argsort(kind="stable")[:FINALISTS]
         top, top_counts = hyp[keep], counts[keep]
-        w3 = min(1.0, top_counts[0] / len(sub)) ** 3
+        w3 = min(1.0, float(top_counts[0]) / len(sub)) ** 3
         needed = math.inf if w3 == 0 else 1.0 if w3 >= 1 else max(1.0, log_miss / math.log1p(-w3))
-    if len(top_counts) == 0:
+    if top is None:
         _check_not_collinear(q)  # collinear data make every sample degenerate: say so
         raise ValueError("points: every sample drawn was degenerate (collinear); no plane hypothesis")
+    weights = 1.0 / t ** 2 if isinstance(t, np.ndarray) else None
     polished = []
-    reach = 2 * (t if np.ndim(t) == 0 else float(np.median(t)))
+    reach = 2 * (float(np.median(t)) if isinstance(t, np.ndarray) else t)
     left = top  # best first by their count on the subset
     while len(left) and len(polished) < POLISHED:
         h = left[0]
-        polished.append(_polish(q, t, h[:3], float(h[3])))
+        polished.append(_refine(qh, t, weights, h))
+        if len(polished) == POLISHED:
+            break
         cos = left[:, :3] @ h[:3]  # the same surface as h: local optimisation would end alike
         left = left[~((np.abs(cos) > COS_SAME) & (np.abs(left[:, 3] - np.sign(cos) * h[3]) < reach))]
-    normal, offset, mask = max(polished, key=lambda r: np.count_nonzero(r[2]))  # first of equals
-    return PlaneResult(Plane.through(centre - offset * normal, normal), mask, drawn)
+    h, mask, _ = max(polished, key=lambda r: r[2])  # first of equals
+    return PlaneResult(Plane(h[:3], float(h[3]) - float(h[:3] @ centre)), mask, drawn)
