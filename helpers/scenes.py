@@ -268,7 +268,7 @@ def scene(name: str) -> Scene:
                 "cluttered_table": lambda: _table_scene("cluttered_table", True),
                 "clean_hallway": _clean_hallway, "cluttered_hallway": _cluttered_hallway}
     if not isinstance(name, str) or name not in builders:
-        raise ValueError(f"scene_name: unknown scene {name!r}; choose one of {SCENE_NAMES}")
+        raise ValueError(f"name: unknown scene {name!r}; choose one of {SCENE_NAMES}")
     return builders[name]()
 
 
@@ -325,6 +325,8 @@ def simulate(scene_name: str | Scene, seed: int | None = None) -> Scan:
     """Scan the scene ``scene_name`` (a name from SCENE_NAMES, or a Scene) with random seed ``seed``
     (default: the seed of the bundled file).  Nearest hits win; each hit's depth is displaced by the
     surface's bumps, then measured by the sensor (noise, quantisation, missing returns)."""
+    if isinstance(scene_name, str) and scene_name not in SCENE_NAMES:
+        raise ValueError(f"scene_name: unknown scene {scene_name!r}; choose one of {SCENE_NAMES}")
     sc = scene(scene_name) if isinstance(scene_name, str) else scene_name
     if not isinstance(sc, Scene):
         raise ValueError(f"scene_name: need a scene name or a Scene, got {scene_name!r}")

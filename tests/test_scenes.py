@@ -225,8 +225,9 @@ def test_simulate_rejects_bad_input():
     for distance in (0.0, -2.0, "2", np.inf):
         with pytest.raises(ValueError, match="distance"):
             scenes.flat_wall(distance)
-    with pytest.raises(ValueError, match="scene_name"):
-        scenes.scene(3)
+    for name in (3, "kitchen"):
+        with pytest.raises(ValueError, match="name: unknown scene"):
+            scenes.scene(name)
     wall = scenes.Part(Rectangle([0, 0, 2], [1, 0, 0], [0, 1, 0]), "wall")
     for kwargs, match in [({"parts": ()}, "parts"), ({"stride": 0.5}, "stride"), ({"density": -1.0}, "density"),
                           ({"camera": None}, "camera"), ({"sensor": None}, "sensor"), ({"sensor": Camera()}, "sensor"),
