@@ -24,6 +24,14 @@ _SEEN = {("x", "z"): "seen from above", ("x", "y"): "seen along the view", ("z",
 _OTHERS = {False: dict(s=1, color=COLORS["muted"], alpha=0.35), True: dict(s=5, color=COLORS["muted"], alpha=0.9)}
 
 
+def _marker_sizes(legend, size: float = 25.0):
+    """One readable marker size in the legend, whatever the size of the points drawn."""
+    for handle in legend.legend_handles:
+        handle.set_sizes([size])
+        handle.set_alpha(1.0)
+    return legend
+
+
 def _check(points, masks, names):
     p = as_points(points, minimum=1)
     masks = [np.asarray(m, dtype=bool) for m in masks]
@@ -68,7 +76,7 @@ def cloud_3d(points, masks, names, planes=None, *, title: str, others: str = "ot
         if planes is not None and m.sum() >= 3:
             ax.plot_surface(*_patch(planes[i], p[m]), color=colour, alpha=0.25, linewidth=0)
     frame_3d(ax, p, title, elev=elev, azim=azim)
-    ax.legend(frameon=False, markerscale=8, loc="upper left", fontsize=8)
+    _marker_sizes(ax.legend(frameon=False, loc="upper left", fontsize=8))
     return fig, ax
 
 
@@ -91,8 +99,8 @@ def projections(points, masks, names, *, title: str, views=(("x", "z"), ("z", "y
             ax.scatter(sh * p[rest, ih], sv * p[rest, iv], label=others, **_OTHERS[bool(emphasise_others)])
         ax.set_aspect("equal", adjustable="datalim")
         label(ax, f"{title}, {_SEEN.get((h, v), f'{v} against {h}')}", lh, lv, legend=False)
-    fig.legend(*axes[-1].get_legend_handles_labels(), frameon=False, markerscale=8, fontsize=8,
-               loc="outside right center")
+    _marker_sizes(fig.legend(*axes[-1].get_legend_handles_labels(), frameon=False, fontsize=8,
+                             loc="outside right center"))
     return fig, axes
 
 
