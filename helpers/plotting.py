@@ -22,6 +22,9 @@ COLORS = {
     "accent": "#ff7f0e",  # marked points (alternation points, breakpoints)
 }
 
+#: Colour cycle for figures with several curves (one per curve, in order): the roles above, then two more.
+CURVE_COLORS = [COLORS[k] for k in ("data", "fit", "alt", "extra", "accent", "muted")] + ["#8c564b", "#e377c2"]
+
 #: Colour per surface, used by every point-cloud figure.
 SURFACE_COLORS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"]
 

@@ -43,3 +43,10 @@ def test_surface_colors_fixed_by_name_and_distinct():
 def test_surface_colors_rejects_too_many():
     with pytest.raises(ValueError, match="names"):
         plotting.surface_colors([f"s{i}" for i in range(len(plotting.SURFACE_COLORS) + 1)])
+
+
+def test_curve_colors_are_the_roles_then_distinct_extras():
+    colors = plotting.CURVE_COLORS
+    assert colors[:6] == [plotting.COLORS[k] for k in ("data", "fit", "alt", "extra", "accent", "muted")]
+    assert len(colors) == 8 and len(set(colors)) == 8
+    assert all(matplotlib.colors.is_color_like(c) for c in colors)
