@@ -2,6 +2,7 @@
 
 - :func:`minimax` -- the best uniform (L-infinity) polynomial of a given degree, by the Remez exchange algorithm;
 - :func:`least_squares` -- the best continuous L2 polynomial, by Legendre projection;
+- :func:`discrete_least_squares` -- the weighted least-squares polynomial through equispaced samples (SVD);
 - :func:`sup_norm`, :func:`l2_norm` -- the two norms of a callable on [a, b].
 
 Functions are *vectorised* callables: ``f(x)`` for a float ndarray ``x`` returns a real array of the same shape.
@@ -130,7 +131,25 @@ def local_extrema(g: Function, grid: np.ndarray, ytol: float = 0.0) -> tuple[np.
     is refined by golden-section search for the maximum of s g between its two neighbours (to round-off in x,
     or until the bracket is flat to ``ytol``, the round-off level of g), keeping the better of the grid point
     and the refined point.  Returns the points (increasing) and the values of g there (signed).
+
+    ``grid`` must be a 1-D array of at least 3 finite, strictly increasing points; ``g`` a vectorised callable
+    (it is called as given: wrap it with :func:`evaluate` for checked values); ``ytol`` >= 0 (units of g).
     """
+    if not callable(g):
+        raise ValueError(f"g: must be a callable, got {type(g).__name__}")
+    try:
+        grid = np.asarray(grid, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"grid: must be an array of real numbers ({exc})") from exc
+    if grid.ndim != 1 or len(grid) < 3:
+        raise ValueError(f"grid: need a 1-D array of at least 3 points, got shape {grid.shape}")
+    if not np.all(np.isfinite(grid)):
+        raise ValueError("grid: all points must be finite")
+    if not np.all(np.diff(grid) > 0):
+        raise ValueError("grid: points must be strictly increasing (sort them, drop duplicates)")
+    if isinstance(ytol, bool) or not isinstance(ytol, (numbers.Real, np.floating, np.integer)) \
+            or not np.isfinite(ytol) or ytol < 0:
+        raise ValueError(f"ytol: must be a finite number >= 0, got {ytol!r}")
     y = g(grid)
     s = np.where(y < 0, -1.0, 1.0)
     sy = s * y
@@ -169,18 +188,27 @@ def sup_norm(g: Function, a: float, b: float, *, samples: int = 2049) -> float:
     return float(np.max(np.abs(vals)))
 
 
-def l2_norm(g: Function, a: float, b: float) -> float:
+def l2_norm(g: Function, a: float, b: float, *, noise: float = 0.0) -> float:
     """The L2 norm sqrt(integral_a^b g(x)^2 dx) of a vectorised callable g (units: those of g times sqrt(x)).
 
     Adaptive Gauss-Kronrod quadrature (``scipy.integrate.quad``) to a relative accuracy of about 1e-13 on the
-    squared norm; kinks are handled by its adaptive bisection.
+    squared norm; kinks are handled by its adaptive bisection.  ``noise`` is the absolute round-off level of the
+    values of g (units of g; e.g. c eps max|f| when g = f - p is a small difference).  The quadrature's error
+    estimate is accepted when below 1e-10 of the integral or below the floor that this noise and the round-off
+    of g^2 impose on any quadrature, (b - a) (2 max|g| + noise) (noise + 8 eps max|g|).
+    RuntimeError only when the estimate exceeds both (quadrature genuinely failed).
     """
     a, b = check_interval(a, b)
-    evaluate(g, _resolution_grid(a, b, 33), "g")  # g must be vectorised (quad below calls it point by point)
+    if isinstance(noise, bool) or not isinstance(noise, (numbers.Real, np.floating, np.integer)) \
+            or not np.isfinite(noise) or noise < 0:
+        raise ValueError(f"noise: must be a finite number >= 0, got {noise!r}")
+    probe = evaluate(g, _resolution_grid(a, b, 33), "g")  # g must be vectorised (quad calls it point by point)
     square = lambda t: float(evaluate(g, np.array([t]), "g")[0] ** 2)  # noqa: E731
     out = integrate.quad(square, a, b, epsabs=1e-300, epsrel=1e-13, limit=1000, full_output=1)
     value, abserr = out[0], out[1]
-    if len(out) == 4 and abserr > 1e-10 * max(value, 1e-300):
+    top = max(float(np.max(np.abs(probe))), np.sqrt(max(value, 0.0) / (b - a)))  # a lower bound of max|g|
+    floor = (b - a) * (2 * top + noise) * (noise + 8 * EPS * top)
+    if len(out) == 4 and abserr > max(1e-10 * value, floor):
         raise RuntimeError(f"l2_norm: quadrature did not converge ({out[3].splitlines()[0]}), "
                            f"integral {value:.6g} +- {abserr:.2g}")
     return float(np.sqrt(value))
@@ -193,15 +221,23 @@ class Minimax:
 
     poly: p as a Chebyshev series with domain [a, b].
     error: max_{a<=x<=b} |f(x) - p(x)|, the L-infinity error (units of f), measured after convergence.
-    points: n + 2 sorted points where f - p takes the values +-error with alternating signs (the certificate of
-        optimality by Chebyshev's equioscillation theorem).
-    iterations: the number of Remez steps taken.
+    points: n + 2 distinct increasing points where f - p takes the values +-error (to round-off) with
+        strictly alternating, nonzero signs: the certificate of optimality by Chebyshev's equioscillation
+        theorem, checked before it is returned.  EMPTY when no such certificate exists: when the error is at
+        round-off level (f is a polynomial of degree n to working precision, and the signs of e are noise),
+        or when f is discontinuous and the extremes are one-sided limits at a jump (no point attains them).
+    iterations: the number of Remez steps taken (over all sampling grids).
     """
 
     poly: Chebyshev
     error: float
     points: np.ndarray
     iterations: int
+
+    @property
+    def certified(self) -> bool:
+        """True when :attr:`points` holds an alternation certificate (n + 2 points)."""
+        return len(self.points) == len(self.poly.coef) + 1
 
 
 def _alternating(x: np.ndarray, e: np.ndarray, tiny: float) -> tuple[np.ndarray, np.ndarray]:
@@ -256,14 +292,74 @@ def _exchange(x: np.ndarray, e: np.ndarray, m: int, tiny: float) -> tuple[np.nda
     return x[keep], e[keep]
 
 
-def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int = 100) -> Minimax:
+_MAX_GRID = 2 ** 17 + 1  # the finest sampling grid minimax tries before giving up
+
+
+def _certificate(err: Function, candidates: list[np.ndarray], m: int, norm: float, floor: float) -> np.ndarray:
+    """The first candidate that is a valid alternation set (see :class:`Minimax`), else an empty array.
+
+    Valid: ``m`` points of the window [-1, 1] at least 1e-12 apart, where e is nonzero, alternates in sign and
+    has modulus ``norm`` to within 1e-9 norm + ``floor``.
+    """
+    if norm <= floor:
+        return np.empty(0)
+    for pts in candidates:
+        if len(pts) != m or not np.all(np.diff(pts) > 1e-12):  # in the window [-1, 1]: neighbouring floats
+            continue  # at a jump are one point (one-sided limits), not two
+        e = err(pts)
+        signs = np.sign(e)
+        if np.all(signs != 0) and np.all(signs[1:] == -signs[:-1]) and \
+                np.all(np.abs(np.abs(e) - norm) <= 1e-9 * norm + floor):
+            return pts
+    return np.empty(0)
+
+
+def _remez(fx: Function, n: int, grid: np.ndarray, ref: np.ndarray, fnorm: float, floor: float,
+           max_iterations: int) -> tuple[np.ndarray, float, list[np.ndarray], int]:
+    """Remez steps on one sampling grid of [-1, 1] from the reference ``ref``, until converged.
+
+    Returns (Chebyshev coefficients, max |e| over the local extrema, candidate alternation sets, iterations).
+    """
+    m = n + 2
+    signs = (-1.0) ** np.arange(m)
+    for iteration in range(1, max_iterations + 1):
+        system = np.column_stack([C.chebvander(ref, n), signs])
+        solution = np.linalg.solve(system, fx(ref))
+        coef, level = solution[:-1], abs(solution[-1])
+        err = lambda t: fx(t) - C.chebval(t, coef)  # noqa: E731
+        xs, es = local_extrema(err, np.union1d(grid, ref), EPS * fnorm)
+        if xs[0] > -1:  # the endpoints are always candidates (they may be zeros of e, see _alternating)
+            xs, es = np.r_[-1.0, xs], np.r_[err(np.array([-1.0])), es]
+        if xs[-1] < 1:
+            xs, es = np.r_[xs, 1.0], np.r_[es, err(np.array([1.0]))]
+        norm = float(np.max(np.abs(es)))
+        new_ref, _ = _exchange(xs, es, m, floor)
+        if norm <= floor or norm - level <= 1e-12 * norm + floor:  # converged (or f is a polynomial of degree n)
+            return coef, norm, [new_ref, ref], iteration
+        if len(new_ref) < m:
+            raise RuntimeError(f"minimax: found only {len(new_ref)} alternating extrema of the error, need {m} "
+                               f"(degree {n}); f may be too rough to resolve on the sampling grid")
+        ref = new_ref
+    raise RuntimeError(f"minimax: no convergence in {max_iterations} iterations (degree {n}): levelled error "
+                       f"{level:.6g} vs max error {norm:.6g}")
+
+
+def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int = 100,
+            samples: int | None = None) -> Minimax:
     """Best uniform polynomial approximation of degree <= ``degree`` to ``f`` on [a, b] (Remez exchange).
 
     Start from the n + 2 Chebyshev extreme points; at each step solve the levelled system
     p(x_k) + (-1)^k h = f(x_k), k = 0..n+1, for the Chebyshev coefficients of p and the level h; locate all local
-    extrema of e = f - p (endpoints and kinks included, see :func:`local_extrema`) and take as new reference n + 2
-    alternating extrema containing the global maximum (see :func:`_exchange`).  Stop when max|e| - |h| is at
-    round-off level: below 1e-12 max|e| plus an absolute floor of 2 (n + 2) eps max|f| (units of f).
+    extrema of e = f - p (endpoints and kinks included, see :func:`local_extrema`) on a grid of ``samples``
+    Chebyshev points (default max(16 (n + 2), 1025)) and take as new reference n + 2 alternating extrema
+    containing the global maximum (see :func:`_exchange`).  Stop when max|e| - |h| is at round-off level:
+    below 1e-12 max|e| plus an absolute floor of 2 (n + 2) eps max|f| (units of f).
+
+    Resolution check: after convergence, max|e| is measured again on a grid 4 times finer.  If it is larger
+    (beyond 1e-10 max|e| + floor), the grid missed extrema of e (f oscillates faster than it resolves): the
+    exchange continues on the finer grid, and so on up to 2^17 + 1 points; RuntimeError if even that grid
+    does not reproduce its own maximum.  This is a check by sampling, not a proof: an f with features far below
+    the finest grid's spacing can still escape it.
 
     When f shares the symmetry of the reference (f even with n even, or odd with n odd) the first level h is 0
     and the best error equioscillates at n + 3 points: zeros of e count with either sign in the exchange, and
@@ -277,34 +373,36 @@ def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int
             or max_iterations < 1:
         raise ValueError(f"max_iterations: must be a positive integer, got {max_iterations!r}")
     m = n + 2
+    if samples is None:
+        samples = max(16 * m, 1025)
+    elif isinstance(samples, bool) or not isinstance(samples, (numbers.Integral, np.integer)) \
+            or not 2 * m <= samples <= _MAX_GRID:
+        raise ValueError(f"samples: must be an integer from 2 (degree + 2) = {2 * m} to {_MAX_GRID}, "
+                         f"got {samples!r}")
     to_x = lambda t: (a + b) / 2 + (b - a) / 2 * t  # noqa: E731  window [-1, 1] -> domain [a, b]
     fx = lambda t: evaluate(f, to_x(t))  # noqa: E731
-    grid = _chebyshev_points(max(16 * m, 1025))
+    grid = _chebyshev_points(int(samples))
     fnorm = float(np.max(np.abs(fx(grid))))
     floor = 2 * (n + 2) * EPS * fnorm  # round-off level of e = f - p (measured: 1-10 eps max|f|)
-    signs = (-1.0) ** np.arange(m)
-    ref = _chebyshev_points(m)
-    for iteration in range(1, max_iterations + 1):
-        system = np.column_stack([C.chebvander(ref, n), signs])
-        solution = np.linalg.solve(system, fx(ref))
-        coef, level = solution[:-1], abs(solution[-1])
+    ref, total = _chebyshev_points(m), 0
+    while True:
+        coef, norm, candidates, steps = _remez(fx, n, grid, ref, fnorm, floor, max_iterations)
+        total += steps
         err = lambda t: fx(t) - C.chebval(t, coef)  # noqa: E731
-        xs, es = local_extrema(err, np.union1d(grid, ref), EPS * fnorm)
-        if xs[0] > -1:  # the endpoints are always candidates (they may be zeros of e, see _alternating)
-            xs, es = np.r_[-1.0, xs], np.r_[err(np.array([-1.0])), es]
-        if xs[-1] < 1:
-            xs, es = np.r_[xs, 1.0], np.r_[es, err(np.array([1.0]))]
-        norm = float(np.max(np.abs(es)))
-        new_ref, new_e = _exchange(xs, es, m, floor)
-        if norm <= floor or norm - level <= 1e-12 * norm + floor:  # converged (or f is a polynomial of degree n)
-            points = new_ref if len(new_ref) == m else ref
-            return Minimax(Chebyshev(coef, domain=[a, b]), norm, to_x(points), iteration)
-        if len(new_ref) < m:
-            raise RuntimeError(f"minimax: found only {len(new_ref)} alternating extrema of the error, need {m} "
-                               f"(degree {n}); f may be too rough to resolve on the sampling grid")
-        ref = new_ref
-    raise RuntimeError(f"minimax: no convergence in {max_iterations} iterations (degree {n}): levelled error "
-                       f"{level:.6g} vs max error {norm:.6g}")
+        if norm <= floor:
+            break
+        finer = _chebyshev_points(4 * (len(grid) - 1) + 1)  # contains the current grid
+        fnorm = max(fnorm, float(np.max(np.abs(fx(finer)))))
+        floor = 2 * (n + 2) * EPS * fnorm
+        _, es = local_extrema(err, finer, max(EPS * fnorm, 1e-12 * norm))  # to well within the test below
+        if float(np.max(np.abs(es))) <= norm * (1 + 1e-10) + floor:
+            break
+        if len(finer) > _MAX_GRID:
+            raise RuntimeError(f"minimax: max |f - p| still grows on a grid of {len(finer)} points (degree {n}): "
+                               f"f oscillates too fast to resolve (pass a larger samples= up to {_MAX_GRID})")
+        grid, ref = finer, candidates[0] if len(candidates[0]) == m else candidates[1]
+    points = _certificate(err, candidates, m, norm, floor)
+    return Minimax(Chebyshev(coef, domain=[a, b]), norm, to_x(points), total)
 
 
 # ------------------------------------------------------------------------------------------ least squares
@@ -327,16 +425,23 @@ def least_squares(f: Function, a: float, b: float, degree: int) -> LeastSquares:
     With x = (a + b)/2 + (b - a)/2 t, c_k = (2k + 1)/2 integral_{-1}^{1} f(x(t)) P_k(t) dt for all k at once:
     by Gauss-Legendre quadrature once rules of N and 2N points agree to 1e-14 (smooth f), else by adaptive
     vector quadrature (``scipy.integrate.quad_vec``), which resolves kinks in f.
+
+    The error ||f - p||_2 of a smooth f comes from the same two Gauss rules, ((b - a)/2 sum_i w_i e(t_i)^2)^(1/2),
+    when they agree to the round-off of e (else, and for rough f, from :func:`l2_norm` told that round-off,
+    ``noise`` = 4 (n + 2) eps max|f|).  Far below round-off (exp at degree 20, say) the computed error is the
+    size of that round-off, not the true, smaller error.
     """
     a, b = check_interval(a, b)
     n = check_degree(degree)
     half, mid = (b - a) / 2, (a + b) / 2
     ft = lambda t: evaluate(f, mid + half * np.asarray(t, dtype=float))  # noqa: E731
     scale = max(1.0, float(np.max(np.abs(ft(_chebyshev_points(33))))))
-    previous, moments = None, None
+    previous, moments, rules = None, None, []
     for m in max(64, 2 * n + 8) * 2 ** np.arange(4):  # Gauss-Legendre rules of m and 2m points until they agree
         t, w = L.leggauss(int(m))
-        current = (L.legvander(t, n) * (w * ft(t))[:, None]).sum(axis=0)
+        values = ft(t)
+        rules.append((t, w, values))
+        current = (L.legvander(t, n) * (w * values)[:, None]).sum(axis=0)
         if previous is not None and np.max(np.abs(current - previous)) <= 1e-14 * scale:
             moments = current
             break
@@ -344,5 +449,65 @@ def least_squares(f: Function, a: float, b: float, degree: int) -> LeastSquares:
     if moments is None:  # not smooth enough for Gauss rules: adaptive quadrature
         moments, _ = integrate.quad_vec(lambda t: ft(np.array([t]))[0] * L.legvander(np.array([t]), n)[0],
                                         -1.0, 1.0, epsabs=1e-14 * scale, epsrel=1e-13, norm="max", limit=2000)
-    poly = Legendre((2 * np.arange(n + 1) + 1.0) / 2 * moments, domain=[a, b])
-    return LeastSquares(poly, l2_norm(lambda x: evaluate(f, x) - poly(x), a, b))
+    coef = (2 * np.arange(n + 1) + 1.0) / 2 * moments
+    poly = Legendre(coef, domain=[a, b])
+    noise = 4 * (n + 2) * EPS * max(scale, float(np.max(np.abs(rules[-1][2]))))  # round-off of e = f - p
+    if moments is not None and len(rules) >= 2:
+        squares = [half * float(np.sum(w * (values - L.legval(t, coef)) ** 2)) for t, w, values in rules[-2:]]
+        top = max(float(np.max(np.abs(values - L.legval(t, coef)))) for t, _, values in rules[-2:])
+        if abs(squares[0] - squares[1]) <= 1e-10 * squares[1] + (b - a) * 2 * top * noise:
+            return LeastSquares(poly, float(np.sqrt(squares[1])))
+    return LeastSquares(poly, l2_norm(lambda x: evaluate(f, x) - poly(x), a, b, noise=noise))
+
+
+# ------------------------------------------------------------------------------------- discrete least squares
+@dataclass(frozen=True)
+class DiscreteLeastSquares:
+    """The weighted least-squares polynomial p of degree <= n through equispaced samples of f on [a, b].
+
+    poly: p as a Legendre series with domain [a, b].
+    samples: the sample points x_i = a + i step, i = 0..N-1 (units of x).
+    step: the actual spacing (b - a)/(N - 1) of the samples (units of x).
+    weights: the weights w_i of the minimised sum_i w_i (f(x_i) - p(x_i))^2 (dimensionless).
+    """
+
+    poly: Legendre
+    samples: np.ndarray
+    step: float
+    weights: np.ndarray
+
+
+def discrete_least_squares(f: Function, a: float, b: float, degree: int, samples: int, *,
+                           weights: str | np.ndarray = "equal") -> DiscreteLeastSquares:
+    """Minimise sum_i w_i (f(x_i) - p(x_i))^2 over p of degree <= ``degree``, x_i equispaced on [a, b].
+
+    ``samples`` points N >= degree + 1, x_i = a + i (b - a)/(N - 1).  ``weights``: ``"equal"`` (w_i = 1: the
+    sum is (b - a)/step times a rectangle rule for the integral of (f - p)^2, with full weight on both ends),
+    ``"trapezoid"`` (w_i = 1, ends 1/2: the trapezoid rule), or an array of N non-negative weights.  The system
+    sqrt(w_i) p(x_i) = sqrt(w_i) f(x_i) is solved by the SVD (``numpy.linalg.lstsq``) in the Legendre basis of
+    [a, b], which stays well-conditioned at any degree (the power basis does not).
+    """
+    a, b = check_interval(a, b)
+    n = check_degree(degree)
+    if isinstance(samples, bool) or not isinstance(samples, (numbers.Integral, np.integer)) or samples < n + 1 \
+            or samples < 2:
+        raise ValueError(f"samples: must be an integer >= max(degree + 1, 2) = {max(n + 1, 2)}, got {samples!r}")
+    samples = int(samples)
+    x = np.linspace(a, b, samples)
+    if isinstance(weights, str):
+        if weights not in ("equal", "trapezoid"):
+            raise ValueError(f"weights: must be 'equal', 'trapezoid' or an array, got {weights!r}")
+        w = np.ones(samples)
+        if weights == "trapezoid":
+            w[[0, -1]] = 0.5
+    else:
+        try:
+            w = np.array(weights, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"weights: must be 'equal', 'trapezoid' or an array of numbers ({exc})") from exc
+        if w.shape != (samples,) or not np.all(np.isfinite(w)) or np.any(w < 0) or np.count_nonzero(w) < n + 1:
+            raise ValueError(f"weights: need {samples} finite weights >= 0, at least {n + 1} of them positive")
+    root = np.sqrt(w)
+    design = root[:, None] * L.legvander((2 * x - a - b) / (b - a), n)
+    coef, *_ = np.linalg.lstsq(design, root * evaluate(f, x), rcond=None)
+    return DiscreteLeastSquares(Legendre(coef, domain=[a, b]), x, (b - a) / (samples - 1), w)

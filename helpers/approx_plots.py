@@ -2,11 +2,12 @@
 
 Every plot function returns ``(fig, ax)`` built with :func:`helpers.plotting.figure` and labelled with
 :func:`helpers.plotting.label`; the notebook ends the cell with ``plt.show()``.  All quantities are
-dimensionless (x and function values carry no units).
+dimensionless (x and function values carry no units), and the default axis labels say so.
 """
 
 from __future__ import annotations
 
+import numbers
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
@@ -14,27 +15,48 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from numpy.polynomial import Polynomial
 
-from helpers.approx import check_interval, evaluate
-from helpers.plotting import COLORS, figure, label
+from helpers.approx import check_degree, check_interval, evaluate
+from helpers.plotting import COLORS, CURVE_COLORS as _CYCLE, figure, label
 
 Function = Callable[[np.ndarray], np.ndarray]
-_CYCLE = [COLORS[k] for k in ("data", "fit", "alt", "extra", "accent", "muted")] + ["#8c564b", "#e377c2"]
+X_LABEL = "x (dimensionless)"
 
 
 def _curves(curves: Mapping[str, Function], name: str) -> Mapping[str, Function]:
-    if not curves:
-        raise ValueError(f"{name}: need at least one curve")
+    if not isinstance(curves, Mapping) or not curves:
+        raise ValueError(f"{name}: need a non-empty mapping label -> curve")
     return curves
 
 
+def _samples(samples: int) -> int:
+    if isinstance(samples, bool) or not isinstance(samples, (numbers.Integral, np.integer)) or samples < 2:
+        raise ValueError(f"samples: must be an integer >= 2, got {samples!r}")
+    return int(samples)
+
+
+def _values(values: Sequence[float], name: str, *, positive: bool = False) -> np.ndarray:
+    """A 1-D float array of finite values >= 0 (> 0 when ``positive``), or ValueError naming ``name``."""
+    try:
+        out = np.asarray(values, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name}: must be a sequence of numbers ({exc})") from exc
+    if out.ndim != 1 or out.size == 0:
+        raise ValueError(f"{name}: need a non-empty 1-D sequence, got shape {out.shape}")
+    if not np.all(np.isfinite(out)) or np.any(out <= 0 if positive else out < 0):
+        raise ValueError(f"{name}: values must be finite and {'> 0' if positive else '>= 0'} (log axis), "
+                         f"got {out.tolist()}")
+    return out
+
+
 def plot_functions(curves: Mapping[str, Function], a: float, b: float, *, title: str, ylabel: str,
-                   xlabel: str = "x", samples: int = 801, ylim: tuple[float, float] | None = None,
+                   xlabel: str = X_LABEL, samples: int = 801, ylim: tuple[float, float] | None = None,
                    ax: Axes | None = None) -> tuple[Figure, Axes]:
     """Plot each ``label -> vectorised callable`` on [a, b]; the first curve is drawn thicker (the function)."""
     a, b = check_interval(a, b)
-    t = np.linspace(a, b, int(samples))
+    curves = _curves(curves, "curves")
+    t = np.linspace(a, b, _samples(samples))
     fig, ax = figure() if ax is None else (ax.figure, ax)
-    for i, (name, g) in enumerate(_curves(curves, "curves").items()):
+    for i, (name, g) in enumerate(curves.items()):
         ax.plot(t, evaluate(g, t, name), color=_CYCLE[i % len(_CYCLE)], label=name,
                 linewidth=2.6 if i == 0 else 1.4, linestyle="-" if i < 2 else (0, (5, 2)))
     if ylim is not None:
@@ -46,14 +68,19 @@ def plot_functions(curves: Mapping[str, Function], a: float, b: float, *, title:
 
 def plot_errors(errors: Mapping[str, Function], a: float, b: float, *, title: str,
                 points: Mapping[str, np.ndarray] | None = None, levels: Mapping[str, float] | None = None,
-                ylabel: str = "error f(x) - p(x)", samples: int = 1601,
+                ylabel: str = "error f(x) - p(x) (dimensionless)", samples: int = 1601,
                 ax: Axes | None = None) -> tuple[Figure, Axes]:
     """Plot error curves on [a, b]; mark ``points[label]`` on that curve and dash the lines +-``levels[label]``."""
     a, b = check_interval(a, b)
+    errors = _curves(errors, "errors")
     points, levels = points or {}, levels or {}
-    t = np.linspace(a, b, int(samples))
+    for name, level in levels.items():
+        if isinstance(level, bool) or not isinstance(level, (numbers.Real, np.floating, np.integer)) \
+                or not np.isfinite(level) or level < 0:
+            raise ValueError(f"levels[{name!r}]: must be a finite number >= 0, got {level!r}")
+    t = np.linspace(a, b, _samples(samples))
     fig, ax = figure() if ax is None else (ax.figure, ax)
-    for i, (name, e) in enumerate(_curves(errors, "errors").items()):
+    for i, (name, e) in enumerate(errors.items()):
         color = _CYCLE[i % len(_CYCLE)]
         ax.plot(t, evaluate(e, t, name), color=color, label=name)
         if name in levels:
@@ -64,20 +91,27 @@ def plot_errors(errors: Mapping[str, Function], a: float, b: float, *, title: st
             ax.plot(p, evaluate(e, p, name), "o", color=COLORS["accent"], markersize=7, zorder=5,
                     label=f"alternation points ({len(p)})")
     ax.axhline(0, color=COLORS["muted"], linewidth=0.7)
-    label(ax, title, "x", ylabel, legend=False)
+    label(ax, title, X_LABEL, ylabel, legend=False)
     ax.legend(frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncols=3)  # below: the curve
     # reaches the top and bottom of the axes at the alternation points
     return fig, ax
 
 
 def plot_error_vs_degree(degrees: Sequence[int], errors: Mapping[str, Sequence[float]], *, title: str,
-                         ylabel: str = "max |f - p| on [a, b]") -> tuple[Figure, Axes]:
-    """Semi-log plot of the sup-norm error against the degree, one marked line per method."""
-    degrees = np.asarray(degrees)
+                         ylabel: str = "max |f - p| on [a, b] (dimensionless)") -> tuple[Figure, Axes]:
+    """Semi-log plot of the sup-norm error against the degree, one marked line per method (zeros not drawn)."""
+    if isinstance(degrees, (str, bytes)) or not isinstance(degrees, (Sequence, np.ndarray, range)) \
+            or len(degrees) == 0:
+        raise ValueError(f"degrees: need a non-empty sequence of non-negative integers, got {degrees!r}")
+    for d in degrees:
+        if isinstance(d, bool) or not isinstance(d, (numbers.Integral, np.integer)) or d < 0:
+            raise ValueError(f"degrees: each degree must be a non-negative integer, got {d!r}")
+    degrees = np.array([int(d) for d in degrees])
+    errors = _curves(errors, "errors")
     fig, ax = figure()
     markers = "os^Dv"
-    for i, (name, err) in enumerate(_curves(errors, "errors").items()):
-        err = np.asarray(err, dtype=float)
+    for i, (name, err) in enumerate(errors.items()):
+        err = _values(err, f"errors[{name!r}]")
         if err.shape != degrees.shape:
             raise ValueError(f"errors[{name!r}]: {err.size} values for {degrees.size} degrees")
         ax.semilogy(degrees, err, marker=markers[i % len(markers)], color=_CYCLE[i % len(_CYCLE)], label=name)
@@ -90,23 +124,40 @@ def plot_error_vs_degree(degrees: Sequence[int], errors: Mapping[str, Sequence[f
 
 def plot_grid_convergence(steps: Sequence[float], deviations: Mapping[str, Sequence[float]], *, title: str,
                           ylabel: str, orders: Sequence[int] = (1, 2)) -> tuple[Figure, Axes]:
-    """Log-log plot of deviations against the grid step, with dotted reference lines of slope ``orders``."""
-    steps = np.asarray(steps, dtype=float)
-    fig, ax = figure()
-    for i, (name, dev) in enumerate(_curves(deviations, "deviations").items()):
-        ax.loglog(steps, np.asarray(dev, dtype=float), marker="os"[i % 2], color=_CYCLE[i % len(_CYCLE)],
-                  label=name)
-    top = max(float(np.max(np.asarray(d, dtype=float))) for d in deviations.values())
+    """Log-log plot of deviations against the grid step, with dotted reference lines of slope ``orders``.
+
+    Each reference line c dx^k sits a factor 3 above every data point (c = 3 max dev/dx^k), so it shows the
+    slope without covering the data.
+    """
+    steps = _values(steps, "steps", positive=True)
+    deviations = _curves(deviations, "deviations")
+    devs = {}
+    for name, dev in deviations.items():
+        devs[name] = _values(dev, f"deviations[{name!r}]", positive=True)
+        if devs[name].shape != steps.shape:
+            raise ValueError(f"deviations[{name!r}]: {devs[name].size} values for {steps.size} steps")
+    orders = list(orders)
     for order in orders:
-        ax.loglog(steps, top * (steps / steps.max()) ** order, ":", color=COLORS["muted"], linewidth=1)
-        ax.text(steps[-1], top * (steps[-1] / steps.max()) ** order, f"  slope {order}", color=COLORS["muted"],
-                fontsize=8, va="center")
-    label(ax, title, "grid step h", ylabel)
+        if isinstance(order, bool) or not isinstance(order, (numbers.Real, np.integer)) or not order > 0:
+            raise ValueError(f"orders: each order must be a positive number, got {order!r}")
+    fig, ax = figure()
+    for i, (name, dev) in enumerate(devs.items()):
+        ax.loglog(steps, dev, marker="os"[i % 2], color=_CYCLE[i % len(_CYCLE)], label=name)
+    end = int(np.argmin(steps))
+    for order in orders:
+        c = 3 * max(float(np.max(dev / steps ** order)) for dev in devs.values())
+        ax.loglog(steps, c * steps ** order, ":", color=COLORS["muted"], linewidth=1)
+        ax.text(steps[end], c * steps[end] ** order, f"  slope {order}", color=COLORS["muted"], fontsize=8,
+                va="center")
+    label(ax, title, "grid step Δx (dimensionless)", ylabel)
     return fig, ax
 
 
 def power_coefficients(poly, degree: int) -> np.ndarray:
     """The coefficients c_0..c_degree of ``poly`` in the power basis of x (any numpy series; zero-padded)."""
+    degree = check_degree(degree)
+    if not hasattr(poly, "convert"):
+        raise ValueError(f"poly: must be a numpy.polynomial series, got {type(poly).__name__}")
     coef = np.asarray(poly.convert(kind=Polynomial).coef, dtype=float)
     if len(coef) > degree + 1 and np.any(coef[degree + 1:] != 0):
         raise ValueError(f"degree: the polynomial has degree {len(coef) - 1} > {degree}")
@@ -119,6 +170,10 @@ def polynomial_text(poly, digits: int = 4, var: str = "x") -> str:
     Coefficients smaller than 1e-12 times the largest are dropped, so tiny round-off of either sign never
     changes the text (stable notebook output).
     """
+    if not hasattr(poly, "convert"):
+        raise ValueError(f"poly: must be a numpy.polynomial series, got {type(poly).__name__}")
+    if isinstance(digits, bool) or not isinstance(digits, (numbers.Integral, np.integer)) or digits < 0:
+        raise ValueError(f"digits: must be a non-negative integer, got {digits!r}")
     coef = np.asarray(poly.convert(kind=Polynomial).coef, dtype=float)
     scale = float(np.max(np.abs(coef))) if coef.size else 0.0
     terms = []

@@ -5,12 +5,11 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
-from numpy.polynomial import Chebyshev, Polynomial
+from numpy.polynomial import Chebyshev, Legendre, Polynomial
 from scipy import integrate, optimize
 
-from helpers.approx import least_squares, l2_norm, minimax, sup_norm
-from helpers.approx_plots import (plot_error_vs_degree, plot_errors, plot_functions, plot_grid_convergence,
-                                  polynomial_text, power_coefficients as series_power_coefficients)
+from helpers.approx import (DiscreteLeastSquares, discrete_least_squares, least_squares, l2_norm, local_extrema,
+                            minimax, sup_norm)
 
 
 def power_coefficients(poly, degree):
@@ -264,6 +263,7 @@ FUNCS = {
     "least_squares": lambda f, a, b: least_squares(f, a, b, 2),
     "sup_norm": lambda f, a, b: sup_norm(f, a, b),
     "l2_norm": lambda f, a, b: l2_norm(f, a, b),
+    "discrete_least_squares": lambda f, a, b: discrete_least_squares(f, a, b, 2, 11),
 }
 
 
@@ -291,7 +291,7 @@ def test_bad_function(call, f, match):
         call(f, 0, 1)
 
 
-@pytest.mark.parametrize("fn", [minimax, least_squares])
+@pytest.mark.parametrize("fn", [minimax, least_squares, lambda f, a, b, n: discrete_least_squares(f, a, b, n, 50)])
 @pytest.mark.parametrize("degree", [-1, 2.5, 2.0, "2", True, None])
 def test_bad_degree(fn, degree):
     with pytest.raises(ValueError, match="degree"):
@@ -308,6 +308,33 @@ def test_bad_options():
         minimax(np.exp, 0, 1, 2, max_iterations=0)
     with pytest.raises(ValueError, match="samples"):
         sup_norm(np.exp, 0, 1, samples=2)
+    for samples in (7, 2 ** 17 + 2, 100.0, True, "1025"):  # degree 2 needs at least 2 (2 + 2) = 8 samples
+        with pytest.raises(ValueError, match="samples"):
+            minimax(np.exp, 0, 1, 2, samples=samples)
+    for noise in (-1e-16, np.nan, np.inf, "0", True):
+        with pytest.raises(ValueError, match="noise"):
+            l2_norm(np.exp, 0, 1, noise=noise)
+
+
+def test_bad_local_extrema_inputs():
+    grid = np.linspace(0, 1, 11)
+    with pytest.raises(ValueError, match="g: must be a callable"):
+        local_extrema("sin", grid)
+    for bad, match in [(grid[::-1], "increasing"), (np.r_[grid, 1.0], "increasing"), (np.r_[grid, np.nan], "finite"),
+                       (grid[:2], "at least 3"), (grid.reshape(1, -1), "1-D"), ("abc", "real numbers"),
+                       (np.r_[0.0, 0.5, np.inf], "finite")]:
+        with pytest.raises(ValueError, match=f"grid: .*{match}"):
+            local_extrema(np.sin, bad)
+    for ytol in (-1.0, np.nan, "0", True):
+        with pytest.raises(ValueError, match="ytol"):
+            local_extrema(np.sin, grid, ytol)
+
+
+def test_local_extrema_of_sine_are_the_crests_and_the_ends():
+    x, y = local_extrema(np.sin, np.linspace(0, 10, 101))
+    crests = np.pi / 2 + np.pi * np.arange(3)  # pi/2, 3 pi/2, 5 pi/2 in [0, 10]; the end 10 is one too (the end 0,
+    assert np.allclose(x, np.r_[crests, 10], atol=1e-7)  # a zero of sin, is not)
+    assert np.allclose(y, np.sin(x)) and np.allclose(np.abs(y[1:-1]), 1, atol=1e-14)
 
 
 def test_non_convergence_is_reported():
@@ -323,38 +350,154 @@ def test_results_are_frozen():
         least_squares(np.exp, 0, 1, 1).poly = None
 
 
-# ------------------------------------------------------------------ helpers.approx_plots (notebook 01's figures)
-def test_polynomial_text_is_stable_under_round_off():
-    assert polynomial_text(Polynomial([1e-17, 1.60023345, -2e-17])) == "1.6002 x"
-    assert polynomial_text(Polynomial([-1e-17, 1.60023345, 2e-17])) == "1.6002 x"
-    assert polynomial_text(Chebyshev([0.5, -1, 0.25])) == "0.2500 - 1.0000 x + 0.5000 x^2"  # 0.5 - x + 0.25 (2x^2 - 1)
-    assert polynomial_text(Polynomial([-2.0]), digits=1) == "-2.0"
-    assert polynomial_text(Polynomial([0.0])) == "0"
+# ------------------------------------------------------------------- review fixes: resolution and certificate
+@pytest.mark.parametrize("w", [2000, 20000])
+def test_fast_oscillation_is_resolved_by_refining_the_grid(w):
+    # 3183 (w = 2000) or 31831 periods on [0, 10]: the default grid of 1025 points misses most crests
+    f = lambda x: np.sin(w * x) + x ** 3  # noqa: E731
+    r = minimax(f, 0, 10, 2)
+    x = np.linspace(0, 10, 10_000_001)  # 1e-6 apart: a crest is undershot by at most w^2 (5e-7)^2 / 2 < 1.3e-4
+    dense = float(np.max(np.abs(f(x) - r.poly(x))))
+    assert dense <= r.error * (1 + 1e-12)  # the reported error is not below the true maximum
+    assert r.error - dense < 1.3e-4
+    assert r.certified and np.all(np.abs(np.abs(f(r.points) - r.poly(r.points)) - r.error) < 1e-9 * r.error)
+    assert r.error >= linear_program_error(f, 0, 10, 2, m=1501) - 1e-9  # a grid LP bounds the best error below
 
 
-def test_series_power_coefficients_pad_and_check_degree():
-    p = Chebyshev([1, 0, 1], domain=[0, 2])  # T2(x - 1) = 2(x - 1)^2 - 1
-    assert np.allclose(series_power_coefficients(p, 3), [2, -4, 2, 0])
-    with pytest.raises(ValueError, match="degree"):
-        series_power_coefficients(p, 1)
+def test_explicit_fine_samples_give_the_same_answer():
+    r, s = minimax(np.sinh, -2, 2, 5), minimax(np.sinh, -2, 2, 5, samples=9001)
+    assert s.error == pytest.approx(r.error, rel=1e-12)
+    assert np.allclose(s.poly.coef, r.poly.coef, atol=1e-12)
 
 
-def test_plot_functions_draw_and_check_input():
-    import matplotlib.pyplot as plt
+def test_points_are_empty_at_round_off_level():
+    r = minimax(np.exp, 0, 1, 20)  # best error ~1e-30, far below round-off: e's signs are noise
+    assert r.error < 1e-14
+    assert r.points.shape == (0,) and not r.certified
 
-    fig, ax = plot_functions({"f": np.sin, "g": np.cos}, 0, 1, title="t", ylabel="v")
-    assert [line.get_label() for line in ax.get_lines()[:2]] == ["f", "g"]
-    fig2, ax2 = plot_errors({"e": np.sin}, 0, 3, title="t", points={"e": np.array([np.pi / 2])}, levels={"e": 1})
-    assert any(line.get_label().startswith("alternation points") for line in ax2.get_lines())
-    fig3, ax3 = plot_error_vs_degree([0, 1, 2], {"E": [1, 0.1, 0.01]}, title="t")
-    assert ax3.get_yscale() == "log"
-    fig4, ax4 = plot_grid_convergence([0.1, 0.01], {"d": [1e-2, 1e-3]}, title="t", ylabel="d")
-    assert ax4.get_xscale() == "log"
-    with pytest.raises(ValueError, match="curves"):
-        plot_functions({}, 0, 1, title="t", ylabel="v")
-    with pytest.raises(ValueError, match="a, b"):
-        plot_errors({"e": np.sin}, 1, 0, title="t")
-    with pytest.raises(ValueError, match="errors"):
-        plot_error_vs_degree([0, 1], {"E": [1.0]}, title="t")
-    for f in (fig, fig2, fig3, fig4):
-        plt.close(f)
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_points_are_empty_at_a_jump_never_duplicated(n):
+    step = lambda x: np.where(x < 0.5, 0.0, 1.0)  # noqa: E731  the extremes are one-sided limits at 0.5
+    r = minimax(step, 0, 1, n)
+    assert r.error == pytest.approx(0.5, abs=1e-9)  # no polynomial comes closer than half the jump
+    assert r.points.shape == (0,) and not r.certified
+
+
+def test_certified_points_alternate_strictly():
+    for f, a, b, n in CASES:
+        r = minimax(f, a, b, n)
+        assert r.certified and len(r.points) == n + 2 and np.all(np.diff(r.points) > 0)
+        e = f(r.points) - r.poly(r.points)
+        assert np.all(e != 0) and np.all(np.sign(e[1:]) == -np.sign(e[:-1]))
+
+
+def mp_least_squares_error(f_mp, a, b, n):
+    """||f - p||_2 of the L2 projection onto degree n, at 30 digits by mpmath (coefficients and the integral)."""
+    import mpmath as mp
+
+    with mp.workdps(30):
+        half, mid = mp.mpf(b - a) / 2, mp.mpf(a + b) / 2
+        leg = lambda k, t: mp.legendre(k, t)  # noqa: E731
+        coef = [(2 * k + 1) / mp.mpf(2) * mp.quad(lambda t: f_mp(mid + half * t) * leg(k, t), [-1, 1])
+                for k in range(n + 1)]
+        err2 = half * mp.quad(lambda t: (f_mp(mid + half * t) - sum(c * leg(k, t) for k, c in enumerate(coef))) ** 2,
+                              [-1, 0, 1])
+        return float(mp.sqrt(err2))
+
+
+@pytest.mark.parametrize("n", [2, 4, 6])
+def test_least_squares_error_matches_mpmath(n):
+    import mpmath as mp
+
+    r = least_squares(np.exp, 0, 1, n)
+    assert r.error == pytest.approx(mp_least_squares_error(mp.exp, 0, 1, n), rel=1e-9)
+
+
+@pytest.mark.parametrize("f, a, b, degrees", [
+    (np.exp, 0, 1, range(21)), (np.exp, -1, 1, range(6, 16)), (np.cos, -1, 1, range(6, 16)),
+    (np.sinh, -2, 2, range(7, 17)),
+])
+def test_least_squares_at_high_degree_has_orthogonal_residual(f, a, b, degrees):
+    # used to raise RuntimeError from l2_norm once the error reached round-off (exp on [0, 1] from degree 6)
+    ref = Chebyshev.interpolate(f, 80, domain=[a, b])  # f to round-off, by interpolation: no Gauss rule involved
+    for n in degrees:
+        r = least_squares(f, a, b, n)
+        for k in range(n + 1):
+            pk = Legendre.basis(k, domain=[a, b])
+            residual = (ref - r.poly.convert(kind=Chebyshev, domain=[a, b])) * pk.convert(kind=Chebyshev,
+                                                                                          domain=[a, b])
+            inner = float(residual.integ(lbnd=a)(b))  # exact integral of the polynomial residual * P_k
+            assert abs(inner) < 1e-13 * (b - a), (n, k, inner)
+        assert 0 <= r.error < 1e-12 + 10 * dense_l2(f, r.poly, a, b)
+        assert r.error >= 0.9 * dense_l2(f, r.poly, a, b) - 1e-14  # agrees with a dense trapezoid sum
+
+
+def dense_l2(f, poly, a, b, m=20_001):
+    x = np.linspace(a, b, m)
+    return float(np.sqrt(integrate.trapezoid((f(x) - poly(x)) ** 2, x)))
+
+
+def test_l2_norm_accepts_a_tiny_round_off_limited_integrand():
+    # e = exp - (its degree-14 interpolant) is ~1e-15, at the round-off of exp: quad's relative error estimate is
+    # large, but the absolute one is at the floor the noise allows
+    p = Chebyshev.interpolate(np.exp, 14, domain=[0, 1])
+    e = lambda x: np.exp(x) - p(x)  # noqa: E731
+    value = l2_norm(e, 0, 1, noise=4 * 16 * np.finfo(float).eps * np.e)
+    assert value == pytest.approx(dense_l2(np.exp, p, 0, 1), rel=0.2)
+
+
+# ------------------------------------------------------------------------------------- discrete least squares
+def test_discrete_least_squares_equal_weights_is_numpy_fit():
+    x = np.linspace(-2, 2, 41)
+    r = discrete_least_squares(np.sinh, -2, 2, 2, 41)
+    theirs = np.polynomial.Legendre.fit(x, np.sinh(x), 2, domain=[-2, 2])
+    assert np.allclose(r.poly.coef, theirs.coef, atol=1e-13) and r.poly.domain.tolist() == [-2, 2]
+    assert np.array_equal(r.samples, x) and r.step == pytest.approx(0.1, rel=1e-15)
+    assert power_coefficients(r.poly, 2)[1] == pytest.approx(1.487633, abs=1e-6)  # notebook 01, step 0.1
+
+
+def test_discrete_least_squares_weights_are_applied():
+    x = np.linspace(0, 3, 31)
+    w = np.r_[0.5, np.ones(29), 0.5]
+    r = discrete_least_squares(np.exp, 0, 3, 4, 31, weights="trapezoid")
+    theirs = np.polyfit(x, np.exp(x), 4, w=np.sqrt(w))[::-1]  # polyfit's w multiplies the residuals
+    assert np.allclose(power_coefficients(r.poly, 4), theirs, rtol=1e-10) and np.array_equal(r.weights, w)
+    custom = discrete_least_squares(np.exp, 0, 3, 4, 31, weights=w)
+    assert np.allclose(custom.poly.coef, r.poly.coef, atol=1e-14)
+
+
+def test_discrete_least_squares_step_is_the_actual_spacing():
+    r = discrete_least_squares(lambda x: 0.5 + np.sin(x), -np.pi / 2, np.pi / 2, 2, 32)
+    assert r.step == pytest.approx(np.pi / 31, rel=1e-15) and r.step != 0.1
+    assert np.allclose(np.diff(r.samples), r.step, rtol=1e-12)
+
+
+def test_discrete_least_squares_converges_to_the_projection():
+    exact = least_squares(np.sinh, -2, 2, 2).poly.coef
+    dev = {}
+    for kind in ("equal", "trapezoid"):
+        dev[kind] = [np.max(np.abs(discrete_least_squares(np.sinh, -2, 2, 2, m, weights=kind).poly.coef - exact))
+                     for m in (41, 401, 4001)]
+    assert np.allclose(np.log10(np.array(dev["equal"][:-1]) / dev["equal"][1:]), 1, atol=0.05)  # order 1 in the step
+    assert np.allclose(np.log10(np.array(dev["trapezoid"][:-1]) / dev["trapezoid"][1:]), 2, atol=0.05)  # order 2
+
+
+def test_discrete_least_squares_interpolates_with_degree_plus_one_samples():
+    r = discrete_least_squares(np.exp, 0, 1, 3, 4)
+    assert np.allclose(r.poly(r.samples), np.exp(r.samples), atol=1e-14)
+
+
+def test_bad_discrete_least_squares_inputs():
+    for samples in (2, 0, 3.0, True, "10"):  # degree 2 needs 3 samples
+        with pytest.raises(ValueError, match="samples"):
+            discrete_least_squares(np.exp, 0, 1, 2, samples)
+    with pytest.raises(ValueError, match="samples"):
+        discrete_least_squares(np.exp, 0, 1, 0, 1)
+    for weights in ("simpson", np.ones(10), np.r_[-1.0, np.ones(10)], np.r_[np.nan, np.ones(10)], np.zeros(11),
+                    ["a"] * 11, np.ones((11, 1))):
+        with pytest.raises(ValueError, match="weights"):
+            discrete_least_squares(np.exp, 0, 1, 2, 11, weights=weights)
+    with pytest.raises(AttributeError):
+        discrete_least_squares(np.exp, 0, 1, 2, 11).step = 0.2
+    assert isinstance(discrete_least_squares(np.exp, 0, 1, 2, 11), DiscreteLeastSquares)

@@ -1,0 +1,143 @@
+"""Tests for helpers.approx_plots (the figures and the polynomial formatter of notebook 01): what is drawn,
+checked against the inputs and closed forms, and every bad input."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from numpy.polynomial import Chebyshev, Legendre, Polynomial  # noqa: E402
+
+from helpers.approx_plots import (plot_error_vs_degree, plot_errors, plot_functions, plot_grid_convergence,  # noqa: E402
+                                  polynomial_text, power_coefficients)
+from helpers.plotting import CURVE_COLORS  # noqa: E402
+
+
+@pytest.fixture(autouse=True)
+def close_figures():
+    yield
+    plt.close("all")
+
+
+def test_polynomial_text_is_stable_under_round_off():
+    assert polynomial_text(Polynomial([1e-17, 1.60023345, -2e-17])) == "1.6002 x"
+    assert polynomial_text(Polynomial([-1e-17, 1.60023345, 2e-17])) == "1.6002 x"
+    assert polynomial_text(Chebyshev([0.5, -1, 0.25])) == "0.2500 - 1.0000 x + 0.5000 x^2"  # 0.5 - x + 0.25 (2x^2 - 1)
+    assert polynomial_text(Polynomial([-2.0]), digits=1) == "-2.0"
+    assert polynomial_text(Polynomial([0.0])) == "0"
+    assert polynomial_text(Polynomial([0, 0, 3]), var="t") == "3.0000 t^2"
+
+
+def test_power_coefficients_pad_and_check_degree():
+    p = Chebyshev([1, 0, 1], domain=[0, 2])  # T2(x - 1) = 2(x - 1)^2 - 1
+    assert np.allclose(power_coefficients(p, 3), [2, -4, 2, 0])
+    assert np.allclose(power_coefficients(Legendre([0, 0, 1]), 2), [-0.5, 0, 1.5])  # P2 = (3x^2 - 1)/2
+    with pytest.raises(ValueError, match="degree: the polynomial has degree 2"):
+        power_coefficients(p, 1)
+
+
+def test_plot_functions_draws_the_values():
+    fig, ax = plot_functions({"f": np.sin, "g": np.cos}, 0, 1, title="t", ylabel="v (dimensionless)", samples=5)
+    f_line, g_line = ax.get_lines()[:2]
+    assert [f_line.get_label(), g_line.get_label()] == ["f", "g"]
+    assert np.allclose(f_line.get_xdata(), np.linspace(0, 1, 5)) and np.allclose(g_line.get_ydata(),
+                                                                                   np.cos(np.linspace(0, 1, 5)))
+    assert [f_line.get_color(), g_line.get_color()] == CURVE_COLORS[:2]  # the shared palette
+    assert ax.get_xlabel() == "x (dimensionless)"
+
+
+def test_plot_errors_marks_points_and_levels():
+    fig, ax = plot_errors({"e": np.sin}, 0, 3, title="t", points={"e": np.array([np.pi / 2])}, levels={"e": 1})
+    marked = [line for line in ax.get_lines() if line.get_label().startswith("alternation points")]
+    assert len(marked) == 1 and np.allclose(marked[0].get_ydata(), 1)
+    assert sorted(line.get_ydata()[0] for line in ax.get_lines() if line.get_linestyle() == "--") == [-1, 1]
+    assert "(dimensionless)" in ax.get_xlabel() and "(dimensionless)" in ax.get_ylabel()
+
+
+def test_plot_error_vs_degree_is_semilog_with_the_values():
+    fig, ax = plot_error_vs_degree(range(3), {"E": [1, 0.1, 0.01]}, title="t")
+    assert ax.get_yscale() == "log"
+    assert np.allclose(ax.get_lines()[0].get_ydata(), [1, 0.1, 0.01])
+    assert list(ax.get_xticks()) == [0, 1, 2] and "(dimensionless)" in ax.get_ylabel()
+
+
+def test_grid_convergence_reference_lines_clear_the_data():
+    steps = np.array([0.1, 0.01, 0.001])
+    plain, trap = 0.26 * steps, 0.4 * steps ** 2  # the first runs exactly along a slope-1 line
+    fig, ax = plot_grid_convergence(steps, {"equal": plain, "trapezoid": trap}, title="t", ylabel="d")
+    assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
+    guides = [line for line in ax.get_lines() if line.get_linestyle() == ":"]
+    assert len(guides) == 2
+    for guide, order in zip(guides, (1, 2)):
+        y = guide.get_ydata()
+        assert np.allclose(np.diff(np.log(y)) / np.diff(np.log(steps)), order)  # the stated slope
+        assert np.all(y >= 3 * (1 - 1e-12) * np.maximum(plain, trap))  # above every data point: hides none
+    assert "Δx" in ax.get_xlabel()
+
+
+@pytest.mark.parametrize("samples", [0, 1, -5, "abc", 2.5, True, None])
+def test_bad_samples(samples):
+    with pytest.raises(ValueError, match="samples:"):
+        plot_functions({"f": np.sin}, 0, 1, title="t", ylabel="v", samples=samples)
+    with pytest.raises(ValueError, match="samples:"):
+        plot_errors({"e": np.sin}, 0, 1, title="t", samples=samples)
+
+
+def test_bad_curves_interval_and_levels():
+    with pytest.raises(ValueError, match="curves"):
+        plot_functions({}, 0, 1, title="t", ylabel="v")
+    with pytest.raises(ValueError, match="curves"):
+        plot_functions([np.sin], 0, 1, title="t", ylabel="v")
+    with pytest.raises(ValueError, match="a, b"):
+        plot_errors({"e": np.sin}, 1, 0, title="t")
+    with pytest.raises(ValueError, match="errors"):
+        plot_errors({}, 0, 1, title="t")
+    with pytest.raises(ValueError, match="e: must be a callable"):
+        plot_errors({"e": "sin"}, 0, 1, title="t")
+    for level in (-1, np.nan, "0.1"):
+        with pytest.raises(ValueError, match=r"levels\['e'\]"):
+            plot_errors({"e": np.sin}, 0, 1, title="t", levels={"e": level})
+
+
+def test_bad_error_vs_degree_inputs():
+    for degrees in ([], "012", 3, [0, -1], [0, 1.5], [True, 1]):
+        with pytest.raises(ValueError, match="degrees:"):
+            plot_error_vs_degree(degrees, {"E": [1.0, 0.1]}, title="t")
+    with pytest.raises(ValueError, match="errors"):
+        plot_error_vs_degree([0, 1], {"E": [1.0]}, title="t")
+    with pytest.raises(ValueError, match="errors"):
+        plot_error_vs_degree([0, 1], {}, title="t")
+    for bad in ([1.0, -0.1], [1.0, np.nan], ["a", "b"]):
+        with pytest.raises(ValueError, match=r"errors\['E'\]"):
+            plot_error_vs_degree([0, 1], {"E": bad}, title="t")
+
+
+def test_bad_grid_convergence_inputs():
+    ok = {"d": [1e-2, 1e-3]}
+    for steps in ([0.1, -0.01], [0.1, 0.0], [], [[0.1, 0.01]], [0.1, np.inf], ["a", "b"]):
+        with pytest.raises(ValueError, match="steps:"):
+            plot_grid_convergence(steps, ok, title="t", ylabel="d")
+    with pytest.raises(ValueError, match=r"deviations\['d'\]: 3 values for 2 steps"):
+        plot_grid_convergence([0.1, 0.01], {"d": [1, 2, 3]}, title="t", ylabel="d")
+    for dev in ([1e-2, -1e-3], [1e-2, 0.0], [1e-2, np.nan]):
+        with pytest.raises(ValueError, match=r"deviations\['d'\]"):
+            plot_grid_convergence([0.1, 0.01], {"d": dev}, title="t", ylabel="d")
+    with pytest.raises(ValueError, match="deviations"):
+        plot_grid_convergence([0.1, 0.01], {}, title="t", ylabel="d")
+    for orders in ([0], [-1], ["1"], [True]):
+        with pytest.raises(ValueError, match="orders:"):
+            plot_grid_convergence([0.1, 0.01], ok, title="t", ylabel="d", orders=orders)
+
+
+def test_bad_formatter_inputs():
+    for degree in (-1, 1.5, "2", True):
+        with pytest.raises(ValueError, match="degree: must be a non-negative integer"):
+            power_coefficients(Polynomial([1, 2]), degree)
+    with pytest.raises(ValueError, match="poly:"):
+        power_coefficients([1, 2], 1)
+    with pytest.raises(ValueError, match="poly:"):
+        polynomial_text(np.array([1.0, 2.0]))
+    for digits in (-1, 1.5, True):
+        with pytest.raises(ValueError, match="digits:"):
+            polynomial_text(Polynomial([1.0]), digits=digits)
