@@ -147,9 +147,11 @@ def inner_product(g: sp.Expr, h: sp.Expr, x: sp.Symbol = X) -> sp.Expr:
     """⟨g, h⟩ = ∫₋₁¹ g(x) h(x) (1 − x²)^(−1/2) dx, exactly.
 
     Polynomial g·h (coefficients may be symbolic): the sum of its coefficients times the exact moments.
-    Anything else: sympy's ∫₀^π g(cos θ) h(cos θ) dθ (the substitution x = cos θ), else sympy's integral
-    in x; ValueError if sympy cannot evaluate it or it diverges.  This symbolic fallback can take seconds
-    (e.g. g = eˣ is tried for about 13 s and then rejected, although the value is π I₀(1)).
+    Algebraic g·h (powers and roots of polynomials in x, |·|): sympy's ∫₀^π g(cos θ) h(cos θ) dθ (the
+    substitution x = cos θ), else sympy's integral in x; ValueError if sympy cannot evaluate it or it diverges.
+    A product containing a transcendental function of x (eˣ, sin x, log x, x^x, ...) is rejected at once with
+    ValueError: sympy's integrator spends many seconds on such integrals and then fails (eˣ: about 13 s,
+    although the value is π I₀(1)), so use numerical quadrature for them.
     """
     x = _symbol(x)
     g, h = _expr(g, "g"), _expr(h, "h")
@@ -157,6 +159,12 @@ def inner_product(g: sp.Expr, h: sp.Expr, x: sp.Symbol = X) -> sp.Expr:
         poly = sp.Poly(g, x) * sp.Poly(h, x)
         return sp.expand(sp.Add(*(coeff * _moment(k) for (k,), coeff in poly.terms())))
     product = sp.expand(g * h)
+    transcendental = [a for a in product.atoms(sp.Function) if a.has(x) and not isinstance(a, sp.Abs)] + \
+        [a for a in product.atoms(sp.Pow) if a.exp.has(x)]
+    if transcendental:
+        raise ValueError(f"g, h: {transcendental[0]} is not an algebraic function of {x} (transcendental or "
+                         f"undefined); only polynomial and algebraic products are integrated exactly (use "
+                         f"numerical quadrature for {product})")
     theta = sp.Dummy("theta", real=True)
     value = sp.simplify(sp.integrate(product.subs(x, sp.cos(theta)), (theta, 0, sp.pi)))
     if value.has(sp.Integral):  # e.g. √(1 − cos²θ) = |sin θ| defeats sympy: try the x form

@@ -15,28 +15,37 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from helpers.chebyshev import X, chebyshev_T
-from helpers.plotting import COLORS, figure, label
+from helpers.plotting import COLORS, CURVE_COLORS as _CYCLE, figure, label
 
 
-def _numeric(f: object, x: sp.Symbol) -> Callable[[np.ndarray], np.ndarray]:
-    """A vectorised numpy function from a sympy expression in ``x`` or from a callable (e.g. numpy Polynomial)."""
+def _numeric(f: object, x: sp.Symbol, name: str = "curves") -> Callable[[np.ndarray], np.ndarray]:
+    """A vectorised numpy function from a sympy expression in ``x`` or from a callable (e.g. numpy Polynomial).
+
+    ``name`` is the argument named in the ValueError for anything else.
+    """
     if isinstance(f, sp.Basic):
+        if not isinstance(f, sp.Expr) or f.free_symbols - {x}:
+            raise ValueError(f"{name}: a sympy curve must be an expression in {x} alone, got {f!r}")
         func = sp.lambdify(x, f, "numpy")
         return lambda t: np.broadcast_to(np.asarray(func(t), dtype=float), np.shape(t))
     if callable(f):
         return lambda t: np.asarray(f(t), dtype=float)
-    raise ValueError(f"curves: each curve must be a sympy expression or a callable, got {type(f).__name__}")
+    what = "each curve" if name == "curves" else "must"
+    raise ValueError(f"{name}: {what} be a sympy expression or a callable, got {type(f).__name__}")
+
+
+def _real(value: object) -> bool:
+    return not isinstance(value, bool) and isinstance(value, (numbers.Real, np.floating, np.integer)) \
+        and bool(np.isfinite(value))
 
 
 def _grid(interval: Sequence[float], samples: int) -> np.ndarray:
-    if len(interval) != 2 or not interval[0] < interval[1]:
-        raise ValueError(f"interval: need (a, b) with a < b, got {interval!r}")
-    if int(samples) < 2:
-        raise ValueError(f"samples: need at least 2 points, got {samples!r}")
+    if not isinstance(interval, (Sequence, np.ndarray)) or len(interval) != 2 \
+            or not all(_real(v) for v in interval) or not interval[0] < interval[1]:
+        raise ValueError(f"interval: need (a, b) of finite reals with a < b, got {interval!r}")
+    if isinstance(samples, bool) or not isinstance(samples, (numbers.Integral, np.integer)) or samples < 2:
+        raise ValueError(f"samples: must be an integer >= 2, got {samples!r}")
     return np.linspace(float(interval[0]), float(interval[1]), int(samples))
-
-
-_CYCLE = [COLORS[k] for k in ("data", "fit", "alt", "extra", "accent", "muted")] + ["#8c564b", "#e377c2"]
 
 
 def _legend_below(ax: Axes, ncols: int) -> None:
@@ -44,14 +53,14 @@ def _legend_below(ax: Axes, ncols: int) -> None:
 
 
 def plot_polynomials(curves: Mapping[str, object], *, x: sp.Symbol = X, interval: Sequence[float] = (-1.0, 1.0),
-                     title: str = "", ylabel: str = "value", samples: int = 801,
+                     title: str = "", ylabel: str = "polynomial value (dimensionless)", samples: int = 801,
                      ax: Axes | None = None) -> tuple[Figure, Axes]:
     """Plot each ``label → curve`` (sympy expression in ``x`` or callable) on ``interval``, with y = ±1 marked.
 
     Draws into ``ax`` if given, else into a new figure.
     """
-    if not curves:
-        raise ValueError("curves: need at least one curve")
+    if not isinstance(curves, Mapping) or not curves:
+        raise ValueError("curves: need a non-empty mapping label -> curve")
     t = _grid(interval, samples)
     fig, ax = figure() if ax is None else (ax.figure, ax)
     for i, (name, f) in enumerate(curves.items()):
@@ -91,17 +100,23 @@ def plot_equioscillation(error: object, reference: object, level: float, points:
                          samples: int = 801) -> tuple[Figure, Axes]:
     """Overlay an ``error`` curve and a ``reference`` curve (dashed) with the band ±``level`` and the ``points``
     where the error attains it."""
-    if not np.isfinite(level) or level <= 0:
+    if not _real(level) or level <= 0:
         raise ValueError(f"level: need a positive finite number, got {level!r}")
     t = _grid(interval, samples)
+    err, ref = _numeric(error, x, "error"), _numeric(reference, x, "reference")
+    if points is not None:
+        try:
+            p = np.asarray(points, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"points: must be a sequence of numbers ({exc})") from exc
+        if p.ndim != 1 or not np.all(np.isfinite(p)):
+            raise ValueError(f"points: need a 1-D sequence of finite numbers, got {points!r}")
     fig, ax = figure()
-    err = _numeric(error, x)
     ax.plot(t, err(t), color=COLORS["fit"], label=error_label)
-    ax.plot(t, _numeric(reference, x)(t), color=COLORS["data"], linestyle="--", label=reference_label)
+    ax.plot(t, ref(t), color=COLORS["data"], linestyle="--", label=reference_label)
     ax.axhline(level, color=COLORS["muted"], linewidth=0.8, linestyle=":", label=f"±{level:.6g}")
     ax.axhline(-level, color=COLORS["muted"], linewidth=0.8, linestyle=":")
     if points is not None:
-        p = np.asarray(points, dtype=float)
         ax.plot(p, err(p), "o", color=COLORS["accent"], label="alternation points", clip_on=False, zorder=3)
     ax.set_xlim(t[0], t[-1])
     label(ax, title, "x (dimensionless)", "error (dimensionless)")

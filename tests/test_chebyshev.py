@@ -1,20 +1,17 @@
-"""Tests for helpers.chebyshev (and the figures of helpers.chebyshev_plots) against independent truth:
-sympy.chebyshevt, sympy's trigonometric expansion, numpy's Chebyshev class, the Beta-function moments, and
-numerical quadrature with scipy's algebraic weight."""
+"""Tests for helpers.chebyshev against independent truth: sympy.chebyshevt, sympy's trigonometric expansion,
+numpy's Chebyshev class, the Beta-function moments, and numerical quadrature with scipy's algebraic weight.
+The figures of helpers.chebyshev_plots are tested in test_chebyshev_plots.py."""
 
-import matplotlib
+import time
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-import sympy as sp  # noqa: E402
-from numpy.polynomial import Chebyshev, Polynomial  # noqa: E402
-from scipy.integrate import quad  # noqa: E402
+import numpy as np
+import pytest
+import sympy as sp
+from numpy.polynomial import Chebyshev, Polynomial
+from scipy.integrate import quad
 
 from helpers.chebyshev import (X, chebyshev_length, chebyshev_T, chebyshev_T_by_recurrence, de_moivre_derivation,
-                               gram_matrix, inner_product, monic_chebyshev)  # noqa: E402
-from helpers.chebyshev_plots import plot_chebyshev_by_parity, plot_equioscillation, plot_polynomials  # noqa: E402
+                               gram_matrix, inner_product, monic_chebyshev)
 
 THETA = sp.Symbol("theta", real=True)
 
@@ -120,6 +117,21 @@ def test_inner_product_non_polynomial():
     assert inner_product(sp.sqrt(1 - X**2), 1) == 2  # the weight cancels: ∫₋₁¹ dx = 2
 
 
+@pytest.mark.parametrize("g", [sp.exp(X), sp.sin(X), sp.log(1 + X**2), 2**X, X**X, sp.Function("u")(X),
+                               sp.sqrt(1 - X**2) * sp.cos(X)])
+def test_inner_product_rejects_transcendental_functions_at_once(g):
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match="g, h: .* not an algebraic function of x"):
+        inner_product(g, X)
+    assert time.perf_counter() - start < 0.5  # sympy's integrator alone spends ~13 s on exp(x) and fails
+
+
+def test_inner_product_keeps_constants_and_symbols_that_are_not_x():
+    y = sp.Symbol("y")
+    assert sp.simplify(inner_product(sp.exp(y) * X, X) - sp.exp(y) * sp.pi / 2) == 0  # exp(y) is a coefficient
+    assert inner_product(sp.E * sp.Abs(X), 1) == 2 * sp.E
+
+
 def test_inner_product_in_another_variable():
     y = sp.Symbol("y")
     assert inner_product(y**2, 1, y) == sp.pi / 2
@@ -214,51 +226,3 @@ def test_bad_gram_and_derivation_inputs():
         de_moivre_derivation(3, "c", sp.Symbol("s"))
     with pytest.raises(ValueError, match="n:"):
         de_moivre_derivation(-1, c, sp.Symbol("s"))
-
-
-# --- the figures of notebook 03 (helpers.chebyshev_plots) ---------------------------------------------------------
-
-def test_plot_polynomials_draws_each_curve_with_its_values():
-    fig, ax = plot_polynomials({"T3": chebyshev_T(3), "one": sp.Integer(1), "numpy": Polynomial([0, 0, 1])},
-                               title="t", samples=11)
-    lines = [line for line in ax.get_lines() if line.get_label() in ("T3", "one", "numpy")]
-    assert len(lines) == 3
-    t = lines[0].get_xdata()
-    assert t[0] == -1 and t[-1] == 1 and len(t) == 11
-    assert np.allclose(lines[0].get_ydata(), np.cos(3 * np.arccos(t)))  # T₃(x) = cos(3 arccos x)
-    assert np.allclose(lines[1].get_ydata(), 1) and np.allclose(lines[2].get_ydata(), t**2)
-    assert ax.get_xlabel() == "x (dimensionless)" and ax.get_legend() is not None
-    plt.close(fig)
-
-
-def test_plot_chebyshev_by_parity_splits_even_and_odd():
-    fig, (even, odd) = plot_chebyshev_by_parity(range(6))
-    assert [t.get_text() for t in even.get_legend().get_texts()] == ["$T_{0}$", "$T_{2}$", "$T_{4}$"]
-    assert [t.get_text() for t in odd.get_legend().get_texts()] == ["$T_{1}$", "$T_{3}$", "$T_{5}$"]
-    plt.close(fig)
-
-
-def test_plot_equioscillation_marks_points_on_the_error():
-    points = np.cos(np.arange(5) * np.pi / 4)
-    fig, ax = plot_equioscillation(monic_chebyshev(4), monic_chebyshev(4), 1 / 8, points)
-    marked = [line for line in ax.get_lines() if line.get_label() == "alternation points"][0]
-    assert np.allclose(np.abs(marked.get_ydata()), 1 / 8)
-    plt.close(fig)
-
-
-def test_bad_plot_inputs():
-    with pytest.raises(ValueError, match="curves:"):
-        plot_polynomials({})
-    with pytest.raises(ValueError, match="curves:"):
-        plot_polynomials({"bad": "x**2"})
-    with pytest.raises(ValueError, match="interval:"):
-        plot_polynomials({"T1": X}, interval=(1, -1))
-    with pytest.raises(ValueError, match="samples:"):
-        plot_polynomials({"T1": X}, samples=1)
-    for degrees in ([], [2.0], [-1], [True]):
-        with pytest.raises(ValueError, match="degrees:"):
-            plot_chebyshev_by_parity(degrees)
-    for level in (0.0, -1.0, float("nan"), float("inf")):
-        with pytest.raises(ValueError, match="level:"):
-            plot_equioscillation(X, X, level)
-    plt.close("all")
