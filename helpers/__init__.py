@@ -19,9 +19,10 @@ Problem 3 — Chebyshev polynomials
 
 Problem 4 — planes in point clouds
 - ``helpers.camera``          a Kinect-v1-like depth camera: rays, shapes, exact intersections, sensor noise
-- ``helpers.scenes``          the four simulated scenes, their ground truth, ``python -m helpers.scenes``
+- ``helpers.scenes``          the four simulated scenes and their ground truth, ``python -m helpers.scenes``
+- ``helpers.scan_files``      the bundled scans' files: writing them, reading their ground truth
 - ``helpers.io``              loading point clouds in the course's format, locating the course's own files
-- ``helpers.scene_plots``     the figures of notebook 00
+- ``helpers.scene_plots``     the figures of notebook 00 and the shared 3D view of a point cloud
 - ``helpers.planes``          the plane, total-least-squares fits, smoothness, the sensor-noise threshold
 - ``helpers.ransac``          RANSAC for one dominant plane
 - ``helpers.hallway``         the floor, ceiling and walls of a hallway
