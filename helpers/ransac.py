@@ -13,10 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import lapack
 
-from helpers.planes import Plane, as_points
-
-#: Relative size of the scatter matrix's middle eigenvalue below which points count as collinear.
-COLLINEAR_TOL = 1e-12
+from helpers.planes import Plane, as_count, as_points, as_seed, as_thresholds, check_not_collinear
 
 #: Hypotheses scored per matrix product (64 x 4 x 1024 stays under OpenBLAS's threading threshold: small
 #: products run on one thread, so there is no wait for busy cores).
@@ -71,36 +68,6 @@ def required_iterations(inlier_ratio: float, probability: float = 0.999, sample_
     if good >= 1:
         return 1.0
     return max(1.0, math.log(1 - probability) / math.log1p(-good))
-
-
-def _thresholds(threshold, n: int, *, expand: bool = True) -> np.ndarray | float:
-    """The threshold as one per point (or, with ``expand=False``, a common one stays a float)."""
-    t = np.asarray(threshold, dtype=float)
-    if t.ndim == 0:
-        if not (np.isfinite(t) and t > 0):
-            raise ValueError("threshold: need positive finite distances (metres)")
-        return np.full(n, float(t)) if expand else float(t)
-    if t.shape != (n,):
-        raise ValueError(f"threshold: need a number or one per point (shape ({n},)), got shape {t.shape}")
-    if not np.all(np.isfinite(t)) or not np.all(t > 0):
-        raise ValueError("threshold: need positive finite distances (metres)")
-    return t
-
-
-def _check_not_collinear(q: np.ndarray) -> None:
-    """Reject collinear or coincident point sets; ``q`` is (3, N), centred (test on the 3x3 scatter matrix)."""
-    lam = np.linalg.eigvalsh(q @ q.T)
-    if lam[1] <= COLLINEAR_TOL * max(lam[2], np.finfo(float).tiny):
-        raise ValueError("points: all points are collinear (or coincident), so they do not determine a plane")
-
-
-def _tls_weighted(q: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, float]:
-    """Weighted TLS plane ``(normal, offset)`` of the points ``q`` ((3, N), roughly centred): minimises
-    ``sum w_i (n . q_i + d)^2``.  The minimiser passes through the weighted centroid ``c``; its normal is the
-    eigenvector of the scatter matrix ``sum w_i (q_i - c)(q_i - c)^T`` with the smallest eigenvalue (for 0/1
-    weights the same plane as the SVD of the centred inliers).
-    """
-    return _plane_from_moments(weights.sum(), q @ weights, (q * weights) @ q.T)
 
 
 def _least_eigenvector(scatter: np.ndarray) -> np.ndarray:
@@ -197,11 +164,11 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     Same input and seed give the same result.
     """
     p = as_points(points)
-    t = _thresholds(threshold, len(p), expand=False)
+    t = as_thresholds(threshold, len(p), expand=False)
+    seed = as_seed(seed)
     if not 0 < probability < 1:
         raise ValueError(f"probability: need a number strictly between 0 and 1, got {probability!r}")
-    if not (isinstance(max_iterations, (int, np.integer)) and max_iterations >= 1):
-        raise ValueError(f"max_iterations: need a positive integer, got {max_iterations!r}")
+    max_iterations = as_count(max_iterations, "max_iterations")
     n = len(p)
     # homogeneous, (4, N), rows contiguous, centred (shifted back at the end): the distance of every point to
     # a plane h = (n, d) is one product h @ qh
@@ -255,7 +222,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
         w3 = min(1.0, float(top_counts[0]) / len(sub)) ** 3
         needed = math.inf if w3 == 0 else 1.0 if w3 >= 1 else max(1.0, log_miss / math.log1p(-w3))
     if top is None:
-        _check_not_collinear(q)  # collinear data make every sample degenerate: say so
+        check_not_collinear(p)  # collinear data make every sample degenerate: say so
         raise ValueError("points: every sample drawn was degenerate (collinear); no plane hypothesis")
     weights = 1.0 / t ** 2 if isinstance(t, np.ndarray) else None
     polished = []

@@ -142,3 +142,49 @@ def test_tables_against_simulator_truth():
     assert robust.plane.angle_to(true_plane(cat.truth, "table")) < 1
     assert abs(robust.plane.offset - true_plane(cat.truth, "table").offset) < 0.01
     assert np.mean(robust.inliers[on_table]) > 0.97 and np.mean(on_table[robust.inliers]) > 0.97
+
+
+# ---------------------------------------------------------------- the local optimisation's building blocks
+
+from helpers.ransac import _homogeneous, _least_eigenvector, _plane_from_homogeneous_moments  # noqa: E402
+
+
+def test_least_eigenvector_agrees_with_numpy_eigh():
+    rng = np.random.default_rng(21)
+    for _ in range(20):
+        a = rng.normal(size=(3, 3))
+        s = a @ a.T * rng.uniform(0.1, 10)
+        v = _least_eigenvector(s)
+        w, vectors = np.linalg.eigh(s)
+        assert abs(np.linalg.norm(v) - 1) < 1e-12 and abs(abs(v @ vectors[:, 0]) - 1) < 1e-9
+        assert np.allclose(s @ v, w[0] * v, atol=1e-9 * w[-1])
+
+
+def test_homogeneous_moments_give_the_svd_plane_of_the_selected_points():
+    rng = np.random.default_rng(22)
+    pts, on_plane, _ = outlier_scene(rng, 0.3, n=500)
+    q = (pts - pts.mean(axis=0)).T
+    qh = _homogeneous(q)
+    assert np.array_equal(qh[:3], q) and np.all(qh[3] == 1)
+    h = _plane_from_homogeneous_moments((qh * on_plane) @ qh.T)  # moments of the plane's points only
+    tls = fit_plane(pts[on_plane])  # SVD of the centred points (helpers.planes)
+    plane = Plane(h[:3], h[3] - h[:3] @ pts.mean(axis=0))
+    assert plane.angle_to(tls) < 1e-8 and abs(plane.offset - tls.offset) < 1e-10
+
+
+def test_ransac_far_from_the_origin():
+    # the cloud is centred before the float32 scoring: a kilometre away it works as well as at the origin
+    rng = np.random.default_rng(23)
+    pts, on_plane, truth = outlier_scene(rng, 0.4)
+    shift = np.array([1000.0, -2000.0, 500.0])
+    base, moved = ransac_plane(pts, 0.01), ransac_plane(pts + shift, 0.01)
+    expected = base.plane.transformed(np.eye(3), shift)
+    assert moved.plane.angle_to(expected) < 1e-6 and abs(moved.plane.offset - expected.offset) < 1e-6
+    assert np.mean(moved.inliers[on_plane]) > 0.99
+
+
+@pytest.mark.parametrize("seed", [-1, True, 1.5, "0"])
+def test_ransac_rejects_bad_seed(seed):
+    pts = plane_points(np.random.default_rng(0), [0, 0, 1.0], 2.0, 20)
+    with pytest.raises(ValueError, match="seed"):
+        ransac_plane(pts, 0.01, seed=seed)
