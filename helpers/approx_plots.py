@@ -126,8 +126,8 @@ def plot_grid_convergence(steps: Sequence[float], deviations: Mapping[str, Seque
                           ylabel: str, orders: Sequence[int] = (1, 2)) -> tuple[Figure, Axes]:
     """Log-log plot of deviations against the grid step, with dotted reference lines of slope ``orders``.
 
-    Each reference line c dx^k sits a factor 3 above every data point (c = 3 max dev/dx^k), so it shows the
-    slope without covering the data.
+    Each reference line c dx^k runs a factor 3 (or more) above the curve whose fitted log-log slope is closest to
+    k (c = 3 max dev/dx^k over that curve), so it shows the slope beside the data without covering it.
     """
     steps = _values(steps, "steps", positive=True)
     deviations = _curves(deviations, "deviations")
@@ -144,8 +144,11 @@ def plot_grid_convergence(steps: Sequence[float], deviations: Mapping[str, Seque
     for i, (name, dev) in enumerate(devs.items()):
         ax.loglog(steps, dev, marker="os"[i % 2], color=_CYCLE[i % len(_CYCLE)], label=name)
     end = int(np.argmin(steps))
+    slopes = {name: np.polyfit(np.log(steps), np.log(dev), 1)[0] if len(np.unique(steps)) > 1 else np.nan
+              for name, dev in devs.items()}
     for order in orders:
-        c = 3 * max(float(np.max(dev / steps ** order)) for dev in devs.values())
+        matched = min(devs, key=lambda name: abs(slopes[name] - order) if np.isfinite(slopes[name]) else 0)
+        c = 3 * float(np.max(devs[matched] / steps ** order))
         ax.loglog(steps, c * steps ** order, ":", color=COLORS["muted"], linewidth=1)
         ax.text(steps[end], c * steps[end] ** order, f"  slope {order}", color=COLORS["muted"], fontsize=8,
                 va="center")

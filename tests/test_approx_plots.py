@@ -69,10 +69,11 @@ def test_grid_convergence_reference_lines_clear_the_data():
     assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
     guides = [line for line in ax.get_lines() if line.get_linestyle() == ":"]
     assert len(guides) == 2
-    for guide, order in zip(guides, (1, 2)):
+    for guide, order, data in zip(guides, (1, 2), (plain, trap)):
         y = guide.get_ydata()
         assert np.allclose(np.diff(np.log(y)) / np.diff(np.log(steps)), order)  # the stated slope
-        assert np.all(y >= 3 * (1 - 1e-12) * np.maximum(plain, trap))  # above every data point: hides none
+        assert np.all(y >= 3 * (1 - 1e-12) * data)  # a factor 3 above the curve of that slope: hides none of it
+        assert np.any(y <= 3.01 * data)  # and close enough to compare
     assert "Δx" in ax.get_xlabel()
 
 
