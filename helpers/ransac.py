@@ -33,6 +33,12 @@ COS_SAME = math.cos(math.radians(5.0))
 LO_ROUNDS = 8
 
 
+#: The Levi-Civita symbol: ``(u x v)_i = eps_ijk u_j v_k``.
+_LEVI_CIVITA = np.zeros((3, 3, 3))
+_LEVI_CIVITA[0, 1, 2] = _LEVI_CIVITA[1, 2, 0] = _LEVI_CIVITA[2, 0, 1] = 1.0
+_LEVI_CIVITA[0, 2, 1] = _LEVI_CIVITA[2, 1, 0] = _LEVI_CIVITA[1, 0, 2] = -1.0
+
+
 @dataclass(frozen=True, eq=False)
 class PlaneResult:
     """A plane found in a cloud: the ``plane``, the boolean ``inliers`` mask over the input points, and
@@ -115,8 +121,8 @@ def _refine(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np.n
     so each further round costs one distance pass over the points and a 3x3 eigenproblem."""
     d = h @ qh
     mask = np.abs(d, out=d) <= t
-    moments = (qh * (mask if weights is None else mask * weights)) @ qh.T
     count = int(np.count_nonzero(mask))
+    moments = (qh * (mask if weights is None else mask * weights)) @ qh.T
     best, best_count = (h, mask), -1
     for _ in range(LO_ROUNDS):
         if count < 3:
@@ -197,8 +203,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
         s = q.take(samples, axis=1)  # (3 coordinates, 3 corners a b c, k samples)
         drawn, samples = drawn + k, None
         uv = s[:, 1:] - s[:, :1]  # u = b - a, v = c - a
-        x, y = uv[[1, 2, 0]], uv[[2, 0, 1]]  # coordinates cycled: the cross product in three products
-        normals = x[:, 0] * y[:, 1] - y[:, 0] * x[:, 1]  # u x v
+        normals = np.einsum("ijk,jn,kn->in", _LEVI_CIVITA, uv[:, 0], uv[:, 1])  # u x v
         square = np.einsum("ij,ij->j", normals, normals)
         lengths = np.einsum("ijk,ijk->jk", uv, uv)  # |u|^2, |v|^2
         ok = square > 1e-12 * lengths[0] * lengths[1]  # sine of the angle at a > 1e-6
