@@ -40,6 +40,9 @@ class Atom:
             raise ValueError(f"k: must be an integer >= {0 if self.kind == 'power' else 1}, got {self.k!r}")
         if not (math.isfinite(self.a) and math.isfinite(self.b) and self.b > self.a):
             raise ValueError(f"a, b: need finite a < b, got a={self.a!r}, b={self.b!r}")
+        if self.kind == "power":  # powers do not depend on the interval: one x**k whatever a, b
+            object.__setattr__(self, "a", 0.0)
+            object.__setattr__(self, "b", 1.0)
 
     @property
     def omega(self) -> float:
@@ -62,15 +65,18 @@ class Atom:
         return self.omega**order * (np.cos(phase) if self.kind == "cos" else np.sin(phase))
 
     def _argument(self, latex: bool) -> str:
-        """The sinusoid's argument, e.g. ``2*pi*(x - 5)/5`` or ``\\frac{2\\pi (x - 5)}{5}``."""
+        """The sinusoid's argument omega*(x - a) with omega/pi = p/q in lowest terms when simple:
+        ``2*pi*(x - 0.5)``, ``2*pi*(x - 5)/5``, ``\\frac{2\\pi (x - 5)}{5}``."""
         pi = r"\pi" if latex else "pi"
-        num = (f"{self.k}{'' if latex else '*'}{pi}" if self.k != 1 else pi)
+        ratio = as_fraction(self.k / (self.b - self.a), max_denominator=1000)
+        p, q = ((ratio.numerator, ratio.denominator) if ratio is not None
+                else (self.k, _number(self.b - self.a)))
+        num = f"{p}{'' if latex else '*'}{pi}" if p != 1 else pi
         shift = "x" if self.a == 0 else f"(x {'-' if self.a > 0 else '+'} {_number(abs(self.a))})"
         num = f"{num} {shift}" if latex else f"{num}*{shift}"
-        width = self.b - self.a
-        if width == 1:
+        if q == 1:
             return num
-        return rf"\frac{{{num}}}{{{_number(width)}}}" if latex else f"{num}/{_number(width)}"
+        return rf"\frac{{{num}}}{{{q}}}" if latex else f"{num}/{q}"
 
     @property
     def label(self) -> str:
@@ -117,14 +123,53 @@ def design_matrix(atoms: Sequence[Atom], x: np.ndarray) -> np.ndarray:
     return np.column_stack([atom(x) for atom in atoms])
 
 
-def as_fraction(c: float, *, max_denominator: int = 100, rtol: float = 1e-9) -> Fraction | None:
-    """The simple fraction p/q (q <= max_denominator) that c is, if |c - p/q| <= rtol*max(1, |c|); else None."""
+FALSE_MATCH = 1e-3  # accepted chance that a number with no simple form lies within tol of some p/q
+MAX_DENOMINATOR = 10**6
+SHOWN_DENOMINATOR = 1000  # fractions with larger q print as their (terminating) decimal when they have one
+
+
+def _convergents(c: Fraction):
+    """The continued-fraction convergents p/q of c >= 0, in order of growing q."""
+    h0, h1, k0, k1 = 0, 1, 1, 0
+    while True:
+        a = c.numerator // c.denominator
+        h0, h1, k0, k1 = h1, a * h1 + h0, k1, a * k1 + k0
+        yield Fraction(h1, k1)
+        if c == a:
+            return
+        c = 1 / (c - a)
+
+
+def as_fraction(c: float, *, tol: float | None = None, max_denominator: int | None = None) -> Fraction | None:
+    """The simplest fraction p/q with |c - p/q| <= tol and q <= max_denominator, if any; else None.
+
+    ``tol`` is the uncertainty of c (default 1e-12*max(1, |c|)).  Fractions with q <= Q lie about
+    1/(0.6 Q^2) apart, so a number with no simple form is within tol of one with chance ~0.6 Q^2 tol; the
+    default max_denominator Q = sqrt(FALSE_MATCH/(0.6 tol)) keeps that chance <= FALSE_MATCH (capped at 1e6).
+    """
     if not math.isfinite(c):
         raise ValueError(f"c: must be finite, got {c!r}")
-    if max_denominator < 1:
-        raise ValueError(f"max_denominator: must be >= 1, got {max_denominator!r}")
-    f = Fraction(c).limit_denominator(max_denominator)
-    return f if abs(c - float(f)) <= rtol * max(1.0, abs(c)) else None
+    tol = 1e-12 * max(1.0, abs(c)) if tol is None else tol
+    if not (math.isfinite(tol) and tol > 0):
+        raise ValueError(f"tol: must be finite and > 0, got {tol!r}")
+    if max_denominator is None:
+        max_denominator = int(min(MAX_DENOMINATOR, max(1.0, math.sqrt(FALSE_MATCH / (0.6 * tol)))))
+    if isinstance(max_denominator, bool) or not isinstance(max_denominator, (int, np.integer)) or max_denominator < 1:
+        raise ValueError(f"max_denominator: must be an integer >= 1, got {max_denominator!r}")
+    for f in _convergents(Fraction(abs(c))):
+        if f.denominator > max_denominator:
+            return None
+        if abs(abs(c) - float(f)) <= tol:
+            return f if c >= 0 else -f
+    return None
+
+
+def significant(c: float, tol: float) -> str:
+    """|c| written with the digits its uncertainty tol supports (at most 15 significant): 5.9049, 0.1369."""
+    if c == 0:
+        return "0"
+    digits = int(np.clip(math.floor(math.log10(abs(c))) - math.floor(math.log10(tol)) + 1, 1, 15))
+    return format(abs(c), f".{digits}g")
 
 
 def _number(v: float) -> str:
@@ -132,29 +177,46 @@ def _number(v: float) -> str:
     return format(float(v), ".12g")
 
 
-def _magnitude(c: float, latex: bool) -> tuple[str, bool]:
-    """(text of |c|, whether it is exactly 1) with |c| as a fraction when simple."""
-    f = as_fraction(abs(c))
+def _magnitude(c: float, tol: float | None, latex: bool) -> tuple[str, bool]:
+    """(text of |c|, whether it is exactly 1): a simple fraction p/q when c is one to within tol, else decimals."""
+    tol = 1e-12 * max(1.0, abs(c)) if tol is None else tol
+    f = as_fraction(abs(c), tol=tol)
     if f is not None:
         if f.denominator == 1:
             return str(f.numerator), f == 1
-        return (rf"\frac{{{f.numerator}}}{{{f.denominator}}}" if latex else f"{f.numerator}/{f.denominator}"), False
-    text = _number(abs(c))
+        q = f.denominator
+        while q % 2 == 0:
+            q //= 2
+        while q % 5 == 0:
+            q //= 5
+        if f.denominator <= SHOWN_DENOMINATOR or q != 1:
+            return (rf"\frac{{{f.numerator}}}{{{f.denominator}}}" if latex
+                    else f"{f.numerator}/{f.denominator}"), False
+        return format(float(f), ".15g"), False  # a terminating decimal such as 0.1369
+    text = significant(c, tol)
     if latex and "e" in text:
         mant, exp = text.split("e")
         text = rf"{mant} \cdot 10^{{{int(exp)}}}"
     return text, False
 
 
-def format_sum(atoms: Sequence[Atom], coefficients: Sequence[float], *, latex: bool = False) -> str:
-    """sum_j c_j atom_j as text (``10*x - x^2``) or LaTeX (``10 x - x^{2}``), in dictionary order."""
+def format_sum(atoms: Sequence[Atom], coefficients: Sequence[float], *, latex: bool = False,
+               uncertainties: Sequence[float] | None = None) -> str:
+    """sum_j c_j atom_j as text (``10*x - x^2``) or LaTeX (``10 x - x^{2}``), in dictionary order.
+
+    ``uncertainties`` (one per coefficient) decide which fractions are recognised and how many digits show.
+    """
     if len(atoms) != len(coefficients):
         raise ValueError(f"coefficients: need one per atom, got {len(coefficients)} for {len(atoms)} atoms")
+    if uncertainties is not None and len(uncertainties) != len(coefficients):
+        raise ValueError(f"uncertainties: need one per coefficient, got {len(uncertainties)} for {len(atoms)}")
+    tols = [None] * len(atoms) if uncertainties is None else [max(float(u), 1e-15 * abs(c))
+                                                               for u, c in zip(uncertainties, coefficients)]
     parts = []
-    for atom, c in zip(atoms, coefficients):
+    for atom, c, tol in zip(atoms, coefficients, tols):
         if c == 0:
             continue
-        mag, is_one = _magnitude(float(c), latex)
+        mag, is_one = _magnitude(float(c), tol, latex)
         name = atom.latex() if latex else atom.label
         if atom.kind == "power" and atom.k == 0:
             body = mag
@@ -181,6 +243,7 @@ class Piece:
     rms_residual: float
     first: int
     last: int
+    uncertainties: tuple[float, ...] = ()  # of the coefficients (units of each), from the data's error level
 
     @property
     def terms(self) -> Mapping[str, float]:
@@ -195,8 +258,16 @@ class Piece:
         x = np.asarray(x, dtype=float)
         return sum((c * a.derivative(x, order) for a, c in zip(self.atoms, self.coefficients)), np.zeros_like(x))
 
+    def _uncertainties(self) -> tuple[float, ...] | None:
+        return self.uncertainties if len(self.uncertainties) == len(self.coefficients) else None
+
+    def exact_coefficient(self, j: int) -> Fraction | None:
+        """Coefficient j as the simple fraction it is within its uncertainty, or None."""
+        u = self._uncertainties()
+        return as_fraction(self.coefficients[j], tol=None if u is None else max(u[j], 1e-15 * abs(self.coefficients[j])))
+
     def __str__(self) -> str:
-        return format_sum(self.atoms, self.coefficients)
+        return format_sum(self.atoms, self.coefficients, uncertainties=self._uncertainties())
 
     def latex(self) -> str:
-        return format_sum(self.atoms, self.coefficients, latex=True)
+        return format_sum(self.atoms, self.coefficients, latex=True, uncertainties=self._uncertainties())

@@ -17,8 +17,8 @@ import numpy as np
 import sympy
 from scipy.optimize import brentq
 
-from helpers.dictionary import Piece, as_fraction, dictionary
-from helpers.sparse import SAFETY, exact_tolerance, sparse_fit
+from helpers.dictionary import Atom, Piece, dictionary, significant
+from helpers.sparse import MAX_LIMIT, rounding_noise, sparse_fit
 
 MIN_PIECE = 10  # fewest samples a piece (and the data) may have
 MIN_CONTRAST = 10.0  # a break must stand out this much above the differences' background
@@ -27,10 +27,18 @@ MIN_CONTRAST = 10.0  # a break must stand out this much above the differences' b
 def load_samples(path: str | Path) -> np.ndarray:
     """The numbers in a text file in the course's format (values separated by white space, any lines)."""
     path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"{path}: is a directory, not a sample file")
     if not path.is_file():
         raise FileNotFoundError(f"{path}: sample file not found")
+    raw = path.read_bytes()
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        line = raw[:err.start].count(b"\n") + 1
+        raise ValueError(f"{path}, line {line}: not UTF-8 text (byte {raw[err.start]:#04x})") from None
     values = []
-    for lineno, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+    for lineno, line in enumerate(text.splitlines(), start=1):
         for token in line.split():
             try:
                 v = float(token)
@@ -44,9 +52,9 @@ def load_samples(path: str | Path) -> np.ndarray:
     return np.array(values)
 
 
-def sample_points(n: int, x0: float = 0.0, step: float = 0.1) -> np.ndarray:
+def sample_points(n: int, x0: float, step: float) -> np.ndarray:
     """The grid x_i = x0 + i*step, i = 0..n-1 (units of x)."""
-    if not isinstance(n, (int, np.integer)) or n < 1:
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
         raise ValueError(f"n: must be a positive integer, got {n!r}")
     if not (math.isfinite(x0) and math.isfinite(step) and step > 0):
         raise ValueError(f"x0, step: need finite x0 and step > 0, got x0={x0!r}, step={step!r}")
@@ -55,7 +63,13 @@ def sample_points(n: int, x0: float = 0.0, step: float = 0.1) -> np.ndarray:
 
 def check_samples(x: Sequence[float], y: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
     """x and y as float arrays, after checking: 1-D, equal lengths, >= 10 samples, finite, x increasing."""
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    arrays = []
+    for name, v in (("x", x), ("y", y)):
+        v = np.asarray(v)
+        if v.dtype.kind not in "iuf":
+            raise ValueError(f"{name}: must hold real numbers, got dtype {v.dtype}")
+        arrays.append(v.astype(float))
+    x, y = arrays
     for name, v in (("x", x), ("y", y)):
         if v.ndim != 1:
             raise ValueError(f"{name}: must be one-dimensional, got shape {v.shape}")
@@ -93,14 +107,14 @@ def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8) -> Brea
     jump of the j-th derivative gives D^m y ~ 2^m h^j at the m stencils that straddle it.  Each |D^m y_i| is
     compared with the largest |D^m y| on its flanks -- the 2(m + 1) values on each side beyond the m + 1
     nearest (the smooth background; other breaks further away do not interfere) -- plus the rounding noise
-    sqrt(C(2m, m)) * 0.5*10**(1 - digits) * max|y|.  The order and index of the largest ratio win.
+    sqrt(C(2m, m)) * max sigma_i (:func:`helpers.sparse.rounding_noise`).  The largest ratio wins.
     """
     y = np.asarray(y, dtype=float)
     if y.ndim != 1 or y.size < 4:
         raise ValueError(f"y: need a 1-D array of at least 4 samples, got shape {y.shape}")
-    if not (isinstance(max_order, (int, np.integer)) and max_order >= 1):
+    if isinstance(max_order, bool) or not (isinstance(max_order, (int, np.integer)) and max_order >= 1):
         raise ValueError(f"max_order: must be an integer >= 1, got {max_order!r}")
-    noise = exact_tolerance(y, digits) / SAFETY
+    noise = float(np.max(rounding_noise(y, digits)))
     best = BreakEstimate(0, 1, 0.0)
     for m in range(1, min(max_order, y.size - 3) + 1):
         d = np.abs(np.diff(y, m))
@@ -118,9 +132,25 @@ def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8) -> Brea
 
 @dataclass(frozen=True)
 class IdentifiedFunction:
-    """A piecewise sum of dictionary functions; piece k covers (lo_k, hi_k], the first also its lo."""
+    """A piecewise sum of dictionary functions; piece k covers (lo_k, hi_k], the first also its lo.
+
+    ``resolution[k]`` (units of x) is how well the data pin down breakpoint k: 0 at a shared sample,
+    else the half width of the range where the two pieces agree to the data's error level.
+    """
 
     pieces: tuple[Piece, ...]
+    resolution: tuple[float, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.pieces, tuple) or not self.pieces or not all(isinstance(p, Piece) for p in self.pieces):
+            raise ValueError(f"pieces: need a non-empty tuple of Piece, got {self.pieces!r}")
+        for k, p in enumerate(self.pieces):
+            if not p.lo <= p.hi:
+                raise ValueError(f"pieces: piece {k} has lo = {p.lo} > hi = {p.hi}")
+            if k and p.lo != self.pieces[k - 1].hi:
+                raise ValueError(f"pieces: piece {k} starts at {p.lo}, not where piece {k - 1} ends ({self.pieces[k - 1].hi})")
+        if self.resolution and (len(self.resolution) != len(self.pieces) - 1 or min(self.resolution) < 0):
+            raise ValueError(f"resolution: need one value >= 0 per breakpoint, got {self.resolution!r}")
 
     @property
     def breakpoints(self) -> tuple[float, ...]:
@@ -147,9 +177,14 @@ class IdentifiedFunction:
     def __call__(self, x: np.ndarray | float) -> np.ndarray:
         return self.derivative(x, 0)
 
+    def _point(self, v: float, k: int) -> str:
+        """End point or breakpoint k - 1, with the digits its resolution supports."""
+        r = self.resolution[k - 1] if 0 < k < len(self.pieces) and self.resolution else 0.0
+        return format(float(v), ".12g") if r == 0 or v == 0 else ("-" if v < 0 else "") + significant(v, r)
+
     def _interval(self, i: int, latex: bool) -> str:
         p, le = self.pieces[i], (r"\le" if latex else "<=")
-        lo, hi = (format(float(v), ".12g") for v in (p.lo, p.hi))
+        lo, hi = self._point(p.lo, i), self._point(p.hi, i + 1)
         return f"{lo} {le if i == 0 else '<'} x {le} {hi}"
 
     def __str__(self) -> str:
@@ -168,13 +203,32 @@ class IdentifiedFunction:
         return f"$$ {self.latex()} $$"
 
     def sympy(self, x: sympy.Symbol) -> list[sympy.Expr]:
-        """Each piece's formula as a sympy expression, coefficients as exact rationals where they are simple."""
-        def coef(c: float) -> sympy.Expr:
-            f = as_fraction(c)
-            return sympy.Rational(f.numerator, f.denominator) if f is not None else sympy.Float(c, 15)
+        """Each piece's formula in sympy: coefficients that are simple fractions within their uncertainty
+        as exact rationals, the others as floats with the digits the data support."""
+        def coef(p: Piece, j: int) -> sympy.Expr:
+            f = p.exact_coefficient(j)
+            if f is not None:
+                return sympy.Rational(f.numerator, f.denominator)
+            c = p.coefficients[j]
+            tol = p.uncertainties[j] if len(p.uncertainties) == len(p.coefficients) else 1e-12 * abs(c)
+            return sympy.Float(("-" if c < 0 else "") + significant(c, max(tol, 1e-15 * abs(c))))
 
-        return [sum((coef(c) * a.sympy(x) for a, c in zip(p.atoms, p.coefficients)), sympy.Integer(0))
-                for p in self.pieces]
+        return [sum((coef(p, j) * a.sympy(x) for j, a in enumerate(p.atoms)), sympy.Integer(0)) for p in self.pieces]
+
+
+def piece_dictionary(x0: float, xn: float, lo: float, hi: float, max_degree: int = 8,
+                     max_frequency: int = 10) -> tuple[Atom, ...]:
+    """Candidates for a piece covering [lo, hi] of data spanning [x0, xn]: the powers, the sinusoids of the
+    whole span (the course's basis, shared by all pieces), then those of the piece's own span when it differs."""
+    atoms = dictionary(x0, xn, max_degree, max_frequency)
+    if (lo, hi) == (x0, xn):
+        return atoms
+
+    def known(w: Atom) -> bool:  # the same function as a whole-span sinusoid (same omega, phase mod 2 pi)
+        return any(a.kind == w.kind and math.isclose(a.omega, w.omega, rel_tol=1e-12)
+                   and abs((t := a.omega * (w.a - a.a) / (2 * math.pi)) - round(t)) < 1e-9 for a in atoms)
+
+    return atoms + tuple(w for w in dictionary(lo, hi, 0, max_frequency)[1:] if not known(w))
 
 
 def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_degree: int = 8,
@@ -185,21 +239,22 @@ def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_de
     differences jump (:func:`locate_break`), trying the break at each sample near the jump (both pieces
     share it: the function is continuous there) and in each gap between samples (a jump in value), and
     recurse on both sides.  The best split has the fewest pieces, then the fewest terms, then shared samples.
-    Each piece uses the dictionary of the samples it covers.  Raises ValueError when no description exists.
+    Each piece uses :func:`piece_dictionary`; "exact" is judged against each sample's rounding to ``digits``
+    significant digits (:func:`helpers.sparse.rounding_noise`).  Raises ValueError when no description exists.
     """
     x, y = check_samples(x, y)
-    exact_tolerance(y, digits)  # validates digits
+    sigma = rounding_noise(y, digits)  # validates digits
+    dictionary(x[0], x[-1], max_degree, max_frequency)  # validates max_degree, max_frequency
     for name, v, low in (("max_terms", max_terms, 1), ("max_pieces", max_pieces, 1)):
-        if not isinstance(v, (int, np.integer)) or v < low:
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
             raise ValueError(f"{name}: must be an integer >= {low}, got {v!r}")
     fits: dict[tuple[int, int], Piece | None] = {}
     found: dict[tuple[int, int], tuple[Piece, ...] | None] = {}
 
     def fit(i: int, j: int) -> Piece | None:
         if (i, j) not in fits:
-            xs, ys = x[i:j + 1], y[i:j + 1]
-            atoms = dictionary(xs[0], xs[-1], max_degree, max_frequency)
-            p = sparse_fit(xs, ys, atoms, tol=exact_tolerance(ys, digits), max_terms=max_terms)
+            atoms = piece_dictionary(x[0], x[-1], x[i], x[j], max_degree, max_frequency)
+            p = sparse_fit(x[i:j + 1], y[i:j + 1], atoms, noise=sigma[i:j + 1], max_terms=max_terms)
             fits[i, j] = None if p is None else replace(p, first=i, last=j)
         return fits[i, j]
 
@@ -234,7 +289,7 @@ def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_de
             f"y: no sparse description found: no combination of <= {max_terms} dictionary functions "
             f"(powers up to x^{max_degree}, sin/cos up to k = {max_frequency}) on <= {max_pieces} pieces "
             f"reproduces the samples to {digits} significant digits")
-    return IdentifiedFunction(_join(pieces, x))
+    return _join(pieces, x, sigma)
 
 
 def _require_uniform(x: np.ndarray, rtol: float = 1e-6) -> None:
@@ -245,17 +300,37 @@ def _require_uniform(x: np.ndarray, rtol: float = 1e-6) -> None:
                          f"but the spacing ranges from {steps.min():.6g} to {steps.max():.6g}")
 
 
-def _join(pieces: tuple[Piece, ...], x: np.ndarray) -> tuple[Piece, ...]:
-    """Each piece's [lo, hi]: a shared sample is the breakpoint; in a gap, where the pieces cross, else the middle."""
-    out = list(pieces)
+def _handover(left: Piece, right: Piece, a: float, b: float, tol: float) -> tuple[float, float]:
+    """(breakpoint, resolution) in the gap (a, b) between two pieces' samples.
+
+    Where the pieces agree to tol over a range (they join smoothly), the middle of that range; else where
+    they cross (brentq), resolved to tol/|slope|; else, with no crossing, the middle of the gap.
+    """
+    t = np.linspace(a, b, 2001)
+    gap = left(t) - right(t)
+    flat = np.flatnonzero(np.abs(gap) <= tol)
+    if flat.size >= 3:
+        lo, hi = t[flat[0]], t[flat[-1]]
+        return 0.5 * (lo + hi), 0.5 * (hi - lo) + (t[1] - t[0])
+    g = lambda v: float(left(v) - right(v))  # noqa: E731
+    if g(a) * g(b) < 0:
+        at = brentq(g, a, b, xtol=1e-15 * max(1.0, abs(a), abs(b)))
+        slope = abs(float(left.derivative(at) - right.derivative(at)))
+        return at, min(0.5 * (b - a), max(tol / slope if slope > 0 else math.inf, 1e-15 * max(1.0, abs(at))))
+    return 0.5 * (a + b), 0.5 * (b - a)
+
+
+def _join(pieces: tuple[Piece, ...], x: np.ndarray, sigma: np.ndarray) -> IdentifiedFunction:
+    """Each piece's [lo, hi]: a shared sample is the breakpoint, a gap is resolved by :func:`_handover`."""
+    out, resolution = list(pieces), []
     for k in range(len(out) - 1):
         left, right = out[k], out[k + 1]
         if right.first == left.last:
-            at = float(x[left.last])
+            at, r = float(x[left.last]), 0.0
         else:
-            a, b = float(x[left.last]), float(x[right.first])
-            gap = lambda t: float(left(t) - right(t))  # noqa: E731
-            at = brentq(gap, a, b) if gap(a) * gap(b) < 0 else 0.5 * (a + b)
+            tol = MAX_LIMIT * float(max(sigma[left.last], sigma[right.first]))
+            at, r = _handover(left, right, float(x[left.last]), float(x[right.first]), tol)
         out[k], out[k + 1] = replace(left, hi=at), replace(right, lo=at)
+        resolution.append(r)
     out[0], out[-1] = replace(out[0], lo=float(x[0])), replace(out[-1], hi=float(x[-1]))
-    return tuple(out)
+    return IdentifiedFunction(tuple(out), tuple(resolution))

@@ -1,9 +1,10 @@
 """Sparse least squares: the fewest dictionary functions whose combination reproduces samples exactly.
 
 Least squares is solved by the SVD (``numpy.linalg.lstsq``) or Householder QR, never by the normal
-equations, which square the condition number.  "Exact" means: RMS residual <= tol, with
-:func:`exact_tolerance` = SAFETY * (0.5*10**(1 - digits) + eps) * max|y| -- the rounding of ``digits``
-significant digits plus one unit of float64 round-off, with a safety factor.
+equations, which square the condition number.  "Exact" is judged against each sample's own error level
+sigma_i (:func:`rounding_noise`: the half unit of its last given digit, with a float64 floor): the
+residuals divided by sigma_i must have RMS <= RMS_LIMIT and none may exceed MAX_LIMIT.  Rows are weighted
+by 1/sigma_i, so samples given to more absolute precision count more.
 """
 
 from __future__ import annotations
@@ -16,18 +17,34 @@ import numpy as np
 
 from helpers.dictionary import Atom, Piece, design_matrix
 
-SAFETY = 10.0  # factor between the data's rounding level and the residual still called exact
+RMS_LIMIT = 2.0  # RMS of residual/sigma still called exact (rounding alone gives <= 1/sqrt(3))
+MAX_LIMIT = 3.0  # largest |residual|/sigma still called exact (rounding alone gives about 1)
+UNCERTAINTY_SAFETY = 10.0  # coefficient uncertainty = this * RMS_LIMIT * (its noise amplification)
+FLOAT_ULPS = 16.0  # float64 floor of sigma, in units of eps*max|y| (round-off of evaluating the terms)
 MIN_DISTANCE = 1e-7  # an atom closer than this (unit-norm columns) to the span of the chosen ones is skipped
 
 
-def exact_tolerance(y: np.ndarray, digits: int = 15) -> float:
-    """RMS residual accepted as exact for samples y given to ``digits`` significant digits (units of y)."""
-    if not isinstance(digits, (int, np.integer)) or not 1 <= digits <= 17:
+def _check_digits(digits) -> None:
+    if isinstance(digits, bool) or not isinstance(digits, (int, np.integer)) or not 1 <= digits <= 17:
         raise ValueError(f"digits: must be an integer from 1 to 17, got {digits!r}")
+
+
+def rounding_noise(y: np.ndarray, digits: int = 15) -> np.ndarray:
+    """Each sample's error level sigma_i (units of y) when y is given to ``digits`` significant digits.
+
+    sigma_i = sqrt(u_i^2 + (FLOAT_ULPS*eps*max|y|)^2) with the rounding half unit
+    u_i = 0.5 * 10**(floor(log10|y_i|) + 1 - digits) (0 for y_i = 0): |rounding error| <= u_i.
+    """
+    _check_digits(digits)
     y = np.asarray(y, dtype=float)
-    if y.size == 0 or not np.all(np.isfinite(y)):
-        raise ValueError("y: need a non-empty array of finite values")
-    return SAFETY * (0.5 * 10.0 ** (1 - digits) + np.finfo(float).eps) * float(np.max(np.abs(y)))
+    if y.ndim != 1 or y.size == 0 or not np.all(np.isfinite(y)):
+        raise ValueError("y: need a non-empty 1-D array of finite values")
+    a = np.abs(y)
+    u = np.zeros_like(a)
+    nz = a > 0
+    u[nz] = 0.5 * 10.0 ** (np.floor(np.log10(a[nz])) + 1 - digits)
+    floor = FLOAT_ULPS * np.finfo(float).eps * float(np.max(a))
+    return np.sqrt(u**2 + floor**2) if floor > 0 else np.maximum(u, np.finfo(float).tiny)
 
 
 @dataclass(frozen=True)
@@ -41,7 +58,8 @@ class LeastSquares:
 
     @property
     def condition_number(self) -> float:
-        """sigma_max / sigma_min of A (inf when A is rank deficient)."""
+        """sigma_max / sigma_min of A, as computed: when ``rank`` < number of columns, sigma_min is
+        round-off (often ~eps*sigma_max, rarely exactly 0, which gives inf) and the true value is >= 1/eps."""
         s = self.singular_values
         return float(s[0] / s[-1]) if s[-1] > 0 else math.inf
 
@@ -57,55 +75,97 @@ def least_squares(A: np.ndarray, y: np.ndarray) -> LeastSquares:
     return LeastSquares(c, float(np.sqrt(np.mean((A @ c - y) ** 2))), s, int(rank))
 
 
+@dataclass(frozen=True)
+class DenseFit:
+    """Least squares with every atom of a dictionary at once (columns scaled to unit norm, SVD).
+
+    When ``rank`` < len(atoms) the coefficients are not determined by the data: lstsq returns the
+    minimum-norm solution among infinitely many that fit equally well.
+    """
+
+    atoms: tuple[Atom, ...]
+    coefficients: np.ndarray  # of the unscaled atoms
+    fit: LeastSquares  # of the scaled system: rank, singular values, RMS residual (units of y)
+
+    def __call__(self, x: np.ndarray | float) -> np.ndarray:
+        return design_matrix(self.atoms, np.atleast_1d(np.asarray(x, dtype=float))) @ self.coefficients
+
+
+def dense_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom]) -> DenseFit:
+    """min ||A c - y||_2 over all ``atoms`` together, A[i, j] = atoms[j](x_i), by the SVD on unit-norm columns."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if x.ndim != 1 or y.shape != x.shape:
+        raise ValueError(f"x, y: need two 1-D arrays of one length, got shapes {x.shape} and {y.shape}")
+    if not atoms:
+        raise ValueError("atoms: need at least one dictionary function")
+    A = design_matrix(atoms, x)
+    scale = np.linalg.norm(A, axis=0)
+    if np.any(scale == 0):
+        raise ValueError(f"atoms: {atoms[int(np.argmin(scale))].label} vanishes at every sample")
+    fit = least_squares(A / scale, y)
+    return DenseFit(tuple(atoms), fit.coefficients / scale, fit)
+
+
 def _rms(r: np.ndarray) -> float:
     return float(np.sqrt(np.mean(r**2)))
 
 
-def _refit(A: np.ndarray, y: np.ndarray, support: Sequence[int]) -> tuple[np.ndarray, float]:
-    """SVD least squares on the columns ``support`` of A: (coefficients, RMS residual)."""
+def _exact(r: np.ndarray) -> bool:
+    """Whether weighted residuals r_i / sigma_i are at the data's own error level."""
+    return _rms(r) <= RMS_LIMIT and float(np.max(np.abs(r), initial=0.0)) <= MAX_LIMIT
+
+
+def _refit(A: np.ndarray, y: np.ndarray, support: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+    """SVD least squares on the columns ``support`` of A: (coefficients, residual vector)."""
     if not support:
-        return np.empty(0), _rms(y)
+        return np.empty(0), y.copy()
     c = np.linalg.lstsq(A[:, list(support)], y, rcond=None)[0]
-    return c, _rms(y - A[:, list(support)] @ c)
+    return c, y - A[:, list(support)] @ c
 
 
-def _extend(A: np.ndarray, Q: np.ndarray, r: np.ndarray, allowed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Gram-Schmidt step for each allowed column j: (unit vectors u_j orthogonal to Q, residuals r - u_j u_j.r).
+def _extend(P: np.ndarray, Q: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Gram-Schmidt step for each column p_j of P (n-by-m) against each of B orthonormal bases Q (B, n, k):
+    (unit vectors u_j orthogonal to Q, residuals r - u_j u_j.r), each of shape (B, n, m).
 
-    Q (n-by-k, orthonormal) spans the chosen columns and r is the residual of y off them.  Columns within
-    MIN_DISTANCE of span(Q) come back as NaN (adding them would make the fit ill-conditioned).
+    r (B, n) is the residual of y off span(Q).  Columns within MIN_DISTANCE of span(Q) come back as NaN
+    (adding them would make the fit ill-conditioned).
     """
-    P = A[:, allowed]
-    for _ in range(2):  # the second pass keeps P orthogonal to Q at round-off
-        P = P - Q @ (Q.T @ P)
-    norms = np.linalg.norm(P, axis=0)
-    U = P / np.where(norms > MIN_DISTANCE, norms, np.nan)
-    return U, r[:, None] - U * (U.T @ r)
+    V = np.broadcast_to(P, (Q.shape[0],) + P.shape)
+    for _ in range(2):  # the second pass keeps V orthogonal to Q at round-off
+        V = V - Q @ (np.swapaxes(Q, 1, 2) @ V)
+    norms = np.linalg.norm(V, axis=1, keepdims=True)
+    U = V / np.where(norms > MIN_DISTANCE, norms, np.nan)
+    return U, r[:, :, None] - U * np.einsum("bnm,bn->bm", U, r)[:, None, :]
+
+
+def _inverse_r(A: np.ndarray, support: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+    """(Q, R^-1) of the QR factorisation of A's columns ``support`` (no normal equations)."""
+    Q, R = np.linalg.qr(A[:, list(support)])
+    return Q, np.linalg.solve(R, np.eye(len(support)))  # R is small and triangular
 
 
 def _removal_growth(A: np.ndarray, y: np.ndarray, support: tuple[int, ...]) -> np.ndarray:
     """Increase of ||r||^2 when each atom of ``support`` is dropped: c_i^2 / [(A_S^T A_S)^-1]_ii.
 
-    With A_S = QR, c = R^-1 Q^T y and the diagonal is the squared row norms of R^-1 (no normal equations).
+    With A_S = QR, c = R^-1 Q^T y and the diagonal is the squared row norms of R^-1.
     """
-    Q, R = np.linalg.qr(A[:, list(support)])
-    Rinv = np.linalg.solve(R, np.eye(len(support)))  # R is small and triangular
+    Q, Rinv = _inverse_r(A, support)
     return (Rinv @ (Q.T @ y)) ** 2 / np.sum(Rinv**2, axis=1)
 
 
-def _prune(A: np.ndarray, y: np.ndarray, support: tuple[int, ...], tol: float) -> tuple[int, ...]:
-    """Backward pruning: drop, one at a time, the atom whose removal raises the residual least, while <= tol."""
+def _prune(A: np.ndarray, y: np.ndarray, support: tuple[int, ...]) -> tuple[int, ...]:
+    """Backward pruning: drop, one at a time, the atom whose removal raises the residual least, while exact."""
     while support:
         i = int(np.argmin(_removal_growth(A, y, support)))
         trial = support[:i] + support[i + 1:]
-        if _refit(A, y, trial)[1] > tol:
+        if not _exact(_refit(A, y, trial)[1]):
             break
         support = trial
     return support
 
 
-def _improve(A: np.ndarray, y: np.ndarray, support: tuple[int, ...], tol: float,
-             candidates: Sequence[int], limit: int) -> tuple[int, ...]:
+def _improve(A: np.ndarray, y: np.ndarray, support: tuple[int, ...], candidates: Sequence[int],
+             limit: int) -> tuple[int, ...]:
     """Forward-backward steps: add one atom, prune; keep the result whenever it has fewer atoms."""
     improved = True
     while improved:
@@ -115,26 +175,28 @@ def _improve(A: np.ndarray, y: np.ndarray, support: tuple[int, ...], tol: float,
                 continue
             if int(np.argmin(_removal_growth(A, y, support + (j,)))) == len(support):
                 continue  # j itself would be pruned first, leading back to the (pruned) support
-            trial = _prune(A, y, support + (j,), tol)
+            trial = _prune(A, y, support + (j,))
             if len(trial) < len(support):
                 support, improved = trial, True
                 break
     return tuple(sorted(support))
 
 
-def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, tol: float, max_terms: int = 10,
-               beam_width: int = 8) -> Piece | None:
-    """The fewest atoms whose least-squares combination has RMS residual <= tol, or None if > max_terms needed.
+def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, noise: float | np.ndarray,
+               max_terms: int = 10, beam_width: int = 8) -> Piece | None:
+    """The fewest atoms whose least-squares combination reproduces y to its error level, or None.
 
-    Powers are searched as nested spaces, because monomials on one interval are strongly correlated and a
-    sparse polynomial often has large cancelling coefficients (-37.5 + 37.5x - 7.5x^2 + 0.5x^3 = 25 + (x-5)^3/2)
-    that no greedy path reaches: for degree d = -1, 0, 1, ... all of 1..x^d are taken, and a beam search adds
-    the other atoms (sinusoids), keeping the ``beam_width`` supports of each size with the smallest residual
-    after refitting; a degree is skipped at once when not even all its atoms together are exact.  Each exact
-    support is pruned backwards (every atom whose removal keeps the residual <= tol is dropped); the smallest
-    over all degrees then takes forward-backward steps (add any atom, prune) while they remove atoms.  A
-    support uses at most (n - 1)/2 atoms, so that an exact fit is evidence.  Columns are scaled to unit norm
-    and atoms within MIN_DISTANCE of the span of those chosen are skipped; coefficients come from the SVD.
+    ``noise`` is sigma_i (units of y; a scalar or one per sample, e.g. :func:`rounding_noise`).  Rows are
+    weighted by 1/sigma_i and a support is exact when the weighted residuals have RMS <= RMS_LIMIT and
+    max <= MAX_LIMIT.  Powers are searched as nested spaces, because monomials on one interval are strongly
+    correlated and a sparse polynomial often has large cancelling coefficients
+    (-37.5 + 37.5x - 7.5x^2 + 0.5x^3 = 25 + (x-5)^3/2) that no greedy path reaches: for degree d = -1, 0, 1, ...
+    all of 1..x^d are taken, and a beam search adds the other atoms (sinusoids), keeping the ``beam_width``
+    supports of each size with the smallest residual; a degree is skipped at once when not even all its
+    atoms together reach RMS_LIMIT.  Each exact support is pruned backwards; the smallest over all degrees
+    then takes forward-backward steps (add any atom, prune) while they remove atoms.  A support uses at most
+    (n - 1)/2 atoms, so that an exact fit is evidence.  Coefficients come from the SVD; their uncertainties
+    UNCERTAINTY_SAFETY * RMS_LIMIT * ||row of R^-1|| (weighted QR, no normal equations) go into the Piece.
     """
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     if x.ndim != 1 or y.shape != x.shape or x.size < 4:
@@ -143,44 +205,55 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, tol: floa
         raise ValueError("x, y: must be finite")
     if not atoms:
         raise ValueError("atoms: need at least one dictionary function")
-    if not (isinstance(max_terms, (int, np.integer)) and max_terms >= 0):
+    if isinstance(max_terms, bool) or not (isinstance(max_terms, (int, np.integer)) and max_terms >= 0):
         raise ValueError(f"max_terms: must be an integer >= 0, got {max_terms!r}")
-    if not (isinstance(beam_width, (int, np.integer)) and beam_width >= 1):
+    if isinstance(beam_width, bool) or not (isinstance(beam_width, (int, np.integer)) and beam_width >= 1):
         raise ValueError(f"beam_width: must be an integer >= 1, got {beam_width!r}")
-    if not tol >= 0:
-        raise ValueError(f"tol: must be >= 0, got {tol!r}")
+    sigma = np.asarray(noise, dtype=float)
+    sigma = np.full(y.shape, float(sigma)) if sigma.ndim == 0 else sigma
+    if sigma.shape != y.shape or not np.all(np.isfinite(sigma) & (sigma > 0)):
+        raise ValueError(f"noise: need a positive finite scalar or one value per sample, got {noise!r}")
     raw = design_matrix(atoms, x)
     scale = np.linalg.norm(raw, axis=0)
     bound = np.array([1.0 if a.kind != "power" else float(np.max(np.abs(x))) ** a.k for a in atoms])
     usable = scale > MIN_DISTANCE * math.sqrt(x.size) * bound  # e.g. sin(k*pi*t) vanishing at every sample
-    A = np.where(usable, raw / np.where(usable, scale, 1.0), 0.0)
+    weighted = raw / sigma[:, None]
+    wscale = np.linalg.norm(weighted, axis=0)
+    A = np.where(usable, weighted / np.where(usable, wscale, 1.0), 0.0)
+    b = y / sigma
     limit = (x.size - 1) // 2  # at least as many samples to spare as terms: an exact fit is then evidence
     powers = sorted((j for j in range(len(atoms)) if atoms[j].kind == "power" and usable[j]), key=lambda j: atoms[j].k)
     candidates = [j for j in range(len(atoms)) if usable[j]]
     others = np.array([j for j in range(len(atoms)) if atoms[j].kind != "power" and usable[j]], dtype=int)
 
+    column = {int(j): i for i, j in enumerate(others)}  # atom index -> its position in ``others``
+
     def exact_support(base: tuple[int, ...]) -> tuple[int, ...] | None:
         Q = np.linalg.qr(A[:, list(base)])[0] if base else np.empty((x.size, 0))
-        beam = [(base, Q, y - Q @ (Q.T @ y))]  # (support, orthonormal basis of its columns, residual)
+        beam = [(base, Q, b - Q @ (Q.T @ b))]  # (support, orthonormal basis of its columns, residual)
         for _ in range(max_terms + 1):
-            hits = [(_rms(r), s) for s, _, r in beam if _rms(r) <= tol]
+            hits = [(_rms(r), s) for s, _, r in beam if _exact(r)]
             if hits:
                 return min(hits)[1]
-            grown = []  # (residual, beam entry, candidate column, unit vector, new residual)
-            for support, Q, r in beam:
-                if len(support) < limit:
-                    allowed = others[[j not in support for j in others]]
-                    U, R = _extend(A, Q, r, allowed)
-                    res = np.sqrt(np.mean(R**2, axis=0))
-                    grown += [(res[i], support, Q, int(allowed[i]), U[:, i], R[:, i])
-                              for i in np.flatnonzero(np.isfinite(res))]
-            grown.sort(key=lambda g: g[0])
+            live = [e for e in beam if len(e[0]) < limit]
+            if not live or others.size == 0:
+                return None
+            Qs = np.stack([e[1] for e in live])  # (B, n, k): every support in the beam has k atoms
+            rs = np.stack([e[2] for e in live])  # (B, n)
+            U, R = _extend(A[:, others], Qs, rs)  # (B, n, m) each
+            res = np.sqrt(np.mean(R**2, axis=1))  # (B, m)
+            for e, row in zip(live, res):
+                row[[column[j] for j in e[0] if j in column]] = np.nan  # already in that support
+            order = np.argsort(np.where(np.isfinite(res), res, np.inf), axis=None, kind="stable")
             beam, seen = [], set()
-            for _, support, Q, j, u, r in grown:
-                key = tuple(sorted(support + (j,)))
+            for flat in order:
+                bi, i = divmod(int(flat), others.size)
+                if not np.isfinite(res[bi, i]):
+                    break
+                key = tuple(sorted(live[bi][0] + (int(others[i]),)))
                 if key not in seen:
                     seen.add(key)
-                    beam.append((key, np.column_stack([Q, u]), r))
+                    beam.append((key, np.concatenate([Qs[bi], U[bi, :, i:i + 1]], axis=1), R[bi, :, i]))
                     if len(beam) == beam_width:
                         break
             if not beam:
@@ -190,22 +263,26 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, tol: floa
     best = None  # (number of terms, residual, support) over all degrees
     for d in range(-1, len(powers)):
         base = tuple(powers[:d + 1])
-        if len(base) > limit:
-            break
+        if len(base) > limit or (best is not None and len(base) >= best[0]):
+            break  # more powers alone would not give fewer terms
         Q = np.linalg.qr(A[:, list(base) + list(others)])[0]  # Householder: spans every column given
-        if _rms(y - Q @ (Q.T @ y)) > tol:
+        if _rms(b - Q @ (Q.T @ b)) > RMS_LIMIT:
             continue  # not even all atoms together reproduce y at this degree, so no subset does
         support = exact_support(base)
         if support is not None:
-            support = tuple(sorted(_prune(A, y, support, tol)))
-            res = _refit(A, y, support)[1]
-            if res <= tol and (best is None or (len(support), res) < best[:2]):
-                best = (len(support), res, support)
+            support = tuple(sorted(_prune(A, b, support)))
+            r = _refit(A, b, support)[1]
+            if _exact(r) and (best is None or (len(support), _rms(r)) < best[:2]):
+                best = (len(support), _rms(r), support)
     if best is None:
         return None
-    support = _improve(A, y, best[2], tol, candidates, limit)
+    support = _improve(A, b, best[2], candidates, limit)
     if len(support) > max_terms:
         return None
-    c, res = _refit(A, y, support)
-    coef = tuple(float(c[i] / scale[j]) for i, j in enumerate(support))
-    return Piece(float(x[0]), float(x[-1]), tuple(atoms[j] for j in support), coef, res, 0, x.size - 1)
+    c, _ = _refit(A, b, support)
+    coef = c / wscale[list(support)]
+    spread = UNCERTAINTY_SAFETY * RMS_LIMIT * np.sqrt(np.sum(_inverse_r(A, support)[1] ** 2, axis=1)) if support else np.empty(0)
+    errors = spread / wscale[list(support)]  # sigma includes the float64 floor, so round-off is in
+    residual = y - raw[:, list(support)] @ coef
+    return Piece(float(x[0]), float(x[-1]), tuple(atoms[j] for j in support), tuple(float(v) for v in coef),
+                 _rms(residual), 0, x.size - 1, tuple(float(e) for e in errors))

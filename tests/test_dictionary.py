@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import sympy
 
-from helpers.dictionary import Atom, Piece, as_fraction, design_matrix, dictionary, format_sum
+from helpers.dictionary import Atom, Piece, as_fraction, design_matrix, dictionary, format_sum, significant
 
 
 def test_atoms_evaluate_their_closed_forms():
@@ -30,7 +30,9 @@ def test_labels_and_latex():
     assert [Atom("power", k).label for k in range(3)] == ["1", "x", "x^2"]
     assert Atom("sin", 1, 0, 1).label == "sin(pi*x)"
     assert Atom("cos", 2, 5, 10).label == "cos(2*pi*(x - 5)/5)"
-    assert Atom("sin", 3, -1, 2).label == "sin(3*pi*(x + 1)/3)"
+    assert Atom("sin", 3, -1, 2).label == "sin(pi*(x + 1))"      # 3*pi/3 simplified
+    assert Atom("sin", 1, 0.5, 1).label == "sin(2*pi*(x - 0.5))"  # not pi*(x - 0.5)/0.5
+    assert Atom("cos", 3, -3, 7).label == "cos(3*pi*(x + 3)/10)"
     assert Atom("power", 3).latex() == "x^{3}"
     assert Atom("sin", 1, 0, 5).latex() == r"\sin\left(\frac{\pi x}{5}\right)"
 
@@ -51,9 +53,30 @@ def test_simple_fractions_are_recognised(value, expected):
     assert as_fraction(value) == expected
 
 
-@pytest.mark.parametrize("value", [math.pi, math.sqrt(2), 1 / 997, 0.123456])
+@pytest.mark.parametrize("value", [math.pi, math.sqrt(2), math.e / 7])
 def test_other_numbers_are_not_fractions(value):
     assert as_fraction(value) is None
+
+
+def test_fractions_follow_the_coefficients_accuracy():
+    assert as_fraction(-0.1369, tol=1e-13) == Fraction(-1369, 10000)
+    assert as_fraction(1 / 997, tol=1e-14) == Fraction(1, 997)
+    assert as_fraction(1 / 997, tol=1e-6) is None          # too many fractions within 1e-6 to trust q = 997
+    assert as_fraction(0.3333333334, tol=1e-13) is None     # off 1/3 by 6.7e-11: not 1/3 at this accuracy
+    assert as_fraction(0.3333333334, tol=1e-9) == Fraction(1, 3)
+    # the false-match chance: random numbers rarely land within tol of a fraction with q <= Q(tol)
+    rng = np.random.default_rng(0)
+    hits = sum(as_fraction(v, tol=1e-10) is not None for v in rng.uniform(-5, 5, 2000))
+    assert hits <= 10
+
+
+def test_numbers_print_with_the_digits_they_have():
+    assert format_sum([Atom("power", 1)], [5.90490000001], uncertainties=[1e-9]) == "5.9049*x"
+    assert format_sum([Atom("power", 0)], [-0.1369], uncertainties=[1e-13]) == "-0.1369"
+    assert format_sum([Atom("power", 1)], [0.3333333334], uncertainties=[1e-13]) == "0.3333333334*x"
+    assert format_sum([Atom("power", 1)], [-37.5], uncertainties=[1e-10]) == "-75/2*x"
+    assert format_sum([Atom("power", 1)], [-37.5], uncertainties=[1e-2]) == "-37.5*x"  # too coarse for q = 2
+    assert significant(math.pi, 1e-3) == "3.142" and significant(-1234.5, 1.0) == "1234"
 
 
 def test_format_sum_writes_the_2015_pieces():
@@ -63,7 +86,7 @@ def test_format_sum_writes_the_2015_pieces():
         r"-\frac{75}{2} + \frac{75}{2} x - \frac{15}{2} x^{2} + \frac{1}{2} x^{3}"
     assert format_sum(right[1:3], [10.0, -1.0]) == "10*x - x^2"
     assert format_sum(right[:1], [0.0]) == "0"
-    assert format_sum([Atom("sin", 1)], [math.pi]) == "3.14159265359*sin(pi*x)"
+    assert format_sum([Atom("sin", 1)], [math.pi]) == "3.14159265359*sin(pi*x)"  # default tol 1e-12
 
 
 def test_piece_maps_labels_to_coefficients_and_evaluates():
@@ -87,19 +110,23 @@ def test_bad_atoms(kwargs, match):
 
 
 def test_bad_inputs():
-    with pytest.raises(ValueError, match="max_degree"):
+    with pytest.raises(ValueError, match=r"^max_degree:"):
         dictionary(0, 1, max_degree=-1)
-    with pytest.raises(ValueError, match="max_frequency"):
+    with pytest.raises(ValueError, match=r"^max_frequency:"):
         dictionary(0, 1, max_frequency=2.5)
-    with pytest.raises(ValueError, match="a, b"):
+    with pytest.raises(ValueError, match=r"^a, b:"):
         dictionary(1, 0)
-    with pytest.raises(ValueError, match="x"):
+    with pytest.raises(ValueError, match=r"^x: must be one-dimensional"):
         design_matrix(dictionary(0, 1), np.zeros((2, 2)))
-    with pytest.raises(ValueError, match="order"):
+    with pytest.raises(ValueError, match=r"^order:"):
         Atom("power", 2).derivative(1.0, -1)
-    with pytest.raises(ValueError, match="c"):
+    with pytest.raises(ValueError, match=r"^c: must be finite"):
         as_fraction(math.nan)
-    with pytest.raises(ValueError, match="max_denominator"):
+    with pytest.raises(ValueError, match=r"^max_denominator:"):
         as_fraction(0.5, max_denominator=0)
-    with pytest.raises(ValueError, match="coefficients"):
+    with pytest.raises(ValueError, match=r"^tol:"):
+        as_fraction(0.5, tol=-1.0)
+    with pytest.raises(ValueError, match=r"^coefficients: need one per atom"):
         format_sum(dictionary(0, 1, 1, 0), [1.0])
+    with pytest.raises(ValueError, match=r"^uncertainties: need one per coefficient"):
+        format_sum(dictionary(0, 1, 1, 0), [1.0, 2.0], uncertainties=[1e-3])

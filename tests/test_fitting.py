@@ -7,7 +7,8 @@ import pytest
 import sympy
 
 from helpers.dictionary import Atom, dictionary
-from helpers.fitting import check_samples, identify, load_samples, locate_break, sample_points
+from helpers.dictionary import Piece
+from helpers.fitting import IdentifiedFunction, check_samples, identify, load_samples, locate_break, sample_points
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "data" / "problem2.txt"
@@ -28,6 +29,13 @@ def random_sparse(rng, a, b, max_terms=4):
     idx = rng.choice(len(atoms), size=int(rng.integers(1, max_terms + 1)), replace=False)
     coef = rng.choice([-1, 1], size=idx.size) * rng.uniform(0.5, 3, size=idx.size)
     return {atoms[i]: c for i, c in zip(idx, coef)}
+
+
+def same_functions(atoms):
+    """Atoms as the functions they are: a sinusoid by kind, omega and phase (mod 2 pi)."""
+    return {("power", a.k) if a.kind == "power" else
+            (a.kind, round(a.omega, 9), round((a.omega * a.a) % (2 * np.pi), 6) % round(2 * np.pi, 6))
+            for a in atoms}
 
 
 def evaluate(terms, x):
@@ -119,7 +127,7 @@ def test_single_random_functions_on_other_intervals(seed):
         np.testing.assert_allclose(model(t), evaluate(truth, t), rtol=1e-9, atol=1e-9)
 
 
-@pytest.mark.parametrize("seed", range(8))
+@pytest.mark.parametrize("seed", range(6))  # seed % 3: interval, seed % 2: shared sample or jump; all 6 pairs
 def test_piecewise_random_functions(seed):
     rng = np.random.default_rng(200 + seed)
     a, b, n = [(0.0, 1.0, 101), (0.0, 10.0, 101), (-1.0, 2.0, 61)][seed % 3]
@@ -135,8 +143,8 @@ def test_piecewise_random_functions(seed):
     model = identify(x, rounded(y))
     got_left, got_right = model.pieces
     assert (got_left.last, got_right.first) == (p, q)
-    assert set(got_left.atoms) == set(left)
-    assert set(got_right.atoms) == {f for f, c in right.items() if abs(c) > 1e-12}
+    assert same_functions(got_left.atoms) == same_functions(left)
+    assert same_functions(got_right.atoms) == same_functions(f for f, c in right.items() if abs(c) > 1e-12)
     t = np.linspace(a, b, 9 * n)
     truth = np.where(t <= model.breakpoints[0], evaluate(left, t), evaluate(right, t))
     np.testing.assert_allclose(model(t), truth, rtol=1e-8, atol=1e-8)
@@ -146,7 +154,8 @@ def test_three_pieces_with_a_jump():
     x = np.linspace(0, 3, 91)
     y = np.select([x <= 1, x <= 2], [x**2, 5 - x], np.sin(np.pi * (x - x[61]) / (3 - x[61])))
     model = identify(x, rounded(y))
-    assert [str(p) for p in model.pieces] == ["x^2", "5 - x", f"sin(pi*(x - {x[61]:.12g})/{3 - x[61]:.12g})"]
+    assert [str(p) for p in model.pieces[:2]] == ["x^2", "5 - x"]
+    assert model.pieces[2].atoms == (Atom("sin", 1, x[61], 3.0),)  # a sinusoid of the piece's own span
     assert model.breakpoints == pytest.approx(((x[30] + x[31]) / 2, (x[60] + x[61]) / 2))  # no crossings
     assert [(p.first, p.last) for p in model.pieces] == [(0, 30), (31, 60), (61, 90)]
 
@@ -199,6 +208,8 @@ def test_no_sparse_description_found():
     (np.r_[np.linspace(0, 1, 19), np.inf], np.zeros(20), "x: non-finite"),
     (np.r_[np.linspace(0, 1, 19), 0.5], np.zeros(20), "strictly increasing"),
     (np.zeros((4, 5)), np.zeros((4, 5)), "one-dimensional"),
+    (np.linspace(0, 1, 20), np.zeros(20) + 1j, r"^y: must hold real numbers, got dtype complex128"),
+    (np.array(["0"] * 20), np.zeros(20), r"^x: must hold real numbers"),
 ])
 def test_bad_samples(x, y, match):
     with pytest.raises(ValueError, match=match):
@@ -213,11 +224,14 @@ def test_non_uniform_spacing_is_refused_when_a_break_is_needed():
         identify(x, np.abs(x - 0.4))
 
 
-@pytest.mark.parametrize("kwargs, match", [({"digits": 0}, "digits"), ({"max_terms": 0}, "max_terms"),
-                                           ({"max_pieces": 0}, "max_pieces"), ({"max_degree": -1}, "max_degree")])
+@pytest.mark.parametrize("kwargs, match", [
+    ({"digits": 0}, "digits"), ({"digits": True}, "digits"), ({"digits": 15.0}, "digits"),
+    ({"max_terms": 0}, "max_terms"), ({"max_terms": True}, "max_terms"), ({"max_pieces": 0}, "max_pieces"),
+    ({"max_degree": -1}, "max_degree"), ({"max_frequency": -1}, "max_frequency"),
+    ({"max_frequency": 2.5}, "max_frequency")])
 def test_bad_options(kwargs, match):
     x = np.linspace(0, 1, 20)
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(ValueError, match=rf"^{match}: must be an integer"):
         identify(x, x + 1, **kwargs)
 
 
@@ -239,18 +253,132 @@ def test_loader_errors_name_file_and_line(tmp_path):
         load_samples(empty)
     with pytest.raises(FileNotFoundError, match="missing.txt"):
         load_samples(tmp_path / "missing.txt")
+    with pytest.raises(ValueError, match="is a directory"):
+        load_samples(tmp_path)
+    latin = tmp_path / "latin.txt"
+    latin.write_bytes(b"1 2\n3 \xe94\n")
+    with pytest.raises(ValueError, match=r"latin\.txt, line 2: not UTF-8"):
+        load_samples(latin)
 
 
 def test_sample_points_and_their_bad_inputs():
     np.testing.assert_allclose(sample_points(101, 0.0, 0.1), np.arange(101) / 10, rtol=1e-15, atol=1e-15)
-    with pytest.raises(ValueError, match="n"):
-        sample_points(0)
-    with pytest.raises(ValueError, match="step"):
+    with pytest.raises(ValueError, match=r"^n: must be a positive integer"):
+        sample_points(0, 0.0, 0.1)
+    with pytest.raises(ValueError, match=r"^x0, step:"):
         sample_points(5, 0.0, -0.1)
+    with pytest.raises(TypeError):
+        sample_points(5)  # the step is the data's own: no 2015 default
 
 
 def test_locate_break_bad_inputs():
-    with pytest.raises(ValueError, match="y"):
+    with pytest.raises(ValueError, match=r"^y: need a 1-D array"):
         locate_break(np.zeros(3))
-    with pytest.raises(ValueError, match="max_order"):
+    with pytest.raises(ValueError, match=r"^max_order:"):
         locate_break(np.zeros(10), max_order=0)
+
+
+# --- the reviewer's cases: breaks with sinusoids of the whole span, low precision, smooth joins ----------
+
+X100 = np.arange(101) / 100
+GLOBAL_CASES = {
+    "x^2 then sin(2 pi x)": (X100, lambda x: np.where(x <= 0.3, 1 + x**2, np.sin(2 * np.pi * x)),
+                             [{"1", "x^2"}, {"sin(2*pi*x)"}]),
+    "f2 jump on cos(pi x)": (X100, lambda x: 1 + np.cos(np.pi * x) + np.where(x > 0.4, 0.5 * (x - 0.4) ** 2, 0),
+                             [{"1", "cos(pi*x)"}, {"1", "x", "x^2", "cos(pi*x)"}]),
+    "f3 jump on sin(pi x)": (X100, lambda x: np.sin(np.pi * x) + np.where(x > 0.62, (x - 0.62) ** 3, 0),
+                             [{"sin(pi*x)"}, {"1", "x", "x^2", "x^3", "sin(pi*x)"}]),
+    "on [-3, 7]": (np.linspace(-3, 7, 101), lambda x: np.where(x <= 1.9, x**2, 2 * np.cos(3 * np.pi * (x + 3) / 10)),
+                   [{"x^2"}, {"cos(3*pi*(x + 3)/10)"}]),
+}
+
+
+@pytest.mark.parametrize("name", GLOBAL_CASES)
+def test_breaks_with_sinusoids_of_the_whole_span(name):
+    x, f, terms = GLOBAL_CASES[name]
+    model = identify(x, rounded(f(x)))
+    assert [set(p.terms) for p in model.pieces] == terms
+    t = np.linspace(x[0], x[-1], 997)
+    far = np.abs(t - model.breakpoints[0]) > x[1] - x[0]  # the true break may sit anywhere in the gap
+    np.testing.assert_allclose(model(t[far]), f(t[far]), rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(2))
+def test_piecewise_random_functions_in_the_global_basis(seed):
+    rng = np.random.default_rng(300 + seed)
+    a, b, n = [(0.0, 1.0, 101), (-3.0, 7.0, 101)][seed % 2]
+    x = np.linspace(a, b, n)
+    p = int(rng.integers(30, n - 30))
+    left, right = random_sparse(rng, a, b, 3), random_sparse(rng, a, b, 3)
+    y = np.where(np.arange(n) <= p, evaluate(left, x), evaluate(right, x))
+    model = identify(x, rounded(y))
+    assert [set(q.atoms) for q in model.pieces] == [set(left), set(right)]
+    assert (model.pieces[0].last, model.pieces[1].first) in {(p, p + 1), (p, p)}
+
+
+@pytest.mark.parametrize("digits", range(4, 9))
+def test_the_2015_data_at_low_precision_give_the_answer_or_an_error(digits):
+    x, y = sample_points(101, 0.0, 0.1), rounded(load_samples(DATA), digits)
+    try:
+        model = identify(x, y, digits=digits)
+    except ValueError as err:
+        assert "no sparse description found" in str(err)
+        return
+    assert [set(p.terms) for p in model.pieces] == [{"x", "x^2"}, {"1", "x", "x^2", "x^3"}]
+    assert model.breakpoints == (5.0,)
+    np.testing.assert_allclose(model(np.linspace(0, 10, 333)), f_2015(np.linspace(0, 10, 333)),
+                               rtol=10.0 ** (2 - digits), atol=10.0 ** (3 - digits))
+
+
+@pytest.mark.parametrize("digits", range(3, 10))
+def test_a_trig_variant_at_low_precision_keeps_its_terms(digits):
+    x = X100
+    y = rounded(2 - 3 * x**2 + 4 / 7 * np.cos(2 * np.pi * x) + np.sin(3 * np.pi * x) / 4, digits)
+    (piece,) = identify(x, y, digits=digits).pieces
+    assert set(piece.terms) == {"1", "x^2", "cos(2*pi*x)", "sin(3*pi*x)"}
+    for (name, c), u in zip(piece.terms.items(), piece.uncertainties):
+        truth = {"1": 2, "x^2": -3, "cos(2*pi*x)": 4 / 7, "sin(3*pi*x)": 0.25}[name]
+        assert abs(c - truth) <= u  # the stated uncertainty covers the error ...
+        if u < 1e-5:  # ... and, when small, pins the fraction
+            assert piece.exact_coefficient(list(piece.terms).index(name)) == Fraction(truth).limit_denominator(10)
+
+
+def test_a_smooth_join_between_samples_prints_only_the_digits_it_has():
+    x = X100
+    model = identify(x, rounded(np.where(x <= 0.555, x**3, x**3 + 3 * (x - 0.555) ** 3)))
+    assert model.breakpoints[0] == pytest.approx(0.555, abs=1e-4)
+    assert 1e-6 < model.resolution[0] < 1e-3  # the pieces agree to round-off over a range of ~1e-5
+    assert str(model).split("\n")[0].endswith("for 0 <= x <= 0.555")
+
+
+def test_coefficients_print_with_supported_digits_and_sympy_agrees():
+    x = X100
+    model = identify(x, rounded(x**3 / 3 - 0.1369 * np.sin(np.pi * x) + 5.9049 * x))
+    assert str(model) == "5.9049*x + 1/3*x^3 - 0.1369*sin(pi*x)   for 0 <= x <= 1"
+    X = sympy.Symbol("x")
+    (expr,) = model.sympy(X)
+    assert sympy.simplify(expr - (sympy.Rational(59049, 10000) * X + X**3 / 3
+                                  - sympy.Rational(1369, 10000) * sympy.sin(sympy.pi * X))) == 0
+    # 1/3 + 1e-10 is not 1/3 when the data have 15 digits
+    model = identify(x, rounded((1 / 3 + 1e-10) * x**2))
+    assert model.sympy(X)[0] != X**2 / 3 and "1/3" not in str(model)
+
+
+def test_identified_function_checks_its_pieces():
+    p = Piece(0.0, 1.0, (Atom("power", 1),), (1.0,), 0.0, 0, 10)
+    with pytest.raises(ValueError, match=r"^pieces: need a non-empty tuple"):
+        IdentifiedFunction(())
+    with pytest.raises(ValueError, match=r"^pieces: piece 1 starts at 2.0"):
+        IdentifiedFunction((p, Piece(2.0, 3.0, (), (), 0.0, 10, 20)))
+    with pytest.raises(ValueError, match=r"^pieces: piece 0 has lo"):
+        IdentifiedFunction((Piece(1.0, 0.0, (), (), 0.0, 0, 10),))
+    with pytest.raises(ValueError, match=r"^resolution:"):
+        IdentifiedFunction((p,), (0.1,))
+
+
+def test_identify_is_fast_on_the_2015_data():
+    import time
+    x, y = sample_points(101, 0.0, 0.1), load_samples(DATA)
+    start = time.process_time()
+    identify(x, y)
+    assert time.process_time() - start < 2.0  # CPU time, so other jobs on the machine count less

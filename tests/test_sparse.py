@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from helpers.dictionary import design_matrix, dictionary
-from helpers.sparse import exact_tolerance, least_squares, sparse_fit
+from helpers.sparse import dense_fit, least_squares, rounding_noise, sparse_fit
 
 
 def rounded(v, digits=15):
@@ -27,7 +27,7 @@ def test_recovers_random_sparse_combinations(seed):
         atoms = dictionary(a, b)  # the full default dictionary: powers to x^8, k up to 10
         truth = random_sparse(rng, dictionary(a, b, 5, 6))
         y = rounded(sum(c * f(x) for f, c in truth.items()))
-        piece = sparse_fit(x, y, atoms, tol=exact_tolerance(y))
+        piece = sparse_fit(x, y, atoms, noise=rounding_noise(y))
         assert piece is not None
         assert set(piece.atoms) == {type(f)(f.kind, f.k, a, b) for f in truth}
         for f, c in zip(piece.atoms, piece.coefficients):
@@ -38,7 +38,7 @@ def test_pure_polynomial_with_cancelling_coefficients():
     # -37.5 + 37.5x - 7.5x^2 + 0.5x^3 = 25 + (x-5)^3/2 on [5, 10]: no greedy path through single monomials
     x = np.linspace(5, 10, 51)
     y = -37.5 + 37.5 * x - 7.5 * x**2 + 0.5 * x**3
-    piece = sparse_fit(x, y, dictionary(5, 10), tol=exact_tolerance(y))
+    piece = sparse_fit(x, y, dictionary(5, 10), noise=rounding_noise(y))
     assert [a.label for a in piece.atoms] == ["1", "x", "x^2", "x^3"]
     np.testing.assert_allclose(piece.coefficients, [-37.5, 37.5, -7.5, 0.5], rtol=1e-10)
     assert piece.rms_residual < 1e-12
@@ -46,24 +46,62 @@ def test_pure_polynomial_with_cancelling_coefficients():
 
 def test_no_sparse_combination_gives_none():
     x = np.linspace(0, 1, 101)
-    assert sparse_fit(x, np.exp(x), dictionary(0, 1), tol=exact_tolerance(np.exp(x))) is None
+    assert sparse_fit(x, np.exp(x), dictionary(0, 1), noise=rounding_noise(np.exp(x))) is None
     # eleven terms are needed but at most ten allowed
     atoms = dictionary(0, 1)
     y = sum(atoms[j](x) for j in range(9, 20))
-    assert sparse_fit(x, y, atoms, tol=exact_tolerance(y), max_terms=10) is None
-    assert len(sparse_fit(x, y, atoms, tol=exact_tolerance(y), max_terms=11).atoms) == 11
+    assert sparse_fit(x, y, atoms, noise=rounding_noise(y), max_terms=10) is None
+    assert len(sparse_fit(x, y, atoms, noise=rounding_noise(y), max_terms=11).atoms) == 11
 
 
 def test_zero_samples_need_no_terms():
     x = np.linspace(0, 1, 11)
-    piece = sparse_fit(x, np.zeros(11), dictionary(0, 1), tol=0.0)
+    piece = sparse_fit(x, np.zeros(11), dictionary(0, 1), noise=1e-12)
     assert piece.atoms == () and piece(0.3) == 0
 
 
-def test_exact_tolerance_is_the_rounding_level():
-    y = np.array([-2.0, 1.0])
-    assert exact_tolerance(y, 15) == pytest.approx(10 * (5e-15 + np.finfo(float).eps) * 2)
-    assert exact_tolerance(y, 6) == pytest.approx(10 * (5e-6 + np.finfo(float).eps) * 2)
+def test_rounding_noise_is_each_samples_half_unit():
+    y = np.array([-2.0, 0.03, 0.0, 87.5])
+    u = rounding_noise(y, 6)  # half units of the 6th significant digit, computed by hand
+    floor = 16 * np.finfo(float).eps * 87.5
+    np.testing.assert_allclose(u, np.sqrt(np.array([5e-6, 5e-8, 0.0, 5e-5]) ** 2 + floor**2), rtol=1e-12)
+    assert rounding_noise(y, 15)[1] == pytest.approx(floor, rel=1e-3)  # the float64 floor dominates
+
+
+def test_exact_is_judged_per_sample():
+    # y spans 1e-3 .. 1e2 at 6 digits: a fit whose error sits on the small samples must be refused
+    x = np.linspace(0, 1, 51)
+    y = rounded(0.001 + 100 * x**4, 6)
+    atoms = dictionary(0, 1, 4, 0)
+    assert [a.label for a in sparse_fit(x, y, atoms, noise=rounding_noise(y, 6)).atoms] == ["1", "x^4"]
+    y_bad = y + np.where(x < 0.1, 2e-5, 0)  # 2e-5 is tiny next to max|y|, but 40 half units of those samples
+    piece = sparse_fit(x, y_bad, atoms, noise=rounding_noise(y, 6))
+    assert piece is None or len(piece.atoms) > 2
+
+
+def test_coefficient_uncertainties_cover_the_error():
+    x = np.linspace(0, 1, 101)
+    for digits in (5, 8, 12, 15):
+        y = rounded(2 - 3 * x**2 + 4 / 7 * np.cos(2 * np.pi * x), digits)
+        piece = sparse_fit(x, y, dictionary(0, 1), noise=rounding_noise(y, digits))
+        truth = {"1": 2, "x^2": -3, "cos(2*pi*x)": 4 / 7}
+        assert set(piece.terms) == set(truth)
+        for (name, c), u in zip(piece.terms.items(), piece.uncertainties):
+            assert abs(c - truth[name]) <= u < 1e4 * 10.0 ** -digits * 10
+
+
+def test_dense_fit_reports_rank_and_evaluates():
+    x = np.linspace(0, 10, 101)
+    atoms = dictionary(0, 10, 9, 10)
+    fit = dense_fit(x, np.sin(x), atoms)
+    assert fit.fit.rank < len(atoms)  # 30 nearly dependent columns: numerically rank deficient
+    assert fit.fit.condition_number > 0.01 / np.finfo(float).eps
+    np.testing.assert_allclose(fit(x), design_matrix(atoms, x) @ fit.coefficients)
+    np.testing.assert_allclose(fit(x), np.sin(x), atol=1e-6)
+    with pytest.raises(ValueError, match=r"^x, y:"):
+        dense_fit(x, x[:-1], atoms)
+    with pytest.raises(ValueError, match=r"^atoms:"):
+        dense_fit(x, x, [])
 
 
 def test_least_squares_matches_the_svd():
@@ -81,34 +119,37 @@ def test_least_squares_matches_the_svd():
     assert least_squares(A, A @ c_true + r).rms_residual == pytest.approx(np.sqrt(np.mean(r**2)))
 
 
-def test_rank_deficient_design_has_infinite_condition_number():
+def test_rank_deficient_design_reports_its_rank_and_a_huge_condition_number():
     A = np.column_stack([np.ones(5), np.ones(5)])
     fit = least_squares(A, np.ones(5))
     assert fit.rank == 1
     assert fit.condition_number > 1e15
+    np.testing.assert_allclose(fit.coefficients, [0.5, 0.5])  # the minimum-norm one of many solutions
 
 
 def test_bad_inputs():
     x = np.linspace(0, 1, 11)
     atoms = dictionary(0, 1)
-    with pytest.raises(ValueError, match="digits"):
-        exact_tolerance(x, 0)
-    with pytest.raises(ValueError, match="y"):
-        exact_tolerance([], 15)
-    with pytest.raises(ValueError, match="A, y"):
+    for digits in (0, 18, True, 2.5):
+        with pytest.raises(ValueError, match=r"^digits: must be an integer from 1 to 17"):
+            rounding_noise(x, digits)
+    with pytest.raises(ValueError, match=r"^y: need a non-empty"):
+        rounding_noise([], 15)
+    with pytest.raises(ValueError, match=r"^A, y: need A of shape"):
         least_squares(np.ones((3, 2)), np.ones(4))
-    with pytest.raises(ValueError, match="A, y"):
+    with pytest.raises(ValueError, match=r"^A, y: must be finite"):
         least_squares(np.full((3, 2), np.nan), np.ones(3))
-    with pytest.raises(ValueError, match="x, y"):
-        sparse_fit(x, x[:-1], atoms, tol=1e-12)
-    with pytest.raises(ValueError, match="x, y"):
-        sparse_fit(x, np.full(11, np.inf), atoms, tol=1e-12)
-    with pytest.raises(ValueError, match="atoms"):
-        sparse_fit(x, x, [], tol=1e-12)
-    with pytest.raises(ValueError, match="max_terms"):
-        sparse_fit(x, x, atoms, tol=1e-12, max_terms=-1)
-    with pytest.raises(ValueError, match="beam_width"):
-        sparse_fit(x, x, atoms, tol=1e-12, beam_width=0)
-    with pytest.raises(ValueError, match="tol"):
-        sparse_fit(x, x, atoms, tol=-1.0)
+    with pytest.raises(ValueError, match=r"^x, y: need two 1-D arrays"):
+        sparse_fit(x, x[:-1], atoms, noise=1e-12)
+    with pytest.raises(ValueError, match=r"^x, y: must be finite"):
+        sparse_fit(x, np.full(11, np.inf), atoms, noise=1e-12)
+    with pytest.raises(ValueError, match=r"^atoms:"):
+        sparse_fit(x, x, [], noise=1e-12)
+    with pytest.raises(ValueError, match=r"^max_terms:"):
+        sparse_fit(x, x, atoms, noise=1e-12, max_terms=-1)
+    with pytest.raises(ValueError, match=r"^beam_width:"):
+        sparse_fit(x, x, atoms, noise=1e-12, beam_width=0)
+    for noise in (-1.0, 0.0, np.ones(3), np.nan):
+        with pytest.raises(ValueError, match=r"^noise:"):
+            sparse_fit(x, x, atoms, noise=noise)
     assert design_matrix(atoms, x).shape == (11, len(atoms))
