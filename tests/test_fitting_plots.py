@@ -51,3 +51,22 @@ def test_identified_shows_the_residual():
     top, bottom = fig.axes
     assert labelled(top) and labelled(bottom)
     np.testing.assert_allclose(bottom.lines[0].get_ydata(), 0, atol=1e-12)
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: plots.plot_samples(x, y[:-1]), r"^x, y: lengths differ"),
+    (lambda: plots.plot_samples(x, y + 1j), r"^y: need a 1-D array"),
+    (lambda: plots.plot_samples(x[:1], y[:1]), r"^x: need a 1-D array"),
+    (lambda: plots.plot_differences(x, y, (0, 1)), r"^orders: need integers"),
+    (lambda: plots.plot_differences(x, y[:50]), r"^x, y: lengths differ"),
+    (lambda: plots.plot_fit_beyond(x, y, {}), r"^fits: need a non-empty dict"),
+    (lambda: plots.plot_fit_beyond(x, y, {"f": np.sin}, margin=-1), r"^margin:"),
+    (lambda: plots.plot_gap_error(x, {"e": 3}), r"^errors: need a non-empty dict"),
+    (lambda: plots.plot_gap_error(x, {"e": np.sin}, per_gap=0), r"^per_gap:"),
+    (lambda: plots.plot_singular_values({"A": np.array([1.0, 2.0])}), r"^spectra: 'A' must be"),
+    (lambda: plots.plot_identified(x, y, "f"), r"^model: must be callable"),
+    (lambda: plots.plot_coefficient_errors(["1"], {"svd": np.zeros(2)}), r"^errors: 'svd' has shape"),
+])
+def test_bad_inputs(call, match):
+    with pytest.raises(ValueError, match=match):
+        call()
