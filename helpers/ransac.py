@@ -83,17 +83,11 @@ def _least_eigenvector(scatter: np.ndarray) -> np.ndarray:
     return vectors[:, 0] if info == 0 else np.linalg.eigh(scatter)[1][:, 0]
 
 
-def _plane_from_moments(k: float, first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, float]:
-    """The weighted TLS plane from the moments ``k = sum w_i``, ``first = sum w_i q_i``, ``second = sum w_i q_i
-    q_i^T``: centroid ``c = first / k``, scatter ``second - k c c^T``, normal its eigenvector of least eigenvalue."""
-    c = first / k
-    normal = _least_eigenvector(second - first[:, None] * c)
-    return normal, -float(normal @ c)
-
-
 def _plane_from_homogeneous_moments(moments: np.ndarray) -> np.ndarray:
-    """:func:`_plane_from_moments` for the 4x4 homogeneous moments ``[[second, first], [first^T, k]]``, as the
-    4-vector ``h = (n, d)``."""
+    """The weighted TLS plane ``h = (n, d)`` (minimising ``sum w_i (n . q_i + d)^2``) from the 4x4 moments
+    ``[[second, first], [first^T, k]]`` with ``k = sum w_i``, ``first = sum w_i q_i``, ``second = sum w_i q_i
+    q_i^T``: it passes through the centroid ``c = first / k``, its normal is the eigenvector of the scatter
+    ``second - k c c^T`` with the least eigenvalue (for 0/1 weights the SVD plane of the selected points)."""
     first = moments[:3, 3]
     c = first / moments[3, 3]
     h = np.empty(4)
