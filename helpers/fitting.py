@@ -288,7 +288,8 @@ def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_de
         raise ValueError(
             f"y: no sparse description found: no combination of <= {max_terms} dictionary functions "
             f"(powers up to x^{max_degree}, sin/cos up to k = {max_frequency}) on <= {max_pieces} pieces "
-            f"reproduces the samples to {digits} significant digits")
+            f"reproduces the samples to {digits} significant digits, or several do equally well "
+            f"(too few digits to tell them apart)")
     return _join(pieces, x, sigma)
 
 

@@ -182,9 +182,21 @@ def _improve(A: np.ndarray, y: np.ndarray, support: tuple[int, ...], candidates:
     return tuple(sorted(support))
 
 
+def _rival(A: np.ndarray, y: np.ndarray, support: tuple[int, ...], candidates: Sequence[int]) -> bool:
+    """Whether swapping one atom of ``support`` for another candidate is also exact: then the data do not
+    single out one description of this size (e.g. samples given to too few digits)."""
+    for i in range(len(support)):
+        rest = support[:i] + support[i + 1:]
+        for j in candidates:
+            if j not in support and _exact(_refit(A, y, rest + (j,))[1]):
+                return True
+    return False
+
+
 def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, noise: float | np.ndarray,
                max_terms: int = 10, beam_width: int = 8) -> Piece | None:
-    """The fewest atoms whose least-squares combination reproduces y to its error level, or None.
+    """The fewest atoms whose least-squares combination reproduces y to its error level, or None (also when
+    swapping one chosen atom for another is exact too: the samples then do not determine the description).
 
     ``noise`` is sigma_i (units of y; a scalar or one per sample, e.g. :func:`rounding_noise`).  Rows are
     weighted by 1/sigma_i and a support is exact when the weighted residuals have RMS <= RMS_LIMIT and
@@ -232,9 +244,11 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, noise: fl
         Q = np.linalg.qr(A[:, list(base)])[0] if base else np.empty((x.size, 0))
         beam = [(base, Q, b - Q @ (Q.T @ b))]  # (support, orthonormal basis of its columns, residual)
         for _ in range(max_terms + 1):
-            hits = [(_rms(r), s) for s, _, r in beam if _exact(r)]
-            if hits:
-                return min(hits)[1]
+            res = np.stack([e[2] for e in beam])
+            rms, top = np.sqrt(np.mean(res**2, axis=1)), np.max(np.abs(res), axis=1)
+            hits = np.flatnonzero((rms <= RMS_LIMIT) & (top <= MAX_LIMIT))
+            if hits.size:
+                return beam[int(hits[np.argmin(rms[hits])])][0]
             live = [e for e in beam if len(e[0]) < limit]
             if not live or others.size == 0:
                 return None
@@ -277,7 +291,7 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, noise: fl
     if best is None:
         return None
     support = _improve(A, b, best[2], candidates, limit)
-    if len(support) > max_terms:
+    if len(support) > max_terms or _rival(A, b, support, candidates):
         return None
     c, _ = _refit(A, b, support)
     coef = c / wscale[list(support)]

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from helpers.dictionary import design_matrix, dictionary
+from helpers.dictionary import Atom, design_matrix, dictionary
 from helpers.sparse import dense_fit, least_squares, rounding_noise, sparse_fit
 
 
@@ -52,6 +52,17 @@ def test_no_sparse_combination_gives_none():
     y = sum(atoms[j](x) for j in range(9, 20))
     assert sparse_fit(x, y, atoms, noise=rounding_noise(y), max_terms=10) is None
     assert len(sparse_fit(x, y, atoms, noise=rounding_noise(y), max_terms=11).atoms) == 11
+
+
+def test_two_equally_good_descriptions_give_none():
+    # near 0, sin(pi x) ~ pi x: at 3 digits the samples cannot tell x from sin(pi x)
+    x = np.linspace(0, 0.02, 21)
+    y = rounded(np.pi * x, 3)
+    atoms = (Atom("power", 1), Atom("sin", 1))
+    assert sparse_fit(x, y, atoms[:1], noise=rounding_noise(y, 3)).terms.keys() == {"x"}
+    assert sparse_fit(x, y, atoms, noise=rounding_noise(y, 3)) is None
+    y = rounded(np.pi * x, 15)  # at 15 digits they can
+    assert sparse_fit(x, y, atoms, noise=rounding_noise(y, 15)).terms.keys() == {"x"}
 
 
 def test_zero_samples_need_no_terms():
