@@ -327,7 +327,7 @@ def _remez(fx: Function, n: int, grid: np.ndarray, ref: np.ndarray, fnorm: float
         solution = np.linalg.solve(system, fx(ref))
         coef, level = solution[:-1], abs(solution[-1])
         err = lambda t: fx(t) - C.chebval(t, coef)  # noqa: E731
-        xs, es = local_extrema(err, np.union1d(grid, ref), EPS * fnorm)
+        xs, es = local_extrema(err, np.union1d(grid, ref), floor / 2)  # max|e| to half the round-off floor
         if xs[0] > -1:  # the endpoints are always candidates (they may be zeros of e, see _alternating)
             xs, es = np.r_[-1.0, xs], np.r_[err(np.array([-1.0])), es]
         if xs[-1] < 1:
@@ -353,7 +353,8 @@ def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int
     extrema of e = f - p (endpoints and kinks included, see :func:`local_extrema`) on a grid of ``samples``
     Chebyshev points (default max(16 (n + 2), 1025)) and take as new reference n + 2 alternating extrema
     containing the global maximum (see :func:`_exchange`).  Stop when max|e| - |h| is at round-off level:
-    below 1e-12 max|e| plus an absolute floor of 2 (n + 2) eps max|f| (units of f).
+    below 1e-12 max|e| plus an absolute floor of 2 (n + 2) eps max|f| (units of f).  Each maximum of |e| is
+    refined until flat to half that floor (finer is noise: e itself is uncertain at that level).
 
     Resolution check: after convergence, max|e| is measured again on a grid 4 times finer.  If it is larger
     (beyond 1e-10 max|e| + floor), the grid missed extrema of e (f oscillates faster than it resolves): the
