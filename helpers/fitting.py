@@ -274,7 +274,10 @@ def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_de
                     if p - i + 1 < MIN_PIECE or j - q + 1 < MIN_PIECE or (q == p and p < start):
                         continue
                     left = solve(i, p)
-                    right = None if left is None else solve(q, j)
+                    if left is None or (best_score is not None and
+                                        (len(left) + 1, sum(len(t.atoms) for t in left) + 1) > best_score[:2]):
+                        continue  # no right side could make this split the best: do not fit it
+                    right = solve(q, j)
                     if right is None or len(left) + len(right) > max_pieces:
                         continue
                     score = (len(left) + len(right), sum(len(t.atoms) for t in left + right), q - p,

@@ -185,11 +185,17 @@ def _improve(A: np.ndarray, y: np.ndarray, support: tuple[int, ...], candidates:
 def _rival(A: np.ndarray, y: np.ndarray, support: tuple[int, ...], candidates: Sequence[int]) -> bool:
     """Whether swapping one atom of ``support`` for another candidate is also exact: then the data do not
     single out one description of this size (e.g. samples given to too few digits)."""
+    others = np.array([j for j in candidates if j not in support], dtype=int)
+    if others.size == 0:
+        return False
     for i in range(len(support)):
-        rest = support[:i] + support[i + 1:]
-        for j in candidates:
-            if j not in support and _exact(_refit(A, y, rest + (j,))[1]):
-                return True
+        rest = list(support[:i] + support[i + 1:])
+        Q = np.linalg.qr(A[:, rest])[0] if rest else np.empty((y.size, 0))
+        _, R = _extend(A[:, others], Q[None], (y - Q @ (Q.T @ y))[None])
+        R = R[0]
+        exact = (np.sqrt(np.mean(R**2, axis=0)) <= RMS_LIMIT) & (np.max(np.abs(R), axis=0) <= MAX_LIMIT)
+        if np.any(exact):  # NaN columns (dependent on the rest) compare False
+            return True
     return False
 
 
