@@ -245,6 +245,16 @@ class Piece:
     last: int
     uncertainties: tuple[float, ...] = ()  # of the coefficients (units of each), from the data's error level
 
+    def __post_init__(self) -> None:
+        if len(self.atoms) != len(self.coefficients) or not all(isinstance(a, Atom) for a in self.atoms):
+            raise ValueError(f"atoms, coefficients: need one Atom per coefficient, got {len(self.atoms)} "
+                             f"and {len(self.coefficients)}")
+        if self.uncertainties and len(self.uncertainties) != len(self.coefficients):
+            raise ValueError(f"uncertainties: need none or one per coefficient, got {len(self.uncertainties)}")
+        if not (math.isfinite(self.lo) and math.isfinite(self.hi)) or not 0 <= self.first <= self.last:
+            raise ValueError(f"lo, hi, first, last: need finite lo, hi and 0 <= first <= last, got "
+                             f"{self.lo}, {self.hi}, {self.first}, {self.last}")
+
     @property
     def terms(self) -> Mapping[str, float]:
         """Term label -> coefficient, e.g. {'x': 10.0, 'x^2': -1.0}."""

@@ -100,6 +100,16 @@ def test_piece_maps_labels_to_coefficients_and_evaluates():
         p.terms["x"] = 3.0  # read-only
 
 
+def test_bad_pieces():
+    x = (Atom("power", 1),)
+    with pytest.raises(ValueError, match=r"^atoms, coefficients: need one Atom per coefficient"):
+        Piece(0.0, 1.0, x, (1.0, 2.0), 0.0, 0, 10)
+    with pytest.raises(ValueError, match=r"^uncertainties: need none or one per coefficient"):
+        Piece(0.0, 1.0, x, (1.0,), 0.0, 0, 10, (1e-3, 1e-3))
+    with pytest.raises(ValueError, match=r"^lo, hi, first, last:"):
+        Piece(0.0, 1.0, x, (1.0,), 0.0, 5, 4)
+
+
 @pytest.mark.parametrize("kwargs, match", [
     ({"kind": "tan", "k": 1}, "kind"), ({"kind": "power", "k": -1}, "k"), ({"kind": "sin", "k": 0}, "k"),
     ({"kind": "sin", "k": 1, "a": 1.0, "b": 1.0}, "a, b"), ({"kind": "cos", "k": 1, "b": math.inf}, "a, b"),
