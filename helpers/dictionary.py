@@ -125,7 +125,7 @@ def design_matrix(atoms: Sequence[Atom], x: np.ndarray) -> np.ndarray:
 
 FALSE_MATCH = 1e-3  # accepted chance that a number with no simple form lies within tol of some p/q
 MAX_DENOMINATOR = 10**6
-SHOWN_DENOMINATOR = 1000  # fractions with larger q print as their (terminating) decimal when they have one
+SHOWN_DENOMINATOR = 10  # fractions with larger q print as their decimal when it terminates: 1.86, not 93/50
 
 
 def _convergents(c: Fraction):
@@ -274,7 +274,8 @@ class Piece:
     def exact_coefficient(self, j: int) -> Fraction | None:
         """Coefficient j as the simple fraction it is within its uncertainty, or None."""
         u = self._uncertainties()
-        return as_fraction(self.coefficients[j], tol=None if u is None else max(u[j], 1e-15 * abs(self.coefficients[j])))
+        c = self.coefficients[j]
+        return as_fraction(c, tol=None if u is None else max(u[j], 1e-15 * abs(c)))
 
     def __str__(self) -> str:
         return format_sum(self.atoms, self.coefficients, uncertainties=self._uncertainties())

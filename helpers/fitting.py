@@ -148,7 +148,8 @@ class IdentifiedFunction:
             if not p.lo <= p.hi:
                 raise ValueError(f"pieces: piece {k} has lo = {p.lo} > hi = {p.hi}")
             if k and p.lo != self.pieces[k - 1].hi:
-                raise ValueError(f"pieces: piece {k} starts at {p.lo}, not where piece {k - 1} ends ({self.pieces[k - 1].hi})")
+                raise ValueError(f"pieces: piece {k} starts at {p.lo}, "
+                                 f"not where piece {k - 1} ends ({self.pieces[k - 1].hi})")
         if self.resolution and (len(self.resolution) != len(self.pieces) - 1 or min(self.resolution) < 0):
             raise ValueError(f"resolution: need one value >= 0 per breakpoint, got {self.resolution!r}")
 

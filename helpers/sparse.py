@@ -301,7 +301,8 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, noise: fl
         return None
     c, _ = _refit(A, b, support)
     coef = c / wscale[list(support)]
-    spread = UNCERTAINTY_SAFETY * RMS_LIMIT * np.sqrt(np.sum(_inverse_r(A, support)[1] ** 2, axis=1)) if support else np.empty(0)
+    gain = np.sqrt(np.sum(_inverse_r(A, support)[1] ** 2, axis=1)) if support else np.empty(0)
+    spread = UNCERTAINTY_SAFETY * RMS_LIMIT * gain
     errors = spread / wscale[list(support)]  # sigma includes the float64 floor, so round-off is in
     residual = y - raw[:, list(support)] @ coef
     return Piece(float(x[0]), float(x[-1]), tuple(atoms[j] for j in support), tuple(float(v) for v in coef),
