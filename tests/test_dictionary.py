@@ -76,6 +76,8 @@ def test_numbers_print_with_the_digits_they_have():
     assert format_sum([Atom("power", 1)], [0.3333333334], uncertainties=[1e-13]) == "0.3333333334*x"
     assert format_sum([Atom("power", 1)], [-37.5], uncertainties=[1e-10]) == "-75/2*x"
     assert format_sum([Atom("power", 1)], [-37.5], uncertainties=[1e-2]) == "-37.5*x"  # too coarse for q = 2
+    assert format_sum([Atom("power", 2)], [-1.86], uncertainties=[1e-12]) == "-1.86*x^2"  # not -93/50
+    assert format_sum([Atom("power", 2)], [0.4], uncertainties=[1e-12]) == "2/5*x^2"  # q <= 10: a fraction
     assert significant(math.pi, 1e-3) == "3.142" and significant(-1234.5, 1.0) == "1234"
 
 
