@@ -15,7 +15,7 @@ import numpy as np
 
 from helpers.planes import (Plane, as_count, as_points, as_seed, as_thresholds, check_not_collinear, fit_plane_weighted,
                             noise_threshold)
-from helpers.ransac import PlaneResult, _polish, ransac_plane
+from helpers.ransac import PlaneResult, local_optimisation, ransac_plane
 
 #: Two planes count as parallel when their normals are within this angle (degrees), perpendicular when
 #: within this angle of 90 degrees.
@@ -91,8 +91,6 @@ def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plan
     far = u > 4 * t
     order = np.argsort(u[far], kind="stable")
     us, ts = u[far][order], t[far][order]
-    centre = np.ones(len(p)) @ p / len(p)
-    q = np.ascontiguousarray((p - centre).T)
     found = []
     alive = np.ones(len(us), dtype=bool)
     for _ in range(peaks):
@@ -104,8 +102,7 @@ def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plan
         j = int(np.argmax(counts))
         if counts[j] < min_support:
             break
-        normal, offset, _ = _polish(q, t, n, base - us[j] + float(n @ centre))
-        found.append(Plane.through(centre - offset * normal, normal))
+        found.append(local_optimisation(p, t, Plane(n, base - us[j])).plane)
         alive &= np.abs(us - us[j]) > 3 * ts[j]
     return found
 

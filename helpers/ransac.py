@@ -141,13 +141,21 @@ def _refine(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np.n
     return best[0], best[1], best_count
 
 
-def _polish(q: np.ndarray, t, normal: np.ndarray, offset: float) -> tuple[np.ndarray, float, np.ndarray]:
-    """Local optimisation (:func:`_refine`) of the plane ``(normal, offset)`` on the points ``q`` ((3, N)), its
-    inliers weighted by ``1 / t_i^2`` (inverse noise variance when ``t`` is proportional to the noise; for
-    one common threshold the plain TLS fit of the inliers).  Returns ``(normal, offset, inliers)``."""
+def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
+    """Improve ``plane`` for ``points`` (N, 3): refit by TLS on its inliers (within ``threshold``, metres, a number
+    or one per point) and reselect them, while that gains points (at most ``LO_ROUNDS`` rounds, see
+    :func:`_refine`).  Per-point thresholds weight the inliers by ``1 / t_i^2`` (inverse noise variance when
+    ``t`` is proportional to the noise); one common threshold gives the plain TLS fit of the inliers.  Returns
+    the last refit that gained, with its inliers (``iterations`` = 0: nothing is sampled)."""
+    p = as_points(points)
+    t = as_thresholds(threshold, len(p), expand=False)
+    if not isinstance(plane, Plane):
+        raise ValueError(f"plane: need a Plane, got {type(plane).__name__}")
+    centre = np.ones(len(p)) @ p / len(p)  # centred for conditioning
     weights = 1.0 / t ** 2 if isinstance(t, np.ndarray) else None
-    h, mask, _ = _refine(_homogeneous(q), t, weights, np.append(normal, offset))
-    return h[:3], float(h[3]), mask
+    h = np.append(plane.normal, plane.offset + float(plane.normal @ centre))
+    h, mask, _ = _refine(_homogeneous((p - centre).T), t, weights, h)
+    return PlaneResult(Plane(h[:3], float(h[3]) - float(h[:3] @ centre)), mask, 0)
 
 
 def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999,
@@ -160,8 +168,15 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     sampling stops after ``required_iterations(w, probability)`` samples, ``w`` the best inlier ratio so far
     (or after ``max_iterations``).  Of the ``FINALISTS`` best, the ``POLISHED`` best on different surfaces
     (``COS_SAME``) are refit by total least squares on their inliers among all points, with the inliers
-    reselected while that gains points (local optimisation), and the one with most inliers wins.
-    Same input and seed give the same result.
+    reselected while that gains points (local optimisation, weighted by ``1 / t_i^2`` for per-point
+    thresholds, see :func:`local_optimisation`), and the one with most inliers wins.  The result is the plain,
+    unweighted TLS plane of an inlier set, the winner's inliers reselected from it: the local optimisation's
+    last refit for one common threshold, and one more unweighted refit for per-point thresholds.  That plane is
+    :func:`helpers.planes.fit_plane`'s (the least eigenvector of the inliers' 3x3 scatter matrix is the SVD's
+    least right singular vector of the centred inliers; the 3x3 eigenproblem is the cheaper way to it), and its
+    inliers are exactly the points within the threshold of it.  Same input and seed give the same result (the hypotheses
+    are scored in float32; a point within float32 rounding of the threshold may count either way on another
+    machine, the final inliers are selected in float64).
     """
     p = as_points(points)
     t = as_thresholds(threshold, len(p), expand=False)
@@ -235,4 +250,8 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
         cos = left[:, :3] @ h[:3]  # the same surface as h: local optimisation would end alike
         left = left[~((np.abs(cos) > COS_SAME) & (np.abs(left[:, 3] - np.sign(cos) * h[3]) < reach))]
     h, mask, _ = max(polished, key=lambda r: r[2])  # first of equals
+    if weights is not None and np.count_nonzero(mask) >= 3:  # the final refit is unweighted TLS, then reselect
+        h = _plane_from_homogeneous_moments((qh * mask) @ qh.T)
+        d = h @ qh
+        mask = np.abs(d, out=d) <= t
     return PlaneResult(Plane(h[:3], float(h[3]) - float(h[:3] @ centre)), mask, drawn)

@@ -5,9 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from helpers.planes import Plane
-from helpers.ransac import BATCH, FIRST_BATCH, PlaneResult, ransac_plane, required_iterations
-from tests.test_planes import plane_points, random_rotation
+from _builders import plane_points, random_rotation, true_plane
+from helpers.planes import Plane, fit_plane, noise_threshold
+from helpers.ransac import BATCH, FIRST_BATCH, PlaneResult, local_optimisation, ransac_plane, required_iterations
+from helpers.scenes import simulate
 
 
 # ---------------------------------------------------------------- required_iterations
@@ -101,11 +102,25 @@ def test_ransac_accepts_per_point_thresholds():
     assert result.plane.angle_to(truth) < 0.5 and np.mean(result.inliers[on_plane]) > 0.99
 
 
+def test_ransac_ends_on_a_plain_svd_refit_and_a_reselection():
+    """Whatever the local optimisation weighs, the result is the TLS (SVD) plane of an inlier set, and its
+    inliers are the points within the threshold of that plane."""
+    rng = np.random.default_rng(10)
+    pts, _, _ = outlier_scene(rng, 0.4)
+    t = rng.uniform(0.005, 0.02, len(pts))  # per-point thresholds: the local optimisation weighs by 1 / t^2
+    result = ransac_plane(pts, t)
+    assert np.array_equal(result.inliers, np.abs(result.plane.distance(pts)) <= t)
+    assert fit_plane(pts[result.inliers]).angle_to(result.plane) < 0.02  # (up to the last reselection)
+
+
 @pytest.mark.parametrize("kwargs, match", [
     ({"threshold": 0.0}, "threshold"), ({"threshold": -1.0}, "threshold"), ({"threshold": np.nan}, "threshold"),
     ({"threshold": np.ones(3)}, "threshold"), ({"threshold": 0.01, "probability": 1.0}, "probability"),
     ({"threshold": 0.01, "max_iterations": 0}, "max_iterations"),
-    ({"threshold": 0.01, "max_iterations": 2.5}, "max_iterations")])
+    ({"threshold": 0.01, "max_iterations": 2.5}, "max_iterations"),
+    ({"threshold": 0.01, "max_iterations": True}, "max_iterations"), ({"threshold": "a"}, "threshold"),
+    ({"threshold": None}, "threshold"), ({"threshold": 0.01, "seed": "x"}, "seed"),
+    ({"threshold": 0.01, "seed": -1}, "seed"), ({"threshold": 0.01, "seed": True}, "seed")])
 def test_ransac_rejects_bad_arguments(kwargs, match):
     pts = plane_points(np.random.default_rng(0), [0, 0, 1.0], 2.0, 20)
     with pytest.raises(ValueError, match=match):
@@ -121,15 +136,6 @@ def test_ransac_rejects_bad_points(points, match):
 
 
 # ---------------------------------------------------------------- against the simulator's ground truth
-
-from helpers.planes import fit_plane, noise_threshold  # noqa: E402
-from helpers.scenes import simulate  # noqa: E402
-
-
-def true_plane(truth, name):
-    s = truth.surfaces[truth.index(name)]
-    return Plane(s.normal, s.offset)
-
 
 def test_tables_against_simulator_truth():
     clear, cat = simulate("clear_table"), simulate("cluttered_table")
@@ -188,3 +194,21 @@ def test_ransac_rejects_bad_seed(seed):
     pts = plane_points(np.random.default_rng(0), [0, 0, 1.0], 2.0, 20)
     with pytest.raises(ValueError, match="seed"):
         ransac_plane(pts, 0.01, seed=seed)
+
+
+def test_local_optimisation_improves_a_rough_plane():
+    rng = np.random.default_rng(12)
+    pts, on_plane, truth = outlier_scene(rng, 0.3)
+    start = Plane(truth.normal + [0.01, 0.0, 0.0], truth.offset + 0.003)  # near the truth, misses some points
+    before = np.count_nonzero(np.abs(start.distance(pts)) <= 0.01)
+    result = local_optimisation(pts, 0.01, start)
+    assert result.count > before and result.iterations == 0
+    assert result.plane.angle_to(truth) < start.angle_to(truth) and np.mean(result.inliers[on_plane]) > 0.99
+    # it ends on a refit: the TLS plane of the inliers of the plane before it
+    assert np.array_equal(result.inliers, np.abs(result.plane.distance(pts)) <= 0.01)
+    with pytest.raises(ValueError, match="plane"):
+        local_optimisation(pts, 0.01, (0, 0, 1, 1))
+    with pytest.raises(ValueError, match="threshold"):
+        local_optimisation(pts, -0.01, start)
+    with pytest.raises(ValueError, match="points"):
+        local_optimisation(pts[:, :2], 0.01, start)
