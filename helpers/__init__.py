@@ -3,7 +3,8 @@
 One module per concept, each importable on its own:
 
 Problem 1 — approximation
-- ``helpers.approx``          best uniform (Remez) and least-squares (Legendre) polynomials, sup and L2 norms
+- ``helpers.approx``          best uniform (Remez) and least-squares (Legendre) polynomials
+- ``helpers.norms``           sup and L2 norms of a function on an interval, its local extrema, input checks
 - ``helpers.taylor``          Taylor series with a symbolic general term and exact partial sums (sympy)
 - ``helpers.approx_plots``    the figures of notebook 01
 

@@ -1,0 +1,109 @@
+"""helpers.norms against closed forms, dense sampling and a trapezoid sum."""
+
+import math
+
+import numpy as np
+import pytest
+from numpy.polynomial import Chebyshev
+from scipy import integrate
+
+from helpers.norms import l2_norm, local_extrema, sup_norm
+
+
+def dense_l2(f, poly, a, b, m=20_001):
+    x = np.linspace(a, b, m)
+    return float(np.sqrt(integrate.trapezoid((f(x) - poly(x)) ** 2, x)))
+
+
+# -------------------------------------------------------------------------------------------------- norms
+def test_sup_norm_values():
+    assert sup_norm(np.sin, 0, 10) == pytest.approx(1, abs=1e-13)
+    assert sup_norm(lambda x: x * (1 - x), 0, 1) == pytest.approx(0.25, abs=1e-14)
+    assert sup_norm(lambda x: x - 1 / 3, 0, 1) == pytest.approx(2 / 3, abs=1e-15)  # at an endpoint
+    assert sup_norm(lambda x: 1 - np.abs(x - 0.3141592), 0, 1) == pytest.approx(1, abs=1e-13)  # a kink
+    peak = lambda x: np.exp(-((x - 0.123456) / 1e-3) ** 2)  # noqa: E731  narrower than most sample gaps
+    assert sup_norm(peak, -5, 5) == pytest.approx(1, abs=1e-12)
+
+
+def test_sup_norm_beats_sampling():
+    g = lambda x: np.abs(x - 0.1234567)  # noqa: E731  kink minimum of -g is a maximum of |1 - g|
+    h = lambda x: 1 - g(x)  # noqa: E731
+    sampled = np.max(np.abs(h(np.linspace(0, 1, 1001))))
+    assert sampled < 1 - 1e-5
+    assert sup_norm(h, 0, 1) == pytest.approx(1, abs=1e-13)
+
+
+def test_l2_norm_values():
+    assert l2_norm(np.sin, 0, np.pi) == pytest.approx(math.sqrt(math.pi / 2), rel=1e-13)
+    assert l2_norm(np.abs, -1, 1) == pytest.approx(math.sqrt(2 / 3), rel=1e-13)
+    assert l2_norm(lambda x: 2.0, 0, 4) == pytest.approx(4, rel=1e-14)  # scalar results are broadcast
+    assert l2_norm(lambda x: 0 * x, 0, 1) == 0
+
+
+# ----------------------------------------------------------------------------------------------- bad input
+FUNCS = {
+    "sup_norm": lambda f, a, b: sup_norm(f, a, b),
+    "l2_norm": lambda f, a, b: l2_norm(f, a, b),
+}
+
+
+@pytest.mark.parametrize("call", FUNCS.values(), ids=FUNCS.keys())
+@pytest.mark.parametrize("a, b, match", [(1, 1, "a, b"), (2, -2, "a, b"), (np.nan, 1, "a:"), (0, np.inf, "b:"),
+                                         (-np.inf, 0, "a:"), ("0", 1, "a:"), (0, None, "b:"), (True, 2, "a:")])
+def test_bad_interval(call, a, b, match):
+    with pytest.raises(ValueError, match=match):
+        call(np.exp, a, b)
+
+
+@pytest.mark.parametrize("call", FUNCS.values(), ids=FUNCS.keys())
+@pytest.mark.parametrize("f, match", [
+    (lambda x: np.where(x < 0.25, -np.inf, x), "non-finite"),
+    (lambda x: np.where(x > 0.5, np.nan, x), "non-finite"),
+    (lambda x: x[:-1], "shape"),
+    (lambda x: np.stack([x, x]), "shape"),
+    (lambda x: x + 1j, "real"),
+    (lambda x: math.sin(x), "vectorised"),
+    (lambda x: 1.0 if x > 0.5 else 0.0, "vectorised"),
+    ("sin", "callable"),
+])
+def test_bad_function(call, f, match):
+    with pytest.raises(ValueError, match=match):
+        call(f, 0, 1)
+
+
+def test_bad_options():
+    with pytest.raises(ValueError, match="samples"):
+        sup_norm(np.exp, 0, 1, samples=2)
+    for noise in (-1e-16, np.nan, np.inf, "0", True):
+        with pytest.raises(ValueError, match="noise"):
+            l2_norm(np.exp, 0, 1, noise=noise)
+
+
+def test_bad_local_extrema_inputs():
+    grid = np.linspace(0, 1, 11)
+    with pytest.raises(ValueError, match="g: must be a callable"):
+        local_extrema("sin", grid)
+    for bad, match in [(grid[::-1], "increasing"), (np.r_[grid, 1.0], "increasing"), (np.r_[grid, np.nan], "finite"),
+                       (grid[:2], "at least 3"), (grid.reshape(1, -1), "1-D"), ("abc", "real numbers"),
+                       (np.r_[0.0, 0.5, np.inf], "finite")]:
+        with pytest.raises(ValueError, match=f"grid: .*{match}"):
+            local_extrema(np.sin, bad)
+    for ytol in (-1.0, np.nan, "0", True):
+        with pytest.raises(ValueError, match="ytol"):
+            local_extrema(np.sin, grid, ytol)
+
+
+def test_local_extrema_of_sine_are_the_crests_and_the_ends():
+    x, y = local_extrema(np.sin, np.linspace(0, 10, 101))
+    crests = np.pi / 2 + np.pi * np.arange(3)  # pi/2, 3 pi/2, 5 pi/2 in [0, 10]; the end 10 is one too (the end 0,
+    assert np.allclose(x, np.r_[crests, 10], atol=1e-7)  # a zero of sin, is not)
+    assert np.allclose(y, np.sin(x)) and np.allclose(np.abs(y[1:-1]), 1, atol=1e-14)
+
+
+def test_l2_norm_accepts_a_tiny_round_off_limited_integrand():
+    # e = exp - (its degree-14 interpolant) is ~1e-15, at the round-off of exp: quad's relative error estimate is
+    # large, but the absolute one is at the floor the noise allows
+    p = Chebyshev.interpolate(np.exp, 14, domain=[0, 1])
+    e = lambda x: np.exp(x) - p(x)  # noqa: E731
+    value = l2_norm(e, 0, 1, noise=4 * 16 * np.finfo(float).eps * np.e)
+    assert value == pytest.approx(dense_l2(np.exp, p, 0, 1), rel=0.2)
