@@ -84,7 +84,8 @@ def projections(points, masks, names, *, title: str, views=(("x", "z"), ("z", "y
                 others: str = "other points", emphasise_others: bool = False):
     """2D projections (default: from above, x against depth; from the side, height against depth), the
     surfaces coloured and the other points grey as in :func:`cloud_3d` (drawn on top: they are what these
-    views are for).  Returns ``(fig, axes)``, one axes per view."""
+    views are for).  ``title`` heads the figure, each panel is titled by its view.  Returns ``(fig, axes)``,
+    one axes per view."""
     p, masks, rest = _check(points, masks, names)
     for view in views:
         if len(view) != 2 or any(a not in _AXES for a in view):
@@ -98,14 +99,15 @@ def projections(points, masks, names, *, title: str, views=(("x", "z"), ("z", "y
         if rest.any():
             ax.scatter(sh * p[rest, ih], sv * p[rest, iv], label=others, **_OTHERS[bool(emphasise_others)])
         ax.set_aspect("equal", adjustable="datalim")
-        label(ax, f"{title}, {_SEEN.get((h, v), f'{v} against {h}')}", lh, lv, legend=False)
+        label(ax, _SEEN.get((h, v), f"{v} against {h}"), lh, lv, legend=False)
+    fig.suptitle(title)
     _marker_sizes(fig.legend(*axes[-1].get_legend_handles_labels(), frameon=False, fontsize=8,
                              loc="outside right center"))
     return fig, axes
 
 
 def residual_histogram(residuals, *, title: str, label_text: str = "signed distance to the plane",
-                       gaussians: dict[str, float] | None = None, bins: int = 60, sigma: float | None = None):
+                       gaussians: dict[str, float] | None = None, bins: int = 60):
     """Histogram of signed point-to-plane distances in millimetres, with, for each ``label: sigma`` (metres)
     of ``gaussians``, the zero-mean Gaussian of that standard deviation and the same count.  Returns
     ``(fig, ax)``."""
@@ -113,8 +115,6 @@ def residual_histogram(residuals, *, title: str, label_text: str = "signed dista
     if r.ndim != 1 or len(r) < 2 or not np.all(np.isfinite(r)):
         raise ValueError("residuals: need a 1-D array of at least 2 finite distances (metres)")
     gaussians = {} if gaussians is None else dict(gaussians)
-    if sigma is not None:  # TEMPORARY alias while notebook 04 is refreshed elsewhere
-        gaussians["fit"] = sigma
     if len(gaussians) > 3 or not all(isinstance(s, (int, float)) and not isinstance(s, bool) and s > 0
                                      for s in gaussians.values()):
         raise ValueError(f"gaussians: need at most 3 positive standard deviations (metres), got {gaussians!r}")

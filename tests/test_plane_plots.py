@@ -64,7 +64,7 @@ def test_plane_patch_lies_on_the_plane(scene):
 def test_projections_and_histogram(scene):
     pts, masks, _ = scene
     fig, axes = plane_plots.projections(pts, masks, ["floor", "wall"], title="T")
-    assert len(axes) == 2 and axes[0].get_title() == "T, seen from above"
+    assert len(axes) == 2 and fig.get_suptitle() == "T" and axes[0].get_title() == "seen from above"
     assert axes[1].get_xlabel().startswith("depth z") and axes[1].get_ylabel().startswith("height -y")
     assert np.allclose(axes[1].collections[0].get_offsets()[:, 1], -1.0)  # the floor, at height -y = -1
     assert [t.get_text() for t in fig.legends[0].get_texts()] == ["floor", "wall", "other points"]
