@@ -34,6 +34,7 @@ Shared
 - ``helpers.display``         small tables and LaTeX for notebook output
 - ``helpers.render``          execute the notebooks, refresh their stored outputs, write the static site
 - ``helpers.site``            notebook → HTML pages with math as MathML
+- ``helpers.mathml``          TeX formulas → MathML Core, with the fix-ups latex2mathml needs
 - ``helpers.browser_check``   the headless-Chromium check of the site
 """
 
