@@ -11,6 +11,7 @@ problem 4 can be imported from ``helpers.planes``.
 
 from __future__ import annotations
 
+import math
 import numbers
 from dataclasses import dataclass
 
@@ -44,20 +45,26 @@ class Plane:
 
     def __post_init__(self) -> None:
         n = np.asarray(self.normal, dtype=float)
-        if n.shape != (3,) or not np.all(np.isfinite(n)):
+        if n.shape != (3,) or not np.isfinite(n).all():
             raise ValueError(f"normal: need 3 finite numbers, got {self.normal!r}")
-        if not _is_real(self.offset) or not np.isfinite(float(self.offset)):
+        if not _is_real(self.offset) or not math.isfinite(float(self.offset)):
             raise ValueError(f"offset: need a finite number (metres), got {self.offset!r}")
-        length = float(np.linalg.norm(n))
+        length = _length(n)
         if length == 0.0:
             raise ValueError("normal: must not be the zero vector")
-        n, d = n / length, float(self.offset) / length
-        if d < 0 or (d == 0 and n[np.argmax(np.abs(n))] < 0):
-            n, d = -n, -d
-        n = n + 0.0  # turns -0.0 into 0.0 so printing is stable
-        n.flags.writeable = False
+        n, d = _canonical(n, float(self.offset), length)
         object.__setattr__(self, "normal", n)
-        object.__setattr__(self, "offset", d + 0.0)
+        object.__setattr__(self, "offset", d)
+
+    @classmethod
+    def _unchecked(cls, normal: np.ndarray, offset: float) -> "Plane":
+        """The plane of a non-zero finite float (3,) ``normal`` and a finite float ``offset`` computed internally
+        (no checks: the constructor's normalisation and orientation only, for the inner loops of RANSAC)."""
+        plane = object.__new__(cls)
+        n, d = _canonical(normal, offset, _length(normal))
+        object.__setattr__(plane, "normal", n)
+        object.__setattr__(plane, "offset", d)
+        return plane
 
     @classmethod
     def through(cls, point, normal) -> "Plane":
@@ -107,20 +114,39 @@ class Plane:
         return f"Plane(normal=({nx:.6f}, {ny:.6f}, {nz:.6f}), offset={self.offset:.6f})"
 
 
+def _length(n: np.ndarray) -> float:
+    """Euclidean length of a float vector: ``sqrt(n . n)``, what numpy.linalg.norm computes, minus its overhead."""
+    return math.sqrt(float(n @ n))
+
+
+def _canonical(n: np.ndarray, d: float, length: float) -> tuple[np.ndarray, float]:
+    """``(n, d) / length``, turned so that ``d > 0`` (for ``d == 0``: the largest ``|n_i|`` positive); the
+    normal read-only."""
+    n, d = n / length, d / length
+    if d < 0 or (d == 0 and n[np.argmax(np.abs(n))] < 0):
+        n, d = -n, -d
+    n = n + 0.0  # turns -0.0 into 0.0 so printing is stable
+    n.flags.writeable = False
+    return n, d + 0.0
+
+
 def _is_real(x) -> bool:
     """A real number (Python or numpy scalar), not a bool or a string."""
     return isinstance(x, numbers.Real) and not isinstance(x, (bool, np.bool_))
 
 
-def as_points(points, name: str = "points", *, minimum: int = 3) -> np.ndarray:
-    """Check ``points`` is a finite (N, 3) array with at least ``minimum`` rows; return it as float."""
+def as_points(points, name: str = "points", *, minimum: int = 3, check_finite: bool = True) -> np.ndarray:
+    """Check ``points`` is a finite (N, 3) array with at least ``minimum`` rows; return it as float.
+
+    ``check_finite=False`` (as in scipy.linalg) leaves the finiteness check to the caller, who may have a
+    cheaper one (e.g. a finite column sum: a NaN or infinity anywhere makes the sum non-finite)."""
     p = np.asarray(points, dtype=float)
     if p.ndim != 2 or p.shape[1] != 3:
         raise ValueError(f"{name}: need an (N, 3) array of x, y, z, got shape {p.shape}")
     if len(p) < minimum:
         raise ValueError(f"{name}: need at least {minimum} points, got {len(p)}")
-    if not np.all(np.isfinite(p)):
-        bad = int(np.flatnonzero(~np.all(np.isfinite(p), axis=1))[0])
+    if check_finite and not np.isfinite(p).all():
+        bad = int(np.flatnonzero(~np.isfinite(p).all(axis=1))[0])
         raise ValueError(f"{name}: non-finite value in row {bad} (0-based): {p[bad]}")
     return p
 
@@ -128,6 +154,10 @@ def as_points(points, name: str = "points", *, minimum: int = 3) -> np.ndarray:
 def as_thresholds(threshold, n: int, *, expand: bool = True) -> np.ndarray | float:
     """Check an inlier ``threshold`` (metres: one positive number, or one per point for ``n`` points) and
     return it as an (n,) array (with ``expand=False`` a single number stays a float)."""
+    if type(threshold) is float or type(threshold) is int:  # the common case, without numpy's overhead
+        if not (math.isfinite(threshold) and threshold > 0):
+            raise ValueError(f"threshold: need positive finite distances (metres), got {threshold!r}")
+        return np.full(n, float(threshold)) if expand else float(threshold)
     try:
         t = np.asarray(threshold, dtype=float)
     except (TypeError, ValueError):

@@ -37,6 +37,9 @@ LO_ROUNDS = 8
 _LEVI_CIVITA = np.zeros((3, 3, 3))
 _LEVI_CIVITA[0, 1, 2] = _LEVI_CIVITA[1, 2, 0] = _LEVI_CIVITA[2, 0, 1] = 1.0
 _LEVI_CIVITA[0, 2, 1] = _LEVI_CIVITA[2, 1, 0] = _LEVI_CIVITA[1, 0, 2] = -1.0
+#: Ones for counting a batch's inliers on the subset by one matrix-vector product (a constant, read-only).
+_ONES32 = np.ones(SUBSET, dtype=np.float32)
+_ONES32.flags.writeable = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -105,6 +108,27 @@ def _homogeneous(q: np.ndarray) -> np.ndarray:
     return qh
 
 
+def _moments(qh: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """The weighted 4x4 moments ``(qh * w) @ qh.T`` of the homogeneous points ``qh`` ((4, N)) for weights ``w``
+    ((N,), boolean or float); the weighting row by row (numpy is slower broadcasting ``w`` over the rows)."""
+    w = w.astype(float)
+    weighted = np.empty(qh.shape)
+    for row in range(len(qh)):
+        np.multiply(qh[row], w, out=weighted[row])
+    return weighted @ qh.T
+
+
+def _checked_centroid(p: np.ndarray) -> np.ndarray:
+    """The centroid ``ones @ p / N`` of the (N, 3) float ``points``, which also checks they are finite: a NaN
+    or an infinity anywhere makes its column's sum non-finite, and only then are the rows searched (ValueError
+    naming the row; a sum that merely overflowed passes)."""
+    with np.errstate(invalid="ignore", over="ignore"):
+        centre = np.ones(len(p)) @ p / len(p)
+    if not np.isfinite(centre).all():
+        as_points(p)
+    return centre
+
+
 def _refine(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
     """Local optimisation of the plane ``h = (n, d)`` on the homogeneous points ``qh`` ((4, N)): refit by TLS
     on the inliers ``|h . qh_i| <= t_i`` and reselect, until the inliers settle (change by at most 0.1 %) or stop
@@ -116,7 +140,7 @@ def _refine(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np.n
     d = h @ qh
     mask = np.abs(d, out=d) <= t
     count = int(np.count_nonzero(mask))
-    moments = (qh * (mask if weights is None else mask * weights)) @ qh.T
+    moments = _moments(qh, mask if weights is None else mask * weights)
     best, best_count = (h, mask), -1
     for _ in range(LO_ROUNDS):
         if count < 3:
@@ -147,15 +171,15 @@ def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     :func:`_refine`).  Per-point thresholds weight the inliers by ``1 / t_i^2`` (inverse noise variance when
     ``t`` is proportional to the noise); one common threshold gives the plain TLS fit of the inliers.  Returns
     the last refit that gained, with its inliers (``iterations`` = 0: nothing is sampled)."""
-    p = as_points(points)
+    p = as_points(points, check_finite=False)
+    centre = _checked_centroid(p)  # centred for conditioning
     t = as_thresholds(threshold, len(p), expand=False)
     if not isinstance(plane, Plane):
         raise ValueError(f"plane: need a Plane, got {type(plane).__name__}")
-    centre = np.ones(len(p)) @ p / len(p)  # centred for conditioning
     weights = 1.0 / t ** 2 if isinstance(t, np.ndarray) else None
     h = np.append(plane.normal, plane.offset + float(plane.normal @ centre))
     h, mask, _ = _refine(_homogeneous((p - centre).T), t, weights, h)
-    return PlaneResult(Plane(h[:3], float(h[3]) - float(h[:3] @ centre)), mask, 0)
+    return PlaneResult(Plane._unchecked(h[:3], float(h[3]) - float(h[:3] @ centre)), mask, 0)
 
 
 def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999,
@@ -178,21 +202,21 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     are scored in float32; a point within float32 rounding of the threshold may count either way on another
     machine, the final inliers are selected in float64).
     """
-    p = as_points(points)
-    t = as_thresholds(threshold, len(p), expand=False)
+    p = as_points(points, check_finite=False)
+    n = len(p)
+    centre = _checked_centroid(p)
+    t = as_thresholds(threshold, n, expand=False)
     seed = as_seed(seed)
     if not 0 < probability < 1:
         raise ValueError(f"probability: need a number strictly between 0 and 1, got {probability!r}")
     max_iterations = as_count(max_iterations, "max_iterations")
-    n = len(p)
     # homogeneous, (4, N), rows contiguous, centred (shifted back at the end): the distance of every point to
     # a plane h = (n, d) is one product h @ qh
-    centre = np.ones(n) @ p / n
     qh = np.empty((4, n))
     q = qh[:3]
     np.subtract(p.T, centre[:, None], out=q)
     qh[3] = 1.0
-    rng = np.random.default_rng(seed)
+    rng = np.random.Generator(np.random.PCG64(seed))  # numpy.random.default_rng(seed), minus its overhead
     k = min(FIRST_BATCH, max_iterations)
     # one draw for the scoring subset (with replacement: cheap, unbiased) and the first batch's samples
     draws = rng.integers(0, n, size=(SUBSET if n > SUBSET else 0) + 3 * k)
@@ -201,7 +225,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     # scored in float32, homogeneous: |[n, d] . [q, 1]| <= t for a whole batch by one matrix product
     qs = qh.take(sub, axis=1).astype(np.float32)
     ts = t[sub].astype(np.float32) if isinstance(t, np.ndarray) else np.float32(t)
-    ones = np.ones(len(sub), dtype=np.float32)
+    ones = _ONES32[:len(sub)]
     top = top_counts = None
     drawn, needed = 0, float(max_iterations)
     log_miss = math.log(1 - probability)  # needed = log(1 - p) / log(1 - w^3), as in required_iterations
@@ -251,7 +275,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
         left = left[~((np.abs(cos) > COS_SAME) & (np.abs(left[:, 3] - np.sign(cos) * h[3]) < reach))]
     h, mask, _ = max(polished, key=lambda r: r[2])  # first of equals
     if weights is not None and np.count_nonzero(mask) >= 3:  # the final refit is unweighted TLS, then reselect
-        h = _plane_from_homogeneous_moments((qh * mask) @ qh.T)
+        h = _plane_from_homogeneous_moments(_moments(qh, mask))
         d = h @ qh
         mask = np.abs(d, out=d) <= t
-    return PlaneResult(Plane(h[:3], float(h[3]) - float(h[:3] @ centre)), mask, drawn)
+    return PlaneResult(Plane._unchecked(h[:3], float(h[3]) - float(h[:3] @ centre)), mask, drawn)

@@ -129,6 +129,8 @@ def test_ransac_rejects_bad_arguments(kwargs, match):
 
 @pytest.mark.parametrize("points, match", [
     (np.zeros((5, 2)), r"\(N, 3\)"), (np.zeros((2, 3)), "at least 3"), (np.full((4, 3), np.inf), "non-finite"),
+    (np.array([[0, 0, 1], [1, 0, 1], [0, 1, 1], [1, 1, np.nan], [2, 1, 1.0]]), "non-finite value in row 3"),
+    (np.array([[np.inf, 0, 1], [-np.inf, 0, 1], [0, 1, 1], [1, 1, 2.0]]), "non-finite value in row 0"),
     (np.outer(np.arange(8.0), [1, -1, 2]) + 1, "collinear")])
 def test_ransac_rejects_bad_points(points, match):
     with pytest.raises(ValueError, match=match):
@@ -212,3 +214,7 @@ def test_local_optimisation_improves_a_rough_plane():
         local_optimisation(pts, -0.01, start)
     with pytest.raises(ValueError, match="points"):
         local_optimisation(pts[:, :2], 0.01, start)
+    bad = pts.copy()
+    bad[7, 1] = np.nan
+    with pytest.raises(ValueError, match="non-finite value in row 7"):
+        local_optimisation(bad, 0.01, start)
