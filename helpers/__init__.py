@@ -24,7 +24,8 @@ Problem 4 — planes in point clouds
 - ``helpers.scan_files``      the bundled scans' files: writing them, reading their ground truth
 - ``helpers.io``              loading point clouds in the course's format, locating the course's own files
 - ``helpers.scene_plots``     the figures of notebook 00 and the shared 3D view of a point cloud
-- ``helpers.planes``          the plane, total-least-squares fits, smoothness, the sensor-noise threshold
+- ``helpers.planes``          the plane, total-least-squares fits, smoothness
+- ``helpers.surface_noise``   the sensor's depth noise on a surface, inlier thresholds, the surface's own roughness
 - ``helpers.ransac``          RANSAC for one dominant plane
 - ``helpers.hallway``         the floor, ceiling and walls of a hallway
 - ``helpers.plane_plots``     the figures of notebook 04

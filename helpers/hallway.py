@@ -13,9 +13,9 @@ import math
 
 import numpy as np
 
-from helpers.planes import (Plane, as_count, as_points, as_seed, as_thresholds, check_not_collinear, fit_plane_weighted,
-                            noise_threshold)
+from helpers.planes import Plane, as_count, as_points, as_seed, as_thresholds, check_not_collinear, fit_plane_weighted
 from helpers.ransac import PlaneResult, local_optimisation, ransac_plane
+from helpers.surface_noise import noise_threshold
 
 #: Two planes count as parallel when their normals are within this angle (degrees), perpendicular when
 #: within this angle of 90 degrees.

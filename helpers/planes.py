@@ -1,12 +1,13 @@
-"""Planes in 3D point clouds: the plane object, total-least-squares fitting, smoothness, sensor noise.
+"""Planes in 3D point clouds: the plane object, total-least-squares fitting, smoothness.
 
 A plane is the set of points p with ``n . p + d = 0`` for a unit normal ``n`` and an offset ``d`` (metres).
 Point clouds here are in a depth camera's frame (x right, y down, z forward, metres, camera at the origin),
 so every :class:`Plane` is stored in one canonical orientation: **the normal points toward the camera**, i.e.
 the origin lies on the positive side and ``d >= 0``.  This makes printed normals independent of the sign an
-SVD happens to return.  Robust fitting (RANSAC) lives in :mod:`helpers.ransac` and the planes of a hallway
-in :mod:`helpers.hallway`; their entry points are re-exported at the end of this module, so the whole API of
-problem 4 can be imported from ``helpers.planes``.
+SVD happens to return.  Robust fitting (RANSAC) lives in :mod:`helpers.ransac`, the planes of a hallway in
+:mod:`helpers.hallway`, and the sensor's noise and a surface's own roughness in :mod:`helpers.surface_noise`;
+their entry points are re-exported at the end of this module, so the whole API of problem 4 can be imported
+from ``helpers.planes``.
 """
 
 from __future__ import annotations
@@ -16,19 +17,10 @@ import numbers
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
-from scipy.special import ndtr
-
-from helpers.camera import Sensor
 
 #: Relative size of the second singular value of the centred points below which they count as collinear
 #: (the one collinearity test of problem 4: fitting, RANSAC and the hallway all use :func:`check_not_collinear`).
 COLLINEAR_TOL = 1e-9
-#: Viewing angles beyond this (degrees, the sensor's own limit: it returns no points there) are clipped
-#: before the incidence term of the noise model, which grows without bound toward 90 degrees.
-MAX_INCIDENCE_DEG = Sensor().max_incidence_deg
-#: Core of a surface for :func:`own_roughness`: residuals within this many expected standard deviations.
-CORE_SIGMAS = 2.5
 
 
 @dataclass(frozen=True, eq=False)
@@ -292,124 +284,13 @@ def covariance_rms(points) -> float:
     return float(np.sqrt(max(lam[0], 0.0)))
 
 
-def _depths(depth, name: str) -> np.ndarray:
-    z = np.asarray(depth, dtype=float)
-    if not np.all(np.isfinite(z)) or not np.all(z > 0):
-        raise ValueError(f"{name}: need finite positive depths z (metres, points in front of the camera)")
-    return z
-
-
-def kinect_sigma(depth, incidence=0.0) -> np.ndarray:
-    """Kinect v1 axial depth noise (m) at ``depth`` z (m) and viewing ``incidence`` (rad, angle between the ray
-    and the surface normal): the sensor model of :meth:`helpers.camera.Sensor.axial_sigma` (Nguyen et al. 2012),
-    ``0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2``.
-
-    The model holds for z >= 0.4 m, so smaller positive depths are taken as 0.4 m.  Head-on: about 3.5 mm at
-    1.5 m, 6 mm at 2 m, 4 cm at 5 m; the incidence term adds little below 60 degrees.
-    """
-    z = _depths(depth, "depth")
-    th = np.asarray(incidence, dtype=float)
-    if not np.all(np.isfinite(th)) or np.any(th < 0) or np.any(th >= np.pi / 2):
-        raise ValueError("incidence: need viewing angles in [0, pi/2) radians")
-    return Sensor.axial_sigma(np.maximum(z, 0.4), th)
-
-
-def noise_threshold(points, *, k: float = 3.0) -> np.ndarray:
-    """Per-point inlier threshold ``k * sigma_z(z_i)`` (metres) from :func:`kinect_sigma` at normal incidence.
-
-    ``points`` must be in the camera frame (metres, z = depth forward, all z > 0), since the noise depends on
-    the depth: a rotated or shifted cloud needs its thresholds computed before it is moved.  The depth error
-    moves a point along its viewing ray, changing its distance to a plane by at most ``|p| / z`` (<= 1.204 in a
-    Kinect's 57 x 43 degree field of view) times the depth error (see :func:`sensor_rms`), so ``k = 3`` keeps
-    practically all of a flat surface's points under Gaussian depth noise, at any range.
-    """
-    if not (_is_real(k) and np.isfinite(k) and k > 0):
-        raise ValueError(f"k: need a positive number of standard deviations, got {k!r}")
-    p = as_points(points, minimum=1)
-    return k * kinect_sigma(_depths(p[:, 2], "points"))
-
-
-def _sensor_spread(p: np.ndarray, plane: Plane) -> np.ndarray:
-    """Each point's expected distance spread from depth noise: ``sigma_z(z_i, theta_i) |n . p_i| / z_i``."""
-    along = np.abs(p @ plane.normal)
-    theta = np.arccos(np.clip(along / np.linalg.norm(p, axis=1), 0.0, 1.0))
-    theta = np.minimum(theta, np.radians(MAX_INCIDENCE_DEG))
-    return kinect_sigma(p[:, 2], theta) * along / p[:, 2]
-
-
-def _surface_points(points, plane) -> np.ndarray:
-    if not isinstance(plane, Plane):
-        raise ValueError(f"plane: need a Plane, got {type(plane).__name__}")
-    p = as_points(points, minimum=1)
-    _depths(p[:, 2], "points")
-    return p
-
-
-def sensor_rms(points, plane: Plane) -> float:
-    """RMS point-to-plane distance (m) that the Kinect's depth noise alone would cause.
-
-    A point is ``p = z rho`` with ``rho = p / z`` along its viewing ray, so a depth error ``dz`` moves it by
-    ``dz rho`` and its distance to the plane by ``dz (n . rho)``: the expected spread of point ``i`` is
-    ``sigma_z(z_i, theta_i) |n . p_i| / z_i`` (:func:`kinect_sigma`, ``cos theta_i = |n . p_i| / |p_i|`` the
-    viewing angle, clipped at ``MAX_INCIDENCE_DEG``), small where the rays graze the surface.
-    """
-    p = _surface_points(points, plane)
-    return float(np.sqrt(np.mean(_sensor_spread(p, plane) ** 2)))
-
-
-@dataclass(frozen=True)
-class Roughness:
-    """A surface's own roughness beyond the sensor's noise (all in metres).
-
-    ``rms``: the estimated RMS height of the surface's bumps; ``resolution``: the smallest roughness the data
-    can tell from none (``sqrt(2 SE)``, SE the standard error of ``rms^2``): an ``rms`` below it is no evidence
-    of roughness; ``sensor``: the RMS sensor spread over the core; ``core``: the number of points used."""
-
-    rms: float
-    resolution: float
-    sensor: float
-    core: int
-
-
-def own_roughness(points, plane: Plane, *, sigmas: float = CORE_SIGMAS) -> Roughness:
-    """Maximum-likelihood roughness ``rho`` of a surface from its points' distances ``r_i`` to ``plane``.
-
-    Model: ``r_i ~ Normal(0, s_i^2 + rho^2)`` with ``s_i`` the sensor spread of point ``i`` (see
-    :func:`sensor_rms`; range and viewing angle differ from point to point) and ``rho`` the RMS height of the
-    surface itself (bumps along the normal).  Strips of other surfaces that cross the band (a box side, a
-    door jamb) are not Gaussian about the plane, so only the *core* ``|r_i| <= sigmas * sqrt(s_i^2 + rho^2)``
-    is used, and ``rho`` solves the truncated-Gaussian moment equation
-    ``mean_core r_i^2 / (s_i^2 + rho^2) = 1 - 2 k phi(k) / (2 Phi(k) - 1)`` (k = ``sigmas``), alternating with
-    the core until it settles; ``rho = 0`` when the sensor alone explains the spread.
-    """
-    p = _surface_points(points, plane)
-    if not (_is_real(sigmas) and 1 <= sigmas <= 10):
-        raise ValueError(f"sigmas: need a core half-width from 1 to 10 standard deviations, got {sigmas!r}")
-    if len(p) < 3:
-        raise ValueError(f"points: need at least 3 points, got {len(p)}")
-    r2, s2 = plane.distance(p) ** 2, _sensor_spread(p, plane) ** 2
-    k = float(sigmas)
-    kept = 1.0 - 2 * k * np.exp(-k * k / 2) / np.sqrt(2 * np.pi) / (2 * ndtr(k) - 1)
-    rho2, core = 0.0, None
-    for _ in range(50):
-        new = r2 <= k * k * (s2 + rho2)
-        if core is not None and np.array_equal(new, core):
-            break
-        core = new
-        if np.count_nonzero(core) < 3:
-            raise ValueError("points: fewer than 3 points lie within the core band of the plane")
-        rc, sc = r2[core], s2[core]
-        excess = lambda x: float(np.mean(rc / (sc + x))) - kept  # noqa: E731  (decreasing in x)
-        rho2 = 0.0 if excess(0.0) <= 0 else brentq(excess, 0.0, float(rc.max()) / kept, xtol=1e-14)
-    se = float(np.sqrt(2.0 / np.sum(1.0 / (s2[core] + rho2) ** 2)))  # Fisher information of rho^2
-    return Roughness(float(np.sqrt(rho2)), float(np.sqrt(2 * se)), float(np.sqrt(np.mean(s2[core]))),
-                     int(np.count_nonzero(core)))
-
-
 # The rest of the API, re-exported lazily (PEP 562): those modules import this one, so they load on first use.
 _ELSEWHERE = {"PlaneResult": "helpers.ransac", "ransac_plane": "helpers.ransac",
               "required_iterations": "helpers.ransac", "find_planes": "helpers.hallway",
-              "hallway_names": "helpers.hallway"}
+              "hallway_names": "helpers.hallway", "CORE_SIGMAS": "helpers.surface_noise",
+              "MAX_INCIDENCE_DEG": "helpers.surface_noise", "Roughness": "helpers.surface_noise",
+              "kinect_sigma": "helpers.surface_noise", "noise_threshold": "helpers.surface_noise",
+              "own_roughness": "helpers.surface_noise", "sensor_rms": "helpers.surface_noise"}
 
 
 def __getattr__(name: str):

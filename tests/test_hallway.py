@@ -5,8 +5,9 @@ import pytest
 
 from _builders import plane_points, random_rotation, true_plane
 from helpers.hallway import HALLWAY_SIGMAS, find_planes, hallway_names
-from helpers.planes import Plane, kinect_sigma, noise_threshold
+from helpers.planes import Plane
 from helpers.scenes import simulate
+from helpers.surface_noise import kinect_sigma, noise_threshold
 
 
 def rect(rng, n, centre, u, v):

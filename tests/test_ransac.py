@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from _builders import plane_points, random_rotation, true_plane
-from helpers.planes import Plane, fit_plane, noise_threshold
+from helpers.planes import Plane, fit_plane
+from helpers.surface_noise import noise_threshold
 from helpers.ransac import BATCH, FIRST_BATCH, PlaneResult, local_optimisation, ransac_plane, required_iterations
 from helpers.scenes import simulate
 
