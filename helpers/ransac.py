@@ -121,11 +121,13 @@ def _moments(qh: np.ndarray, w: np.ndarray) -> np.ndarray:
 def _checked_centroid(p: np.ndarray) -> np.ndarray:
     """The centroid ``ones @ p / N`` of the (N, 3) float ``points``, which also checks they are finite: a NaN
     or an infinity anywhere makes its column's sum non-finite, and only then are the rows searched (ValueError
-    naming the row; a sum that merely overflowed passes)."""
+    naming the row; finite points whose sum overflows are refused too, as no plane can be fitted to them)."""
     with np.errstate(invalid="ignore", over="ignore"):
         centre = np.ones(len(p)) @ p / len(p)
     if not np.isfinite(centre).all():
         as_points(p)
+        raise ValueError(f"points: coordinates too large to fit (their sum overflows; largest |value| "
+                         f"{float(np.abs(p).max()):.3g}): give them in metres")
     return centre
 
 

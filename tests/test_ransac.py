@@ -219,3 +219,10 @@ def test_local_optimisation_improves_a_rough_plane():
     bad[7, 1] = np.nan
     with pytest.raises(ValueError, match="non-finite value in row 7"):
         local_optimisation(bad, 0.01, start)
+
+
+def test_overflowing_coordinates_are_refused_not_turned_into_nan():
+    rng = np.random.default_rng(3)
+    huge = rng.uniform(0.5, 1.0, (50, 3)) * 1e307  # finite, but their sum overflows
+    with pytest.raises(ValueError, match=r"^points: coordinates too large"):
+        ransac_plane(huge, 0.01, seed=0)
