@@ -7,6 +7,7 @@ import pytest
 from numpy.polynomial import Chebyshev
 from scipy import integrate
 
+from _builders import BAD_FUNCTIONS, BAD_INTERVALS
 from helpers.norms import l2_norm, local_extrema, sup_norm
 
 
@@ -48,24 +49,14 @@ FUNCS = {
 
 
 @pytest.mark.parametrize("call", FUNCS.values(), ids=FUNCS.keys())
-@pytest.mark.parametrize("a, b, match", [(1, 1, "a, b"), (2, -2, "a, b"), (np.nan, 1, "a:"), (0, np.inf, "b:"),
-                                         (-np.inf, 0, "a:"), ("0", 1, "a:"), (0, None, "b:"), (True, 2, "a:")])
+@pytest.mark.parametrize("a, b, match", BAD_INTERVALS)
 def test_bad_interval(call, a, b, match):
     with pytest.raises(ValueError, match=match):
         call(np.exp, a, b)
 
 
 @pytest.mark.parametrize("call", FUNCS.values(), ids=FUNCS.keys())
-@pytest.mark.parametrize("f, match", [
-    (lambda x: np.where(x < 0.25, -np.inf, x), "non-finite"),
-    (lambda x: np.where(x > 0.5, np.nan, x), "non-finite"),
-    (lambda x: x[:-1], "shape"),
-    (lambda x: np.stack([x, x]), "shape"),
-    (lambda x: x + 1j, "real"),
-    (lambda x: math.sin(x), "vectorised"),
-    (lambda x: 1.0 if x > 0.5 else 0.0, "vectorised"),
-    ("sin", "callable"),
-])
+@pytest.mark.parametrize("f, match", BAD_FUNCTIONS)
 def test_bad_function(call, f, match):
     with pytest.raises(ValueError, match=match):
         call(f, 0, 1)
