@@ -209,6 +209,15 @@ def test_github_math_problems():
 
 # --- the whole build, from stored outputs --------------------------------------------------------
 
+def folder_with_markdown(folder, name, markdown):
+    """A folder holding one notebook ``name`` (the test notebook plus a markdown cell ``markdown``)."""
+    folder.mkdir()
+    nb = notebook()
+    nb.cells.append(new_markdown_cell(markdown))
+    nbformat.write(nb, folder / name)
+    return folder
+
+
 def write_notebooks(folder, count=2):
     folder.mkdir()
     for k in range(count):
@@ -233,11 +242,7 @@ def test_build_site_writes_pages_figures_thumbnails_and_readme_figures(tmp_path)
 
 
 def test_build_site_refuses_raw_tex(tmp_path):
-    folder = tmp_path / "nbs"
-    folder.mkdir()
-    nb = notebook()
-    nb.cells.append(new_markdown_cell("A formula with a space: $ x $ is left raw."))
-    nbformat.write(nb, folder / "00_bad.ipynb")
+    folder = folder_with_markdown(tmp_path / "nbs", "00_bad.ipynb", "A formula with a space: $ x $ is left raw.")
     site = tmp_path / "site"
     (site / "figures").mkdir(parents=True)
     (site / "figures" / "old.png").write_bytes(b"an earlier build")
@@ -247,11 +252,7 @@ def test_build_site_refuses_raw_tex(tmp_path):
 
 
 def test_cli_reports_a_bad_page_and_fails(tmp_path, capsys):
-    folder = tmp_path / "nbs"
-    folder.mkdir()
-    nb = notebook()
-    nb.cells.append(new_markdown_cell("Unknown $\\foo$."))
-    nbformat.write(nb, folder / "00_bad.ipynb")
+    folder = folder_with_markdown(tmp_path / "nbs", "00_bad.ipynb", "Unknown $\\foo$.")
     assert render.main(["--notebooks", str(folder), "--out", str(tmp_path / "site"), "--stored"]) == 1
     assert "00_bad cell 5" in capsys.readouterr().err
 
@@ -279,11 +280,7 @@ def test_cli_renders_another_folder_without_touching_readme_figures(tmp_path, ca
 
 
 def test_math_github_may_not_render_is_reported_per_cell(tmp_path, capsys):
-    folder = tmp_path / "nbs"
-    folder.mkdir()
-    nb = notebook()
-    nb.cells.append(new_markdown_cell("Fine $x$.\n\nInline display $$y$$ here."))
-    nbformat.write(nb, folder / "00_warn.ipynb")
+    folder = folder_with_markdown(tmp_path / "nbs", "00_warn.ipynb", "Fine $x$.\n\nInline display $$y$$ here.")
     assert render.check_math([folder / "00_warn.ipynb"]) == [
         "00_warn.ipynb cell 5 line 3: `$$` not on a line of its own"]
     assert render.main(["--notebooks", str(folder), "--out", str(tmp_path / "site"), "--stored"]) == 0
