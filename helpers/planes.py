@@ -253,6 +253,14 @@ def rotation_between(a, b) -> np.ndarray:
     return np.eye(3) + k + k @ k / (1 + c)
 
 
+def mean_distance(points, plane: Plane) -> float:
+    """Mean orthogonal point-to-plane distance ``mean_i |n . p_i + d|`` in metres (the course's accuracy figure)."""
+    if not isinstance(plane, Plane):
+        raise ValueError(f"plane: need a Plane, got {type(plane).__name__}")
+    p = as_points(points, minimum=1)
+    return float(np.mean(np.abs(plane.distance(p))))
+
+
 def rms_distance(points, plane: Plane) -> float:
     """Root-mean-square signed distance ``sqrt(mean (n . p_i + d)^2)`` in metres."""
     if not isinstance(plane, Plane):
@@ -303,5 +311,5 @@ def __getattr__(name: str):
 
 __all__ = ["Plane", "PlaneResult", "Roughness", "as_count", "as_points", "as_seed", "as_thresholds",
            "check_not_collinear", "covariance_rms", "find_planes", "fit_graph_plane", "fit_plane",
-           "fit_plane_weighted", "hallway_names", "kinect_sigma", "noise_threshold", "own_roughness",
+           "fit_plane_weighted", "hallway_names", "kinect_sigma", "mean_distance", "noise_threshold", "own_roughness",
            "ransac_plane", "required_iterations", "rms_distance", "rotation_between", "sensor_rms", "smoothness"]

@@ -5,7 +5,7 @@ import pytest
 
 from _builders import plane_points, random_rotation, true_plane
 from helpers.planes import (Plane, as_count, as_points, as_seed, as_thresholds, check_not_collinear, covariance_rms,
-                            fit_graph_plane, fit_plane, fit_plane_weighted, rms_distance, rotation_between, smoothness)
+                            fit_graph_plane, fit_plane, fit_plane_weighted, mean_distance, rms_distance, rotation_between, smoothness)
 from helpers.scenes import load_truth
 
 
@@ -262,3 +262,13 @@ def test_the_whole_api_imports_from_helpers_planes_in_any_order(first):
             "from helpers.hallway import find_planes as f\nfrom helpers.ransac import ransac_plane as r\n"
             "assert f is find_planes and r is ransac_plane")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_mean_distance_is_the_mean_absolute_orthogonal_distance():
+    plane = Plane([0, 0, 1.0], 2.0)                       # z = -2
+    pts = np.array([[0, 0, -1.99], [5, 1, -2.03], [1, -3, -2.0]])
+    assert mean_distance(pts, plane) == pytest.approx((0.01 + 0.03 + 0.0) / 3, abs=1e-15)
+    with pytest.raises(ValueError, match="^plane:"):
+        mean_distance(pts, "z = -2")
+    with pytest.raises(ValueError, match="^points:"):
+        mean_distance(np.zeros((2, 2)), plane)
