@@ -24,19 +24,22 @@ FIRST_BATCH = 16
 SUBSET = 1024
 #: ... the best this many of them are kept ...
 FINALISTS = 8
-#: ... and the best this many of those on different surfaces are polished by local optimisation.
+#: ... and the best this many of those on different surfaces are polished by local optimisation ...
 POLISHED = 3
-#: Two hypotheses are on the same surface if their normals are within 5 degrees and their offsets within
-#: twice the (median) threshold.
-COS_SAME = math.cos(math.radians(5.0))
-#: At most this many refit-and-reselect rounds in the local optimisation.
+#: ... among those with at least this fraction of the leader's count on the subset (one far behind could only
+#: win by crawling onto another surface during its polish) ...
+RIVAL = 0.5
+#: ... where a finalist is on the surface of one already polished if at least this fraction of its inliers
+#: on the subset are that one's inliers too.
+SHARED = 0.5
+#: At most this many refit-and-reselect rounds in the local optimisation, which stops once at most a
+#: fraction ``SETTLED`` of the inliers changes side.
 LO_ROUNDS = 8
+SETTLED = 0.001
 
-
-#: The Levi-Civita symbol: ``(u x v)_i = eps_ijk u_j v_k``.
-_LEVI_CIVITA = np.zeros((3, 3, 3))
-_LEVI_CIVITA[0, 1, 2] = _LEVI_CIVITA[1, 2, 0] = _LEVI_CIVITA[2, 0, 1] = 1.0
-_LEVI_CIVITA[0, 2, 1] = _LEVI_CIVITA[2, 1, 0] = _LEVI_CIVITA[1, 0, 2] = -1.0
+#: The rows y, z, x, y of a vector: the three 2x2 minors of a cross product are then slices of them.
+_CYCLIC = np.array([1, 2, 0, 1])
+_CYCLIC.flags.writeable = False
 #: Ones for counting a batch's inliers on the subset by one matrix-vector product (a constant, read-only).
 _ONES32 = np.ones(SUBSET, dtype=np.float32)
 _ONES32.flags.writeable = False
@@ -91,11 +94,10 @@ def _plane_from_homogeneous_moments(moments: np.ndarray) -> np.ndarray:
     ``[[second, first], [first^T, k]]`` with ``k = sum w_i``, ``first = sum w_i q_i``, ``second = sum w_i q_i
     q_i^T``: it passes through the centroid ``c = first / k``, its normal is the eigenvector of the scatter
     ``second - k c c^T`` with the least eigenvalue (for 0/1 weights the SVD plane of the selected points)."""
-    first = moments[:3, 3]
-    c = first / moments[3, 3]
+    first, k = moments[:3, 3], moments[3, 3]
     h = np.empty(4)
-    h[:3] = normal = _least_eigenvector(moments[:3, :3] - first[:, None] * c)
-    h[3] = -float(normal @ c)
+    h[:3] = normal = _least_eigenvector(moments[:3, :3] - np.multiply.outer(first, first / k))
+    h[3] = -float(normal @ first) / k
     return h
 
 
@@ -156,7 +158,7 @@ def _refine(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np.n
         if count <= best_count:  # no more points gained
             break
         best, best_count = (h, new), count
-        if len(changed) <= 0.001 * count:  # settled
+        if len(changed) <= SETTLED * count:  # settled
             break
         dw = np.where(entering, 1.0, -1.0)
         if weights is not None:
@@ -184,40 +186,79 @@ def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     return PlaneResult(Plane._unchecked(h[:3], float(h[3]) - float(h[:3] @ centre)), mask, 0)
 
 
+def _hypotheses(q: np.ndarray, samples: np.ndarray) -> np.ndarray:
+    """The planes through the samples' points a, b, c as rows ``(n, d)``: the unit normal ``n`` along
+    ``(b - a) x (c - a)`` and ``d = -n . a``, for the (3, N) points ``q`` and the (3, k) sample indices.
+    Degenerate samples are left out: collinear or coincident points, where the sine of the angle at a is
+    below 1e-6 (``|u x v|^2 <= 1e-12 |u|^2 |v|^2``)."""
+    s = q.take(samples, axis=1)  # (3 coordinates, 3 corners a b c, k samples)
+    uv = s[:, 1:] - s[:, :1]  # u = b - a, v = c - a
+    r = uv.take(_CYCLIC, axis=0)  # coordinates y z x y: (u x v)_i = r_i(u) r_i+1(v) - r_i+1(u) r_i(v)
+    normals = r[:3, 0] * r[1:, 1] - r[1:, 0] * r[:3, 1]
+    square = (normals * normals).sum(axis=0)
+    lengths = (uv * uv).sum(axis=0)  # |u|^2, |v|^2
+    ok = square > 1e-12 * lengths[0] * lengths[1]
+    if not ok.all():
+        normals, square, s = normals[:, ok], square[ok], s[..., ok]
+    normals /= np.sqrt(square)
+    hyp = np.empty((len(square), 4))
+    hyp[:, :3] = normals.T
+    hyp[:, 3] = -(normals * s[:, 0]).sum(axis=0)
+    return hyp
+
+
+def _subset_refit(qs: np.ndarray, inliers: np.ndarray, ws, h: np.ndarray) -> np.ndarray:
+    """The first, cheap local-optimisation step: the TLS plane of a hypothesis' ``inliers`` (float 0/1) among
+    the float32 subset ``qs`` ((4, m)), weighted by ``ws`` (or ``None``); ``h`` itself for fewer than 3."""
+    if inliers.sum() < 3:
+        return h
+    return _plane_from_homogeneous_moments(((qs * (inliers if ws is None else inliers * ws)) @ qs.T).astype(float))
+
+
 def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999,
                  max_iterations: int = 10_000) -> PlaneResult:
     """The plane with most points within ``threshold`` (metres; a number or one per point) of it.
 
     Samples of three points are drawn with ``numpy.random.default_rng(seed)``; collinear samples are rejected.
     Batches of hypotheses (``FIRST_BATCH`` = 16, doubling up to ``BATCH`` = 64) are scored by one matrix product
-    each, on a random subset of ``SUBSET`` points; the
-    sampling stops after ``required_iterations(w, probability)`` samples, ``w`` the best inlier ratio so far
-    (or after ``max_iterations``).  Of the ``FINALISTS`` best, the ``POLISHED`` best on different surfaces
-    (``COS_SAME``) are refit by total least squares on their inliers among all points, with the inliers
-    reselected while that gains points (local optimisation, weighted by ``1 / t_i^2`` for per-point
-    thresholds, see :func:`local_optimisation`), and the one with most inliers wins.  The result is the plain,
-    unweighted TLS plane of an inlier set, the winner's inliers reselected from it: the local optimisation's
-    last refit for one common threshold, and one more unweighted refit for per-point thresholds.  That plane is
-    :func:`helpers.planes.fit_plane`'s (the least eigenvector of the inliers' 3x3 scatter matrix is the SVD's
-    least right singular vector of the centred inliers; the 3x3 eigenproblem is the cheaper way to it), and its
-    inliers are exactly the points within the threshold of it.  Same input and seed give the same result (the hypotheses
-    are scored in float32; a point within float32 rounding of the threshold may count either way on another
-    machine, the final inliers are selected in float64).
+    each, on a random subset of ``SUBSET`` points; the sampling stops after ``required_iterations(w,
+    probability)`` samples, ``w`` the best inlier ratio so far (or after ``max_iterations``).
+
+    Of the ``FINALISTS`` best, at most ``POLISHED`` are polished: the leader, and the next best with at least
+    ``RIVAL`` of its count that share less than ``SHARED`` of their inliers with one polished before (another
+    surface).  Each is refit by total least squares on its inliers in the subset, then on its inliers among all
+    points, with the inliers reselected while that gains points (local optimisation, weighted by ``1 / t_i^2``
+    for per-point thresholds, see :func:`local_optimisation`), and the one with most inliers wins.
+
+    The result is the plain, unweighted TLS plane of an inlier set, the winner's inliers reselected from it:
+    the local optimisation's last refit for one common threshold, and one more unweighted refit for per-point
+    thresholds.  That plane is :func:`helpers.planes.fit_plane`'s (the least eigenvector of the inliers' 3x3
+    scatter matrix is the SVD's least right singular vector of the centred inliers; the 3x3 eigenproblem is
+    the cheaper way to it), and its inliers are exactly the points within the threshold of it.  Same input
+    and seed give the same result (the hypotheses are scored in float32; a point within float32 rounding of
+    the threshold may count either way on another machine, the final inliers are selected in float64).
     """
     p = as_points(points, check_finite=False)
     n = len(p)
-    centre = _checked_centroid(p)
     t = as_thresholds(threshold, n, expand=False)
     seed = as_seed(seed)
     if not 0 < probability < 1:
         raise ValueError(f"probability: need a number strictly between 0 and 1, got {probability!r}")
     max_iterations = as_count(max_iterations, "max_iterations")
-    # homogeneous, (4, N), rows contiguous, centred (shifted back at the end): the distance of every point to
-    # a plane h = (n, d) is one product h @ qh
+    # homogeneous, (4, N), rows contiguous, relative to the first point for conditioning (shifted back at the
+    # end): the distance of every point to a plane h = (n, d) is one product h @ qh
+    origin = p[0].copy()
     qh = np.empty((4, n))
     q = qh[:3]
-    np.subtract(p.T, centre[:, None], out=q)
     qh[3] = 1.0
+    with np.errstate(invalid="ignore", over="ignore"):
+        np.subtract(p.T, origin[:, None], out=q)
+        flat = q.reshape(-1)
+        square = float(flat @ flat)  # a NaN or an infinity anywhere makes it non-finite, and so does overflow
+    if not math.isfinite(square):
+        as_points(p)  # ValueError naming the row
+        raise ValueError(f"points: coordinates too large to fit (their squares overflow; largest |value| "
+                         f"{float(np.abs(p).max()):.3g}): give them in metres")
     rng = np.random.Generator(np.random.PCG64(seed))  # numpy.random.default_rng(seed), minus its overhead
     k = min(FIRST_BATCH, max_iterations)
     # one draw for the scoring subset (with replacement: cheap, unbiased) and the first batch's samples
@@ -229,55 +270,48 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     ts = t[sub].astype(np.float32) if isinstance(t, np.ndarray) else np.float32(t)
     ones = _ONES32[:len(sub)]
     top = top_counts = None
-    drawn, needed = 0, float(max_iterations)
+    drawn, needed, batches = 0, float(max_iterations), 0
     log_miss = math.log(1 - probability)  # needed = log(1 - p) / log(1 - w^3), as in required_iterations
     while drawn < min(needed, max_iterations):
         if samples is None:
             k = min(FIRST_BATCH << min(drawn // FIRST_BATCH, 8), BATCH, max_iterations - drawn)  # 16, 32, 64 ...
             samples = rng.integers(0, n, size=(3, k))
-        s = q.take(samples, axis=1)  # (3 coordinates, 3 corners a b c, k samples)
+        hyp = _hypotheses(q, samples)
         drawn, samples = drawn + k, None
-        uv = s[:, 1:] - s[:, :1]  # u = b - a, v = c - a
-        normals = np.einsum("ijk,jn,kn->in", _LEVI_CIVITA, uv[:, 0], uv[:, 1])  # u x v
-        square = np.einsum("ij,ij->j", normals, normals)
-        lengths = np.einsum("ijk,ijk->jk", uv, uv)  # |u|^2, |v|^2
-        ok = square > 1e-12 * lengths[0] * lengths[1]  # sine of the angle at a > 1e-6
-        a = s[:, 0]
-        if not ok.all():
-            if not ok.any():
-                continue
-            normals, square, a = normals[:, ok], square[ok], a[:, ok]
-        normals /= np.sqrt(square)
-        hyp = np.empty((len(square), 4))  # rows (n, d) with |n| = 1
-        hyp[:, :3] = normals.T
-        hyp[:, 3] = -np.einsum("ij,ij->j", normals, a)
+        if not len(hyp):
+            continue
         d = hyp.astype(np.float32) @ qs
         np.abs(d, out=d)
-        np.less_equal(d, ts, out=d)
+        np.less_equal(d, ts, out=d)  # 1 for an inlier, 0 else
         counts = d @ ones
         if top is not None:
             hyp, counts = np.concatenate([top, hyp]), np.concatenate([top_counts, counts])
         keep = (-counts).argsort(kind="stable")[:FINALISTS]
-        top, top_counts = hyp[keep], counts[keep]
+        top, top_counts, batches = hyp[keep], counts[keep], batches + 1
         w3 = min(1.0, float(top_counts[0]) / len(sub)) ** 3
         needed = math.inf if w3 == 0 else 1.0 if w3 >= 1 else max(1.0, log_miss / math.log1p(-w3))
     if top is None:
         check_not_collinear(p)  # collinear data make every sample degenerate: say so
         raise ValueError("points: every sample drawn was degenerate (collinear); no plane hypothesis")
+    if batches == 1:  # the finalists' inliers on the subset: their rows of the one product
+        inliers = d[keep]
+    else:
+        inliers = top.astype(np.float32) @ qs
+        np.less_equal(np.abs(inliers, out=inliers), ts, out=inliers)
     weights = 1.0 / t ** 2 if isinstance(t, np.ndarray) else None
+    ws = None if weights is None else weights[sub].astype(np.float32)
     polished = []
-    reach = 2 * (float(np.median(t)) if isinstance(t, np.ndarray) else t)
-    left = top  # best first by their count on the subset
-    while len(left) and len(polished) < POLISHED:
-        h = left[0]
-        polished.append(_refine(qh, t, weights, h))
-        if len(polished) == POLISHED:
-            break
-        cos = left[:, :3] @ h[:3]  # the same surface as h: local optimisation would end alike
-        left = left[~((np.abs(cos) > COS_SAME) & (np.abs(left[:, 3] - np.sign(cos) * h[3]) < reach))]
+    counts = top_counts.tolist()
+    rivals = [j for j in range(len(counts)) if counts[j] >= RIVAL * counts[0]]  # best first
+    while rivals and len(polished) < POLISHED:
+        j = rivals.pop(0)
+        polished.append(_refine(qh, t, weights, _subset_refit(qs, inliers[j], ws, top[j])))
+        if rivals and len(polished) < POLISHED:  # drop those on j's surface: mostly j's inliers
+            shared = (inliers[rivals] @ inliers[j]).tolist()
+            rivals = [i for i, s in zip(rivals, shared) if s < SHARED * counts[i]]
     h, mask, _ = max(polished, key=lambda r: r[2])  # first of equals
     if weights is not None and np.count_nonzero(mask) >= 3:  # the final refit is unweighted TLS, then reselect
         h = _plane_from_homogeneous_moments(_moments(qh, mask))
         d = h @ qh
         mask = np.abs(d, out=d) <= t
-    return PlaneResult(Plane._unchecked(h[:3], float(h[3]) - float(h[:3] @ centre)), mask, drawn)
+    return PlaneResult(Plane._unchecked(h[:3], float(h[3]) - float(h[:3] @ origin)), mask, drawn)

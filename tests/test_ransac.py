@@ -8,7 +8,8 @@ import pytest
 from _builders import plane_points, random_rotation, true_plane
 from helpers.planes import Plane, fit_plane
 from helpers.surface_noise import noise_threshold
-from helpers.ransac import BATCH, FIRST_BATCH, PlaneResult, local_optimisation, ransac_plane, required_iterations
+from helpers.ransac import (BATCH, FIRST_BATCH, PlaneResult, _hypotheses, local_optimisation, ransac_plane,
+                            required_iterations)
 from helpers.scenes import simulate
 
 
@@ -94,6 +95,32 @@ def test_ransac_is_equivariant_under_rotation_and_translation():
         expected = base.plane.transformed(rot, shift)
         assert moved.plane.angle_to(expected) < 0.05 and abs(moved.plane.offset - expected.offset) < 0.001
         assert moved.plane.angle_to(truth.transformed(rot, shift)) < 0.5
+
+
+def test_ransac_picks_the_larger_of_two_planes_of_nearly_equal_size():
+    # a floor of 1100 points and a wall of 1000 meeting it: on a 1024-point subset their counts differ by
+    # sampling noise, so the winner must be decided on all points, after polishing both
+    rng = np.random.default_rng(14)
+    floor, wall = Plane([0, -1.0, 0], 1.0), Plane([0, 0, -1.0], 2.5)
+    pts = np.vstack([plane_points(rng, floor.normal, floor.offset, 1100, sigma=0.003),
+                     plane_points(rng, wall.normal, wall.offset, 1000, sigma=0.003)])
+    for seed in range(6):
+        result = ransac_plane(pts, 0.01, seed=seed)
+        assert result.plane.angle_to(floor) < 0.5 and result.count >= 1090, seed
+
+
+def test_hypotheses_are_the_planes_through_their_three_points():
+    rng = np.random.default_rng(15)
+    q = rng.normal(size=(3, 40))
+    q[:, 5] = q[:, 4]  # a coincident pair ...
+    q[:, 8] = 2 * q[:, 6] - q[:, 7]  # ... and a collinear triple: both degenerate
+    samples = np.array([[0, 4, 6, 9], [1, 5, 7, 10], [2, 11, 8, 12]])
+    hyp = _hypotheses(q, samples)
+    assert hyp.shape == (2, 4)  # the degenerate samples are left out
+    for h, (a, b, c) in zip(hyp, samples[:, [0, 3]].T):
+        normal = np.cross(q[:, b] - q[:, a], q[:, c] - q[:, a])
+        assert abs(np.linalg.norm(h[:3]) - 1) < 1e-12 and abs(abs(h[:3] @ normal) - np.linalg.norm(normal)) < 1e-12
+        assert np.allclose(h[:3] @ q[:, [a, b, c]] + h[3], 0, atol=1e-12)
 
 
 def test_ransac_accepts_per_point_thresholds():
