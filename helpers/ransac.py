@@ -186,6 +186,12 @@ def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     return PlaneResult(Plane._unchecked(h[:3], float(h[3]) - float(h[:3] @ centre)), mask, 0)
 
 
+def _indices(rng: np.random.Generator, n: int, size: int) -> np.ndarray:
+    """``size`` random indices into ``n`` points: ``floor(u n)`` for ``u`` drawn uniform in [0, 1) by ``rng``
+    (about 10 us cheaper per call than ``rng.integers``, which matters on small clouds)."""
+    return (rng.random(size) * n).astype(np.intp)
+
+
 def _hypotheses(q: np.ndarray, samples: np.ndarray) -> np.ndarray:
     """The planes through the samples' points a, b, c as rows ``(n, d)``: the unit normal ``n`` along
     ``(b - a) x (c - a)`` and ``d = -n . a``, for the (3, N) points ``q`` and the (3, k) sample indices.
@@ -219,7 +225,9 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
                  max_iterations: int = 10_000) -> PlaneResult:
     """The plane with most points within ``threshold`` (metres; a number or one per point) of it.
 
-    Samples of three points are drawn with ``numpy.random.default_rng(seed)``; collinear samples are rejected.
+    Samples of three points are drawn with ``numpy.random.default_rng(seed)`` (index ``floor(u n)`` for ``u``
+    uniform in [0, 1): cheaper than ``integers``, and within ``n 2^-53`` of uniform); collinear samples are
+    rejected.
     Batches of hypotheses (``FIRST_BATCH`` = 16, doubling up to ``BATCH`` = 64) are scored by one matrix product
     each, on a random subset of ``SUBSET`` points; the sampling stops after ``required_iterations(w,
     probability)`` samples, ``w`` the best inlier ratio so far (or after ``max_iterations``).
@@ -262,7 +270,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     rng = np.random.Generator(np.random.PCG64(seed))  # numpy.random.default_rng(seed), minus its overhead
     k = min(FIRST_BATCH, max_iterations)
     # one draw for the scoring subset (with replacement: cheap, unbiased) and the first batch's samples
-    draws = rng.integers(0, n, size=(SUBSET if n > SUBSET else 0) + 3 * k)
+    draws = _indices(rng, n, (SUBSET if n > SUBSET else 0) + 3 * k)
     sub = draws[:SUBSET] if n > SUBSET else np.arange(n)
     samples = draws[len(draws) - 3 * k:].reshape(3, k)
     # scored in float32, homogeneous: |[n, d] . [q, 1]| <= t for a whole batch by one matrix product
@@ -275,7 +283,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     while drawn < min(needed, max_iterations):
         if samples is None:
             k = min(FIRST_BATCH << min(drawn // FIRST_BATCH, 8), BATCH, max_iterations - drawn)  # 16, 32, 64 ...
-            samples = rng.integers(0, n, size=(3, k))
+            samples = _indices(rng, n, 3 * k).reshape(3, k)
         hyp = _hypotheses(q, samples)
         drawn, samples = drawn + k, None
         if not len(hyp):

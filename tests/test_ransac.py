@@ -8,8 +8,8 @@ import pytest
 from _builders import plane_points, random_rotation, true_plane
 from helpers.planes import Plane, fit_plane
 from helpers.surface_noise import noise_threshold
-from helpers.ransac import (BATCH, FIRST_BATCH, PlaneResult, _hypotheses, local_optimisation, ransac_plane,
-                            required_iterations)
+from helpers.ransac import (BATCH, FIRST_BATCH, PlaneResult, _hypotheses, _indices, local_optimisation,
+                            ransac_plane, required_iterations)
 from helpers.scenes import simulate
 
 
@@ -107,6 +107,18 @@ def test_ransac_picks_the_larger_of_two_planes_of_nearly_equal_size():
     for seed in range(6):
         result = ransac_plane(pts, 0.01, seed=seed)
         assert result.plane.angle_to(floor) < 0.5 and result.count >= 1090, seed
+
+
+def test_sample_indices_are_uniform_and_in_range():
+    class Extreme:  # the largest and smallest values numpy's random() can return
+        def random(self, size):
+            return np.array([1 - 2.0 ** -53, 0.0] * (size // 2))
+    for n in [1, 2, 3, 1023, 1024, 1025, 2**40 + 1, 2**52 - 1]:
+        assert list(_indices(Extreme(), n, 2)) == [n - 1, 0]
+    draws = _indices(np.random.default_rng(16), 10, 100_000)
+    counts = np.bincount(draws, minlength=10)
+    assert draws.dtype == np.intp and len(counts) == 10
+    assert np.sum((counts - 10_000) ** 2 / 10_000) < 27.9  # chi-square, 9 degrees of freedom, p = 0.001
 
 
 def test_hypotheses_are_the_planes_through_their_three_points():
