@@ -28,6 +28,10 @@ SEEDS = range(7)
 
 
 def run(names=SCENE_NAMES, repeats: int = 15, alternate: bool = True, rounds: int = 3) -> list[dict]:
+    """One table row per scan: median times (ms) of both libraries over all calls of all rounds, their
+    ratio, the median per-pair ratio, the range of the per-round ratios, the inlier counts, and the verdict."""
+    if repeats < 1 or rounds < 1:
+        raise ValueError(f"repeats, rounds: need at least 1 each, got {repeats} and {rounds}")
     scans = {name: load_points(locate_scan(name).path) for name in names}
     timed = {name: [] for name in names}
     for _ in range(rounds):  # each round times every scan, so slow spells of the machine hit all scans

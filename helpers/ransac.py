@@ -28,14 +28,16 @@ FINALISTS = 8
 POLISHED = 3
 #: ... among those with at least this fraction of the leader's count on the subset (one far behind could only
 #: win by crawling onto another surface during its polish) ...
-RIVAL = 0.5
+RIVAL_FRACTION = 0.5
 #: ... where a finalist is on the surface of one already polished if at least this fraction of its inliers
 #: on the subset are that one's inliers too.
-SHARED = 0.5
-#: At most this many refit-and-reselect rounds in the local optimisation, which stops once at most a
-#: fraction ``SETTLED`` of the inliers changes side.
+SHARED_FRACTION = 0.5
+#: At most this many refit-and-reselect rounds in the local optimisation, which stops once at most this
+#: fraction of the inliers changes side.
 LO_ROUNDS = 8
-SETTLED = 0.001
+SETTLED_FRACTION = 0.001
+#: Largest RMS distance of the points from their centroid (metres) that the float32 scoring can hold.
+MAX_SPREAD = 1e30
 
 #: The rows y, z, x, y of a vector: the three 2x2 minors of a cross product are then slices of them.
 _CYCLIC = np.array([1, 2, 0, 1])
@@ -101,15 +103,6 @@ def _plane_from_homogeneous_moments(moments: np.ndarray) -> np.ndarray:
     return h
 
 
-def _homogeneous(q: np.ndarray) -> np.ndarray:
-    """The (4, N) array ``[q; 1]`` of the (3, N) points ``q``: then ``h @ qh`` is ``n . q_i + d`` for a plane
-    ``h = (n, d)``, and ``(qh * w) @ qh.T`` holds all the moments ``[[sum w q q^T, sum w q], [., sum w]]``."""
-    qh = np.empty((4, q.shape[1]))
-    qh[:3] = q
-    qh[3] = 1.0
-    return qh
-
-
 def _moments(qh: np.ndarray, w: np.ndarray) -> np.ndarray:
     """The weighted 4x4 moments ``(qh * w) @ qh.T`` of the homogeneous points ``qh`` ((4, N)) for weights ``w``
     ((N,), boolean or float); the weighting row by row (numpy is slower broadcasting ``w`` over the rows)."""
@@ -120,17 +113,31 @@ def _moments(qh: np.ndarray, w: np.ndarray) -> np.ndarray:
     return weighted @ qh.T
 
 
-def _checked_centroid(p: np.ndarray) -> np.ndarray:
-    """The centroid ``ones @ p / N`` of the (N, 3) float ``points``, which also checks they are finite: a NaN
-    or an infinity anywhere makes its column's sum non-finite, and only then are the rows searched (ValueError
-    naming the row; finite points whose sum overflows are refused too, as no plane can be fitted to them)."""
+def _centred(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The homogeneous (4, N) points ``[p_i - c; 1]`` of the (N, 3) float ``p`` centred on their centroid
+    ``c = ones @ p / N`` (for conditioning: the float32 scoring and the moments see coordinates of the size
+    of the cloud, wherever it is), and ``c``.  This also checks the points: a NaN or an infinity anywhere
+    makes the sum of squares ``|p - c|^2`` non-finite, and only then are the rows searched (ValueError naming
+    the row); points spread wider than ``MAX_SPREAD`` (RMS, metres), or whose sums overflow, are refused."""
+    n = len(p)
+    qh = np.empty((4, n))
+    qh[3] = 1.0
     with np.errstate(invalid="ignore", over="ignore"):
-        centre = np.ones(len(p)) @ p / len(p)
-    if not np.isfinite(centre).all():
-        as_points(p)
-        raise ValueError(f"points: coordinates too large to fit (their sum overflows; largest |value| "
-                         f"{float(np.abs(p).max()):.3g}): give them in metres")
-    return centre
+        centre = np.ones(n) @ p / n
+        np.subtract(p.T, centre[:, None], out=qh[:3])
+        flat = qh[:3].reshape(-1)
+        square = float(flat @ flat)
+    if not math.isfinite(square) or square > n * MAX_SPREAD ** 2:
+        as_points(p)  # ValueError naming a non-finite row
+        raise ValueError(f"points: coordinates too large to fit (largest |value| {float(np.abs(p).max()):.3g}, "
+                         f"more than {MAX_SPREAD:.0e} m from their centroid or overflowing): give them in metres")
+    return qh, centre
+
+
+def _weights(t) -> np.ndarray | None:
+    """Weights of the inliers in a refit: inverse noise variance ``(t_min / t_i)^2`` for per-point thresholds
+    ``t`` (scaled to at most 1, which leaves the plane unchanged and cannot overflow), ``None`` for one."""
+    return (float(t.min()) / t) ** 2 if isinstance(t, np.ndarray) else None
 
 
 def _refine(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
@@ -158,7 +165,7 @@ def _refine(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np.n
         if count <= best_count:  # no more points gained
             break
         best, best_count = (h, new), count
-        if len(changed) <= SETTLED * count:  # settled
+        if len(changed) <= SETTLED_FRACTION * count:  # settled
             break
         dw = np.where(entering, 1.0, -1.0)
         if weights is not None:
@@ -176,19 +183,18 @@ def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     ``t`` is proportional to the noise); one common threshold gives the plain TLS fit of the inliers.  Returns
     the last refit that gained, with its inliers (``iterations`` = 0: nothing is sampled)."""
     p = as_points(points, check_finite=False)
-    centre = _checked_centroid(p)  # centred for conditioning
+    qh, centre = _centred(p)
     t = as_thresholds(threshold, len(p), expand=False)
     if not isinstance(plane, Plane):
         raise ValueError(f"plane: need a Plane, got {type(plane).__name__}")
-    weights = 1.0 / t ** 2 if isinstance(t, np.ndarray) else None
     h = np.append(plane.normal, plane.offset + float(plane.normal @ centre))
-    h, mask, _ = _refine(_homogeneous((p - centre).T), t, weights, h)
+    h, mask, _ = _refine(qh, t, _weights(t), h)
     return PlaneResult(Plane._unchecked(h[:3], float(h[3]) - float(h[:3] @ centre)), mask, 0)
 
 
 def _indices(rng: np.random.Generator, n: int, size: int) -> np.ndarray:
     """``size`` random indices into ``n`` points: ``floor(u n)`` for ``u`` drawn uniform in [0, 1) by ``rng``
-    (about 10 us cheaper per call than ``rng.integers``, which matters on small clouds)."""
+    (a few microseconds cheaper per call than ``rng.integers``, which matters on small clouds)."""
     return (rng.random(size) * n).astype(np.intp)
 
 
@@ -213,12 +219,75 @@ def _hypotheses(q: np.ndarray, samples: np.ndarray) -> np.ndarray:
     return hyp
 
 
-def _subset_refit(qs: np.ndarray, inliers: np.ndarray, ws, h: np.ndarray) -> np.ndarray:
-    """The first, cheap local-optimisation step: the TLS plane of a hypothesis' ``inliers`` (float 0/1) among
-    the float32 subset ``qs`` ((4, m)), weighted by ``ws`` (or ``None``); ``h`` itself for fewer than 3."""
+def _subset_refit(qsub: np.ndarray, wsub, h: np.ndarray, inliers: np.ndarray) -> np.ndarray:
+    """The first, cheap local-optimisation step for the hypothesis ``h``: the TLS plane of its ``inliers``
+    (float 0/1) among the subset ``qsub`` ((4, m) homogeneous, metres, float64), weighted by ``wsub`` (or
+    ``None``: all 1); ``h`` itself if those are fewer than 3."""
     if inliers.sum() < 3:
         return h
-    return _plane_from_homogeneous_moments(((qs * (inliers if ws is None else inliers * ws)) @ qs.T).astype(float))
+    return _plane_from_homogeneous_moments(_moments(qsub, inliers if wsub is None else inliers * wsub))
+
+
+def _sample(q: np.ndarray, qs: np.ndarray, ts, rng: np.random.Generator, samples: np.ndarray,
+            probability: float, max_iterations: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """The sampling loop of :func:`ransac_plane`: hypotheses from three-point samples of the (3, N) points
+    ``q`` (the first batch's sample indices given, the later ones drawn from ``rng``), scored a batch at a
+    time on the float32 homogeneous subset ``qs`` ((4, m)) against the thresholds ``ts``, until
+    ``required_iterations(w, probability)`` or ``max_iterations`` samples are drawn.  Returns the
+    ``FINALISTS`` best hypotheses (rows ``(n, d)``, best first), their counts and their inliers on the subset
+    (float32 0/1 rows, ``|h . qs_i| <= ts_i``), and the number of samples drawn; ``None`` for the first three
+    if every sample was degenerate."""
+    n, m = q.shape[1], qs.shape[1]
+    ones = _ONES32[:m]
+    top = top_counts = rows = None
+    drawn, needed = 0, float(max_iterations)
+    log_miss = math.log(1 - probability)  # needed = log(1 - p) / log(1 - w^3), as in required_iterations
+    while drawn < min(needed, max_iterations):
+        if samples is None:
+            k = min(FIRST_BATCH << min(drawn // FIRST_BATCH, 8), BATCH, max_iterations - drawn)  # 16, 32, 64 ...
+            samples = _indices(rng, n, 3 * k).reshape(3, k)
+        hyp = _hypotheses(q, samples)
+        drawn, samples = drawn + samples.shape[1], None
+        if not len(hyp):
+            continue
+        d = hyp.astype(np.float32) @ qs  # |[n, d] . [q, 1]| <= t for the whole batch by one product
+        np.abs(d, out=d)
+        np.less_equal(d, ts, out=d)  # 1 for an inlier, 0 else
+        counts = d @ ones
+        first = top is None
+        if not first:
+            hyp, counts = np.concatenate([top, hyp]), np.concatenate([top_counts, counts])
+        keep = (-counts).argsort(kind="stable")[:FINALISTS]
+        top, top_counts = hyp[keep], counts[keep]
+        rows = d[keep] if first else None  # after one batch, the finalists' rows of its product
+        w3 = min(1.0, float(top_counts[0]) / m) ** 3
+        needed = math.inf if w3 == 0 else 1.0 if w3 >= 1 else max(1.0, log_miss / math.log1p(-w3))
+    if top is not None and rows is None:  # several batches: their inliers anew, by one product
+        rows = top.astype(np.float32) @ qs
+        np.less_equal(np.abs(rows, out=rows), ts, out=rows)
+    return top, top_counts, rows, drawn
+
+
+def _polish(qh: np.ndarray, t, sub: np.ndarray, qsub: np.ndarray, top: np.ndarray, top_counts: np.ndarray,
+            inliers: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The polishing step of :func:`ransac_plane`: local optimisation of the leader among the finalists
+    ``top`` and of up to ``POLISHED - 1`` rivals (at least ``RIVAL_FRACTION`` of its count on the subset,
+    sharing less than ``SHARED_FRACTION`` of their subset ``inliers`` with each one polished before), each
+    from its refit on the subset (``sub``: its indices, ``qsub``: its homogeneous points).  Returns the plane
+    ``h`` and the inlier mask of the one with most inliers among all points ``qh``."""
+    weights = _weights(t)
+    wsub = None if weights is None else weights[sub]
+    counts = top_counts.tolist()
+    rivals = [j for j in range(len(counts)) if counts[j] >= RIVAL_FRACTION * counts[0]]  # best first
+    polished = []
+    while rivals and len(polished) < POLISHED:
+        j = rivals.pop(0)
+        polished.append(_refine(qh, t, weights, _subset_refit(qsub, wsub, top[j], inliers[j])))
+        if rivals and len(polished) < POLISHED:  # drop those on j's surface: mostly j's inliers
+            shared = (inliers[rivals] @ inliers[j]).tolist()
+            rivals = [i for i, c in zip(rivals, shared) if c < SHARED_FRACTION * counts[i]]
+    h, mask, _ = max(polished, key=lambda r: r[2])  # first of equals
+    return h, mask
 
 
 def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999,
@@ -233,10 +302,11 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     probability)`` samples, ``w`` the best inlier ratio so far (or after ``max_iterations``).
 
     Of the ``FINALISTS`` best, at most ``POLISHED`` are polished: the leader, and the next best with at least
-    ``RIVAL`` of its count that share less than ``SHARED`` of their inliers with one polished before (another
-    surface).  Each is refit by total least squares on its inliers in the subset, then on its inliers among all
-    points, with the inliers reselected while that gains points (local optimisation, weighted by ``1 / t_i^2``
-    for per-point thresholds, see :func:`local_optimisation`), and the one with most inliers wins.
+    ``RIVAL_FRACTION`` of its count that share less than ``SHARED_FRACTION`` of their subset inliers with each
+    one polished before (another surface).  Each is refit by total least squares on its inliers in the subset,
+    then on its inliers among all points, with the inliers reselected while that gains points (local
+    optimisation, weighted by ``1 / t_i^2`` for per-point thresholds, see :func:`local_optimisation`), and
+    the one with most inliers wins.
 
     The result is the plain, unweighted TLS plane of an inlier set, the winner's inliers reselected from it:
     the local optimisation's last refit for one common threshold, and one more unweighted refit for per-point
@@ -253,73 +323,23 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     if not 0 < probability < 1:
         raise ValueError(f"probability: need a number strictly between 0 and 1, got {probability!r}")
     max_iterations = as_count(max_iterations, "max_iterations")
-    # homogeneous, (4, N), rows contiguous, relative to the first point for conditioning (shifted back at the
-    # end): the distance of every point to a plane h = (n, d) is one product h @ qh
-    origin = p[0].copy()
-    qh = np.empty((4, n))
-    q = qh[:3]
-    qh[3] = 1.0
-    with np.errstate(invalid="ignore", over="ignore"):
-        np.subtract(p.T, origin[:, None], out=q)
-        flat = q.reshape(-1)
-        square = float(flat @ flat)  # a NaN or an infinity anywhere makes it non-finite, and so does overflow
-    if not math.isfinite(square):
-        as_points(p)  # ValueError naming the row
-        raise ValueError(f"points: coordinates too large to fit (their squares overflow; largest |value| "
-                         f"{float(np.abs(p).max()):.3g}): give them in metres")
+    qh, centre = _centred(p)  # (4, N): the distance of every point to a plane h = (n, d) is h @ qh
     rng = np.random.Generator(np.random.PCG64(seed))  # numpy.random.default_rng(seed), minus its overhead
     k = min(FIRST_BATCH, max_iterations)
     # one draw for the scoring subset (with replacement: cheap, unbiased) and the first batch's samples
     draws = _indices(rng, n, (SUBSET if n > SUBSET else 0) + 3 * k)
     sub = draws[:SUBSET] if n > SUBSET else np.arange(n)
-    samples = draws[len(draws) - 3 * k:].reshape(3, k)
-    # scored in float32, homogeneous: |[n, d] . [q, 1]| <= t for a whole batch by one matrix product
-    qs = qh.take(sub, axis=1).astype(np.float32)
+    qsub = qh.take(sub, axis=1)
+    qs = qsub.astype(np.float32)
     ts = t[sub].astype(np.float32) if isinstance(t, np.ndarray) else np.float32(t)
-    ones = _ONES32[:len(sub)]
-    top = top_counts = None
-    drawn, needed, batches = 0, float(max_iterations), 0
-    log_miss = math.log(1 - probability)  # needed = log(1 - p) / log(1 - w^3), as in required_iterations
-    while drawn < min(needed, max_iterations):
-        if samples is None:
-            k = min(FIRST_BATCH << min(drawn // FIRST_BATCH, 8), BATCH, max_iterations - drawn)  # 16, 32, 64 ...
-            samples = _indices(rng, n, 3 * k).reshape(3, k)
-        hyp = _hypotheses(q, samples)
-        drawn, samples = drawn + k, None
-        if not len(hyp):
-            continue
-        d = hyp.astype(np.float32) @ qs
-        np.abs(d, out=d)
-        np.less_equal(d, ts, out=d)  # 1 for an inlier, 0 else
-        counts = d @ ones
-        if top is not None:
-            hyp, counts = np.concatenate([top, hyp]), np.concatenate([top_counts, counts])
-        keep = (-counts).argsort(kind="stable")[:FINALISTS]
-        top, top_counts, batches = hyp[keep], counts[keep], batches + 1
-        w3 = min(1.0, float(top_counts[0]) / len(sub)) ** 3
-        needed = math.inf if w3 == 0 else 1.0 if w3 >= 1 else max(1.0, log_miss / math.log1p(-w3))
+    first = draws[len(draws) - 3 * k:].reshape(3, k)
+    top, top_counts, inliers, drawn = _sample(qh[:3], qs, ts, rng, first, probability, max_iterations)
     if top is None:
         check_not_collinear(p)  # collinear data make every sample degenerate: say so
         raise ValueError("points: every sample drawn was degenerate (collinear); no plane hypothesis")
-    if batches == 1:  # the finalists' inliers on the subset: their rows of the one product
-        inliers = d[keep]
-    else:
-        inliers = top.astype(np.float32) @ qs
-        np.less_equal(np.abs(inliers, out=inliers), ts, out=inliers)
-    weights = 1.0 / t ** 2 if isinstance(t, np.ndarray) else None
-    ws = None if weights is None else weights[sub].astype(np.float32)
-    polished = []
-    counts = top_counts.tolist()
-    rivals = [j for j in range(len(counts)) if counts[j] >= RIVAL * counts[0]]  # best first
-    while rivals and len(polished) < POLISHED:
-        j = rivals.pop(0)
-        polished.append(_refine(qh, t, weights, _subset_refit(qs, inliers[j], ws, top[j])))
-        if rivals and len(polished) < POLISHED:  # drop those on j's surface: mostly j's inliers
-            shared = (inliers[rivals] @ inliers[j]).tolist()
-            rivals = [i for i, s in zip(rivals, shared) if s < SHARED * counts[i]]
-    h, mask, _ = max(polished, key=lambda r: r[2])  # first of equals
-    if weights is not None and np.count_nonzero(mask) >= 3:  # the final refit is unweighted TLS, then reselect
+    h, mask = _polish(qh, t, sub, qsub, top, top_counts, inliers)
+    if isinstance(t, np.ndarray) and np.count_nonzero(mask) >= 3:  # the last refit unweighted, then reselect
         h = _plane_from_homogeneous_moments(_moments(qh, mask))
         d = h @ qh
         mask = np.abs(d, out=d) <= t
-    return PlaneResult(Plane._unchecked(h[:3], float(h[3]) - float(h[:3] @ origin)), mask, drawn)
+    return PlaneResult(Plane._unchecked(h[:3], float(h[3]) - float(h[:3] @ centre)), mask, drawn)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from _builders import plane_points, random_rotation, true_plane
-from helpers.planes import Plane, fit_plane
+from helpers.planes import Plane, fit_plane, fit_plane_weighted
 from helpers.surface_noise import noise_threshold
 from helpers.ransac import (BATCH, FIRST_BATCH, PlaneResult, _hypotheses, _indices, local_optimisation,
                             ransac_plane, required_iterations)
@@ -131,8 +131,12 @@ def test_hypotheses_are_the_planes_through_their_three_points():
     assert hyp.shape == (2, 4)  # the degenerate samples are left out
     for h, (a, b, c) in zip(hyp, samples[:, [0, 3]].T):
         normal = np.cross(q[:, b] - q[:, a], q[:, c] - q[:, a])
-        assert abs(np.linalg.norm(h[:3]) - 1) < 1e-12 and abs(abs(h[:3] @ normal) - np.linalg.norm(normal)) < 1e-12
+        assert abs(np.linalg.norm(h[:3]) - 1) < 1e-12 and abs(h[:3] @ normal - np.linalg.norm(normal)) < 1e-12
         assert np.allclose(h[:3] @ q[:, [a, b, c]] + h[3], 0, atol=1e-12)
+    # the boundary: an angle at a of 2e-6 rad is kept, one of 0.5e-6 rad is degenerate
+    corner = np.array([[0.0, 1.0, 1.0, 0.0, 1.0, 1.0], [0.0, 0.0, 2e-6, 0.0, 0.0, 0.5e-6], [0.0] * 6])
+    assert len(_hypotheses(corner, np.array([[0], [1], [2]]))) == 1
+    assert len(_hypotheses(corner, np.array([[3], [4], [5]]))) == 0
 
 
 def test_ransac_accepts_per_point_thresholds():
@@ -150,7 +154,8 @@ def test_ransac_ends_on_a_plain_svd_refit_and_a_reselection():
     t = rng.uniform(0.005, 0.02, len(pts))  # per-point thresholds: the local optimisation weighs by 1 / t^2
     result = ransac_plane(pts, t)
     assert np.array_equal(result.inliers, np.abs(result.plane.distance(pts)) <= t)
-    assert fit_plane(pts[result.inliers]).angle_to(result.plane) < 0.02  # (up to the last reselection)
+    # (up to the last reselection; the weighted plane of the same inliers is 0.004 deg away)
+    assert fit_plane(pts[result.inliers]).angle_to(result.plane) < 1e-3
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -194,7 +199,8 @@ def test_tables_against_simulator_truth():
 
 # ---------------------------------------------------------------- the local optimisation's building blocks
 
-from helpers.ransac import _homogeneous, _least_eigenvector, _plane_from_homogeneous_moments  # noqa: E402
+from helpers.ransac import (_centred, _least_eigenvector, _plane_from_homogeneous_moments, _sample,  # noqa: E402
+                            _subset_refit)
 
 
 def test_least_eigenvector_agrees_with_numpy_eigh():
@@ -211,17 +217,71 @@ def test_least_eigenvector_agrees_with_numpy_eigh():
 def test_homogeneous_moments_give_the_svd_plane_of_the_selected_points():
     rng = np.random.default_rng(22)
     pts, on_plane, _ = outlier_scene(rng, 0.3, n=500)
-    q = (pts - pts.mean(axis=0)).T
-    qh = _homogeneous(q)
-    assert np.array_equal(qh[:3], q) and np.all(qh[3] == 1)
+    qh, centre = _centred(pts)
+    assert np.allclose(centre, pts.mean(axis=0), rtol=0, atol=1e-14)
+    assert np.allclose(qh[:3], (pts - centre).T, rtol=0, atol=1e-14) and np.all(qh[3] == 1)
     h = _plane_from_homogeneous_moments((qh * on_plane) @ qh.T)  # moments of the plane's points only
     tls = fit_plane(pts[on_plane])  # SVD of the centred points (helpers.planes)
-    plane = Plane(h[:3], h[3] - h[:3] @ pts.mean(axis=0))
+    plane = Plane(h[:3], h[3] - h[:3] @ centre)
     assert plane.angle_to(tls) < 1e-8 and abs(plane.offset - tls.offset) < 1e-10
 
 
+def test_subset_refit_is_the_weighted_tls_plane_of_the_hypothesis_inliers():
+    rng = np.random.default_rng(24)
+    pts, on_plane, truth = outlier_scene(rng, 0.3, n=600)
+    qh, centre = _centred(pts)
+    h = np.append(truth.normal, truth.offset + truth.normal @ centre)  # the true plane, in centred coordinates
+    inliers = (np.abs(h @ qh) <= 0.01).astype(np.float32)
+    w = rng.uniform(0.5, 2.0, len(pts))
+    g = _subset_refit(qh, w, h, inliers)
+    expected = fit_plane_weighted(pts[inliers > 0], w[inliers > 0])
+    assert Plane(g[:3], g[3] - g[:3] @ centre).angle_to(expected) < 1e-8
+    assert _subset_refit(qh, None, h, np.where(np.arange(len(pts)) < 2, inliers, 0)) is h  # < 3 inliers
+
+
+@pytest.mark.parametrize("fraction", [0.0, 0.8])  # one batch suffices / several batches
+def test_sampling_returns_the_finalists_inliers_on_the_subset(fraction):
+    rng = np.random.default_rng(27)
+    pts, _, _ = outlier_scene(rng, fraction, n=3000)
+    qh, _ = _centred(pts)
+    qs, ts = qh[:, :1024].astype(np.float32), np.float32(0.01)
+    gen = np.random.default_rng(1)
+    top, counts, inliers, drawn = _sample(qh[:3], qs, ts, gen, gen.integers(0, 3000, (3, FIRST_BATCH)), 0.999, 10_000)
+    assert (drawn == FIRST_BATCH) == (fraction == 0.0) and len(top) == len(counts) == len(inliers)
+    assert np.array_equal(inliers, (np.abs(top.astype(np.float32) @ qs) <= ts).astype(np.float32))
+    assert np.array_equal(counts, inliers.sum(axis=1)) and np.all(np.diff(counts) <= 0)  # best first
+
+
+def test_ransac_survives_a_far_outlier_in_the_first_row():
+    # a sensor's "no return" written as (0, 0, 0) in a cloud georeferenced kilometres away
+    rng = np.random.default_rng(25)
+    pts, on_plane, truth = outlier_scene(rng, 0.2)
+    shift = np.array([2500.0, 1500.0, 40.0])
+    cloud = np.vstack([[0.0, 0.0, 0.0], pts + shift])
+    for seed in range(5):
+        result = ransac_plane(cloud, 0.01, seed=seed)
+        assert result.plane.angle_to(truth) < 0.5 and np.mean(result.inliers[1:][on_plane]) > 0.99, seed
+
+
+def test_ransac_works_at_any_scale_of_the_thresholds():
+    rng = np.random.default_rng(26)
+    pts, on_plane, truth = outlier_scene(rng, 0.3)
+    t = rng.uniform(0.005, 0.02, len(pts))
+    base = ransac_plane(pts, t)
+    for scale in (1e-25, 1e25):  # the same scene in other units: the weights 1 / t^2 must not overflow
+        scaled = ransac_plane(pts * scale, t * scale)
+        assert np.array_equal(scaled.inliers, base.inliers) and scaled.plane.angle_to(base.plane) < 1e-9
+
+
+def test_ransac_on_three_points_is_the_plane_through_them():
+    pts = np.array([[0.0, 0.0, 2.0], [1.0, 0.0, 2.0], [0.0, 1.0, 2.5]])
+    result = ransac_plane(pts, 0.001)
+    assert result.count == 3 and np.allclose(result.plane.distance(pts), 0, atol=1e-12)
+
+
 def test_ransac_far_from_the_origin():
-    # the cloud is centred before the float32 scoring: a kilometre away it works as well as at the origin
+    # the cloud is centred on its centroid before the float32 scoring: a kilometre away it works as well as
+    # at the origin
     rng = np.random.default_rng(23)
     pts, on_plane, truth = outlier_scene(rng, 0.4)
     shift = np.array([1000.0, -2000.0, 500.0])
