@@ -104,5 +104,6 @@ def main() -> None:
               f"{r['ours_min']:6d}-{r['ours_max']:<6d} {r['open3d_min']:7d}-{r['open3d_max']:<7d}  "
               f"{'met' if r['met'] else 'NOT met'}")
 
+
 if __name__ == "__main__":
     main()

@@ -36,8 +36,12 @@ SHARED_FRACTION = 0.5
 #: fraction of the inliers changes side.
 LO_ROUNDS = 8
 SETTLED_FRACTION = 0.001
-#: Largest RMS distance of the points from their centroid (metres) that the float32 scoring can hold.
+#: Largest RMS distance of the points from their centroid (metres): a guard against overflow in the
+#: products of coordinates (a single point far away still drags the centroid and costs precision before that).
 MAX_SPREAD = 1e30
+#: Largest ratio of the largest to the smallest per-point threshold: beyond it the weights ``(t_min / t)^2``
+#: would underflow to zero.
+MAX_THRESHOLD_RATIO = 1e100
 
 #: The rows y, z, x, y of a vector: the three 2x2 minors of a cross product are then slices of them.
 _CYCLIC = np.array([1, 2, 0, 1])
@@ -118,7 +122,8 @@ def _centred(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     ``c = ones @ p / N`` (for conditioning: the float32 scoring and the moments see coordinates of the size
     of the cloud, wherever it is), and ``c``.  This also checks the points: a NaN or an infinity anywhere
     makes the sum of squares ``|p - c|^2`` non-finite, and only then are the rows searched (ValueError naming
-    the row); points spread wider than ``MAX_SPREAD`` (RMS, metres), or whose sums overflow, are refused."""
+    the row); points whose RMS distance from their centroid exceeds ``MAX_SPREAD`` (metres), or whose sums
+    overflow, are refused."""
     n = len(p)
     qh = np.empty((4, n))
     qh[3] = 1.0
@@ -130,14 +135,22 @@ def _centred(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     if not math.isfinite(square) or square > n * MAX_SPREAD ** 2:
         as_points(p)  # ValueError naming a non-finite row
         raise ValueError(f"points: coordinates too large to fit (largest |value| {float(np.abs(p).max()):.3g}, "
-                         f"more than {MAX_SPREAD:.0e} m from their centroid or overflowing): give them in metres")
+                         f"their RMS distance from their centroid above {MAX_SPREAD:.0e} m or overflowing): "
+                         f"give them in metres")
     return qh, centre
 
 
 def _weights(t) -> np.ndarray | None:
     """Weights of the inliers in a refit: inverse noise variance ``(t_min / t_i)^2`` for per-point thresholds
-    ``t`` (scaled to at most 1, which leaves the plane unchanged and cannot overflow), ``None`` for one."""
-    return (float(t.min()) / t) ** 2 if isinstance(t, np.ndarray) else None
+    ``t`` (scaled to at most 1, which leaves the plane unchanged and cannot overflow), ``None`` for one.
+    ValueError if the thresholds span more than ``MAX_THRESHOLD_RATIO`` (the weights would underflow)."""
+    if not isinstance(t, np.ndarray):
+        return None
+    low, high = float(t.min()), float(t.max())
+    if high > MAX_THRESHOLD_RATIO * low:
+        raise ValueError(f"threshold: per-point thresholds from {low:.3g} to {high:.3g} m span more than a "
+                         f"factor {MAX_THRESHOLD_RATIO:.0e}")
+    return (low / t) ** 2
 
 
 def _refine(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
@@ -181,7 +194,9 @@ def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     or one per point) and reselect them, while that gains points (at most ``LO_ROUNDS`` rounds, see
     :func:`_refine`).  Per-point thresholds weight the inliers by ``1 / t_i^2`` (inverse noise variance when
     ``t`` is proportional to the noise); one common threshold gives the plain TLS fit of the inliers.  Returns
-    the last refit that gained, with its inliers (``iterations`` = 0: nothing is sampled)."""
+    a refit, never ``plane`` itself: the last one that gained points over the refit before it (the first refit
+    always counts, even if it holds fewer points than ``plane``), with its inliers (``iterations`` = 0:
+    nothing is sampled)."""
     p = as_points(points, check_finite=False)
     qh, centre = _centred(p)
     t = as_thresholds(threshold, len(p), expand=False)
@@ -268,14 +283,13 @@ def _sample(q: np.ndarray, qs: np.ndarray, ts, rng: np.random.Generator, samples
     return top, top_counts, rows, drawn
 
 
-def _polish(qh: np.ndarray, t, sub: np.ndarray, qsub: np.ndarray, top: np.ndarray, top_counts: np.ndarray,
-            inliers: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _polish(qh: np.ndarray, t, weights, sub: np.ndarray, qsub: np.ndarray, top: np.ndarray,
+            top_counts: np.ndarray, inliers: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The polishing step of :func:`ransac_plane`: local optimisation of the leader among the finalists
     ``top`` and of up to ``POLISHED - 1`` rivals (at least ``RIVAL_FRACTION`` of its count on the subset,
     sharing less than ``SHARED_FRACTION`` of their subset ``inliers`` with each one polished before), each
     from its refit on the subset (``sub``: its indices, ``qsub``: its homogeneous points).  Returns the plane
     ``h`` and the inlier mask of the one with most inliers among all points ``qh``."""
-    weights = _weights(t)
     wsub = None if weights is None else weights[sub]
     counts = top_counts.tolist()
     rivals = [j for j in range(len(counts)) if counts[j] >= RIVAL_FRACTION * counts[0]]  # best first
@@ -323,6 +337,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     if not 0 < probability < 1:
         raise ValueError(f"probability: need a number strictly between 0 and 1, got {probability!r}")
     max_iterations = as_count(max_iterations, "max_iterations")
+    weights = _weights(t)
     qh, centre = _centred(p)  # (4, N): the distance of every point to a plane h = (n, d) is h @ qh
     rng = np.random.Generator(np.random.PCG64(seed))  # numpy.random.default_rng(seed), minus its overhead
     k = min(FIRST_BATCH, max_iterations)
@@ -331,13 +346,15 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     sub = draws[:SUBSET] if n > SUBSET else np.arange(n)
     qsub = qh.take(sub, axis=1)
     qs = qsub.astype(np.float32)
-    ts = t[sub].astype(np.float32) if isinstance(t, np.ndarray) else np.float32(t)
+    with np.errstate(over="ignore"):  # a threshold beyond float32's range is infinite there: all inliers
+        ts = t[sub].astype(np.float32) if isinstance(t, np.ndarray) else np.float32(t)
     first = draws[len(draws) - 3 * k:].reshape(3, k)
     top, top_counts, inliers, drawn = _sample(qh[:3], qs, ts, rng, first, probability, max_iterations)
     if top is None:
         check_not_collinear(p)  # collinear data make every sample degenerate: say so
-        raise ValueError("points: every sample drawn was degenerate (collinear); no plane hypothesis")
-    h, mask = _polish(qh, t, sub, qsub, top, top_counts, inliers)
+        raise ValueError(f"points: every one of the {drawn} samples drawn was degenerate (collinear or repeated "
+                         f"points); no plane hypothesis (max_iterations: draw more)")
+    h, mask = _polish(qh, t, weights, sub, qsub, top, top_counts, inliers)
     if isinstance(t, np.ndarray) and np.count_nonzero(mask) >= 3:  # the last refit unweighted, then reselect
         h = _plane_from_homogeneous_moments(_moments(qh, mask))
         d = h @ qh

@@ -1,6 +1,7 @@
 """Tests for helpers.ransac: robust single planes and the hallway's planes, against independent truth."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -248,7 +249,9 @@ def test_sampling_returns_the_finalists_inliers_on_the_subset(fraction):
     gen = np.random.default_rng(1)
     top, counts, inliers, drawn = _sample(qh[:3], qs, ts, gen, gen.integers(0, 3000, (3, FIRST_BATCH)), 0.999, 10_000)
     assert (drawn == FIRST_BATCH) == (fraction == 0.0) and len(top) == len(counts) == len(inliers)
-    assert np.array_equal(inliers, (np.abs(top.astype(np.float32) @ qs) <= ts).astype(np.float32))
+    d = np.abs(top @ qh[:, :1024])  # float64: agrees with the float32 rows but within rounding of the threshold
+    clear = np.abs(d - ts) > 1e-5
+    assert np.array_equal(inliers[clear], (d <= ts)[clear].astype(np.float32)) and np.mean(clear) > 0.99
     assert np.array_equal(counts, inliers.sum(axis=1)) and np.all(np.diff(counts) <= 0)  # best first
 
 
@@ -273,10 +276,39 @@ def test_ransac_works_at_any_scale_of_the_thresholds():
         assert np.array_equal(scaled.inliers, base.inliers) and scaled.plane.angle_to(base.plane) < 1e-9
 
 
+def test_ransac_refuses_thresholds_spanning_too_many_orders_of_magnitude():
+    rng = np.random.default_rng(28)
+    pts, _, truth = outlier_scene(rng, 0.3)
+    t = rng.uniform(0.005, 0.02, len(pts))
+    t[7] = 1e-200  # its weight would make every other one underflow to zero
+    with pytest.raises(ValueError, match="^threshold: per-point thresholds from 1e-200"):
+        ransac_plane(pts, t)
+    with pytest.raises(ValueError, match="^threshold: per-point"):
+        local_optimisation(pts, t, truth)
+
+
+def test_a_threshold_beyond_float32_takes_every_point_without_a_warning():
+    rng = np.random.default_rng(29)
+    pts, _, _ = outlier_scene(rng, 0.3, n=300)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        result = ransac_plane(pts, 1e39)
+    assert result.count == len(pts) and result.plane.angle_to(fit_plane(pts)) < 1e-8
+
+
 def test_ransac_on_three_points_is_the_plane_through_them():
     pts = np.array([[0.0, 0.0, 2.0], [1.0, 0.0, 2.0], [0.0, 1.0, 2.5]])
     result = ransac_plane(pts, 0.001)
     assert result.count == 3 and np.allclose(result.plane.distance(pts), 0, atol=1e-12)
+    # one sample of three (drawn with replacement) repeats a point 7 times in 9: then no hypothesis at all
+    outcomes = []
+    for seed in range(20):
+        try:
+            outcomes.append(ransac_plane(pts, 0.001, seed=seed, max_iterations=1).count)
+        except ValueError as err:
+            assert "every one of the 1 samples drawn was degenerate" in str(err) and "max_iterations" in str(err)
+            outcomes.append(0)
+    assert set(outcomes) == {0, 3}
 
 
 def test_ransac_far_from_the_origin():
