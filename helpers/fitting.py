@@ -293,7 +293,7 @@ def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_de
             f"y: no sparse description found: no combination of <= {max_terms} dictionary functions "
             f"(powers up to x^{max_degree}, sin/cos up to k = {max_frequency}) on <= {max_pieces} pieces "
             f"reproduces the samples to {digits} significant digits, or several do equally well "
-            f"(too few digits to tell them apart)")
+            f"(too few digits to tell them apart, or a term from zero)")
     return _join(pieces, x, sigma)
 
 

@@ -21,6 +21,7 @@ RMS_LIMIT = 2.0  # RMS of residual/sigma still called exact (rounding alone give
 MAX_LIMIT = 3.0  # largest |residual|/sigma still called exact (rounding alone gives about 1)
 UNCERTAINTY_SAFETY = 10.0  # coefficient uncertainty = this * RMS_LIMIT * (its noise amplification)
 FLOAT_ULPS = 16.0  # float64 floor of sigma, in units of eps*max|y| (round-off of evaluating the terms)
+SIGNIFICANCE = 2.0  # each coefficient at least this many times its (conservative) uncertainty, else not established
 MIN_DISTANCE = 1e-7  # an atom closer than this (unit-norm columns) to the span of the chosen ones is skipped
 
 
@@ -202,7 +203,8 @@ def _rival(A: np.ndarray, y: np.ndarray, support: tuple[int, ...], candidates: S
 def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, noise: float | np.ndarray,
                max_terms: int = 10, beam_width: int = 8) -> Piece | None:
     """The fewest atoms whose least-squares combination reproduces y to its error level, or None (also when
-    swapping one chosen atom for another is exact too: the samples then do not determine the description).
+    swapping one chosen atom for another is exact too, or when a coefficient is smaller than SIGNIFICANCE
+    times its uncertainty: the samples then do not determine the description).
 
     ``noise`` is sigma_i (units of y; a scalar or one per sample, e.g. :func:`rounding_noise`).  Rows are
     weighted by 1/sigma_i and a support is exact when the weighted residuals have RMS <= RMS_LIMIT and
@@ -304,6 +306,8 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, noise: fl
     gain = np.sqrt(np.sum(_inverse_r(A, support)[1] ** 2, axis=1)) if support else np.empty(0)
     spread = UNCERTAINTY_SAFETY * RMS_LIMIT * gain
     errors = spread / wscale[list(support)]  # sigma includes the float64 floor, so round-off is in
+    if np.any(np.abs(coef) < SIGNIFICANCE * errors):
+        return None  # a term the samples cannot tell from zero: they do not establish this description
     residual = y - raw[:, list(support)] @ coef
     return Piece(float(x[0]), float(x[-1]), tuple(atoms[j] for j in support), tuple(float(v) for v in coef),
                  _rms(residual), 0, x.size - 1, tuple(float(e) for e in errors))

@@ -316,7 +316,7 @@ def test_piecewise_random_functions_in_the_global_basis(seed):
     assert (model.pieces[0].last, model.pieces[1].first) in {(p, p + 1), (p, p)}
 
 
-@pytest.mark.parametrize("digits", range(2, 9))
+@pytest.mark.parametrize("digits", range(1, 9))  # at 1 digit a 2-term formula fits; its terms are not significant
 def test_the_2015_data_at_low_precision_give_the_answer_or_an_error(digits):
     x, y = sample_points(101, 0.0, 0.1), rounded(load_samples(DATA), digits)
     try:

@@ -65,6 +65,19 @@ def test_two_equally_good_descriptions_give_none():
     assert sparse_fit(x, y, atoms, noise=rounding_noise(y, 15)).terms.keys() == {"x"}
 
 
+def test_a_small_term_is_kept_when_the_digits_establish_it_and_refused_when_they_do_not():
+    x = np.linspace(0.0, 10.0, 101)
+    atoms = dictionary(0.0, 10.0)
+    f = x**2 + 1e-6 * np.sin(np.pi * x / 5)  # the sine is a millionth of the square: 15 digits resolve it
+    piece = sparse_fit(x, rounded(f), atoms, noise=rounding_noise(rounded(f)))
+    assert piece is not None and len(piece.atoms) == 2
+    assert piece.coefficients[[a.kind for a in piece.atoms].index("sin")] == pytest.approx(1e-6, rel=1e-6)
+    # to one significant digit a 2-term formula reproduces the 2015 data, but neither term stands out of its
+    # uncertainty: no description, rather than a confident wrong one
+    g = np.where(x <= 5, 10 * x - x**2, -37.5 + 37.5 * x - 7.5 * x**2 + 0.5 * x**3)
+    assert sparse_fit(x, rounded(g, 1), atoms, noise=rounding_noise(rounded(g, 1), 1)) is None
+
+
 def test_zero_samples_need_no_terms():
     x = np.linspace(0, 1, 11)
     piece = sparse_fit(x, np.zeros(11), dictionary(0, 1), noise=1e-12)
