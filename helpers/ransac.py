@@ -80,12 +80,18 @@ def required_iterations(inlier_ratio: float, probability: float = 0.999, sample_
         raise ValueError(f"probability: need a number strictly between 0 and 1, got {probability!r}")
     if not (isinstance(sample_size, int) and sample_size >= 1):
         raise ValueError(f"sample_size: need a positive integer, got {sample_size!r}")
-    good = inlier_ratio ** sample_size
+    return _samples_needed(inlier_ratio ** sample_size, math.log(1 - probability))
+
+
+def _samples_needed(good: float, log_miss: float) -> float:
+    """``log(1-p) / log(1-g)`` (at least 1; ``inf`` for ``g = 0``) for the probability ``g`` that one sample
+    is all inliers and ``log_miss = log(1-p)``: :func:`required_iterations` without its input checks, for the
+    sampling loop."""
     if good == 0:
         return math.inf
     if good >= 1:
         return 1.0
-    return max(1.0, math.log(1 - probability) / math.log1p(-good))
+    return max(1.0, log_miss / math.log1p(-good))
 
 
 def _least_eigenvector(scatter: np.ndarray) -> np.ndarray:
@@ -256,7 +262,7 @@ def _sample(q: np.ndarray, qs: np.ndarray, ts, rng: np.random.Generator, samples
     ones = _ONES32[:m]
     top = top_counts = rows = None
     drawn, needed = 0, float(max_iterations)
-    log_miss = math.log(1 - probability)  # needed = log(1 - p) / log(1 - w^3), as in required_iterations
+    log_miss = math.log(1 - probability)
     while drawn < min(needed, max_iterations):
         if samples is None:
             k = min(FIRST_BATCH << min(drawn // FIRST_BATCH, 8), BATCH, max_iterations - drawn)  # 16, 32, 64 ...
@@ -275,8 +281,7 @@ def _sample(q: np.ndarray, qs: np.ndarray, ts, rng: np.random.Generator, samples
         keep = (-counts).argsort(kind="stable")[:FINALISTS]
         top, top_counts = hyp[keep], counts[keep]
         rows = d[keep] if first else None  # after one batch, the finalists' rows of its product
-        w3 = min(1.0, float(top_counts[0]) / m) ** 3
-        needed = math.inf if w3 == 0 else 1.0 if w3 >= 1 else max(1.0, log_miss / math.log1p(-w3))
+        needed = _samples_needed(min(1.0, float(top_counts[0]) / m) ** 3, log_miss)
     if top is not None and rows is None:  # several batches: their inliers anew, by one product
         rows = top.astype(np.float32) @ qs
         np.less_equal(np.abs(rows, out=rows), ts, out=rows)
