@@ -1,0 +1,127 @@
+"""The input checks every helper shares, in numpy's convention.
+
+- a value of the wrong *type* (a string where a number is wanted, a bool where an integer is, a complex or
+  boolean array where real coordinates are) raises ``TypeError``;
+- a value of the right type but a bad *value* (a negative degree, an empty interval, a NaN) raises
+  ``ValueError``;
+- a file that is not there raises ``FileNotFoundError``, a directory given as a file ``IsADirectoryError``.
+
+Every message starts with the name of the argument at fault, as the caller wrote it (``"degree: ..."``), or
+with the file and line (``"scan.txt, line 12: ..."``). Only what would otherwise give a silent wrong answer or
+a baffling traceback is checked: numpy's own errors are left alone where they are already clear.
+"""
+
+from __future__ import annotations
+
+import numbers
+import os
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+__all__ = ["integer", "real", "interval", "real_array", "function", "seed", "existing_file", "at_line"]
+
+
+def _is_bool(value: object) -> bool:
+    return isinstance(value, (bool, np.bool_))
+
+
+def integer(value: object, name: str, *, minimum: int | None = None, maximum: int | None = None) -> int:
+    """``value`` as a Python int, checked ``minimum <= value <= maximum`` (either bound may be None).
+
+    TypeError for anything that is not an integer (a bool, 2.0, "3"); ValueError when out of range.
+    Integers of numpy and sympy (both register as ``numbers.Integral``) are accepted."""
+    if _is_bool(value) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name}: need an integer, got {value!r} of type {type(value).__name__}")
+    v = int(value)
+    if minimum is not None and v < minimum:
+        raise ValueError(f"{name}: need an integer >= {minimum}, got {v}")
+    if maximum is not None and v > maximum:
+        raise ValueError(f"{name}: need an integer <= {maximum}, got {v}")
+    return v
+
+
+def real(value: object, name: str, *, positive: bool = False, nonnegative: bool = False,
+         finite: bool = True) -> float:
+    """``value`` as a float: TypeError unless it is a real number (not a bool or a string), ValueError if it
+    is not finite (unless ``finite=False``), not > 0 (``positive``) or < 0 (``nonnegative``)."""
+    if _is_bool(value) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name}: need a real number, got {value!r} of type {type(value).__name__}")
+    v = float(value)
+    if finite and not np.isfinite(v):
+        raise ValueError(f"{name}: need a finite number, got {v}")
+    if positive and not v > 0:
+        raise ValueError(f"{name}: need a positive number, got {v}")
+    if nonnegative and not v >= 0:
+        raise ValueError(f"{name}: need a number >= 0, got {v}")
+    return v
+
+
+def interval(a: object, b: object, names: tuple[str, str] = ("a", "b")) -> tuple[float, float]:
+    """``(float(a), float(b))``: two finite reals with a < b (TypeError / ValueError naming them)."""
+    lo, hi = real(a, names[0]), real(b, names[1])
+    if not lo < hi:
+        raise ValueError(f"{names[0]}, {names[1]}: need {names[0]} < {names[1]}, got {lo} and {hi}")
+    return lo, hi
+
+
+def real_array(values: object, name: str, *, ndim: int | None = None, columns: int | None = None,
+               min_rows: int = 0, finite: bool = True) -> np.ndarray:
+    """``values`` as a float ndarray, checked.
+
+    TypeError if the data are not real numbers: booleans, complex numbers, strings and objects are refused
+    rather than silently read as 0/1 or truncated. ValueError for the wrong number of dimensions, of columns
+    (``columns``: the length of the last axis), fewer than ``min_rows`` rows, or a non-finite entry (its
+    0-based index is named)."""
+    arr = np.asarray(values)
+    if arr.dtype.kind not in "iuf":
+        what = {"b": "booleans", "c": "complex numbers", "U": "strings", "S": "bytes", "O": "Python objects"}
+        raise TypeError(f"{name}: need real numbers, got {what.get(arr.dtype.kind, f'dtype {arr.dtype}')}")
+    arr = arr.astype(float, copy=False)
+    if ndim is not None and arr.ndim != ndim:
+        shape = "(N, %d)" % columns if columns is not None and ndim == 2 else f"{ndim}-d"
+        raise ValueError(f"{name}: need a {shape} array, got shape {arr.shape}")
+    if columns is not None and (arr.ndim == 0 or arr.shape[-1] != columns):
+        raise ValueError(f"{name}: need {columns} columns, got shape {arr.shape}")
+    if arr.ndim and len(arr) < min_rows:
+        raise ValueError(f"{name}: need at least {min_rows} {'rows' if arr.ndim > 1 else 'values'}, got {len(arr)}")
+    if finite:
+        bad = ~np.isfinite(arr)
+        if bad.any():
+            where = tuple(int(i[0]) for i in np.nonzero(bad))
+            at = f" at index {where[0] if len(where) == 1 else where} (0-based)" if arr.ndim else ""
+            raise ValueError(f"{name}: need finite numbers, got {arr[bad][0]}{at}")
+    return arr
+
+
+def function(f: object, name: str = "f") -> Callable:
+    """``f`` itself, after checking it can be called (TypeError otherwise)."""
+    if not callable(f):
+        raise TypeError(f"{name}: need a callable, got {f!r} of type {type(f).__name__}")
+    return f
+
+
+def seed(value: object, name: str = "seed") -> int:
+    """A random seed: a non-negative integer, so that every run draws the same numbers."""
+    return integer(value, name, minimum=0)
+
+
+def existing_file(path: object, name: str = "path", *, what: str = "file") -> Path:
+    """``path`` as a Path to an existing regular file.
+
+    TypeError unless a str or os.PathLike; FileNotFoundError if nothing is there; IsADirectoryError if it is
+    a directory. ``what`` says what kind of file was expected ("point-cloud file")."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"{name}: need a file path (str or os.PathLike), got {type(path).__name__}")
+    p = Path(path)
+    if p.is_dir():
+        raise IsADirectoryError(f"{p}: is a directory, not a {what}")
+    if not p.is_file():
+        raise FileNotFoundError(f"{p}: no such {what}")
+    return p
+
+
+def at_line(path: object, line: int, message: str) -> ValueError:
+    """The ValueError for a bad line of a data file: ``"<path>, line <line>: <message>"`` (lines from 1)."""
+    return ValueError(f"{path}, line {line}: {message}")
