@@ -2,7 +2,7 @@
 
 Every plot function returns ``(fig, ax)`` built with :func:`helpers.plotting.figure` and labelled with
 :func:`helpers.plotting.label`; the notebook ends the cell with ``plt.show()``.  All quantities are
-dimensionless (x and function values carry no units), and the default axis labels say so.
+dimensionless (x and function values carry no units), so the axis labels carry none.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from helpers.approx import check_degree, check_interval, evaluate
 from helpers.plotting import COLORS, CURVE_COLORS as _CYCLE, figure, label
 
 Function = Callable[[np.ndarray], np.ndarray]
-X_LABEL = "x (dimensionless)"
+X_LABEL = "x"
 
 
 def _curves(curves: Mapping[str, Function], name: str) -> Mapping[str, Function]:
@@ -68,7 +68,7 @@ def plot_functions(curves: Mapping[str, Function], a: float, b: float, *, title:
 
 def plot_errors(errors: Mapping[str, Function], a: float, b: float, *, title: str,
                 points: Mapping[str, np.ndarray] | None = None, levels: Mapping[str, float] | None = None,
-                ylabel: str = "error f(x) - p(x) (dimensionless)", samples: int = 1601,
+                ylabel: str = "error f(x) - p(x)", samples: int = 1601,
                 ax: Axes | None = None) -> tuple[Figure, Axes]:
     """Plot error curves on [a, b]; mark ``points[label]`` on that curve and dash the lines +-``levels[label]``."""
     a, b = check_interval(a, b)
@@ -98,7 +98,7 @@ def plot_errors(errors: Mapping[str, Function], a: float, b: float, *, title: st
 
 
 def plot_error_vs_degree(degrees: Sequence[int], errors: Mapping[str, Sequence[float]], *, title: str,
-                         ylabel: str = "max |f - p| on [a, b] (dimensionless)") -> tuple[Figure, Axes]:
+                         ylabel: str = "max |f - p| on [a, b]") -> tuple[Figure, Axes]:
     """Semi-log plot of the sup-norm error against the degree, one marked line per method (zeros not drawn)."""
     if isinstance(degrees, (str, bytes)) or not isinstance(degrees, (Sequence, np.ndarray, range)) \
             or len(degrees) == 0:
@@ -152,7 +152,7 @@ def plot_grid_convergence(steps: Sequence[float], deviations: Mapping[str, Seque
         ax.loglog(steps, c * steps ** order, ":", color=COLORS["muted"], linewidth=1)
         ax.text(steps[end], c * steps[end] ** order, f"  slope {order}", color=COLORS["muted"], fontsize=8,
                 va="center")
-    label(ax, title, "grid step Δx (dimensionless)", ylabel)
+    label(ax, title, "grid step Δx", ylabel)
     return fig, ax
 
 

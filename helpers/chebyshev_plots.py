@@ -53,7 +53,7 @@ def _legend_below(ax: Axes, ncols: int) -> None:
 
 
 def plot_polynomials(curves: Mapping[str, object], *, x: sp.Symbol = X, interval: Sequence[float] = (-1.0, 1.0),
-                     title: str = "", ylabel: str = "polynomial value (dimensionless)", samples: int = 801,
+                     title: str = "", ylabel: str = "polynomial value", samples: int = 801,
                      ax: Axes | None = None) -> tuple[Figure, Axes]:
     """Plot each ``label → curve`` (sympy expression in ``x`` or callable) on ``interval``, with y = ±1 marked.
 
@@ -68,7 +68,7 @@ def plot_polynomials(curves: Mapping[str, object], *, x: sp.Symbol = X, interval
     for level in (-1.0, 1.0):
         ax.axhline(level, color=COLORS["muted"], linewidth=0.8, linestyle=":")
     ax.set_xlim(t[0], t[-1])
-    label(ax, title, "x (dimensionless)", ylabel)
+    label(ax, title, "x", ylabel)
     _legend_below(ax, min(len(curves), 4))
     return fig, ax
 
@@ -88,7 +88,7 @@ def plot_chebyshev_by_parity(degrees: Sequence[int], *, x: sp.Symbol = X) -> tup
         if chosen:
             plot_polynomials({f"$T_{{{n}}}$": chebyshev_T(n, x) for n in chosen}, x=x, ax=ax,
                              title=f"{name} degrees: $T_n(-x) = {'' if parity == 0 else '-'}T_n(x)$",
-                             ylabel="$T_n(x)$ (dimensionless)")
+                             ylabel="$T_n(x)$")
         else:
             ax.set_visible(False)
     return fig, axes
@@ -119,6 +119,6 @@ def plot_equioscillation(error: object, reference: object, level: float, points:
     if points is not None:
         ax.plot(p, err(p), "o", color=COLORS["accent"], label="alternation points", clip_on=False, zorder=3)
     ax.set_xlim(t[0], t[-1])
-    label(ax, title, "x (dimensionless)", "error (dimensionless)")
+    label(ax, title, "x", "error")
     _legend_below(ax, 4)
     return fig, ax

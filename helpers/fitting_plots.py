@@ -32,6 +32,12 @@ def _curves(name: str, curves: dict) -> dict:
     return curves
 
 
+def _legend_below(ax, ncols: int = 3) -> None:
+    """The legend under the axes, off the curves (samples and fits fill the whole panel)."""
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=ncols)
+
+
 def _mark_breaks(ax, breaks: Sequence[float]) -> None:
     for i, b in enumerate(breaks):
         ax.axvline(b, color=COLORS["accent"], ls="--", lw=1, label="breakpoint" if i == 0 else None)
@@ -61,11 +67,12 @@ def plot_differences(x: np.ndarray, y: np.ndarray, orders: Sequence[int] = (1, 2
     h = x[1] - x[0]
     for ax, m in zip(axes, orders):
         d = np.diff(y, m)
-        ax.plot(x[:-m] + m * h / 2, d, ".-", ms=3, color=COLORS["data"], label=f"$\\Delta^{m} y$")
+        ax.plot(x[:-m] + m * h / 2, d, ".-", ms=3, color=COLORS["data"], label="differences at the stencil centres")
         _mark_breaks(ax, breaks)
         if shade is not None:
             ax.axvspan(*shade, color=COLORS["accent"], alpha=0.15, lw=0, label="stencil with the largest jump")
-        label(ax, f"Differences of order {m}", "x (stencil centre)", f"$\\Delta^{m} y$")
+        label(ax, f"Differences of order {m}", "x (stencil centre)", f"$\\Delta^{m} y$", legend=False)
+    _legend_below(axes[-1], 2)  # once, under the last panel: every panel has the same entries
     return fig
 
 
@@ -84,7 +91,8 @@ def plot_fit_beyond(x: np.ndarray, y: np.ndarray, fits: dict[str, Curve], *, mar
     ax.axvspan(x[0], x[-1], color=COLORS["muted"], alpha=0.08, lw=0)
     if ylim is not None:
         ax.set_ylim(*ylim)
-    label(ax, "Fits between and beyond the samples (shaded: the sampled range)", "x", "f(x)")
+    label(ax, "Fits between and beyond the samples (shaded: the sampled range)", "x", "f(x)", legend=False)
+    _legend_below(ax, 1)
     return fig
 
 
@@ -129,12 +137,13 @@ def plot_identified(x: np.ndarray, y: np.ndarray, model: Curve, *, breaks: Seque
     top.plot(x, y, ".", color=COLORS["data"], label="samples")
     top.plot(t, model(t), color=COLORS["fit"], lw=1.2, label="identified f(x)")
     _mark_breaks(top, breaks)
-    label(top, title, "x", "f(x)")
+    label(top, title, "x", "f(x)", legend=False)
+    _legend_below(top, 3)
     r = y - model(x)
-    bottom.plot(x, r, ".", color=COLORS["fit"], label="y_i - f(x_i)")
+    bottom.plot(x, r, ".", color=COLORS["fit"])
     _mark_breaks(bottom, breaks)
     bottom.ticklabel_format(axis="y", style="sci", scilimits=(0, 0))
-    label(bottom, "Residual at the samples", "x", "residual (units of f)")
+    label(bottom, "Residual at the samples", "x", "$y_i - f(x_i)$ (units of f)", legend=False)
     return fig
 
 

@@ -38,13 +38,13 @@ def test_power_coefficients_pad_and_check_degree():
 
 
 def test_plot_functions_draws_the_values():
-    fig, ax = plot_functions({"f": np.sin, "g": np.cos}, 0, 1, title="t", ylabel="v (dimensionless)", samples=5)
+    fig, ax = plot_functions({"f": np.sin, "g": np.cos}, 0, 1, title="t", ylabel="v", samples=5)
     f_line, g_line = ax.get_lines()[:2]
     assert [f_line.get_label(), g_line.get_label()] == ["f", "g"]
     assert np.allclose(f_line.get_xdata(), np.linspace(0, 1, 5)) and np.allclose(g_line.get_ydata(),
                                                                                    np.cos(np.linspace(0, 1, 5)))
     assert [f_line.get_color(), g_line.get_color()] == CURVE_COLORS[:2]  # the shared palette
-    assert ax.get_xlabel() == "x (dimensionless)"
+    assert ax.get_xlabel() == "x"
 
 
 def test_plot_errors_marks_points_and_levels():
@@ -52,14 +52,14 @@ def test_plot_errors_marks_points_and_levels():
     marked = [line for line in ax.get_lines() if line.get_label().startswith("alternation points")]
     assert len(marked) == 1 and np.allclose(marked[0].get_ydata(), 1)
     assert sorted(line.get_ydata()[0] for line in ax.get_lines() if line.get_linestyle() == "--") == [-1, 1]
-    assert "(dimensionless)" in ax.get_xlabel() and "(dimensionless)" in ax.get_ylabel()
+    assert ax.get_xlabel() == "x" and ax.get_ylabel() == "error f(x) - p(x)"  # no units to state
 
 
 def test_plot_error_vs_degree_is_semilog_with_the_values():
     fig, ax = plot_error_vs_degree(range(3), {"E": [1, 0.1, 0.01]}, title="t")
     assert ax.get_yscale() == "log"
     assert np.allclose(ax.get_lines()[0].get_ydata(), [1, 0.1, 0.01])
-    assert list(ax.get_xticks()) == [0, 1, 2] and "(dimensionless)" in ax.get_ylabel()
+    assert list(ax.get_xticks()) == [0, 1, 2] and ax.get_ylabel() == "max |f - p| on [a, b]"
 
 
 def test_grid_convergence_reference_lines_clear_the_data():

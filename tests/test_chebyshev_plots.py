@@ -31,8 +31,8 @@ def test_plot_polynomials_draws_each_curve_with_its_values():
     assert np.allclose(lines[0].get_ydata(), np.cos(3 * np.arccos(t)))  # T₃(x) = cos(3 arccos x)
     assert np.allclose(lines[1].get_ydata(), 1) and np.allclose(lines[2].get_ydata(), t**2)
     assert [line.get_color() for line in lines] == CURVE_COLORS[:3]  # the shared palette, in order
-    assert ax.get_xlabel() == "x (dimensionless)" and ax.get_legend() is not None
-    assert "(dimensionless)" in ax.get_ylabel()
+    assert ax.get_xlabel() == "x" and ax.get_legend() is not None
+    assert ax.get_ylabel() == "polynomial value"
 
 
 def test_plot_chebyshev_by_parity_splits_even_and_odd():
@@ -48,7 +48,7 @@ def test_plot_equioscillation_marks_points_on_the_error():
     fig, ax = plot_equioscillation(monic_chebyshev(4), monic_chebyshev(4), 1 / 8, points)
     marked = [line for line in ax.get_lines() if line.get_label() == "alternation points"][0]
     assert np.allclose(np.abs(marked.get_ydata()), 1 / 8)
-    assert ax.get_ylabel() == "error (dimensionless)"
+    assert ax.get_ylabel() == "error"
 
 
 def test_bad_plot_inputs():

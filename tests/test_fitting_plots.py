@@ -30,6 +30,9 @@ def test_samples_and_differences():
     centres = fig.axes[2].lines[0].get_xdata()   # third differences drawn at the stencil centres
     np.testing.assert_allclose(centres, x[:-3] + 0.15)
     np.testing.assert_allclose(fig.axes[2].lines[0].get_ydata(), np.diff(y, 3))
+    legends = [ax.get_legend() for ax in fig.axes]       # one legend, under the last panel, off the curves
+    assert legends[:2] == [None, None] and legends[2] is not None and legends[2].get_bbox_to_anchor().y0 < \
+        fig.axes[2].get_window_extent().y0
 
 
 def test_fits_singular_values_and_errors():
@@ -51,6 +54,7 @@ def test_identified_shows_the_residual():
     top, bottom = fig.axes
     assert labelled(top) and labelled(bottom)
     np.testing.assert_allclose(bottom.lines[0].get_ydata(), 0, atol=1e-12)
+    assert top.get_legend() is not None and bottom.get_legend() is None    # the legend once, not per panel
 
 
 @pytest.mark.parametrize("call, match", [
