@@ -1,0 +1,57 @@
+"""Certificates for a best uniform approximation: alternation and the de la Vallée Poussin bounds.
+
+Let p have degree <= n and let the error e = f - p take nonzero values of alternating sign at n + 2 points
+x_0 < ... < x_{n+1} of [a, b]. Then (de la Vallée Poussin) no polynomial of degree <= n does better than the
+smallest of those values:
+
+    min_k |e(x_k)|  <=  E_n(f) = min_q max_[a,b] |f - q|  <=  max_[a,b] |e|.
+
+When the two bounds meet, p is the best approximation (Chebyshev's equioscillation theorem); otherwise their
+ratio says how far p can be from it. Proof of the lower bound: if some q had max |f - q| < min_k |e(x_k)|,
+then q - p = e - (f - q) would take the sign of e at the n + 2 points, so it would have n + 1 zeros while
+having degree <= n, hence vanish, which is absurd.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from helpers import checks
+from helpers.norms import Function, evaluate, sup_norm
+
+__all__ = ["ErrorBounds", "vallee_poussin"]
+
+
+@dataclass(frozen=True)
+class ErrorBounds:
+    """Bounds on the best uniform error E_n(f) (units of f): ``lower <= E_n(f) <= upper``."""
+
+    lower: float
+    upper: float
+
+    @property
+    def gap(self) -> float:
+        """(upper - lower) / upper: 0 certifies that the candidate is the best approximation."""
+        return (self.upper - self.lower) / self.upper if self.upper > 0 else 0.0
+
+
+def vallee_poussin(error: Function, points: object, a: float, b: float, degree: int) -> ErrorBounds:
+    """The de la Vallée Poussin bounds for a candidate with error ``error`` = f - p on [a, b].
+
+    ``points``: n + 2 increasing points of [a, b] (n = ``degree``) where the error alternates in sign. The lower
+    bound is min_k |e(x_k)|; the upper is max |e| on [a, b] by :func:`helpers.norms.sup_norm`.
+    ValueError if the points are not n + 2 increasing points of [a, b] or the error does not alternate on them.
+    """
+    n = checks.integer(degree, "degree", minimum=0)
+    a, b = checks.interval(a, b)
+    x = checks.real_array(points, "points", ndim=1)
+    if x.size != n + 2:
+        raise ValueError(f"points: need degree + 2 = {n + 2} points, got {x.size}")
+    if np.any(np.diff(x) <= 0) or x[0] < a or x[-1] > b:
+        raise ValueError(f"points: need increasing points of [{a}, {b}], got {x.tolist()}")
+    e = evaluate(error, x, "error")
+    if np.any(e == 0) or np.any(np.sign(e[1:]) == np.sign(e[:-1])):
+        raise ValueError(f"points: the error does not alternate in sign on them (values {e.tolist()})")
+    return ErrorBounds(float(np.min(np.abs(e))), sup_norm(error, a, b))

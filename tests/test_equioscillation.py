@@ -1,0 +1,34 @@
+import numpy as np
+import pytest
+
+from helpers.equioscillation import vallee_poussin
+
+
+def test_bounds_meet_for_the_known_best_approximations():
+    # sqrt on [0, 1] by degree 1: p = x + 1/8, error 1/8 at 0, 1/4, 1 (closed form)
+    b = vallee_poussin(lambda t: np.sqrt(t) - t - 0.125, [0, 0.25, 1], 0, 1, 1)
+    assert b.lower == pytest.approx(0.125, abs=1e-15) and b.upper == pytest.approx(0.125, abs=1e-12)
+    assert b.gap < 1e-10
+    # x^3 on [-1, 1] by degree 2: error 2^-2 T_3 = x^3 - 3x/4, alternating at cos(k pi / 3)
+    pts = np.cos(np.arange(4) * np.pi / 3)[::-1]
+    b = vallee_poussin(lambda t: t**3 - 0.75 * t, pts, -1, 1, 2)
+    assert b.lower == pytest.approx(0.25) and b.upper == pytest.approx(0.25)
+
+
+def test_a_worse_candidate_gets_a_true_but_loose_bracket():
+    # p = x on [0, 1] for sqrt: the error sqrt(x) - x is 0 at both ends, so shift by -0.05: e alternates -,+,-
+    e = lambda t: np.sqrt(t) - t - 0.05
+    b = vallee_poussin(e, [0, 0.25, 1], 0, 1, 1)
+    assert b.lower == pytest.approx(0.05) and b.upper == pytest.approx(0.2)   # max at x = 1/4: 1/2 - 1/4 - 0.05
+    assert b.lower <= 0.125 <= b.upper and b.gap == pytest.approx(0.75)       # the best error 1/8 is inside
+
+
+@pytest.mark.parametrize("points, match", [
+    ([0, 0.25], r"^points: need degree \+ 2 = 3 points"),
+    ([0, 0.5, 0.25], r"^points: need increasing points"),
+    ([0, 0.5, 2.0], r"^points: need increasing points"),
+    ([0.04, 0.25, 1], r"^points: the error does not alternate"),
+])
+def test_bad_points(points, match):
+    with pytest.raises(ValueError, match=match):
+        vallee_poussin(lambda t: np.sqrt(t) - t - 0.125, points, 0, 1, 1)
