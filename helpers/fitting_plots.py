@@ -56,7 +56,8 @@ def plot_differences(x: np.ndarray, y: np.ndarray, orders: Sequence[int] = (1, 2
                      breaks: Sequence[float] = (), shade: tuple[float, float] | None = None) -> Figure:
     """The m-th differences D^m y_i, one panel per order, drawn at the stencil centres x_i + m h / 2.
 
-    ``shade`` = (x_lo, x_hi) highlights a range, e.g. the stencil that straddles a break.
+    ``shade`` = (x_lo, x_hi) highlights a range, e.g. the stencils that straddle a break.  One legend for the
+    figure, under the panels.
     """
     x, y = _samples(x, y)
     if not orders or any(isinstance(m, bool) or not isinstance(m, (int, np.integer)) or not 1 <= m < x.size
@@ -70,9 +71,10 @@ def plot_differences(x: np.ndarray, y: np.ndarray, orders: Sequence[int] = (1, 2
         ax.plot(x[:-m] + m * h / 2, d, ".-", ms=3, color=COLORS["data"], label="differences at the stencil centres")
         _mark_breaks(ax, breaks)
         if shade is not None:
-            ax.axvspan(*shade, color=COLORS["accent"], alpha=0.15, lw=0, label="stencil with the largest jump")
+            ax.axvspan(*shade, color=COLORS["accent"], alpha=0.15, lw=0, label="stencils that see the jump")
         label(ax, f"Differences of order {m}", "x (stencil centre)", f"$\\Delta^{m} y$", legend=False)
-    _legend_below(axes[-1], 2)  # once, under the last panel: every panel has the same entries
+    handles, labels = axes[0].get_legend_handles_labels()  # every panel has the same entries: one legend
+    fig.legend(handles, labels, loc="outside lower center", ncols=2, frameon=False)
     return fig
 
 
@@ -106,7 +108,8 @@ def plot_gap_error(x: np.ndarray, errors: dict[str, Curve], *, per_gap: int = 20
     t = np.linspace(x[0], x[-1], per_gap * (len(x) - 1) + 1)
     for (name, e), color in zip(errors.items(), (COLORS["fit"], COLORS["alt"], COLORS["extra"])):
         ax.semilogy(t, np.maximum(np.abs(e(t)), 1e-17), color=color, lw=1, label=name)
-    label(ax, "Error between the samples", "x", "|fit - identified f| (units of f)")
+    label(ax, "Error between the samples", "x", "|fit - identified f| (units of f)", legend=False)
+    _legend_below(ax, 2)
     return fig
 
 
@@ -122,7 +125,8 @@ def plot_singular_values(spectra: dict[str, np.ndarray]) -> Figure:
     for (name, s), color in zip(spectra.items(), (COLORS["fit"], COLORS["alt"], COLORS["extra"])):
         ax.semilogy(np.arange(1, len(s) + 1), s / s[0], "o-", ms=3, color=color, label=name)
     ax.axhline(np.finfo(float).eps, color=COLORS["muted"], ls=":", label="machine epsilon")
-    label(ax, "Singular values of the design matrix", "index k", r"$\sigma_k / \sigma_1$")
+    label(ax, "Singular values of the design matrix", "index k", r"$\sigma_k / \sigma_1$", legend=False)
+    _legend_below(ax, 2)
     return fig
 
 
@@ -162,5 +166,6 @@ def plot_coefficient_errors(labels: Sequence[str], errors: dict[str, np.ndarray]
     ax.set_yscale("log")
     ax.set_xticks(k, [f"${s}$" for s in labels])
     label(ax, "Coefficient errors: SVD least squares vs normal equations", "term",
-          "|computed - exact coefficient|")
+          "|computed - exact coefficient|", legend=False)
+    _legend_below(ax, 2)
     return fig

@@ -30,9 +30,7 @@ def test_samples_and_differences():
     centres = fig.axes[2].lines[0].get_xdata()   # third differences drawn at the stencil centres
     np.testing.assert_allclose(centres, x[:-3] + 0.15)
     np.testing.assert_allclose(fig.axes[2].lines[0].get_ydata(), np.diff(y, 3))
-    legends = [ax.get_legend() for ax in fig.axes]       # one legend, under the last panel, off the curves
-    assert legends[:2] == [None, None] and legends[2] is not None and legends[2].get_bbox_to_anchor().y0 < \
-        fig.axes[2].get_window_extent().y0
+    assert [ax.get_legend() for ax in fig.axes] == [None, None, None] and len(fig.legends) == 1   # one, for all
 
 
 def test_fits_singular_values_and_errors():

@@ -54,3 +54,30 @@ def test_01_on_sqrt_over_0_1_degree_1(tmp_path, monkeypatch):
     lower, upper = map(float, re.match(r"([\d.]+) <= E_1\(f\) <= ([\d.]+)", text(tagged(cells, "check")[1])).groups())
     assert abs(lower - 0.125) < 1e-11 and abs(upper - 0.125) < 1e-11       # de la Vallée Poussin bounds meet at 1/8
     assert "the route p = f(c) + beta (x - c) applies: False" in "\n".join(text(c) for c in cells)
+
+
+def exact_samples(f, xs, digits: int = 15) -> str:
+    """f at the rational points xs, each rounded to ``digits`` significant digits (the data file's text)."""
+    return " ".join(f"{float(f(t)):.{digits - 1}e}" for t in xs) + "\n"
+
+
+def test_02_on_a_generated_file_with_another_break_and_grid(tmp_path, monkeypatch):
+    # Known formula: a quadratic up to x = 5/2, then the same plus (x - 5/2)^3 / 4 (value and slope continuous),
+    # sampled at x_i = 1 + i/20, i = 0..60 (on [1, 4]), written with 15 significant digits.
+    x = sp.Symbol("x")
+    left = 3 - x + 2 * x**2
+    right = sp.expand(left + (x - sp.Rational(5, 2)) ** 3 / 4)
+    xs = [1 + Fraction(i, 20) for i in range(61)]
+    f = lambda t: left.subs(x, sp.Rational(t.numerator, t.denominator)) if t <= Fraction(5, 2) else \
+        right.subs(x, sp.Rational(t.numerator, t.denominator))
+    data = tmp_path / "generated.txt"
+    data.write_text(exact_samples(f, xs))
+    cells = run("02_identifying_a_function", tmp_path, monkeypatch, DATA=str(data), X0=1.0, STEP=0.05, DIGITS=15)
+    table = text(tagged(cells, "answers")[0])
+    assert re.search(r"breakpoints\s+—\s+2\.5\s", table)
+    found = [re.search(rf"piece {k}\s+—\s+(.*?)\s+for (.*?)\s{{2,}}", table).groups() for k in (1, 2)]
+    assert [where for _, where in found] == ["1 <= x <= 2.5", "2.5 < x <= 4"]
+    for (formula, _), truth in zip(found, (left, right)):
+        assert sp.expand(sp.sympify(formula.replace("^", "**"), locals={"x": x}) - truth) == 0, formula
+    # the assignment's route (differences, then lstsq on 1, x, x^2 and 1, x, x^2, x^3) finds the same fractions
+    assert "identify and the route agree exactly: True" in text(tagged(cells, "check")[-1])
