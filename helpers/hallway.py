@@ -228,3 +228,19 @@ def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0)) -> list[st
         pair = [("floor", "ceiling"), ("left wall", "right wall"), ("far wall", "near wall")][k]
         names.append(pair[int(scores[k] < 0)])
     return names
+
+
+# temporary: p4code's candidate_planes supersedes this
+def candidate_planes(points, threshold=None, *, seed: int = 0, min_support: int | None = None,
+                     max_candidates: int = 16) -> tuple[PlaneResult, ...]:
+    """The planar patches :func:`find_planes` starts from (its step 1, before the partners across): RANSAC
+    on the points not yet explained, one patch after another, with the same defaults and seed.  Each result's
+    ``inliers`` are all the points within ``threshold`` of the patch's plane."""
+    p = as_points(points)
+    check_not_collinear(p)
+    t = noise_threshold(p, k=HALLWAY_SIGMAS) if threshold is None else as_thresholds(threshold, len(p))
+    min_support = as_count(max(3, math.ceil(0.01 * len(p))) if min_support is None else min_support,
+                           "min_support", 3)
+    found = _candidates(p, t, min_support, as_count(max_candidates, "max_candidates", 1),
+                        np.random.default_rng(as_seed(seed)))
+    return tuple(PlaneResult(pl, np.abs(pl.distance(p)) <= t, it) for pl, it in found)

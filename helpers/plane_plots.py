@@ -1,8 +1,9 @@
-"""Figures for notebook 04: point clouds with their planes, 2D projections, residual histograms.
+"""Figures for notebook 04: point clouds with their planes, 2D projections, an edge-on side view of nearly
+parallel planes, a map of candidate patches, residual histograms.
 
 Clouds are in a depth camera's frame (x right, y down, z forward); every figure shows them with x to the
 right, z (depth) into the picture and -y up, so floors are at the bottom (the 3D scatter itself is
-:func:`helpers.scene_plots.scatter_3d`, shared with notebook 00).  A surface's colour follows its name
+:func:`helpers.scene_plots.scatter_3d`, shared with the appendix).  A surface's colour follows its name
 (:func:`helpers.plotting.surface_colors`: the floor or a table is always blue, the ceiling red, ...; other names
 take the remaining colours in order), for its points and its translucent plane alike; points on no surface
 (outliers, clutter) are grey in every view.  Every function returns ``(fig, ax)`` (``(fig, axes)`` for
@@ -20,6 +21,9 @@ from helpers.scene_plots import VIEW_LABELS, frame_3d, scatter_3d, view_coordina
 #: Camera-frame column, sign and label of each projection axis name.
 _AXES = {"x": (0, 1.0, VIEW_LABELS[0]), "z": (2, 1.0, VIEW_LABELS[1]), "y": (1, -1.0, VIEW_LABELS[2])}
 _SEEN = {("x", "z"): "seen from above", ("x", "y"): "seen along the view", ("z", "y"): "seen from the side"}
+#: Colours of the candidate patches (matplotlib's tab20, darker shades first).
+PATCH_COLORS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#bcbd22", "#17becf",
+                "#aec7e8", "#ffbb78", "#98df8a", "#ff9896", "#c5b0d5", "#c49c94", "#f7b6d2", "#dbdb8d", "#9edae5"]
 #: Style of the points on no surface: small and faint, or (``emphasise_others``) larger and darker.
 _OTHERS = {False: dict(s=1, color=COLORS["muted"], alpha=0.35), True: dict(s=5, color=COLORS["muted"], alpha=0.9)}
 
@@ -27,20 +31,22 @@ _OTHERS = {False: dict(s=1, color=COLORS["muted"], alpha=0.35), True: dict(s=5, 
 def _marker_sizes(legend, size: float = 25.0):
     """One readable marker size in the legend, whatever the size of the points drawn."""
     for handle in legend.legend_handles:
-        handle.set_sizes([size])
-        handle.set_alpha(1.0)
+        if hasattr(handle, "set_sizes"):  # scatter handles (lines keep their width)
+            handle.set_sizes([size])
+            handle.set_alpha(1.0)
     return legend
 
 
-def _check(points, masks, names):
+def _check(points, masks, names, limit=None):
     p = as_points(points, minimum=1)
     masks = [np.asarray(m, dtype=bool) for m in masks]
     if any(m.shape != (len(p),) for m in masks):
         raise ValueError(f"masks: need boolean masks of shape ({len(p)},)")
     if len(names) != len(masks):
         raise ValueError(f"names: need one name per mask, got {len(names)} for {len(masks)}")
-    if len(masks) > len(SURFACE_COLORS):
-        raise ValueError(f"masks: at most {len(SURFACE_COLORS)} surfaces can be coloured")
+    limit = len(SURFACE_COLORS) if limit is None else limit
+    if len(masks) > limit:
+        raise ValueError(f"masks: at most {limit} surfaces can be coloured")
     rest = ~np.any(masks, axis=0) if masks else np.ones(len(p), dtype=bool)
     return p, masks, rest
 
@@ -81,12 +87,15 @@ def cloud_3d(points, masks, names, planes=None, *, title: str, others: str = "ot
 
 
 def projections(points, masks, names, *, title: str, views=(("x", "z"), ("z", "y")),
-                others: str = "other points", emphasise_others: bool = False):
+                others: str = "other points", emphasise_others: bool = False, colors=None):
     """2D projections (default: from above, x against depth; from the side, height against depth), the
     surfaces coloured and the other points grey as in :func:`cloud_3d` (drawn on top: they are what these
     views are for).  ``title`` heads the figure, each panel is titled by its view.  Returns ``(fig, axes)``,
-    one axes per view."""
-    p, masks, rest = _check(points, masks, names)
+    one axes per view.  ``colors`` (one per mask) replaces the colours by name."""
+    p, masks, rest = _check(points, masks, names, limit=len(PATCH_COLORS) if colors is not None else None)
+    colors = surface_colors(names) if colors is None else list(colors)
+    if len(colors) != len(masks):
+        raise ValueError(f"colors: need one colour per mask, got {len(colors)} for {len(masks)}")
     for view in views:
         if len(view) != 2 or any(a not in _AXES for a in view):
             raise ValueError(f"views: need pairs of axis names from {sorted(_AXES)}, got {view!r}")
@@ -94,7 +103,7 @@ def projections(points, masks, names, *, title: str, views=(("x", "z"), ("z", "y
     axes = axes if isinstance(axes, list) else [axes]
     for ax, (h, v) in zip(axes, views):
         (ih, sh, lh), (iv, sv, lv) = _AXES[h], _AXES[v]
-        for m, name, colour in zip(masks, names, surface_colors(names)):
+        for m, name, colour in zip(masks, names, colors):
             ax.scatter(sh * p[m, ih], sv * p[m, iv], s=1, color=colour, alpha=0.6, label=name)
         if rest.any():
             ax.scatter(sh * p[rest, ih], sv * p[rest, iv], label=others, **_OTHERS[bool(emphasise_others)])
@@ -129,3 +138,81 @@ def residual_histogram(residuals, *, title: str, label_text: str = "signed dista
                 label=f"{name}: Gaussian, sigma = {s:.2f} mm")
     label(ax, title, "signed distance (mm)", "points per bin")
     return fig, ax
+
+
+def _in_plane_axis(reference: Plane, others) -> np.ndarray:
+    """A unit direction ``u`` in the ``reference`` plane along which the plane of ``others`` most tilted from
+    it rises fastest (perpendicular to the line the two share); for planes all parallel to the reference, the
+    in-plane direction closest to the camera's x axis."""
+    n = reference.normal
+    tilted = max(others, key=lambda pl: np.linalg.norm(np.cross(n, pl.normal)), default=None)
+    hinge = np.zeros(3) if tilted is None else np.cross(n, tilted.normal)
+    if np.linalg.norm(hinge) < 1e-12:
+        u = np.array([1.0, 0.0, 0.0]) - n[0] * n  # x projected into the plane
+        if np.linalg.norm(u) < 1e-9:
+            u = np.array([0.0, 0.0, 1.0]) - n[2] * n
+    else:
+        u = np.cross(hinge / np.linalg.norm(hinge), n)
+    return u / np.linalg.norm(u)
+
+
+def side_view(points, planes, names, *, title: str, reference: int = 0, masks=(), mask_names=(),
+              others: str = "other points"):
+    """Nearly parallel planes seen edge-on, as lines over the points.
+
+    The view looks along the line where ``planes[reference]`` and the plane most tilted from it meet, so
+    every plane is seen edge-on and the tilt at its full angle.  Horizontal: ``s = u . (p - c)`` (m), with
+    ``c`` the points' centroid moved onto the reference plane and ``u`` in that plane, perpendicular to the
+    line; vertical: ``h``, the signed distance to the reference plane (m, positive on the camera's side).
+    Plane k is drawn as its section through ``c``: ``n_k . (c + s u + h n_ref) + d_k = 0`` solved for ``h``.  Points of
+    ``masks[i]`` (named ``mask_names[i]``) are coloured, the rest grey.  Returns ``(fig, ax)``.
+    """
+    p, masks, rest = _check(points, masks, mask_names)
+    planes = list(planes)
+    if not planes or not all(isinstance(pl, Plane) for pl in planes) or len(names) != len(planes):
+        raise ValueError("planes, names: need one or more Planes and one name for each")
+    if isinstance(reference, bool) or not isinstance(reference, (int, np.integer)) \
+            or not 0 <= reference < len(planes):
+        raise ValueError(f"reference: need an index into planes (0 to {len(planes) - 1}), got {reference!r}")
+    ref = planes[reference]
+    if any(abs(pl.normal @ ref.normal) < 0.1 for pl in planes):
+        raise ValueError("planes: need planes within about 84 degrees of the reference (none seen face-on)")
+    u = _in_plane_axis(ref, planes)
+    c = p.mean(axis=0)
+    c = c - ref.distance(c) * ref.normal
+    s, h = (p - c) @ u, ref.distance(p)
+    fig, ax = figure()
+    if rest.any():
+        ax.scatter(s[rest], h[rest], label=others, **_OTHERS[True])
+    for m, name, colour in zip(masks, mask_names, surface_colors(mask_names)):
+        ax.scatter(s[m], h[m], s=1, color=colour, alpha=0.5, label=name)
+    line = np.linspace(s.min(), s.max(), 2)
+    for pl, name, colour in zip(planes, names, (COLORS["data"], COLORS["fit"], COLORS["alt"], COLORS["extra"],
+                                                COLORS["accent"], COLORS["muted"])):
+        height = -(pl.normal @ c + pl.offset + line * (pl.normal @ u)) / (pl.normal @ ref.normal)
+        ax.plot(line, height, color=colour, label=f"{name}: {pl.angle_to(ref):.2f}° from {names[reference]}")
+    label(ax, title, "s, across the line the planes share (m)",
+          f"height above the {names[reference]} (m)", legend=False)
+    _marker_sizes(ax.legend(frameon=False, fontsize=8, loc="upper left"))
+    return fig, ax
+
+
+def patch_map(points, masks, *, title: str, views=(("x", "z"), ("x", "y")), labels=None):
+    """Candidate planar patches in 2D projections (the views of :func:`projections`): patch k's points in
+    ``PATCH_COLORS[k]``, labelled ``labels[k]`` (default ``"k+1"``) with its count; a point in several
+    masks is drawn in the first, points in none grey.  Returns ``(fig, axes)``."""
+    p = as_points(points, minimum=1)
+    masks = [np.asarray(m, dtype=bool) for m in masks]
+    if any(m.shape != (len(p),) for m in masks):
+        raise ValueError(f"masks: need boolean masks of shape ({len(p)},)")
+    if not 1 <= len(masks) <= len(PATCH_COLORS):
+        raise ValueError(f"masks: need 1 to {len(PATCH_COLORS)} patches, got {len(masks)}")
+    labels = [str(k + 1) for k in range(len(masks))] if labels is None else [str(x) for x in labels]
+    if len(labels) != len(masks):
+        raise ValueError(f"labels: need one label per mask, got {len(labels)} for {len(masks)}")
+    owner = np.full(len(p), -1)
+    for k in range(len(masks) - 1, -1, -1):  # the first mask wins
+        owner[masks[k]] = k
+    named = [f"{lab} ({np.count_nonzero(owner == k)} points)" for k, lab in enumerate(labels)]
+    return projections(p, [owner == k for k in range(len(masks))], named, title=title, views=views,
+                       others="in no patch", colors=PATCH_COLORS[:len(masks)])

@@ -96,3 +96,55 @@ def test_plots_reject_bad_input(scene):
     with pytest.raises(ValueError, match="masks"):
         plane_plots.cloud_3d(pts, [masks[0]] * 9, list("abcdefghi"), title="T")
     plt.close("all")
+
+
+def test_side_view_draws_each_plane_edge_on_at_its_true_tilt():
+    rng = np.random.default_rng(2)
+    flat = Plane([0.0, -1.0, 0.0], 1.0)  # the floor y = 1
+    tilted = Plane([np.sin(np.radians(5)), -np.cos(np.radians(5)), 0.0], 1.0)  # turned 5 degrees about z
+    pts = np.c_[rng.uniform(-1, 1, 300), np.full(300, 1.0) + rng.normal(0, 0.001, 300), rng.uniform(1, 3, 300)]
+    mask = np.arange(300) < 250
+    fig, ax = plane_plots.side_view(pts, [flat, tilted], ["table", "fit"], title="S", masks=[mask],
+                                    mask_names=["inliers"], others="outliers")
+    flat_line, tilted_line = ax.lines
+    s, h = flat_line.get_data()
+    assert np.allclose(h, 0.0)  # the reference is the horizontal axis
+    s, h = tilted_line.get_data()
+    assert abs(np.degrees(np.arctan2(h[1] - h[0], s[1] - s[0]))) == pytest.approx(5.0, abs=1e-9)  # full angle
+    # each drawn line lies on its plane: back in 3D, through the points' centroid moved onto the reference
+    u = plane_plots._in_plane_axis(flat, [flat, tilted])
+    centre = pts.mean(axis=0) - flat.distance(pts.mean(axis=0)) * flat.normal  # on the reference plane
+    back = centre + s[:, None] * u + h[:, None] * flat.normal
+    assert np.allclose(tilted.distance(back), 0.0, atol=1e-12)
+    assert np.allclose(ax.collections[0].get_offsets()[:, 1], flat.distance(pts[~mask]))  # outliers: true heights
+    texts = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert texts[0] == "outliers" and texts[1] == "inliers" and texts[-1] == "fit: 5.00° from table"
+    plt.close("all")
+
+
+def test_side_view_rejects_bad_input(scene):
+    pts, masks, planes = scene
+    with pytest.raises(ValueError, match="planes"):
+        plane_plots.side_view(pts, planes, ["floor", "wall"], title="S")  # the wall is seen face-on
+    with pytest.raises(ValueError, match="names"):
+        plane_plots.side_view(pts, planes[:1], ["a", "b"], title="S")
+    with pytest.raises(ValueError, match="reference"):
+        plane_plots.side_view(pts, planes[:1], ["a"], title="S", reference=1)
+    plt.close("all")
+
+
+def test_patch_map_gives_each_point_to_its_first_patch(scene):
+    pts, masks, _ = scene
+    both = masks[0] | masks[1]  # overlaps the first patch entirely
+    fig, axes = plane_plots.patch_map(pts, [masks[0], both], title="P", labels=["floor patch", "big"])
+    texts = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert texts == ["floor patch (200 points)", "big (100 points)", "in no patch"]
+    top = axes[0]
+    assert [to_hex(c.get_facecolor()[0], keep_alpha=False) for c in top.collections[:2]] == \
+        plane_plots.PATCH_COLORS[:2]
+    assert len(top.collections[1].get_offsets()) == 100 and len(top.collections[2].get_offsets()) == 30
+    with pytest.raises(ValueError, match="masks"):
+        plane_plots.patch_map(pts, [masks[0]] * 19, title="P")
+    with pytest.raises(ValueError, match="labels"):
+        plane_plots.patch_map(pts, masks, title="P", labels=["a"])
+    plt.close("all")
