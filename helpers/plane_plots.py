@@ -190,7 +190,8 @@ def side_view(points, planes, names, *, title: str, reference: int = 0, masks=()
     for pl, name, colour in zip(planes, names, (COLORS["data"], COLORS["fit"], COLORS["alt"], COLORS["extra"],
                                                 COLORS["accent"], COLORS["muted"])):
         height = -(pl.normal @ c + pl.offset + line * (pl.normal @ u)) / (pl.normal @ ref.normal)
-        ax.plot(line, height, color=colour, label=f"{name}: {pl.angle_to(ref):.2f}° from {names[reference]}")
+        tilt = "reference" if pl is ref else f"tilted {pl.angle_to(ref):.2f}°"
+        ax.plot(line, height, color=colour, label=f"{name} ({tilt})")
     label(ax, title, "s, across the line the planes share (m)",
           f"height above the {names[reference]} (m)", legend=False)
     _marker_sizes(ax.legend(frameon=False, fontsize=8, loc="upper left"))

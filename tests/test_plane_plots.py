@@ -118,7 +118,7 @@ def test_side_view_draws_each_plane_edge_on_at_its_true_tilt():
     assert np.allclose(tilted.distance(back), 0.0, atol=1e-12)
     assert np.allclose(ax.collections[0].get_offsets()[:, 1], flat.distance(pts[~mask]))  # outliers: true heights
     texts = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert texts[0] == "outliers" and texts[1] == "inliers" and texts[-1] == "fit: 5.00° from table"
+    assert texts[0] == "outliers" and texts[1] == "inliers" and texts[-2:] == ["table (reference)", "fit (tilted 5.00°)"]
     plt.close("all")
 
 
