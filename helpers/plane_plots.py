@@ -194,7 +194,7 @@ def side_view(points, planes, names, *, title: str, reference: int = 0, masks=()
         ax.plot(line, height, color=colour, label=f"{name} ({tilt})")
     label(ax, title, "s, across the line the planes share (m)",
           f"height above the {names[reference]} (m)", legend=False)
-    _marker_sizes(ax.legend(frameon=False, fontsize=8, loc="upper left"))
+    _marker_sizes(ax.legend(frameon=False, fontsize=8, loc="best"))
     return fig, ax
 
 
