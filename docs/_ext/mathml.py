@@ -1,4 +1,4 @@
-"""TeX formulas as MathML Core, for pages that render math with no script and no network.
+"""TeX formulas as MathML Core, for the site's pages: math with no script and no network.
 
 :func:`tex_to_mathml` converts with ``latex2mathml``, after rewriting the few constructs it mistranslates
 (``aligned``, ``\\operatorname*``, ``\\arg``, bare ``\\\\`` lines), and then adds the TeX typesetting that
@@ -162,3 +162,39 @@ def tex_to_mathml(tex: str, display: bool = False) -> str:
     if leftover:
         raise ValueError(f"tex: {', '.join(sorted(set(leftover)))} not supported in {tex!r}")
     return _polish(mathml)
+
+
+_SUB = str.maketrans("0123456789+-−=()aeoxhklmnpstij", "₀₁₂₃₄₅₆₇₈₉₊₋₋₌₍₎ₐₑₒₓₕₖₗₘₙₚₛₜᵢⱼ")
+_SUP = str.maketrans("0123456789+-−=()ni", "⁰¹²³⁴⁵⁶⁷⁸⁹⁺⁻⁻⁼⁽⁾ⁿⁱ")
+_SPACED_OPERATORS = set("=<>≤≥≈≠+−×·→∈")
+
+
+def _plain(element: ElementTree.Element) -> str:
+    """Plain text of a MathML element: Unicode sub/superscripts where they exist, spaced operators."""
+    tag, children = _local(element), list(element)
+    if tag in ("msub", "msup") and len(children) == 2:
+        base, script = _plain(children[0]), _plain(children[1]).replace(" ", "")
+        table, mark = (_SUB, "_") if tag == "msub" else (_SUP, "^")
+        if script and all(ord(c) in table for c in script):
+            return base + script.translate(table)
+        return f"{base}{mark}{script}"
+    if tag == "mfrac" and len(children) == 2:
+        return f"{_plain(children[0])}/{_plain(children[1])}"
+    if tag == "mspace":
+        return " "
+    if tag == "mo":
+        text = (element.text or "").strip()
+        return f" {text} " if text in _SPACED_OPERATORS and element.get("form") != "prefix" else text
+    if tag in ("mi", "mn", "mtext"):
+        text = element.text or ""
+        return f"{text} " if len(text) > 1 and tag == "mi" else text
+    return (element.text or "").strip() + "".join(_plain(child) for child in children)
+
+
+def plain_text(fragment: str) -> str:
+    """The text of an HTML ``fragment``, its MathML as plain Unicode (``cos nθ``, ``x²``): for ``<title>``
+    and alt text, where markup cannot go."""
+    def math(m: re.Match) -> str:
+        return _plain(ElementTree.fromstring(m.group(0)))
+    text = re.sub(r"<math\b.*?</math>", math, fragment, flags=re.S)
+    return re.sub(r"\s+", " ", html.unescape(re.sub(r"<[^>]+>", "", text))).strip()
