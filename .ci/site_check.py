@@ -264,7 +264,7 @@ def _font_problems(found: dict) -> list[str]:
     return problems
 
 
-def check_from_disk(driver: WebDriver, site: Path, page: str) -> list[str]:
+def check_from_disk(driver: WebDriver, site: Path, page: str, searches: dict[str, str]) -> list[str]:
     """Open ``page`` and the search from ``file://``: figures, math font, and the search results."""
     problems = []
     driver.open((site / page).as_uri())
@@ -273,7 +273,7 @@ def check_from_disk(driver: WebDriver, site: Path, page: str) -> list[str]:
     if broken:
         problems.append(f"from disk: images that did not load: {broken[:3]}")
     problems += [f"from disk: {p}" for p in _font_problems(found)]
-    for word, expected in SEARCHES.items():
+    for word, expected in searches.items():
         driver.open((site / "search.html").as_uri() + f"?q={urllib.parse.quote(word)}")
         result = driver.run_async(SEARCH_PROBE)
         pages = [urllib.parse.urlsplit(link).path.rpartition("/")[2] for link in result["links"]]
@@ -311,9 +311,10 @@ class _Browser:
         shutil.rmtree(self.profile, ignore_errors=True)
 
 
-def check_site(site: Path) -> list[Report]:
+def check_site(site: Path, searches: dict[str, str] = SEARCHES) -> list[Report]:
     """Check every page of the built ``site`` folder; one :class:`Report` per page, then one for the
-    reading from disk (``file://``)."""
+    reading from disk (``file://``), where searching each word of ``searches`` must list a page whose
+    file name starts as the word's value says."""
     site = Path(site).resolve()
     if not (site / "index.html").is_file():
         raise FileNotFoundError(f"no index.html in {site}: build the site first (python docs/build.py)")
@@ -329,7 +330,7 @@ def check_site(site: Path) -> list[Report]:
                 problems[name], found = check_page(driver, origin, name, shot[name])
                 ids[name], links[name] = set(found["ids"]), found["links"]
             notebooks = [p for p in pages if p.startswith("notebooks/")]
-            disk = check_from_disk(driver, site, notebooks[0] if notebooks else "index.html")
+            disk = check_from_disk(driver, site, notebooks[0] if notebooks else "index.html", searches)
         for name in pages:  # links, once every page's anchors are known
             for link in dict.fromkeys(links[name]):
                 if not link.startswith(origin + "/"):

@@ -11,8 +11,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent / "_ext"))
 
 project = "16-811 Assignment 3 — a notebook companion"
-author = "the companion's authors"
-copyright = "MIT License"
+author = "the companion's authors (MIT License)"
+copyright = ""
 language = "en"
 
 extensions = ["myst_nb", "companion_site"]

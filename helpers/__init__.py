@@ -33,10 +33,6 @@ Problem 4 — planes in point clouds
 Shared
 - ``helpers.plotting``        the companion's one figure style
 - ``helpers.display``         small tables and LaTeX for notebook output
-- ``helpers.render``          execute the notebooks, refresh their stored outputs, write the static site
-- ``helpers.site``            notebook → HTML pages with math as MathML
-- ``helpers.mathml``          TeX formulas → MathML Core, with the fix-ups latex2mathml needs
-- ``helpers.browser_check``   the headless-Chromium check of the site
 """
 
 __all__: list[str] = []

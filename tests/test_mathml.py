@@ -1,4 +1,5 @@
-"""helpers.mathml: TeX to MathML, checked by an XML parser on the structure of the result.
+"""docs/_ext/mathml.py (TeX to MathML) and the site's Sphinx math renderer, checked by an XML parser on the
+structure of the result.
 
 Expected structures come from the TeX source (a fraction has two parts, two rows are two rows), never
 from the code under test.
@@ -6,11 +7,18 @@ from the code under test.
 
 from __future__ import annotations
 
+import re
+import sys
+from pathlib import Path
 from xml.etree import ElementTree
 
 import pytest
 
-from helpers.mathml import tex_to_mathml
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "docs" / "_ext"))  # the site's extension is not part of helpers/
+
+from companion_site import fold_cells  # noqa: E402
+from mathml import plain_text, tex_to_mathml  # noqa: E402
 
 MATHML = "{http://www.w3.org/1998/Math/MathML}"
 
@@ -105,3 +113,55 @@ def test_empty_or_non_string_tex_is_rejected(tex):
 def test_unknown_commands_and_malformed_tex_are_rejected(tex):
     with pytest.raises(ValueError, match="tex"):
         tex_to_mathml(tex)
+
+
+def test_plain_text_of_math_for_titles():
+    cos, power = tex_to_mathml(r"\cos n\theta"), tex_to_mathml("x^2 + T_6")
+    title = f"Chebyshev polynomials from {cos} and {power}"
+    assert plain_text(title) == "Chebyshev polynomials from cos nθ and x² + T₆"
+
+
+# --- the cell tags the site maps onto MyST-NB's ----------------------------------------------------
+
+def test_check_cells_fold_whole_code_folds_parameters_stay():
+    notebook = {"cells": [
+        {"cell_type": "code", "metadata": {"tags": ["parameters"]}, "source": "N = 3"},
+        {"cell_type": "code", "metadata": {}, "source": "x = N"},
+        {"cell_type": "code", "metadata": {"tags": ["check"]}, "source": "assert x == 3"},
+        {"cell_type": "code", "metadata": {"tags": ["remove-cell"]}, "source": "pass"},
+        {"cell_type": "markdown", "metadata": {}, "source": "text"}]}
+    tags = [c["metadata"].get("tags") for c in fold_cells(notebook)["cells"]]
+    assert tags == [["parameters"], ["hide-input"], ["check", "hide-cell"], ["remove-cell"], None]
+
+
+# --- the Sphinx math renderer, in a real (tiny, notebook-free) build of the site's configuration ----------
+
+def sphinx_build(tmp_path, markdown):
+    from sphinx.cmd.build import build_main
+
+    source = tmp_path / "source"
+    source.mkdir()
+    (source / "index.md").write_text(markdown, encoding="utf-8")
+    status = build_main(["-b", "html", "-c", str(ROOT / "docs"), "-d", str(tmp_path / "doctrees"), "-W", "-q",
+                         str(source), str(tmp_path / "html")])
+    return status, tmp_path / "html" / "index.html"
+
+
+def test_sphinx_renders_dollar_math_as_mathml(tmp_path):
+    status, page = sphinx_build(tmp_path, "# Page\n\nInline $\\frac{a}{b}$ and\n\n$$\n\\sum_{k=0}^{n} k^2\n$$\n")
+    assert status == 0
+    html = page.read_text(encoding="utf-8")
+    article = html[html.index('<article class="bd-article">'):]
+    maths = [ElementTree.fromstring(m) for m in re.findall(r"<math\b.*?</math>", article, re.S)]
+    assert [m.get("display") for m in maths] == ["inline", "block"]
+    assert len(maths[0].find(f".//{MATHML}mfrac")) == 2
+    assert maths[1].find(f".//{MATHML}munderover") is not None  # the sum's limits over and under it
+    scripts = re.findall(r'<script[^>]*src="([^"]+)"', html)
+    assert scripts and not [s for s in scripts if re.match(r"[a-z]+:|//|.*mathjax", s, re.I)]  # all local
+    assert '<meta name="companion-formulas" content="2">' in html
+
+
+def test_sphinx_build_fails_on_math_it_cannot_typeset(tmp_path, capsys):
+    status, _ = sphinx_build(tmp_path, "# Page\n\nAn unknown command $\\foo x$.\n")
+    assert status != 0
+    assert "\\foo not supported" in capsys.readouterr().err
