@@ -46,13 +46,15 @@ def png(width: int, height: int) -> bytes:
 
 
 def tiny_notebook(extra=()):
-    """A notebook with math, a parameters cell, a figure, a check cell and a removed plumbing cell."""
+    """A notebook with math, a parameters cell, a figure, a check cell, a removed plumbing cell and a glued number."""
     nb = new_notebook(cells=[
         new_markdown_cell("# Tiny $x^2$\n\nThe ratio $\\frac{a}{b}$ and\n\n$$\n\\sum_{k=0}^{N} k\n$$\n"),
         new_code_cell("N = 3", metadata={"tags": ["parameters"]}),
         new_code_cell("import matplotlib.pyplot as plt\nplt.plot([0, 1], [0, N])\nplt.title('line')\nplt.show()"),
         new_code_cell("assert N == 3\nprint('certified')", metadata={"tags": ["check"]}),
         new_code_cell("print('plumbing')", metadata={"tags": ["remove-cell"]}),
+        new_code_cell("from myst_nb import glue\nglue('answer', 6 * 7, display=False)"),
+        new_markdown_cell("The glued answer is {glue}`answer`."),
         *extra])
     nb.metadata["companion"] = {"summary": "A tiny notebook for the tests."}
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
@@ -84,7 +86,8 @@ def test_build_executes_draws_inline_under_agg_and_folds_cells(built):
     assert len(re.findall(r"<math\b", article)) == 3 and "$" not in re.sub(r"<[^>]+>", "", article)
     assert "certified" in article and "plumbing" not in page  # ran; remove-cell removed
     cells = article.split('<div class="cell ')[1:]
-    assert [("<details" in c, "certified" in c) for c in cells] == [(False, False), (True, False), (True, True)]
+    assert [("<details" in c, "certified" in c) for c in cells] == [(False, False), (True, False), (True, True), (True, False)]
+    assert "The glued answer is" in article and re.search(r"The glued answer is .{0,200}42", article, re.S)
     assert (out / "_sources" / "notebooks" / "01_tiny.ipynb").read_bytes() == (folder / "01_tiny.ipynb").read_bytes()
     index = (out / "index.html").read_text(encoding="utf-8")
     assert 'href="notebooks/01_tiny.html"' in index and "A tiny notebook for the tests." in index
@@ -162,7 +165,7 @@ def test_a_failing_cell_names_itself_and_leaves_the_notebook_byte_identical(tmp_
     assert refresh.main([str(bad), str(good)]) == 1
     captured = capsys.readouterr()
     assert bad.read_bytes() == original
-    assert f"{bad}: cell 6 ('x = 1') failed: ValueError: broken on purpose" in captured.err
+    assert f"{bad}: cell 8 ('x = 1') failed: ValueError: broken on purpose" in captured.err
     assert "refreshed (1): 02_good.ipynb" in captured.out and "not refreshed (1): 01_bad.ipynb" in captured.out
     assert nbformat.read(good, as_version=4).cells[0].outputs[0].text == "42\n"
     assert not [p for p in tmp_path.iterdir() if p.suffix == ".tmp"]
