@@ -7,8 +7,8 @@ Usage (from the repository root, after ``python docs/build.py``)::
 Serves SITE on 127.0.0.1 with ``http.server``, starts Debian's ``chromedriver`` and drives
 ``/usr/bin/chromium`` through the W3C WebDriver HTTP API with ``urllib`` alone (no Selenium).
 Every request to another host fails: the browser's only proxy is a closed local port and every host
-name resolves to nothing.  For every page of the site (the index, the notebooks, search, the index of
-terms) it asserts:
+name resolves to nothing.  For every page of the site (the index, the notebooks, the search page) it
+asserts:
 
 - math is typeset: no raw TeX (``$$``, ``$…$``, ``\\frac``, ``\\(``, ``_{``…) in the visible text of
   the article outside code; as many ``<math>`` elements in the article as the page's
