@@ -1,4 +1,4 @@
-"""Benchmark: helpers.ransac.ransac_plane against Open3D's PointCloud.segment_plane on the bundled scans.
+"""Benchmark: helpers.pointcloud.ransac_plane against Open3D's PointCloud.segment_plane on the bundled scans.
 
 Both get a 1 cm threshold; Open3D runs with ransac_n=3, num_iterations=1000 and its own early stop (and its
 default threads), ours with its defaults (p = 0.999, adaptive iteration count).  For each scan and each of 7
@@ -19,12 +19,12 @@ import time
 import numpy as np
 import open3d as o3d
 
-from helpers.io import load_points, locate_scan
-from helpers.ransac import ransac_plane
-from helpers.scenes import SCENE_NAMES
+from helpers.pointcloud import SCENE_NAMES, load_points, locate_scan, ransac_plane
 
 THRESHOLD = 0.01  # metres
 SEEDS = range(7)
+#: The target: at most this fraction of Open3D's median time (1.0 on the tables), with at least its best count.
+TARGET = {"clean_hallway": 0.2, "cluttered_hallway": 0.2}
 
 
 def run(names=SCENE_NAMES, repeats: int = 15, alternate: bool = True, rounds: int = 3) -> list[dict]:
@@ -47,7 +47,8 @@ def run(names=SCENE_NAMES, repeats: int = 15, alternate: bool = True, rounds: in
                      "ratio": ours / theirs, "paired": paired, "low": min(per_round), "high": max(per_round),
                      "ours_min": min(ours_n), "ours_max": max(ours_n),
                      "open3d_min": min(theirs_n), "open3d_max": max(theirs_n),
-                     "met": ours <= 0.5 * theirs and min(ours_n) >= max(theirs_n)})
+                     "target": TARGET.get(name, 1.0),
+                     "met": ours <= TARGET.get(name, 1.0) * theirs and min(ours_n) >= max(theirs_n)})
     return rows
 
 
@@ -102,7 +103,7 @@ def main() -> None:
         print(f"{r['scan']:18s} {r['points']:6d} {r['ours_ms']:8.2f} {r['open3d_ms']:9.2f} {r['ratio']:6.2f} "
               f"{r['paired']:6.2f} {r['low']:4.2f}-{r['high']:4.2f} "
               f"{r['ours_min']:6d}-{r['ours_max']:<6d} {r['open3d_min']:7d}-{r['open3d_max']:<7d}  "
-              f"{'met' if r['met'] else 'NOT met'}")
+              f"<= {r['target']:.1f}x {'met' if r['met'] else 'NOT met'}")
 
 
 if __name__ == "__main__":

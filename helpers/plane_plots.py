@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from helpers.planes import Plane, as_points
+from helpers.pointcloud.planes import Plane, as_points
 from helpers.plotting import COLORS, SURFACE_COLORS, figure, label, surface_colors
 from helpers.scene_plots import VIEW_LABELS, frame_3d, scatter_3d, view_coordinates
 

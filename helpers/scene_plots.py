@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from helpers.camera import Camera, Sensor
+from helpers.pointcloud.camera import Camera, Sensor
 from helpers.display import Table, table
 from helpers.plotting import COLORS, SURFACE_COLORS, figure, label, surface_colors
 

@@ -1,10 +1,9 @@
-"""The four bundled scans: scenes built from primitives, seen by the simulated Kinect (helpers.camera).
+"""The four bundled scans: scenes built from primitives, seen by the simulated Kinect (:mod:`.camera`).
 
 ``simulate(name, seed)`` returns a :class:`Scan` (points in the camera frame, metres, and the ground
-:class:`Truth`); ``python -m helpers.scenes --out DIR`` writes ``NAME.txt`` (the course's format) and
-``NAME.truth.json`` for the four scenes, byte-identical to the files in ``data/``.  Reading and writing
-those files is :mod:`helpers.scan_files` (``load_truth``, ``truth_json``, ``write_scan`` and ``main`` are
-also reachable from here, for compatibility).
+:class:`Truth`).  Writing and reading the bundled files (``NAME.txt`` in the course's format and
+``NAME.truth.json``) is :mod:`helpers.pointcloud.files`; ``python -m helpers.pointcloud --out DIR``
+simulates the four scenes and writes them, byte-identical to the files in ``data/``.
 
 Ground truth: ``labels[i]`` is the index in ``surfaces`` of the surface point ``i`` was measured on.
 Every point lies on some surface, so no label is -1 in these scans (-1 is reserved for "unknown").
@@ -21,16 +20,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from helpers.camera import Camera, Capsule, Ellipsoid, Rectangle, Sensor, Triangle, cast, rotation
+from helpers import checks
+from helpers.pointcloud.camera import Camera, Capsule, Ellipsoid, Rectangle, Sensor, Triangle, _vec, cast, rotation
 
 SCENE_NAMES = ("clear_table", "cluttered_table", "clean_hallway", "cluttered_hallway")
 SEEDS = {"clear_table": 3537, "cluttered_table": 3888, "clean_hallway": 16524, "cluttered_hallway": 14594}
 _WAVES = 24  # plane waves per rough surface
 
 
-def _is_number(value) -> bool:
-    """True for a real number (int or float, not a bool, not a string)."""
-    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
+def _positive(value, name: str) -> float:
+    """``value`` as a positive finite float (TypeError / ValueError naming ``name``)."""
+    return checks.real(value, name, positive=True)
 
 
 @dataclass(frozen=True)
@@ -42,12 +42,7 @@ class Part:
     roughness: float = 0.0
 
     def __post_init__(self):
-        if not hasattr(self.shape, "intersect"):
-            raise ValueError(f"shape: need a Rectangle, Triangle, Ellipsoid or Capsule, got {self.shape!r}")
-        if not isinstance(self.surface, str) or not self.surface:
-            raise ValueError(f"surface: need a non-empty name, got {self.surface!r}")
-        if not (_is_number(self.roughness) and 0 <= self.roughness < np.inf):
-            raise ValueError(f"roughness: need an RMS height >= 0 (m), got {self.roughness!r}")
+        checks.real(self.roughness, "roughness", nonnegative=True)
 
 
 @dataclass(frozen=True)
@@ -64,18 +59,12 @@ class Scene:
     density: float | None = None
 
     def __post_init__(self):
-        if not isinstance(self.name, str) or not self.name:
-            raise ValueError(f"name: need a non-empty scene name, got {self.name!r}")
         if not self.parts or not all(isinstance(p, Part) for p in self.parts):
-            raise ValueError("parts: need a non-empty tuple of Part")
-        if not isinstance(self.camera, Camera):
-            raise ValueError(f"camera: need a helpers.camera.Camera, got {self.camera!r}")
-        if not isinstance(self.sensor, Sensor):
-            raise ValueError(f"sensor: need a helpers.camera.Sensor, got {self.sensor!r}")
-        if not (_is_number(self.stride) and 1 <= self.stride < np.inf):
+            raise TypeError("parts: need a non-empty tuple of Part")
+        if checks.real(self.stride, "stride") < 1:
             raise ValueError(f"stride: need a number >= 1 (pixels), got {self.stride!r}")
-        if self.density is not None and not (_is_number(self.density) and 0 < self.density < np.inf):
-            raise ValueError(f"density: need a positive number of points per m^2, got {self.density!r}")
+        if self.density is not None:
+            _positive(self.density, "density")
 
 
 @dataclass(frozen=True)
@@ -128,25 +117,14 @@ class Scan:
 
 # ---------------------------------------------------------------- building blocks
 
-def _point(value, name: str) -> np.ndarray:
-    """``value`` as 3 finite floats (a point or a size, m); ValueError naming ``name`` otherwise."""
-    try:
-        v = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        v = np.empty(0)
-    if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{name}: need 3 finite numbers (m), got {value!r}")
-    return v
-
-
 def box_faces(name: str, center, size, faces, yaw_deg: float = 0.0) -> list[Part]:
     """Faces of an upright box (``size`` = width x, height y, depth z, in m; turned by ``yaw_deg``)
     as rectangles, each a planar surface of its own.  ``faces`` maps the box's faces - "left"/"right"
     (-x/+x), "top"/"bottom" (-y/+y, y is down), "near"/"far" (-z/+z) - to the surface names to use
     after ``name`` (e.g. {"left": "front"} names the -x face "<name> front").  Faces left out are not
     built: a face against a wall or the floor is never seen."""
-    c = _point(center, "center")
-    size = _point(size, "size")
+    c = _vec(center, "center")
+    size = _vec(size, "size")
     if not np.all(size > 0):
         raise ValueError(f"size: need three positive edge lengths (m), got {size}")
     hx, hy, hz = size / 2
@@ -169,10 +147,9 @@ def cat(paw_center, heading_deg: float = 0.0, size: float = 1.0) -> list[Part]:
     ``heading_deg`` about the vertical (0 = toward +x, 90 = toward +z, i.e. away from a forward-looking
     camera): ellipsoid body, head and muzzle, triangle ears, capsule legs and an S-shaped capsule tail.
     ``size`` 1 is a cat with a 0.42 m long body whose ear tips are 0.37 m above its paws."""
-    if not (_is_number(size) and 0 < size < np.inf):
-        raise ValueError(f"size: need a positive scale, got {size!r}")
+    _positive(size, "size")
     R = rotation(-heading_deg)  # cat frame: x forward along the spine, z to its left, up = -y
-    base = _point(paw_center, "paw_center")
+    base = _vec(paw_center, "paw_center")
 
     def at(x, h, z):  # cat-frame offsets in metres (h = height above the paws), scaled by size
         return base + size * (R @ np.array([x, -h, z]))
@@ -256,8 +233,7 @@ def _cluttered_hallway() -> Scene:
 
 def flat_wall(distance: float, sensor: Sensor | None = None, stride: float = 2) -> Scene:
     """A large smooth wall facing the camera at ``distance`` m (every pixel's true depth is ``distance``)."""
-    if not (_is_number(distance) and 0 < distance < np.inf):
-        raise ValueError(f"distance: need a positive distance in metres, got {distance!r}")
+    _positive(distance, "distance")
     wall = Part(Rectangle([0, 0, distance], [50, 0, 0], [0, 50, 0]), "wall")
     return Scene(f"wall at {distance:g} m", (wall,), Camera(), Sensor() if sensor is None else sensor, stride=stride)
 
@@ -325,15 +301,8 @@ def simulate(scene_name: str | Scene, seed: int | None = None) -> Scan:
     """Scan the scene ``scene_name`` (a name from SCENE_NAMES, or a Scene) with random seed ``seed``
     (default: the seed of the bundled file).  Nearest hits win; each hit's depth is displaced by the
     surface's bumps, then measured by the sensor (noise, quantisation, missing returns)."""
-    if isinstance(scene_name, str) and scene_name not in SCENE_NAMES:
-        raise ValueError(f"scene_name: unknown scene {scene_name!r}; choose one of {SCENE_NAMES}")
-    sc = scene(scene_name) if isinstance(scene_name, str) else scene_name
-    if not isinstance(sc, Scene):
-        raise ValueError(f"scene_name: need a scene name or a Scene, got {scene_name!r}")
-    if seed is None:
-        seed = SEEDS.get(sc.name, 0)
-    if not (_is_number(seed) and isinstance(seed, (int, np.integer)) and seed >= 0):
-        raise ValueError(f"seed: need a non-negative integer, got {seed!r}")
+    sc = scene_name if isinstance(scene_name, Scene) else scene(scene_name)
+    seed = checks.seed(SEEDS.get(sc.name, 0) if seed is None else seed)
     rng = np.random.default_rng(seed)
     cam, shapes = sc.camera, [p.shape for p in sc.parts]
     surfaces = surfaces_of(sc)
@@ -386,23 +355,3 @@ def _area_samples(sc: Scene, shapes, rng):
     uv = cam.project(d_cam)
     order = np.lexsort((uv[:, 0], np.floor(uv[:, 1])))
     return d_cam[order], idx[order], r[order], n[order]
-
-
-# ---------------------------------------------------------------- files (helpers.scan_files)
-
-_FILE_FUNCTIONS = ("load_truth", "truth_json", "write_scan", "main")
-
-
-def __getattr__(name: str):
-    """``helpers.scenes.load_truth`` etc. live in :mod:`helpers.scan_files` (imported on first use: that
-    module imports this one, so a top-level import here would be circular)."""
-    if name in _FILE_FUNCTIONS:
-        from helpers import scan_files
-        return getattr(scan_files, name)
-    raise AttributeError(f"module 'helpers.scenes' has no attribute {name!r}")
-
-
-if __name__ == "__main__":
-    from helpers.scan_files import main as _main
-
-    raise SystemExit(_main())

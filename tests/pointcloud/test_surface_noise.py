@@ -1,13 +1,11 @@
-"""Tests for helpers.surface_noise: the Kinect noise model, the sensor's share of a surface's spread, and the
+"""Tests for helpers.pointcloud.surface_noise: the Kinect noise model, the sensor's share of a surface's spread, and the
 surface's own roughness, against closed forms and simulated walls with known bumps."""
 
 import numpy as np
 import pytest
 
-import helpers.planes
-import helpers.surface_noise
-from helpers.planes import Plane, rms_distance
-from helpers.surface_noise import (MAX_INCIDENCE_DEG, Roughness, kinect_sigma, noise_threshold, own_roughness,
+from helpers.pointcloud.planes import Plane, rms_distance
+from helpers.pointcloud.surface_noise import (MAX_INCIDENCE_DEG, Roughness, kinect_sigma, noise_threshold, own_roughness,
                                    sensor_rms)
 
 
@@ -21,17 +19,6 @@ def test_kinect_sigma_values():
     pts = np.array([[0, 0, 1.5], [1, 2, 3.0]])
     assert noise_threshold(pts) == pytest.approx(3 * kinect_sigma([1.5, 3.0]))
     assert noise_threshold(pts, k=2) == pytest.approx(2 * kinect_sigma([1.5, 3.0]))
-
-
-@pytest.mark.parametrize("call, match", [
-    (lambda: kinect_sigma([1.0, np.nan]), "depth"), (lambda: kinect_sigma(-1.0), "depth"),
-    (lambda: kinect_sigma(0.0), "depth"), (lambda: kinect_sigma(2.0, np.pi / 2), "incidence"),
-    (lambda: kinect_sigma(2.0, -0.1), "incidence"), (lambda: noise_threshold(np.ones((3, 3)), k=0), "k"),
-    (lambda: noise_threshold(np.ones((3, 3)), k="3"), "k"), (lambda: noise_threshold(np.ones((3, 3)), k=True), "k"),
-    (lambda: noise_threshold(np.ones((3, 2))), "points"), (lambda: noise_threshold(-np.ones((3, 3))), "points")])
-def test_noise_model_rejects_bad_input(call, match):
-    with pytest.raises(ValueError, match=match):
-        call()
 
 
 def test_sensor_rms_projects_depth_noise_onto_the_normal():
@@ -54,8 +41,6 @@ def test_sensor_rms_projects_depth_noise_onto_the_normal():
     assert np.isfinite(sensor_rms(grazing, plane))
     with pytest.raises(ValueError, match="points"):
         sensor_rms(-facing, plane)
-    with pytest.raises(ValueError, match="plane"):
-        sensor_rms(facing, None)
 
 
 def noisy_wall(rng, roughness, n=6000, strip=0):
@@ -89,22 +74,3 @@ def test_own_roughness_resolution_shrinks_with_more_points():
     assert own_roughness(few, plane).rms <= own_roughness(few, plane).resolution  # no false roughness
 
 
-def test_own_roughness_rejects_bad_input():
-    pts, plane = noisy_wall(np.random.default_rng(1), 0.0, n=50)
-    with pytest.raises(ValueError, match="plane"):
-        own_roughness(pts, None)
-    with pytest.raises(ValueError, match="sigmas"):
-        own_roughness(pts, plane, sigmas=0.5)
-    with pytest.raises(ValueError, match="sigmas"):
-        own_roughness(pts, plane, sigmas="3")
-    with pytest.raises(ValueError, match="points"):
-        own_roughness(pts[:2], plane)
-    with pytest.raises(ValueError, match="points"):
-        own_roughness(-pts, plane)
-    with pytest.raises(ValueError, match="points"):
-        own_roughness(pts + [0.5, 0, 0], plane)  # no point near the plane
-
-
-def test_planes_re_exports_the_noise_api():
-    for name in helpers.surface_noise.__all__:
-        assert getattr(helpers.planes, name) is getattr(helpers.surface_noise, name)

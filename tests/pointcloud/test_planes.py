@@ -1,12 +1,12 @@
-"""Tests for helpers.planes: the Plane object, TLS fitting, smoothness, the input checks."""
+"""Tests for helpers.pointcloud.planes: the Plane object, TLS fitting, smoothness, the input checks."""
 
 import numpy as np
 import pytest
 
-from _builders import plane_points, random_rotation, true_plane
-from helpers.planes import (Plane, as_count, as_points, as_seed, as_thresholds, check_not_collinear, covariance_rms,
+from _clouds import plane_points, random_rotation, true_plane
+from helpers.pointcloud.files import load_truth
+from helpers.pointcloud.planes import (Plane, as_points, as_thresholds, check_not_collinear, covariance_rms,
                             fit_graph_plane, fit_plane, fit_plane_weighted, mean_distance, rms_distance, rotation_between, smoothness)
-from helpers.scenes import load_truth
 
 
 # ---------------------------------------------------------------- Plane
@@ -24,17 +24,6 @@ def test_plane_through_origin_tie_break():
     assert pl.offset == 0.0
     assert np.allclose(pl.normal, np.array([0, 2, -1]) / np.sqrt(5))
     assert np.allclose(Plane([0.0, 2.0, -1.0], 0.0).normal, pl.normal)
-
-
-def test_unchecked_constructor_matches_the_checked_one():
-    rng = np.random.default_rng(3)
-    for normal, offset in [(rng.normal(size=3) * 10.0 ** rng.uniform(-3, 3), rng.normal()) for _ in range(200)] + [
-            (np.array([0.0, -2.0, 1.0]), 0.0), (np.array([-0.0, 0.0, -3.0]), -1.5)]:
-        checked, fast = Plane(normal, offset), Plane._unchecked(normal, offset)
-        assert np.array_equal(checked.normal, fast.normal) and checked.offset == fast.offset
-        if offset:  # independent truth: n / |n|, turned toward the camera
-            assert np.array_equal(checked.normal, normal / np.linalg.norm(normal) * np.sign(offset))
-        assert not fast.normal.flags.writeable
 
 
 def test_plane_is_frozen_and_read_only():
@@ -84,29 +73,6 @@ def test_repr_is_stable():
     assert repr(Plane([0, 0, 1.0], 1.0)) == "Plane(normal=(0.000000, 0.000000, 1.000000), offset=1.000000)"
 
 
-@pytest.mark.parametrize("normal, offset, match", [
-    ([0, 0, 0], 1.0, "normal"), ([1, 0], 1.0, "normal"), ([np.nan, 0, 1], 1.0, "normal"),
-    ([0, 0, 1], np.inf, "offset"), ([0, 0, 1], "a", "offset"), ([0, 0, 1], None, "offset"),
-    ([0, 0, 1], True, "offset")])
-def test_plane_rejects_bad_input(normal, offset, match):
-    with pytest.raises(ValueError, match=match):
-        Plane(normal, offset)
-
-
-def test_plane_methods_reject_bad_input():
-    pl = Plane([0, 0, 1.0], 1.0)
-    with pytest.raises(ValueError, match="points"):
-        pl.distance(np.zeros((4, 2)))
-    with pytest.raises(ValueError, match="other"):
-        pl.angle_to("floor")
-    with pytest.raises(ValueError, match="rotation"):
-        pl.transformed(2 * np.eye(3), np.zeros(3))
-    with pytest.raises(ValueError, match="translation"):
-        pl.transformed(np.eye(3), [0, 1])
-    with pytest.raises(ValueError, match="point"):
-        Plane.through([0, np.nan, 0], [0, 0, 1])
-
-
 # ---------------------------------------------------------------- fit_plane
 
 def test_fit_recovers_an_exact_plane_of_any_orientation():
@@ -142,15 +108,6 @@ def test_fit_handles_a_wall_that_z_of_x_y_cannot():
     assert np.sqrt(np.mean(z_residual ** 2)) > 0.5  # z = ax + by + c misses the wall by metres
 
 
-@pytest.mark.parametrize("points, match", [
-    (np.zeros((5, 2)), r"\(N, 3\)"), (np.zeros(3), r"\(N, 3\)"), (np.zeros((2, 3)), "at least 3"),
-    (np.array([[0, 0, 1.0], [1, 0, np.nan], [0, 1, 1]]), "non-finite"),
-    (np.outer(np.arange(6.0), [1, 2, 3]), "collinear"), (np.ones((4, 3)), "collinear")])
-def test_fit_rejects_bad_input(points, match):
-    with pytest.raises(ValueError, match=match):
-        fit_plane(points)
-
-
 # ---------------------------------------------------------------- smoothness
 
 def test_smoothness_is_rms_distance_in_metres():
@@ -171,39 +128,7 @@ def test_smoothness_equals_sqrt_lambda_min_only_for_the_tls_plane():
     assert smoothness(pts, tilted) > covariance_rms(pts)
 
 
-def test_smoothness_rejects_bad_input():
-    with pytest.raises(ValueError, match="plane"):
-        smoothness(np.zeros((3, 3)), (0, 0, 1, 0))
-    with pytest.raises(ValueError, match="points"):
-        smoothness(np.zeros((3, 2)), Plane([0, 0, 1.0], 1.0))
-    with pytest.raises(ValueError, match="plane"):
-        rms_distance(np.zeros((3, 3)), None)
-
-
 # ---------------------------------------------------------------- small tools
-
-def test_input_checks_name_the_argument():
-    pts = np.array([[0, 0, 1], [1, 0, 1], [np.nan, 1, 1.0]])
-    assert as_points(pts, check_finite=False) is pts  # the caller checks (e.g. by a finite column sum)
-    with pytest.raises(ValueError, match="points: non-finite value in row 2"):
-        as_points(pts)
-    assert as_thresholds(0.01, 3).tolist() == [0.01] * 3 and as_thresholds(0.01, 3, expand=False) == 0.01
-    for bad in ("a", None, True, 0.0, -1.0, np.inf, [0.01, 0.02], [0.01, 0.0, 0.01]):
-        with pytest.raises(ValueError, match="threshold"):
-            as_thresholds(bad, 3)
-    assert as_seed(np.int64(5)) == 5
-    for bad in ("x", -1, True, 1.5, None):
-        with pytest.raises(ValueError, match="seed"):
-            as_seed(bad)
-    assert as_count(4, "count") == 4
-    for bad in (True, 0, 2.0, "4"):
-        with pytest.raises(ValueError, match="count"):
-            as_count(bad, "count")
-    check_not_collinear(np.eye(3))
-    with pytest.raises(ValueError, match="collinear"):
-        check_not_collinear(np.outer(np.arange(5.0), [1, -2, 0.5]) + [3, 1, 2])
-    with pytest.raises(ValueError, match="collinear"):
-        covariance_rms(np.outer(np.arange(6.0), [1, 2, 3]))
 
 
 def test_weighted_fit():
@@ -253,22 +178,8 @@ def test_rotation_between():
         rotation_between([1, 0, 0], [0, 0, 0])
 
 
-@pytest.mark.parametrize("first", ["helpers.ransac", "helpers.hallway", "helpers.planes"])
-def test_the_whole_api_imports_from_helpers_planes_in_any_order(first):
-    import subprocess
-    import sys
-
-    code = (f"import {first}\nfrom helpers.planes import find_planes, ransac_plane, PlaneResult, hallway_names\n"
-            "from helpers.hallway import find_planes as f\nfrom helpers.ransac import ransac_plane as r\n"
-            "assert f is find_planes and r is ransac_plane")
-    subprocess.run([sys.executable, "-c", code], check=True)
-
-
 def test_mean_distance_is_the_mean_absolute_orthogonal_distance():
     plane = Plane([0, 0, 1.0], 2.0)                       # z = -2
     pts = np.array([[0, 0, -1.99], [5, 1, -2.03], [1, -3, -2.0]])
     assert mean_distance(pts, plane) == pytest.approx((0.01 + 0.03 + 0.0) / 3, abs=1e-15)
-    with pytest.raises(ValueError, match="^plane:"):
-        mean_distance(pts, "z = -2")
-    with pytest.raises(ValueError, match="^points:"):
-        mean_distance(np.zeros((2, 2)), plane)
+

@@ -2,23 +2,23 @@
 
 A point on a surface seen by a Kinect-style depth camera (camera frame: x right, y down, z forward, metres)
 lies off the surface's plane for two reasons: the sensor's depth noise, which grows with range and viewing
-angle (:func:`kinect_sigma`, the model of :meth:`helpers.camera.Sensor.axial_sigma`) and moves the point
+angle (:func:`kinect_sigma`, the model of :meth:`helpers.pointcloud.camera.Sensor.axial_sigma`) and moves the point
 along its viewing ray, and the surface's own bumps.  :func:`noise_threshold` turns the first into per-point
 inlier thresholds for RANSAC, :func:`sensor_rms` predicts the spread it alone causes about a plane, and
-:func:`own_roughness` estimates the second (a :class:`Roughness`).  Re-exported by :mod:`helpers.planes`.
+:func:`own_roughness` estimates the second (a :class:`Roughness`).
 """
 
 from __future__ import annotations
 
-import numbers
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import brentq
 from scipy.special import ndtr
 
-from helpers.camera import Sensor
-from helpers.planes import Plane, as_points
+from helpers import checks
+from helpers.pointcloud.camera import Sensor
+from helpers.pointcloud.planes import Plane, as_points
 
 #: Viewing angles beyond this (degrees, the sensor's own limit: it returns no points there) are clipped
 #: before the incidence term of the noise model, which grows without bound toward 90 degrees.
@@ -29,9 +29,9 @@ CORE_SIGMAS = 2.5
 
 def _depths(depth, name: str) -> np.ndarray:
     """Check ``depth`` holds finite positive depths z (metres); return them as a float array."""
-    z = np.asarray(depth, dtype=float)
-    if not np.all(np.isfinite(z)) or not np.all(z > 0):
-        raise ValueError(f"{name}: need finite positive depths z (metres, points in front of the camera)")
+    z = checks.real_array(depth, name)
+    if not np.all(z > 0):
+        raise ValueError(f"{name}: need positive depths z (metres, points in front of the camera)")
     return z
 
 
@@ -44,8 +44,8 @@ def kinect_sigma(depth, incidence=0.0) -> np.ndarray:
     1.5 m, 6 mm at 2 m, 4 cm at 5 m; the incidence term adds little below 60 degrees.
     """
     z = _depths(depth, "depth")
-    th = np.asarray(incidence, dtype=float)
-    if not np.all(np.isfinite(th)) or np.any(th < 0) or np.any(th >= np.pi / 2):
+    th = checks.real_array(incidence, "incidence")
+    if np.any(th < 0) or np.any(th >= np.pi / 2):
         raise ValueError("incidence: need viewing angles in [0, pi/2) radians")
     return Sensor.axial_sigma(np.maximum(z, 0.4), th)
 
@@ -59,8 +59,7 @@ def noise_threshold(points, *, k: float = 3.0) -> np.ndarray:
     Kinect's 57 x 43 degree field of view) times the depth error (see :func:`sensor_rms`), so ``k = 3`` keeps
     practically all of a flat surface's points under Gaussian depth noise, at any range.
     """
-    if not (_is_real(k) and np.isfinite(k) and k > 0):
-        raise ValueError(f"k: need a positive number of standard deviations, got {k!r}")
+    k = checks.real(k, "k", positive=True)
     p = as_points(points, minimum=1)
     return k * kinect_sigma(_depths(p[:, 2], "points"))
 
@@ -73,10 +72,10 @@ def _sensor_spread(p: np.ndarray, plane: Plane) -> np.ndarray:
     return kinect_sigma(p[:, 2], theta) * along / p[:, 2]
 
 
-def _surface_points(points, plane) -> np.ndarray:
+def _surface_points(points, plane, minimum: int = 1) -> np.ndarray:
     if not isinstance(plane, Plane):
-        raise ValueError(f"plane: need a Plane, got {type(plane).__name__}")
-    p = as_points(points, minimum=1)
+        raise TypeError(f"plane: need a Plane, got {type(plane).__name__}")
+    p = as_points(points, minimum=minimum)
     _depths(p[:, 2], "points")
     return p
 
@@ -118,11 +117,9 @@ def own_roughness(points, plane: Plane, *, sigmas: float = CORE_SIGMAS) -> Rough
     ``mean_core r_i^2 / (s_i^2 + rho^2) = 1 - 2 k phi(k) / (2 Phi(k) - 1)`` (k = ``sigmas``), alternating with
     the core until it settles; ``rho = 0`` when the sensor alone explains the spread.
     """
-    p = _surface_points(points, plane)
-    if not (_is_real(sigmas) and 1 <= sigmas <= 10):
+    p = _surface_points(points, plane, minimum=3)
+    if not 1 <= checks.real(sigmas, "sigmas") <= 10:
         raise ValueError(f"sigmas: need a core half-width from 1 to 10 standard deviations, got {sigmas!r}")
-    if len(p) < 3:
-        raise ValueError(f"points: need at least 3 points, got {len(p)}")
     r2, s2 = plane.distance(p) ** 2, _sensor_spread(p, plane) ** 2
     k = float(sigmas)
     kept = 1.0 - 2 * k * np.exp(-k * k / 2) / np.sqrt(2 * np.pi) / (2 * ndtr(k) - 1)
@@ -140,11 +137,6 @@ def own_roughness(points, plane: Plane, *, sigmas: float = CORE_SIGMAS) -> Rough
     se = float(np.sqrt(2.0 / np.sum(1.0 / (s2[core] + rho2) ** 2)))  # Fisher information of rho^2
     return Roughness(float(np.sqrt(rho2)), float(np.sqrt(2 * se)), float(np.sqrt(np.mean(s2[core]))),
                      int(np.count_nonzero(core)))
-
-
-def _is_real(x) -> bool:
-    """A real number (Python or numpy scalar), not a bool or a string."""
-    return isinstance(x, numbers.Real) and not isinstance(x, (bool, np.bool_))
 
 
 __all__ = ["CORE_SIGMAS", "MAX_INCIDENCE_DEG", "Roughness", "kinect_sigma", "noise_threshold", "own_roughness",

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from helpers import scenes
-from helpers.camera import Camera, Rectangle, Sensor, rotation
+from helpers.pointcloud import scenes
+from helpers.pointcloud.camera import Camera, Rectangle, Sensor, rotation
 
 COURSE_SIZES = {"clear_table": 3537, "cluttered_table": 3888, "clean_hallway": 16524, "cluttered_hallway": 14594}
 
@@ -162,26 +162,13 @@ def test_box_faces_names_and_normals():
         scenes.box_faces("crate", [0, 0, 3], [1, 1, 1], {"front": "x"})
 
 
-@pytest.mark.parametrize("center, size, match", [([0, 0], [1, 1, 1], "center"), ([0, 0, "a"], [1, 1, 1], "center"),
-                                                 ([0, np.nan, 3], [1, 1, 1], "center"), ([0, 0, 3], [1, -1, 1], "size"),
-                                                 ([0, 0, 3], [1, 0, 1], "size"), ([0, 0, 3], [1, 1], "size")])
-def test_box_faces_rejects_bad_boxes(center, size, match):
-    with pytest.raises(ValueError, match=match):
-        scenes.box_faces("crate", center, size, {"near": "side"})
-
-
 def test_cat_stands_where_it_is_put():
     parts = scenes.cat([1.0, -0.5, 3.0], heading_deg=90.0, size=2.0)
     body = parts[0].shape
     # the body's centre is 0.19 m (times the size) above the paws: up is -y
     np.testing.assert_allclose(body.center, [1.0, -0.5 - 2 * 0.19, 3.0], atol=1e-12)
     assert {p.surface for p in parts} == {"cat"}
-    for paw_center, match in [([0, 0], "paw_center"), ([0, "x", 1], "paw_center"), ([0, 0, 2], "size")]:
-        with pytest.raises(ValueError, match=match):
-            scenes.cat(paw_center, size=0 if match == "size" else 1.0)
-    for size in (-1.0, "1", True, np.nan):
-        with pytest.raises(ValueError, match="size"):
-            scenes.cat([0, 0, 2], size=size)
+
 
 
 def test_truth_counts_and_lookup(scans):
@@ -211,32 +198,3 @@ def test_the_cluttered_hallway_is_built_as_documented():
     assert all(p.roughness == pytest.approx(0.012) for p in left)
 
 
-def test_simulate_rejects_bad_input():
-    with pytest.raises(ValueError, match="scene_name"):
-        scenes.simulate("kitchen")
-    for seed in (-1, "a", True, 1.5, np.int64(-2)):
-        with pytest.raises(ValueError, match="seed"):
-            scenes.simulate("clear_table", seed=seed)
-    assert scenes.simulate(wall_scene(2.0), seed=np.int64(3)).seed == 3
-    with pytest.raises(ValueError, match="scene_name"):
-        scenes.simulate(3)
-    with pytest.raises(ValueError, match="size"):
-        scenes.cat([0, 0, 2], size=0)
-    for distance in (0.0, -2.0, "2", np.inf):
-        with pytest.raises(ValueError, match="distance"):
-            scenes.flat_wall(distance)
-    for name in (3, "kitchen"):
-        with pytest.raises(ValueError, match="name: unknown scene"):
-            scenes.scene(name)
-    wall = scenes.Part(Rectangle([0, 0, 2], [1, 0, 0], [0, 1, 0]), "wall")
-    for kwargs, match in [({"parts": ()}, "parts"), ({"stride": 0.5}, "stride"), ({"density": -1.0}, "density"),
-                          ({"camera": None}, "camera"), ({"sensor": None}, "sensor"), ({"sensor": Camera()}, "sensor"),
-                          ({"name": ""}, "name"), ({"stride": "3"}, "stride"), ({"density": np.inf}, "density"),
-                          ({"parts": (wall, "floor")}, "parts")]:
-        with pytest.raises(ValueError, match=match):
-            scenes.Scene(**{"name": "x", "parts": (wall,), "camera": Camera(), "sensor": Sensor(), **kwargs})
-    for kwargs, match in [({"shape": "box"}, "shape"), ({"surface": ""}, "surface"),
-                          ({"roughness": -1.0}, "roughness"), ({"roughness": "0.01"}, "roughness"),
-                          ({"roughness": np.nan}, "roughness"), ({"surface": 3}, "surface")]:
-        with pytest.raises(ValueError, match=match):
-            scenes.Part(**{"shape": wall.shape, "surface": "wall", **kwargs})

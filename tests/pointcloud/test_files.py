@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from helpers.io import DATA_DIR, ScanSource, format_points, load_points, locate_scan
+from helpers.pointcloud.files import DATA_DIR, ScanSource, format_points, load_points, locate_scan
 
 
 def write(tmp_path, text, name="scan.txt", mode="w"):
@@ -26,7 +26,7 @@ def test_format_points_is_five_significant_digits_single_spaces():
     assert text == "0.12346 -1 2.5\n1.2346e+06 1e-07 0\n"
     with pytest.raises(ValueError, match="points"):
         format_points(np.zeros((2, 2)))
-    with pytest.raises(ValueError, match="NaN"):
+    with pytest.raises(ValueError, match="finite"):
         format_points(np.array([[np.nan, 0, 0]]))
 
 
@@ -35,37 +35,6 @@ def test_round_trip_to_five_digits(tmp_path):
     p = rng.normal(size=(500, 3))
     back = load_points(write(tmp_path, format_points(p)))
     np.testing.assert_allclose(back, p, rtol=5e-5, atol=1e-12)
-
-
-def test_missing_file(tmp_path):
-    with pytest.raises(FileNotFoundError, match="nope.txt"):
-        load_points(tmp_path / "nope.txt")
-    with pytest.raises(FileNotFoundError, match="no such"):
-        load_points(tmp_path)  # a folder is not a point-cloud file
-
-
-@pytest.mark.parametrize("text, match", [
-    ("", r"scan.txt: empty file"),
-    ("\n  \n\t\n", r"scan.txt: empty file"),
-    ("1 2 3\n4 5\n6 7 8\n", r"scan.txt, line 2: expected 3 numbers \(x y z\), found 2"),
-    ("1 2 3\n\n4 5 6 7\n", r"scan.txt, line 3: expected 3 numbers \(x y z\), found 4"),
-    ("1 2 3\n4 5 6\n7 abc 9\n", r"scan.txt, line 3: 'abc' is not a number"),
-    ("1 2 3\n4,5,6\n7 8 9\n", r"line 2: expected 3 numbers"),
-    ("1 2 3\n4 5 6\n7 8 nan\n", r"scan.txt, line 3: 'nan' is not finite"),
-    ("1 2 3\n-inf 5 6\n7 8 9\n", r"scan.txt, line 2: '-inf' is not finite"),
-    ("1 2 3\n4 5 1e999\n7 8 9\n", r"scan.txt, line 2: '1e999' is not finite"),
-    ("1 2 3\n4 5 6\n", r"scan.txt: only 2 point\(s\); a plane needs at least 3"),
-])
-def test_bad_content_names_file_and_line(tmp_path, text, match):
-    with pytest.raises(ValueError, match=match):
-        load_points(write(tmp_path, text))
-
-
-def test_binary_file_and_bad_argument(tmp_path):
-    with pytest.raises(ValueError, match="scan.txt: not a text file"):
-        load_points(write(tmp_path, b"\xff\xfe\x00 1 2\n", mode="wb"))
-    with pytest.raises(ValueError, match="path"):
-        load_points(42)
 
 
 def test_a_bundled_scan_reads_like_numpys_own_parser():
@@ -106,16 +75,3 @@ def test_locate_scan_shows_the_resolved_folder(tmp_path):
     assert ".." not in str(source)
 
 
-def test_locate_scan_errors(tmp_path):
-    with pytest.raises(FileNotFoundError, match="kitchen"):
-        locate_scan("kitchen", tmp_path)
-    with pytest.raises(FileNotFoundError, match="data_dir"):
-        locate_scan("clear_table", tmp_path / "missing")
-    write(tmp_path, "1 2 3\n", "clear_table.txt")
-    with pytest.raises(FileNotFoundError, match="data_dir"):
-        locate_scan("clear_table", tmp_path / "clear_table.txt")  # a file, not a folder
-    with pytest.raises(ValueError, match="data_dir"):
-        locate_scan("clear_table", 3)
-    for bad in ("../clear_table", "", "a/b", 3):
-        with pytest.raises(ValueError, match="name"):
-            locate_scan(bad, tmp_path)

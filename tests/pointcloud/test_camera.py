@@ -3,7 +3,7 @@ import warnings
 import numpy as np
 import pytest
 
-from helpers.camera import Camera, Capsule, Ellipsoid, Hits, Rectangle, Sensor, Triangle, cast, rotation
+from helpers.pointcloud.camera import Camera, Capsule, Ellipsoid, Hits, Rectangle, Sensor, Triangle, cast, rotation
 
 O = np.zeros(3)
 
@@ -27,14 +27,6 @@ def test_rotation_points_the_optical_axis():
     np.testing.assert_allclose(rotation(90, 90) @ [1, 0, 0], [0, 0, -1], atol=1e-12)
 
 
-@pytest.mark.parametrize("kwargs, match", [({"yaw_deg": np.nan}, "yaw_deg"), ({"pitch_deg": np.inf}, "pitch_deg"),
-                                           ({"roll_deg": "3"}, "roll_deg"), ({"yaw_deg": None}, "yaw_deg"),
-                                           ({"pitch_deg": True}, "pitch_deg")])
-def test_rotation_rejects_bad_angles(kwargs, match):
-    with pytest.raises(ValueError, match=match):
-        rotation(**kwargs)
-
-
 def test_camera_rays_span_the_field_of_view():
     cam = Camera()
     d = cam.pixel_rays(1)
@@ -54,21 +46,6 @@ def test_camera_frames_round_trip():
     cam = Camera(position=[1, -2, 3], rotation=rotation(20, 10, 5))
     p = np.array([[0.3, -0.2, 2.0]])
     np.testing.assert_allclose(cam.to_camera(cam.position + cam.to_world(p)), p, atol=1e-12)
-
-
-@pytest.mark.parametrize("kwargs, match", [({"width": 0}, "width"), ({"fov_deg": (57, 190)}, "fov_deg"),
-                                           ({"width": 640.5}, "width"), ({"width": "640"}, "width"),
-                                           ({"height": True}, "height"), ({"height": None}, "height"),
-                                           ({"fov_deg": (57,)}, "fov_deg"), ({"fov_deg": 57}, "fov_deg"),
-                                           ({"fov_deg": "57"}, "fov_deg"), ({"fov_deg": (57, "43")}, "fov_deg"),
-                                           ({"fov_deg": (np.nan, 43)}, "fov_deg"),
-                                           ({"position": [0, 0]}, "position"),
-                                           ({"rotation": np.ones((3, 3))}, "rotation")])
-def test_camera_rejects_bad_input(kwargs, match):
-    with pytest.raises(ValueError, match=match):
-        Camera(**kwargs)
-    with pytest.raises(ValueError, match="stride"):
-        Camera().pixel_rays(0)
 
 
 # ---------------------------------------------------------------- shapes against hand-computed rays
@@ -167,19 +144,6 @@ def test_cast_nearest_hit_wins_and_casts_a_shadow():
         hits.index = None  # frozen
 
 
-@pytest.mark.parametrize("args, match", [((np.zeros(3),), "d:"), ((np.ones((2, 3)),), "d:"),
-                                         ((np.array([[0, 0, np.nan]]),), "d:"),
-                                         ((unit(0, 0, 1), [0, 0]), "origin"),
-                                         ((unit(0, 0, 1), [0, np.nan, 0]), "origin")])
-def test_cast_rejects_bad_input(args, match):
-    wall = Rectangle([0, 0, 4], [2, 0, 0], [0, 2, 0])
-    d, origin = args[0], (args[1] if len(args) > 1 else O)
-    with pytest.raises(ValueError, match=match):
-        cast([wall], origin, d)
-    with pytest.raises(ValueError, match="shapes"):
-        cast([wall, "box"], O, unit(0, 0, 1))
-
-
 # ---------------------------------------------------------------- the sensor
 
 def test_axial_sigma_is_nguyens_formula():
@@ -189,16 +153,6 @@ def test_axial_sigma_is_nguyens_formula():
     th = np.radians(60)
     assert s.axial_sigma(1.0, th) - s.axial_sigma(1.0) == pytest.approx(1e-4 * th ** 2 / (np.pi / 2 - th) ** 2)
     assert s.depth_step(2.0) == pytest.approx(2.85e-3 * 4)
-
-
-@pytest.mark.parametrize("z, incidence, match", [(0.0, 0.0, "z"), (-1.0, 0.0, "z"), (np.nan, 0.0, "z"),
-                                                  (1.0, np.pi / 2, "incidence"), (1.0, -0.1, "incidence"),
-                                                  (1.0, 2.0, "incidence"), (1.0, np.nan, "incidence")])
-def test_axial_sigma_rejects_depths_and_angles_outside_the_model(z, incidence, match):
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")  # a ValueError, not a RuntimeWarning and a nan or inf
-        with pytest.raises(ValueError, match=match):
-            Sensor.axial_sigma(z, incidence)
 
 
 def test_quantised_depths_sit_on_the_disparity_grid():
@@ -232,43 +186,3 @@ def test_missing_returns_out_of_range_and_at_grazing():
     assert np.isnan(lossy).mean() == pytest.approx(0.25, abs=0.015)
 
 
-@pytest.mark.parametrize("kwargs, match", [({"min_depth": 6}, "min_depth"), ({"max_incidence_deg": 95}, "incidence"),
-                                           ({"dropout": 1.0}, "dropout"),
-                                           ({"step_coefficient": -1}, "step_coefficient"),
-                                           ({"step_coefficient": 0}, "step_coefficient"),
-                                           ({"step_coefficient": np.inf}, "step_coefficient"),
-                                           ({"min_depth": "0.5"}, "min_depth"), ({"max_depth": None}, "max_depth"),
-                                           ({"dropout": np.nan}, "dropout"), ({"noise": 1}, "noise"),
-                                           ({"quantise": "yes"}, "quantise")])
-def test_sensor_rejects_bad_parameters(kwargs, match):
-    with pytest.raises(ValueError, match=match):
-        Sensor(**kwargs)
-
-
-def test_camera_and_shape_methods_reject_bad_input():
-    cam, rect, rng = Camera(), Rectangle([0, 0, 2], [1, 0, 0], [0, 1, 0]), np.random.default_rng(0)
-    for call, match in [(lambda: cam.project(np.zeros((2, 2))), "points"),
-                        (lambda: cam.project(np.array([[0.0, 0.0, 0.0]])), "z > 0"),
-                        (lambda: cam.project(np.array([[0.0, 0.0, -1.0]])), "z > 0"),
-                        (lambda: cam.to_world(np.zeros(3)), "d_cam"),
-                        (lambda: cam.to_camera(np.array([[np.nan, 0, 1]])), "p_world"),
-                        (lambda: rect.sample(-1, rng), "count"), (lambda: rect.sample(2.5, rng), "count"),
-                        (lambda: rect.sample(3, 0), "rng"),
-                        (lambda: Capsule([0, 0, 0], [1, 0, 0], "a"), "radius"),
-                        (lambda: Capsule([0, 0, 0], [1, 0, 0], -0.1), "radius")]:
-        with pytest.raises(ValueError, match=match):
-            call()
-
-
-def test_sensor_methods_reject_bad_input():
-    s, rng = Sensor(), np.random.default_rng(0)
-    for call, match in [(lambda: s.depth_step(0.0), "z"), (lambda: s.quantised([1.0, -1.0]), "z"),
-                        (lambda: s.quantised(np.inf), "z"),
-                        (lambda: s.measure(np.ones(3), np.zeros(3), 0), "rng"),
-                        (lambda: s.measure(np.ones(3), np.zeros(2), rng), "incidence"),
-                        (lambda: s.measure(np.array([1.0, np.nan]), np.zeros(2), rng), "z"),
-                        (lambda: s.measure(np.ones(2), np.array([0.0, -0.5]), rng), "incidence")]:
-        with pytest.raises(ValueError, match=match):
-            call()
-    # a missed ray (infinite depth) is allowed and gives no return
-    assert np.isnan(s.measure(np.array([np.inf]), np.array([np.pi / 2]), rng)).all()

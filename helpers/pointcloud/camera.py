@@ -18,35 +18,33 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from helpers import checks
+
 _EPS = 1e-9
 
 
-def _real(value, name: str) -> float:
-    """``value`` as a finite float; ValueError naming ``name`` for a bool, a string, None, NaN or Inf."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) \
-            or not np.isfinite(value):
-        raise ValueError(f"{name}: need a finite number, got {value!r}")
-    return float(value)
-
-
 def _vec(value, name: str) -> np.ndarray:
-    v = np.asarray(value, dtype=float)
-    if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{name}: need 3 finite numbers, got {value!r}")
+    """``value`` as 3 finite floats (a point or a direction, m)."""
+    v = checks.real_array(value, name, ndim=1)
+    if v.shape != (3,):
+        raise ValueError(f"{name}: need 3 numbers, got shape {v.shape}")
     return v
 
 
-def _check_rng(rng) -> None:
-    if not isinstance(rng, np.random.Generator):
-        raise ValueError(f"rng: need a numpy random Generator (np.random.default_rng(seed)), got {rng!r}")
+def _rotation(value, name: str) -> np.ndarray:
+    """``value`` as a 3x3 rotation matrix: orthogonal with determinant +1 (a reflection is refused: it would
+    mirror the scene, turning a right-handed camera frame into a left-handed one)."""
+    r = checks.real_array(value, name, ndim=2, columns=3)
+    if r.shape != (3, 3) or not np.allclose(r.T @ r, np.eye(3), atol=1e-9):
+        raise ValueError(f"{name}: need a 3x3 rotation matrix (orthogonal)")
+    if np.linalg.det(r) < 0:
+        raise ValueError(f"{name}: a reflection (determinant -1), not a rotation")
+    return r
 
 
 def _rows(value, name: str) -> np.ndarray:
-    """``value`` as a finite (N, 3) float array; ValueError naming ``name`` otherwise."""
-    p = np.asarray(value, dtype=float)
-    if p.ndim != 2 or p.shape[1] != 3 or not np.all(np.isfinite(p)):
-        raise ValueError(f"{name}: need a finite (N, 3) array, got shape {p.shape}")
-    return p
+    """``value`` as a finite (N, 3) float array."""
+    return checks.real_array(value, name, ndim=2, columns=3)
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -65,7 +63,8 @@ def rotation(yaw_deg: float = 0.0, pitch_deg: float = 0.0, roll_deg: float = 0.0
 
     R = R_y(yaw) R_x(pitch) R_z(roll): turning about the vertical y, then tilting about the camera's x, then
     rolling about its optical axis z."""
-    y, p, r = np.radians([_real(yaw_deg, "yaw_deg"), _real(pitch_deg, "pitch_deg"), _real(roll_deg, "roll_deg")])
+    y, p, r = np.radians([checks.real(yaw_deg, "yaw_deg"), checks.real(pitch_deg, "pitch_deg"),
+                           checks.real(roll_deg, "roll_deg")])
     yaw = np.array([[np.cos(y), 0, np.sin(y)], [0, 1, 0], [-np.sin(y), 0, np.cos(y)]])
     pitch = np.array([[1, 0, 0], [0, np.cos(p), np.sin(p)], [0, -np.sin(p), np.cos(p)]])
     roll = np.array([[np.cos(r), -np.sin(r), 0], [np.sin(r), np.cos(r), 0], [0, 0, 1]])
@@ -112,9 +111,6 @@ class Rectangle:
 
     def sample(self, count: int, rng: np.random.Generator) -> np.ndarray:
         """``count`` points uniform over the rectangle's area, (count, 3)."""
-        if isinstance(count, (bool, np.bool_)) or not isinstance(count, (int, np.integer)) or count < 0:
-            raise ValueError(f"count: need a whole number >= 0, got {count!r}")
-        _check_rng(rng)
         ab = rng.uniform(-1.0, 1.0, size=(count, 2))
         return self.center + ab[:, :1] * self.half_u + ab[:, 1:] * self.half_v
 
@@ -171,9 +167,7 @@ class Ellipsoid:
     def __post_init__(self):
         object.__setattr__(self, "center", _vec(self.center, "center"))
         object.__setattr__(self, "radii", _vec(self.radii, "radii"))
-        axes = np.asarray(self.axes, dtype=float)
-        if axes.shape != (3, 3) or not np.allclose(axes.T @ axes, np.eye(3), atol=1e-9):
-            raise ValueError("axes: need a 3x3 rotation matrix")
+        axes = _rotation(self.axes, "axes")
         if np.any(self.radii <= 0):
             raise ValueError(f"radii: need positive semi-axes, got {self.radii}")
         object.__setattr__(self, "axes", axes)
@@ -199,7 +193,7 @@ class Capsule:
     def __post_init__(self):
         object.__setattr__(self, "a", _vec(self.a, "a"))
         object.__setattr__(self, "b", _vec(self.b, "b"))
-        if not _real(self.radius, "radius") > 0 or np.allclose(self.a, self.b):
+        if not checks.real(self.radius, "radius") > 0 or np.allclose(self.a, self.b):
             raise ValueError("radius, a, b: need radius > 0 and a != b")
 
     def intersect(self, origin, d):
@@ -240,14 +234,9 @@ def cast(shapes, origin: np.ndarray, d: np.ndarray) -> Hits:
     Each shape's ``intersect`` gives its distance along every ray; the smallest wins, so nearer shapes
     hide farther ones (occlusion)."""
     origin = _vec(origin, "origin")
-    d = np.asarray(d, dtype=float)
-    if d.ndim != 2 or d.shape[1] != 3:
-        raise ValueError(f"d: need an (N, 3) array of ray directions, got shape {d.shape}")
-    if not np.all(np.isfinite(d)) or not np.allclose(np.linalg.norm(d, axis=1), 1.0, atol=1e-9):
-        raise ValueError("d: need finite unit ray directions")
-    shapes = list(shapes)
-    if not all(hasattr(shape, "intersect") for shape in shapes):
-        raise ValueError("shapes: need Rectangle, Triangle, Ellipsoid or Capsule objects")
+    d = _rows(d, "d")
+    if not np.allclose(np.linalg.norm(d, axis=1), 1.0, atol=1e-9):
+        raise ValueError("d: need unit ray directions")
     best = np.full(len(d), np.inf)
     index = np.full(len(d), -1)
     normal = np.zeros_like(d)
@@ -273,21 +262,13 @@ class Camera:
 
     def __post_init__(self):
         for name in ("width", "height"):
-            value = getattr(self, name)
-            if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < 1:
-                raise ValueError(f"{name}: need a positive whole number of pixels, got {value!r}")
-        fov = self.fov_deg
-        if isinstance(fov, (str, bytes)) or not hasattr(fov, "__len__") or len(fov) != 2:
-            raise ValueError(f"fov_deg: need two angles (horizontal, vertical) in degrees, got {fov!r}")
-        fov = tuple(_real(f, "fov_deg") for f in fov)
-        if not all(0 < f < 180 for f in fov):
-            raise ValueError(f"fov_deg: need angles in (0, 180) degrees, got {self.fov_deg}")
-        object.__setattr__(self, "fov_deg", fov)
+            object.__setattr__(self, name, checks.integer(getattr(self, name), name, minimum=1))
+        fov = checks.real_array(self.fov_deg, "fov_deg", ndim=1)
+        if fov.shape != (2,) or not np.all((0 < fov) & (fov < 180)):
+            raise ValueError(f"fov_deg: need two angles (horizontal, vertical) in (0, 180) degrees, got {fov}")
+        object.__setattr__(self, "fov_deg", tuple(fov.tolist()))
         object.__setattr__(self, "position", _vec(self.position, "position"))
-        rot = np.asarray(self.rotation, dtype=float)
-        if rot.shape != (3, 3) or not np.allclose(rot.T @ rot, np.eye(3), atol=1e-9):
-            raise ValueError("rotation: need a 3x3 rotation matrix")
-        object.__setattr__(self, "rotation", rot)
+        object.__setattr__(self, "rotation", _rotation(self.rotation, "rotation"))
 
     @property
     def focal(self) -> tuple[float, float]:
@@ -298,9 +279,10 @@ class Camera:
     def pixel_rays(self, stride: float = 1) -> np.ndarray:
         """Unit ray directions (camera frame) on a grid of pixel positions ``stride`` pixels apart,
         starting half a stride from the corner, row by row; stride 1 gives every pixel centre."""
-        if not (isinstance(stride, (int, float, np.integer, np.floating)) and stride >= 1):
-            raise ValueError(f"stride: need a number >= 1 (pixels), got {stride!r}")
-        (fx, fy), s = self.focal, float(stride)
+        s = checks.real(stride, "stride")
+        if s < 1:
+            raise ValueError(f"stride: need a number >= 1 (pixels), got {s}")
+        fx, fy = self.focal
         v, u = np.meshgrid(np.arange(s / 2, self.height, s), np.arange(s / 2, self.width, s), indexing="ij")
         d = np.stack([(u.ravel() - self.width / 2) / fx, (v.ravel() - self.height / 2) / fy,
                       np.ones(u.size)], axis=1)
@@ -324,9 +306,9 @@ class Camera:
 
 
 def _depths(z) -> np.ndarray:
-    z = np.asarray(z, dtype=float)
-    if not np.all(np.isfinite(z) & (z > 0)):
-        raise ValueError("z: need finite depths > 0 (m)")
+    z = checks.real_array(z, "z")
+    if not np.all(z > 0):
+        raise ValueError("z: need depths > 0 (m)")
     return z
 
 
@@ -343,13 +325,9 @@ class Sensor:
     quantise: bool = True
 
     def __post_init__(self):
-        for name in ("min_depth", "max_depth", "max_incidence_deg", "dropout", "step_coefficient"):
-            _real(getattr(self, name), name)
-        for name in ("noise", "quantise"):
-            if not isinstance(getattr(self, name), (bool, np.bool_)):
-                raise ValueError(f"{name}: need True or False, got {getattr(self, name)!r}")
-        if not self.step_coefficient > 0:
-            raise ValueError(f"step_coefficient: need a positive coefficient (1/m), got {self.step_coefficient!r}")
+        for name in ("min_depth", "max_depth", "max_incidence_deg", "dropout"):
+            checks.real(getattr(self, name), name)
+        checks.real(self.step_coefficient, "step_coefficient", positive=True)
         if not 0 < self.min_depth < self.max_depth:
             raise ValueError(f"min_depth, max_depth: need 0 < min < max, got {self.min_depth}, {self.max_depth}")
         if not 0 < self.max_incidence_deg < 90:
@@ -381,9 +359,6 @@ class Sensor:
         Nguyen's sigma is the total spread of real measurements, quantisation included, so the Gaussian
         part added before rounding has variance sigma^2 - step^2/12 (the rounding adds step^2/12 back)."""
         z, th = np.asarray(z, dtype=float), np.asarray(incidence, dtype=float)
-        _check_rng(rng)
-        if z.shape != th.shape:
-            raise ValueError(f"z, incidence: need arrays of one shape, got {z.shape} and {th.shape}")
         if np.any(np.isnan(z) | (z <= 0)) or np.any(np.isnan(th) | (th < 0)):
             raise ValueError("z, incidence: need depths > 0 (inf = no hit) and angles >= 0 (rad)")
         lost = rng.random(z.shape) < self.dropout

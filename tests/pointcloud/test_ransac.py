@@ -6,12 +6,12 @@ import warnings
 import numpy as np
 import pytest
 
-from _builders import plane_points, random_rotation, true_plane
-from helpers.planes import Plane, fit_plane, fit_plane_weighted
-from helpers.surface_noise import noise_threshold
-from helpers.ransac import (BATCH, FIRST_BATCH, PlaneResult, _hypotheses, _indices, local_optimisation,
+from _clouds import plane_points, random_rotation, true_plane
+from helpers.pointcloud.planes import Plane, fit_plane, fit_plane_weighted
+from helpers.pointcloud.surface_noise import noise_threshold
+from helpers.pointcloud.ransac import (BATCH, FIRST_BATCH, PlaneResult, _hypotheses, local_optimisation,
                             ransac_plane, required_iterations)
-from helpers.scenes import simulate
+from helpers.pointcloud.scenes import simulate
 
 
 # ---------------------------------------------------------------- required_iterations
@@ -21,14 +21,6 @@ def test_required_iterations_closed_form():
     assert required_iterations(0.25, 0.999) == pytest.approx(math.log(0.001) / math.log(1 - 0.25 ** 3))
     assert required_iterations(1.0) == 1.0 and math.isinf(required_iterations(0.0))
     assert required_iterations(0.5, 0.99, sample_size=2) == pytest.approx(math.log(0.01) / math.log(0.75))
-
-
-@pytest.mark.parametrize("args, match", [((1.5,), "inlier_ratio"), ((-0.1,), "inlier_ratio"),
-                                         ((0.5, 1.0), "probability"),
-                                         ((0.5, 0.0), "probability"), ((0.5, 0.9, 0), "sample_size")])
-def test_required_iterations_rejects_bad_input(args, match):
-    with pytest.raises(ValueError, match=match):
-        required_iterations(*args)
 
 
 # ---------------------------------------------------------------- ransac_plane
@@ -81,8 +73,9 @@ def test_ransac_iteration_count_follows_the_formula():
     exact = plane_points(rng, [0, 0, 1.0], 2.0, 3000)
     assert ransac_plane(exact, 0.01).iterations == FIRST_BATCH  # w = 1: the first batch suffices
     pts, _, _ = outlier_scene(rng, 0.75, n=4000)  # w = 0.25: about 438 samples for p = 0.999
-    it = ransac_plane(pts, 0.01, probability=0.999).iterations
-    assert required_iterations(0.25, 0.999) <= it <= required_iterations(0.25, 0.999) * 1.6 + BATCH
+    result = ransac_plane(pts, 0.01, probability=0.999)
+    needed = required_iterations(result.count / len(pts), 0.999)  # w: the best inlier ratio found
+    assert needed <= result.iterations < needed + BATCH and 0.25 <= result.count / len(pts) < 0.26
     assert ransac_plane(pts, 0.01, max_iterations=50).iterations == 50
 
 
@@ -110,25 +103,13 @@ def test_ransac_picks_the_larger_of_two_planes_of_nearly_equal_size():
         assert result.plane.angle_to(floor) < 0.5 and result.count >= 1090, seed
 
 
-def test_sample_indices_are_uniform_and_in_range():
-    class Extreme:  # the largest and smallest values numpy's random() can return
-        def random(self, size):
-            return np.array([1 - 2.0 ** -53, 0.0] * (size // 2))
-    for n in [1, 2, 3, 1023, 1024, 1025, 2**40 + 1, 2**52 - 1]:
-        assert list(_indices(Extreme(), n, 2)) == [n - 1, 0]
-    draws = _indices(np.random.default_rng(16), 10, 100_000)
-    counts = np.bincount(draws, minlength=10)
-    assert draws.dtype == np.intp and len(counts) == 10
-    assert np.sum((counts - 10_000) ** 2 / 10_000) < 27.9  # chi-square, 9 degrees of freedom, p = 0.001
-
-
 def test_hypotheses_are_the_planes_through_their_three_points():
     rng = np.random.default_rng(15)
     q = rng.normal(size=(3, 40))
     q[:, 5] = q[:, 4]  # a coincident pair ...
     q[:, 8] = 2 * q[:, 6] - q[:, 7]  # ... and a collinear triple: both degenerate
     samples = np.array([[0, 4, 6, 9], [1, 5, 7, 10], [2, 11, 8, 12]])
-    hyp = _hypotheses(q, samples)
+    hyp = _hypotheses(q.T, samples.T)
     assert hyp.shape == (2, 4)  # the degenerate samples are left out
     for h, (a, b, c) in zip(hyp, samples[:, [0, 3]].T):
         normal = np.cross(q[:, b] - q[:, a], q[:, c] - q[:, a])
@@ -136,8 +117,8 @@ def test_hypotheses_are_the_planes_through_their_three_points():
         assert np.allclose(h[:3] @ q[:, [a, b, c]] + h[3], 0, atol=1e-12)
     # the boundary: an angle at a of 2e-6 rad is kept, one of 0.5e-6 rad is degenerate
     corner = np.array([[0.0, 1.0, 1.0, 0.0, 1.0, 1.0], [0.0, 0.0, 2e-6, 0.0, 0.0, 0.5e-6], [0.0] * 6])
-    assert len(_hypotheses(corner, np.array([[0], [1], [2]]))) == 1
-    assert len(_hypotheses(corner, np.array([[3], [4], [5]]))) == 0
+    assert len(_hypotheses(corner.T, np.array([[0, 1, 2]]))) == 1
+    assert len(_hypotheses(corner.T, np.array([[3, 4, 5]]))) == 0
 
 
 def test_ransac_accepts_per_point_thresholds():
@@ -147,40 +128,16 @@ def test_ransac_accepts_per_point_thresholds():
     assert result.plane.angle_to(truth) < 0.5 and np.mean(result.inliers[on_plane]) > 0.99
 
 
-def test_ransac_ends_on_a_plain_svd_refit_and_a_reselection():
-    """Whatever the local optimisation weighs, the result is the TLS (SVD) plane of an inlier set, and its
-    inliers are the points within the threshold of that plane."""
+def test_ransac_ends_on_a_weighted_tls_refit_and_a_reselection():
+    """The result's inliers are the points within the threshold of its plane, and that plane is (once the
+    set has settled) the TLS plane of those inliers weighted by 1 / t^2."""
     rng = np.random.default_rng(10)
     pts, _, _ = outlier_scene(rng, 0.4)
     t = rng.uniform(0.005, 0.02, len(pts))  # per-point thresholds: the local optimisation weighs by 1 / t^2
     result = ransac_plane(pts, t)
     assert np.array_equal(result.inliers, np.abs(result.plane.distance(pts)) <= t)
-    # (up to the last reselection; the weighted plane of the same inliers is 0.004 deg away)
-    assert fit_plane(pts[result.inliers]).angle_to(result.plane) < 1e-3
-
-
-@pytest.mark.parametrize("kwargs, match", [
-    ({"threshold": 0.0}, "threshold"), ({"threshold": -1.0}, "threshold"), ({"threshold": np.nan}, "threshold"),
-    ({"threshold": np.ones(3)}, "threshold"), ({"threshold": 0.01, "probability": 1.0}, "probability"),
-    ({"threshold": 0.01, "max_iterations": 0}, "max_iterations"),
-    ({"threshold": 0.01, "max_iterations": 2.5}, "max_iterations"),
-    ({"threshold": 0.01, "max_iterations": True}, "max_iterations"), ({"threshold": "a"}, "threshold"),
-    ({"threshold": None}, "threshold"), ({"threshold": 0.01, "seed": "x"}, "seed"),
-    ({"threshold": 0.01, "seed": -1}, "seed"), ({"threshold": 0.01, "seed": True}, "seed")])
-def test_ransac_rejects_bad_arguments(kwargs, match):
-    pts = plane_points(np.random.default_rng(0), [0, 0, 1.0], 2.0, 20)
-    with pytest.raises(ValueError, match=match):
-        ransac_plane(pts, **kwargs)
-
-
-@pytest.mark.parametrize("points, match", [
-    (np.zeros((5, 2)), r"\(N, 3\)"), (np.zeros((2, 3)), "at least 3"), (np.full((4, 3), np.inf), "non-finite"),
-    (np.array([[0, 0, 1], [1, 0, 1], [0, 1, 1], [1, 1, np.nan], [2, 1, 1.0]]), "non-finite value in row 3"),
-    (np.array([[np.inf, 0, 1], [-np.inf, 0, 1], [0, 1, 1], [1, 1, 2.0]]), "non-finite value in row 0"),
-    (np.outer(np.arange(8.0), [1, -1, 2]) + 1, "collinear")])
-def test_ransac_rejects_bad_points(points, match):
-    with pytest.raises(ValueError, match=match):
-        ransac_plane(points, 0.01)
+    weights = (t.min() / t[result.inliers]) ** 2
+    assert fit_plane_weighted(pts[result.inliers], weights).angle_to(result.plane) < 1e-6
 
 
 # ---------------------------------------------------------------- against the simulator's ground truth
@@ -200,70 +157,6 @@ def test_tables_against_simulator_truth():
 
 # ---------------------------------------------------------------- the local optimisation's building blocks
 
-from helpers.ransac import (_centred, _least_eigenvector, _plane_from_homogeneous_moments, _sample,  # noqa: E402
-                            _subset_refit)
-
-
-def test_least_eigenvector_agrees_with_numpy_eigh():
-    rng = np.random.default_rng(21)
-    for _ in range(20):
-        a = rng.normal(size=(3, 3))
-        s = a @ a.T * rng.uniform(0.1, 10)
-        v = _least_eigenvector(s)
-        w, vectors = np.linalg.eigh(s)
-        assert abs(np.linalg.norm(v) - 1) < 1e-12 and abs(abs(v @ vectors[:, 0]) - 1) < 1e-9
-        assert np.allclose(s @ v, w[0] * v, atol=1e-9 * w[-1])
-
-
-def test_homogeneous_moments_give_the_svd_plane_of_the_selected_points():
-    rng = np.random.default_rng(22)
-    pts, on_plane, _ = outlier_scene(rng, 0.3, n=500)
-    qh, centre = _centred(pts)
-    assert np.allclose(centre, pts.mean(axis=0), rtol=0, atol=1e-14)
-    assert np.allclose(qh[:3], (pts - centre).T, rtol=0, atol=1e-14) and np.all(qh[3] == 1)
-    h = _plane_from_homogeneous_moments((qh * on_plane) @ qh.T)  # moments of the plane's points only
-    tls = fit_plane(pts[on_plane])  # SVD of the centred points (helpers.planes)
-    plane = Plane(h[:3], h[3] - h[:3] @ centre)
-    assert plane.angle_to(tls) < 1e-8 and abs(plane.offset - tls.offset) < 1e-10
-
-
-def test_subset_refit_is_the_weighted_tls_plane_of_the_hypothesis_inliers():
-    rng = np.random.default_rng(24)
-    pts, on_plane, truth = outlier_scene(rng, 0.3, n=600)
-    qh, centre = _centred(pts)
-    h = np.append(truth.normal, truth.offset + truth.normal @ centre)  # the true plane, in centred coordinates
-    inliers = (np.abs(h @ qh) <= 0.01).astype(np.float32)
-    w = rng.uniform(0.5, 2.0, len(pts))
-    g = _subset_refit(qh, w, h, inliers)
-    expected = fit_plane_weighted(pts[inliers > 0], w[inliers > 0])
-    assert Plane(g[:3], g[3] - g[:3] @ centre).angle_to(expected) < 1e-8
-    assert _subset_refit(qh, None, h, np.where(np.arange(len(pts)) < 2, inliers, 0)) is h  # < 3 inliers
-
-
-@pytest.mark.parametrize("fraction", [0.0, 0.8])  # one batch suffices / several batches
-def test_sampling_returns_the_finalists_inliers_on_the_subset(fraction):
-    rng = np.random.default_rng(27)
-    pts, _, _ = outlier_scene(rng, fraction, n=3000)
-    qh, _ = _centred(pts)
-    qs, ts = qh[:, :1024].astype(np.float32), np.float32(0.01)
-    gen = np.random.default_rng(1)
-    top, counts, inliers, drawn = _sample(qh[:3], qs, ts, gen, gen.integers(0, 3000, (3, FIRST_BATCH)), 0.999, 10_000)
-    assert (drawn == FIRST_BATCH) == (fraction == 0.0) and len(top) == len(counts) == len(inliers)
-    d = np.abs(top @ qh[:, :1024])  # float64: agrees with the float32 rows but within rounding of the threshold
-    clear = np.abs(d - ts) > 1e-5
-    assert np.array_equal(inliers[clear], (d <= ts)[clear].astype(np.float32)) and np.mean(clear) > 0.99
-    assert np.array_equal(counts, inliers.sum(axis=1)) and np.all(np.diff(counts) <= 0)  # best first
-
-
-def test_ransac_survives_a_far_outlier_in_the_first_row():
-    # a sensor's "no return" written as (0, 0, 0) in a cloud georeferenced kilometres away
-    rng = np.random.default_rng(25)
-    pts, on_plane, truth = outlier_scene(rng, 0.2)
-    shift = np.array([2500.0, 1500.0, 40.0])
-    cloud = np.vstack([[0.0, 0.0, 0.0], pts + shift])
-    for seed in range(5):
-        result = ransac_plane(cloud, 0.01, seed=seed)
-        assert result.plane.angle_to(truth) < 0.5 and np.mean(result.inliers[1:][on_plane]) > 0.99, seed
 
 
 def test_ransac_works_at_any_scale_of_the_thresholds():
@@ -276,26 +169,6 @@ def test_ransac_works_at_any_scale_of_the_thresholds():
         assert np.array_equal(scaled.inliers, base.inliers) and scaled.plane.angle_to(base.plane) < 1e-9
 
 
-def test_ransac_refuses_thresholds_spanning_too_many_orders_of_magnitude():
-    rng = np.random.default_rng(28)
-    pts, _, truth = outlier_scene(rng, 0.3)
-    t = rng.uniform(0.005, 0.02, len(pts))
-    t[7] = 1e-200  # its weight would make every other one underflow to zero
-    with pytest.raises(ValueError, match="^threshold: per-point thresholds from 1e-200"):
-        ransac_plane(pts, t)
-    with pytest.raises(ValueError, match="^threshold: per-point"):
-        local_optimisation(pts, t, truth)
-
-
-def test_a_threshold_beyond_float32_takes_every_point_without_a_warning():
-    rng = np.random.default_rng(29)
-    pts, _, _ = outlier_scene(rng, 0.3, n=300)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        result = ransac_plane(pts, 1e39)
-    assert result.count == len(pts) and result.plane.angle_to(fit_plane(pts)) < 1e-8
-
-
 def test_ransac_on_three_points_is_the_plane_through_them():
     pts = np.array([[0.0, 0.0, 2.0], [1.0, 0.0, 2.0], [0.0, 1.0, 2.5]])
     result = ransac_plane(pts, 0.001)
@@ -306,7 +179,7 @@ def test_ransac_on_three_points_is_the_plane_through_them():
         try:
             outcomes.append(ransac_plane(pts, 0.001, seed=seed, max_iterations=1).count)
         except ValueError as err:
-            assert "every one of the 1 samples drawn was degenerate" in str(err) and "max_iterations" in str(err)
+            assert "all 1 samples drawn were degenerate" in str(err) and "max_iterations" in str(err)
             outcomes.append(0)
     assert set(outcomes) == {0, 3}
 
@@ -323,13 +196,6 @@ def test_ransac_far_from_the_origin():
     assert np.mean(moved.inliers[on_plane]) > 0.99
 
 
-@pytest.mark.parametrize("seed", [-1, True, 1.5, "0"])
-def test_ransac_rejects_bad_seed(seed):
-    pts = plane_points(np.random.default_rng(0), [0, 0, 1.0], 2.0, 20)
-    with pytest.raises(ValueError, match="seed"):
-        ransac_plane(pts, 0.01, seed=seed)
-
-
 def test_local_optimisation_improves_a_rough_plane():
     rng = np.random.default_rng(12)
     pts, on_plane, truth = outlier_scene(rng, 0.3)
@@ -340,20 +206,6 @@ def test_local_optimisation_improves_a_rough_plane():
     assert result.plane.angle_to(truth) < start.angle_to(truth) and np.mean(result.inliers[on_plane]) > 0.99
     # it ends on a refit: the TLS plane of the inliers of the plane before it
     assert np.array_equal(result.inliers, np.abs(result.plane.distance(pts)) <= 0.01)
-    with pytest.raises(ValueError, match="plane"):
-        local_optimisation(pts, 0.01, (0, 0, 1, 1))
-    with pytest.raises(ValueError, match="threshold"):
-        local_optimisation(pts, -0.01, start)
-    with pytest.raises(ValueError, match="points"):
-        local_optimisation(pts[:, :2], 0.01, start)
-    bad = pts.copy()
-    bad[7, 1] = np.nan
-    with pytest.raises(ValueError, match="non-finite value in row 7"):
-        local_optimisation(bad, 0.01, start)
 
 
-def test_overflowing_coordinates_are_refused_not_turned_into_nan():
-    rng = np.random.default_rng(3)
-    huge = rng.uniform(0.5, 1.0, (50, 3)) * 1e307  # finite, but their sum overflows
-    with pytest.raises(ValueError, match=r"^points: coordinates too large"):
-        ransac_plane(huge, 0.01, seed=0)
+

@@ -1,9 +1,10 @@
 """The planes of a hallway: floor, ceiling and two walls, chosen by what makes a hallway a hallway.
 
-:func:`find_planes` extracts candidate planar patches one after another with :func:`helpers.ransac.ransac_plane`,
-adds for each patch the densest parallel slabs across from it, and chooses the arrangement of candidates that
-forms facing parallel pairs, perpendicular to each other, meeting at their edges.  :func:`hallway_names`
-names planes by the direction their normals point.
+:func:`candidate_planes` extracts planar patches one after another with
+:func:`helpers.pointcloud.ransac.ransac_plane` (an over-segmentation of the cloud); :func:`find_planes` adds for
+each patch the densest parallel slabs across from it, and chooses the arrangement of candidates that forms
+facing parallel pairs, perpendicular to each other, meeting at their edges.  :func:`hallway_names` names
+the planes by where they are: of a pair across the ``up`` direction, the lower one is the floor.
 """
 
 from __future__ import annotations
@@ -13,9 +14,10 @@ import math
 
 import numpy as np
 
-from helpers.planes import Plane, as_count, as_points, as_seed, as_thresholds, check_not_collinear, fit_plane_weighted
-from helpers.ransac import PlaneResult, local_optimisation, ransac_plane
-from helpers.surface_noise import noise_threshold
+from helpers import checks
+from helpers.pointcloud.planes import Plane, as_points, as_thresholds, check_not_collinear, fit_plane_weighted
+from helpers.pointcloud.ransac import PlaneResult, local_optimisation, ransac_plane
+from helpers.pointcloud.surface_noise import noise_threshold
 
 #: Two planes count as parallel when their normals are within this angle (degrees), perpendicular when
 #: within this angle of 90 degrees.
@@ -24,6 +26,8 @@ ANGLE_TOL = 10.0
 MAX_COUNT = 6
 #: Default inlier threshold of find_planes, in Kinect noise standard deviations at each point's depth.
 HALLWAY_SIGMAS = 2.0
+#: Points per chunk when counting the points on one plane and behind another (bounded memory).
+CHUNK = 1 << 16
 
 
 def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[Plane, np.ndarray]]:
@@ -56,8 +60,9 @@ def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[P
     return [(pl, owner == k) for k, pl in enumerate(planes)]
 
 
-def _candidates(p, t, min_support, max_candidates, rng):
-    """Planar patches found one after another by RANSAC on the points not yet explained.
+def _candidates(p, t, min_support, max_candidates, rng) -> list[PlaneResult]:
+    """Planar patches found one after another by RANSAC on the points not yet explained (the step 1 of
+    :func:`find_planes`, see :func:`candidate_planes`); each result's inliers are a mask over ``p``.
 
     A patch parallel to an earlier one and within twice the threshold of it (median over its points) is the
     rest of that surface's noise or roughness, not a surface of its own: its points are set aside."""
@@ -72,12 +77,35 @@ def _candidates(p, t, min_support, max_candidates, rng):
             break
         members = left[r.inliers]
         reach = 2 * np.median(t[members])
-        duplicate = any(pl.angle_to(r.plane) < ANGLE_TOL and np.median(np.abs(pl.distance(p[members]))) <= reach
-                        for pl, _ in found)
+        duplicate = any(f.plane.angle_to(r.plane) < ANGLE_TOL
+                        and np.median(np.abs(f.plane.distance(p[members]))) <= reach for f in found)
         if not duplicate:
-            found.append((r.plane, r.iterations))
+            mask = np.zeros(len(p), dtype=bool)
+            mask[members] = True
+            found.append(PlaneResult(r.plane, mask, r.iterations))
         left = left[~r.inliers]
     return found
+
+
+def candidate_planes(points, threshold=None, *, seed: int = 0, min_support: int | None = None,
+                     max_candidates: int = 16) -> tuple[PlaneResult, ...]:
+    """The planar patches that :func:`find_planes` starts from: RANSAC's best plane, then RANSAC again on the
+    points it left, and so on, until a patch has fewer than ``min_support`` points (default 1 % of them) or
+    ``max_candidates`` are found.  A patch parallel to an earlier one and within twice the threshold of it is
+    dropped (the rest of that surface's noise), its points set aside all the same.
+
+    ``threshold`` (metres, a number or one per point) defaults to ``noise_threshold(points, k=HALLWAY_SIGMAS)``
+    (camera-frame points).  Each result's ``inliers`` is a mask over all ``points``: the points that patch
+    took (so the masks do not overlap).  Sequential RANSAC like this over-segments a cluttered scene: a box
+    front or a strip of the floor is a patch of its own, which is why :func:`find_planes` chooses among them.
+    """
+    p = as_points(points)
+    t = noise_threshold(p, k=HALLWAY_SIGMAS) if threshold is None else np.broadcast_to(
+        as_thresholds(threshold, len(p)), (len(p),))
+    min_support = checks.integer(max(3, math.ceil(0.01 * len(p))) if min_support is None else min_support,
+                                 "min_support", minimum=3)
+    max_candidates = checks.integer(max_candidates, "max_candidates", minimum=1)
+    return tuple(_candidates(p, t, min_support, max_candidates, np.random.default_rng(checks.seed(seed))))
 
 
 def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plane]:
@@ -107,11 +135,35 @@ def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plan
     return found
 
 
-def _arrangement(planes: list[Plane], inward: np.ndarray, on: np.ndarray, behind: np.ndarray, count: int):
+def _inward(p: np.ndarray, planes: list[Plane]) -> np.ndarray:
+    """+-1 per plane: the sign that turns its normal toward the side the mean of the points is on (the
+    inside of the hallway wherever the camera stands: its points lie on the hallway's surfaces)."""
+    centre = p.mean(axis=0)
+    return np.array([1.0 if pl.distance(centre) >= 0 else -1.0 for pl in planes])
+
+
+def _tallies(p: np.ndarray, t: np.ndarray, planes: list[Plane], inward: np.ndarray):
+    """For the planes turned by ``inward``: the number of points on each (within ``t_i``), the number clearly
+    behind each (more than ``2 t_i``), and ``crossing[j, k]``, the points on ``j`` that are behind ``k``.
+    Counted CHUNK points at a time, so memory grows with the number of planes times CHUNK only."""
+    h = np.array([np.append(pl.normal, pl.offset) for pl in planes]) * inward[:, None]
+    support, beyond = np.zeros(len(planes), dtype=np.int64), np.zeros(len(planes), dtype=np.int64)
+    crossing = np.zeros((len(planes), len(planes)), dtype=np.int64)
+    for start in range(0, len(p), CHUNK):
+        pc, tc = p[start:start + CHUNK], t[start:start + CHUNK]
+        d = h[:, :3] @ pc.T + h[:, 3:]
+        on, behind = np.abs(d) <= tc, d < -2 * tc
+        support += on.sum(axis=1)
+        beyond += behind.sum(axis=1)
+        crossing += on.astype(np.int64) @ behind.T.astype(np.int64)  # small: planes x CHUNK
+    return support, beyond, crossing
+
+
+def _arrangement(planes: list[Plane], inward: np.ndarray, support, beyond, crossing, count: int):
     """Indices of the ``count`` planes that best make a hallway (or box room), or ``None``.
 
-    ``inward`` (+-1 per plane) turns each normal toward the inside of the cloud; ``on[k]`` and ``behind[k]``
-    mark the points within the threshold of plane k and clearly behind it.  Admissible: every two planes
+    ``inward`` (+-1 per plane) turns each normal toward the inside of the cloud; ``support``, ``beyond`` and
+    ``crossing`` are :func:`_tallies` (points on, behind, on one and behind another).  Admissible: every two planes
     parallel or perpendicular (``ANGLE_TOL``), ``count // 2`` parallel pairs facing each other (opposite
     inward normals), and the surfaces meet at their edges: at most 1 % of the chosen surfaces' points lie
     behind another chosen plane (no floor beyond a wall).  Best: most points on, less all points behind.
@@ -120,8 +172,6 @@ def _arrangement(planes: list[Plane], inward: np.ndarray, on: np.ndarray, behind
     cos = normals @ normals.T
     facing = cos <= -np.cos(np.radians(ANGLE_TOL))  # parallel, inward normals opposite: the data is between
     square = np.abs(cos) <= np.sin(np.radians(ANGLE_TOL))  # perpendicular
-    support, beyond = on.sum(axis=1), behind.sum(axis=1)
-    crossing = on.astype(float) @ behind.T.astype(float)  # [j, k]: points on j that are behind k
     pairs = [(i, j) for i, j in itertools.combinations(range(len(planes)), 2) if facing[i, j]]
     best, best_score = None, -math.inf
     for chosen_pairs in itertools.combinations(pairs, count // 2):
@@ -174,57 +224,85 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
     """
     p = as_points(points)
     check_not_collinear(p)
-    if not (isinstance(count, (int, np.integer)) and not isinstance(count, bool) and 1 <= count <= MAX_COUNT):
-        raise ValueError(f"count: need an integer from 1 to {MAX_COUNT}, got {count!r}")
-    seed = as_seed(seed)
-    t = noise_threshold(p, k=HALLWAY_SIGMAS) if threshold is None else as_thresholds(threshold, len(p))
-    min_support = as_count(max(3, math.ceil(0.01 * len(p))) if min_support is None else min_support,
-                           "min_support", 3)
-    max_candidates = as_count(max_candidates, "max_candidates", count)
+    count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
+    t = noise_threshold(p, k=HALLWAY_SIGMAS) if threshold is None else np.broadcast_to(
+        as_thresholds(threshold, len(p)), (len(p),))
+    min_support = checks.integer(max(3, math.ceil(0.01 * len(p))) if min_support is None else min_support,
+                                 "min_support", minimum=3)
+    max_candidates = checks.integer(max_candidates, "max_candidates", minimum=count)
     if len(p) < count * min_support:
         raise ValueError(f"count: {count} planes of {min_support} points each need more than {len(p)} points")
-    rng = np.random.default_rng(seed)
-    found = _candidates(p, t, min_support, max_candidates, rng)
+    found = _candidates(p, t, min_support, max_candidates, np.random.default_rng(checks.seed(seed)))
     if len(found) < count:
         raise ValueError(f"count: found only {len(found)} planar patches of >= {min_support} points, "
                          f"fewer than count = {count}")
-    on_found = np.array([np.abs(pl.distance(p)) <= t for pl, _ in found])
-    partners = []
-    for pl, it in found:  # complete the hallway: parallel surfaces across from each patch
-        across = [k for k, (other, _) in enumerate(found) if abs(other.normal @ pl.normal) < 0.5]
-        pool = ~on_found[across].any(axis=0) if across else np.ones(len(p), dtype=bool)
-        partners += [(partner, it) for partner in _partners(p[pool], t[pool], pl, min_support)]
-    found += partners
-    planes = [pl for pl, _ in found]
-    dist = np.array([pl.distance(p) for pl in planes])
-    inward = np.where(dist.mean(axis=1) >= 0, 1.0, -1.0)  # the side the centroid of the cloud is on
-    dist *= inward[:, None]
-    chosen = _arrangement(planes, inward, np.abs(dist) <= t, dist < -2 * t, count)
+    candidates = [(f.plane, f.iterations) for f in found]
+    for f in found:  # complete the hallway: parallel surfaces across from each patch
+        across = [k for k, other in enumerate(found) if abs(other.plane.normal @ f.plane.normal) < 0.5]
+        pool = np.ones(len(p), dtype=bool)
+        for k in across:  # off the surfaces perpendicular to this one (they cross every slab)
+            pool &= np.abs(found[k].plane.distance(p)) > t
+        candidates += [(partner, f.iterations) for partner in _partners(p[pool], t[pool], f.plane, min_support)]
+    planes = [pl for pl, _ in candidates]
+    inward = _inward(p, planes)
+    chosen = _arrangement(planes, inward, *_tallies(p, t, planes, inward), count)
     if chosen is None:
         raise ValueError(f"count: no {count} of the {len(planes)} planar patches form {count // 2} facing "
                          "parallel pairs with all planes parallel or perpendicular")
     fits = _surfaces(p, t, [planes[k] for k in chosen])
-    results = [PlaneResult(pl, mask, found[k][1]) for (pl, mask), k in zip(fits, chosen)]
+    results = [PlaneResult(pl, mask, candidates[k][1]) for (pl, mask), k in zip(fits, chosen)]
     return sorted(results, key=lambda r: -r.count)
 
 
-def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0)) -> list[str]:
-    """Names by the direction each (camera-facing) normal points: up -> "floor", down -> "ceiling",
-    right -> "left wall", left -> "right wall", toward the camera -> "far wall", away -> "near wall".
+def _direction(value, name: str) -> np.ndarray:
+    """``value`` as a unit 3-vector (TypeError / ValueError naming ``name``)."""
+    v = checks.real_array(value, name, ndim=1)
+    if v.shape != (3,) or not np.linalg.norm(v) > 0:
+        raise ValueError(f"{name}: need a non-zero 3-vector, got {value!r}")
+    return v / np.linalg.norm(v)
 
-    ``up`` and ``right`` are directions in the cloud's frame (defaults: a camera's y down, x right)."""
-    up, right = np.asarray(up, dtype=float), np.asarray(right, dtype=float)
-    if up.shape != (3,) or right.shape != (3,) or not np.linalg.norm(up) * np.linalg.norm(right) > 0 \
-            or abs(up @ right) > 1e-6 * np.linalg.norm(up) * np.linalg.norm(right):
-        raise ValueError("up, right: need two perpendicular 3-vectors")
-    up, right = up / np.linalg.norm(up), right / np.linalg.norm(right)
-    back = np.cross(right, up)  # toward the camera in a right-handed x right, y down, z forward frame
-    names = []
+
+def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0)) -> list[str]:
+    """Names of the surfaces of a hallway (or box room) by where they are, one per plane in ``planes``
+    (Plane objects, or the PlaneResults of :func:`find_planes`).
+
+    Of the two parallel planes most nearly perpendicular to ``up``, the floor is the one lower along ``up``
+    and the other the ceiling; of the two left most nearly perpendicular to ``right``, the left wall is the
+    one lower along ``right``; of a last pair (a box room), the near wall is the one lower along
+    ``forward = up x right``.  "Lower along ``a``" compares the planes' positions ``-d`` along their common
+    normal turned toward ``a`` (``n . p + d = 0``), so the names depend on neither where the camera stands
+    nor which way it looks: rotating the cloud together with ``up`` and ``right``, or moving it, leaves them
+    unchanged.  Only planes within 60 degrees of perpendicular to an axis are paired along it; a plane left
+    without a partner is named by the side of the origin it lies on, along its nearest axis.
+
+    ``up`` and ``right`` are directions in the cloud's frame (defaults: a camera's y down, x right); they
+    need to be perpendicular (within 1e-6).
+    """
+    up, right = _direction(up, "up"), _direction(right, "right")
+    if abs(up @ right) > 1e-6:
+        raise ValueError(f"up, right: need two perpendicular directions, got cos = {up @ right:.3g}")
+    planes = [pl.plane if isinstance(pl, PlaneResult) else pl for pl in planes]
     for pl in planes:
         if not isinstance(pl, Plane):
-            raise ValueError(f"planes: need Plane objects, got {type(pl).__name__}")
-        scores = [pl.normal @ up, pl.normal @ right, pl.normal @ back]
-        k = int(np.argmax(np.abs(scores)))
-        pair = [("floor", "ceiling"), ("left wall", "right wall"), ("far wall", "near wall")][k]
-        names.append(pair[int(scores[k] < 0)])
+            raise TypeError(f"planes: need Plane or PlaneResult objects, got {type(pl).__name__}")
+    axes = [(up, ("floor", "ceiling")), (right, ("left wall", "right wall")),
+            (np.cross(up, right), ("near wall", "far wall"))]
+    names: list = [None] * len(planes)
+    for axis, (low, high) in axes:
+        near = [k for k in range(len(planes)) if names[k] is None and abs(planes[k].normal @ axis) >= 0.5]
+        if not near:
+            continue
+        pairs = [(i, j) for i, j in itertools.combinations(near, 2) if planes[i].angle_to(planes[j]) < ANGLE_TOL]
+        lone = (max(near, key=lambda k: abs(planes[k].normal @ axis)),)
+        chosen = max(pairs, default=lone, key=lambda ij: min(abs(planes[k].normal @ axis) for k in ij))
+        n = planes[chosen[0]].normal * (1.0 if planes[chosen[0]].normal @ axis >= 0 else -1.0)
+        position = {k: -planes[k].offset * float(np.sign(planes[k].normal @ n)) for k in chosen}
+        if len(chosen) == 1:
+            names[chosen[0]] = low if position[chosen[0]] < 0 else high
+        else:
+            i, j = sorted(chosen, key=position.get)
+            names[i], names[j] = low, high
+    for k in [k for k in range(len(planes)) if names[k] is None]:  # a third plane along an axis: by side
+        axis, (low, high) = max(axes, key=lambda a: abs(planes[k].normal @ a[0]))
+        names[k] = low if planes[k].offset * np.sign(planes[k].normal @ axis) > 0 else high
     return names

@@ -1,0 +1,37 @@
+"""Problem 4: planes in point clouds, and the simulated depth camera that made the bundled scans.
+
+Modules, each importing only those above it (no cycles):
+
+- :mod:`.camera`         a Kinect-v1-like depth camera: rays, shapes, exact intersections, sensor noise
+- :mod:`.scenes`         the four simulated scenes and their ground truth
+- :mod:`.files`          point-cloud files in the course's format, locating the course's own scans, the
+                         bundled scans' ground truth; ``python -m helpers.pointcloud --out DIR`` rewrites them
+- :mod:`.planes`         the plane, total-least-squares fits, distances and smoothness
+- :mod:`.surface_noise`  the sensor's depth noise on a surface, inlier thresholds, a surface's own roughness
+- :mod:`.ransac`         RANSAC for one dominant plane, with local optimisation
+- :mod:`.hallway`        the floor, ceiling and walls of a hallway, named by where they are
+
+Everything a notebook needs is importable from here: ``from helpers.pointcloud import ransac_plane``.
+"""
+
+from helpers.pointcloud.camera import Camera, Capsule, Ellipsoid, Rectangle, Sensor, Triangle, cast, rotation
+from helpers.pointcloud.files import (DATA_DIR, ScanSource, format_points, load_points, load_truth, locate_scan,
+                                      truth_json, write_scan)
+from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, find_planes, hallway_names
+from helpers.pointcloud.planes import (Plane, covariance_rms, fit_graph_plane, fit_plane, fit_plane_weighted,
+                                       mean_distance, rms_distance, rotation_between, smoothness)
+from helpers.pointcloud.ransac import (BATCH, FIRST_BATCH, PlaneResult, local_optimisation, ransac_plane,
+                                       required_iterations)
+from helpers.pointcloud.scenes import (SCENE_NAMES, Part, Scan, Scene, Surface, Truth, box_faces, cat, flat_wall,
+                                       scene, simulate)
+from helpers.pointcloud.surface_noise import (CORE_SIGMAS, MAX_INCIDENCE_DEG, Roughness, kinect_sigma,
+                                              noise_threshold, own_roughness, sensor_rms)
+
+__all__ = ["BATCH", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ellipsoid", "FIRST_BATCH", "HALLWAY_SIGMAS",
+           "MAX_INCIDENCE_DEG", "Part", "Plane", "PlaneResult", "Rectangle", "Roughness", "SCENE_NAMES", "Scan",
+           "ScanSource", "Scene", "Sensor", "Surface", "Triangle", "Truth", "box_faces", "candidate_planes", "cast",
+           "cat", "covariance_rms", "find_planes", "fit_graph_plane", "fit_plane", "fit_plane_weighted",
+           "flat_wall", "format_points", "hallway_names", "kinect_sigma", "load_points", "load_truth",
+           "local_optimisation", "locate_scan", "mean_distance", "noise_threshold", "own_roughness",
+           "ransac_plane", "required_iterations", "rms_distance", "rotation", "rotation_between", "scene",
+           "sensor_rms", "simulate", "smoothness", "truth_json", "write_scan"]

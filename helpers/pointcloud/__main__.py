@@ -1,0 +1,6 @@
+"""``python -m helpers.pointcloud --out DIR``: simulate the bundled scans and write their files (see
+:func:`helpers.pointcloud.files.main`)."""
+
+from helpers.pointcloud.files import main
+
+raise SystemExit(main())

@@ -1,0 +1,237 @@
+"""Planes in 3D point clouds: the plane object, total-least-squares fitting, smoothness.
+
+A plane is the set of points p with ``n . p + d = 0`` for a unit normal ``n`` and an offset ``d`` (metres).
+Point clouds here are in a depth camera's frame (x right, y down, z forward, metres, camera at the origin),
+so every :class:`Plane` is stored in one canonical orientation: **the normal points toward the camera**, i.e.
+the origin lies on the positive side and ``d >= 0``.  This makes printed normals independent of the sign an
+SVD happens to return.  Robust fitting (RANSAC) lives in :mod:`helpers.pointcloud.ransac`, the planes of a
+hallway in :mod:`helpers.pointcloud.hallway`; :mod:`helpers.pointcloud` exports the whole API.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from helpers import checks
+
+#: Relative size of the second singular value of the centred points below which they count as collinear
+#: (the one collinearity test of problem 4: fitting, RANSAC and the hallway all use :func:`check_not_collinear`).
+COLLINEAR_TOL = 1e-9
+
+
+@dataclass(frozen=True, eq=False)
+class Plane:
+    """The plane ``normal . p + offset = 0``; ``normal`` is a unit vector, ``offset`` is in metres.
+
+    The constructor accepts any non-zero normal and rescales it (and the offset) to unit length, then orients
+    it toward the origin (the camera): ``offset > 0``.  Tie-break for a plane through the origin
+    (``offset == 0``): the normal's largest-magnitude component (the first such) is made positive.
+    """
+
+    normal: np.ndarray
+    offset: float
+
+    def __post_init__(self) -> None:
+        n = _vector(self.normal, "normal")
+        d = checks.real(self.offset, "offset")
+        scale = float(np.abs(n).max())  # divided out first, so that |n| cannot overflow (1e200 * 3)
+        if scale == 0.0:
+            raise ValueError("normal: must not be the zero vector")
+        n, d = n / scale, d / scale
+        length = math.sqrt(float(n @ n))
+        n, d = n / length, d / length
+        if d < 0 or (d == 0 and n[np.argmax(np.abs(n))] < 0):
+            n, d = -n, -d
+        n = n + 0.0  # turns -0.0 into 0.0 so printing is stable
+        n.flags.writeable = False
+        object.__setattr__(self, "normal", n)
+        object.__setattr__(self, "offset", d + 0.0)
+
+    @classmethod
+    def through(cls, point, normal) -> "Plane":
+        """The plane with the given ``normal`` (any length) through ``point``: ``offset = -n . point``."""
+        p, n = _vector(point, "point"), _vector(normal, "normal")
+        return cls(n, -float(n @ p))
+
+    @classmethod
+    def from_surface(cls, surface) -> "Plane":
+        """The plane of a ground-truth surface (anything with ``.normal`` and ``.offset``, e.g.
+        :class:`helpers.scenes.Surface`); ValueError for a surface that is not planar (``normal`` is None)."""
+        normal, offset = getattr(surface, "normal", None), getattr(surface, "offset", None)
+        if normal is None or offset is None:
+            raise ValueError(f"surface: need a planar surface with a normal and an offset, got {surface!r}")
+        return cls(normal, offset)
+
+    def distance(self, points) -> np.ndarray:
+        """Signed distance ``n . p + d`` (metres) of each point; positive on the camera's side."""
+        return checks.real_array(points, "points", columns=3, finite=False) @ self.normal + self.offset
+
+    def angle_to(self, other: "Plane") -> float:
+        """Angle between the two planes in degrees, in [0, 90] (normals compared up to sign)."""
+        _plane(other, "other")
+        sine = float(np.linalg.norm(np.cross(self.normal, other.normal)))
+        return float(np.degrees(np.arctan2(sine, abs(float(self.normal @ other.normal)))))  # accurate near 0
+
+    def transformed(self, rotation, translation) -> "Plane":
+        """The image of this plane under ``p -> R p + t``: normal ``R n``, offset ``d - (R n) . t``."""
+        r = checks.real_array(rotation, "rotation", ndim=2, columns=3)
+        if r.shape != (3, 3) or not np.allclose(r @ r.T, np.eye(3), atol=1e-9):
+            raise ValueError("rotation: need a 3x3 orthogonal matrix")
+        t = _vector(translation, "translation")
+        n = r @ self.normal
+        return Plane(n, self.offset - float(n @ t))
+
+    def __repr__(self) -> str:
+        nx, ny, nz = self.normal
+        return f"Plane(normal=({nx:.6f}, {ny:.6f}, {nz:.6f}), offset={self.offset:.6f})"
+
+
+def _vector(value, name: str) -> np.ndarray:
+    """``value`` as 3 finite floats (TypeError / ValueError naming ``name`` otherwise)."""
+    v = checks.real_array(value, name, ndim=1)
+    if v.shape != (3,):
+        raise ValueError(f"{name}: need 3 numbers, got shape {v.shape}")
+    return v
+
+
+def _plane(value, name: str = "plane") -> "Plane":
+    """``value`` itself if it is a :class:`Plane` (TypeError otherwise)."""
+    if not isinstance(value, Plane):
+        raise TypeError(f"{name}: need a Plane, got {type(value).__name__}")
+    return value
+
+
+def as_points(points, name: str = "points", *, minimum: int = 3) -> np.ndarray:
+    """``points`` as a finite float (N, 3) array of at least ``minimum`` rows (TypeError for booleans,
+    complex numbers or strings, ValueError naming the first non-finite entry)."""
+    return checks.real_array(points, name, ndim=2, columns=3, min_rows=minimum)
+
+
+def as_thresholds(threshold, n: int) -> np.ndarray | float:
+    """An inlier ``threshold`` (metres): one positive number (returned as a float) or one per point for ``n``
+    points (an (n,) array)."""
+    if np.ndim(threshold) == 0:
+        return checks.real(threshold, "threshold", positive=True)
+    t = checks.real_array(threshold, "threshold", ndim=1)
+    if t.shape != (n,) or not np.all(t > 0):
+        raise ValueError(f"threshold: need one positive distance (m) per point, {n}, got shape {t.shape}")
+    return t
+
+
+def _weighted_principal(points: np.ndarray, weights: np.ndarray | None, name: str):
+    """Weighted centroid ``c`` and right singular vectors of ``sqrt(w_i) (p_i - c)``; ValueError if the
+    points of positive weight are collinear: the second singular value at most ``COLLINEAR_TOL`` times the
+    first.  The points are divided by their largest ``|coordinate|`` first, so the squares cannot overflow."""
+    scale = max(float(np.abs(points).max()), np.finfo(float).tiny)
+    q = points / scale
+    c = q.mean(axis=0) if weights is None else weights @ q / weights.sum()
+    q = q - c
+    if weights is not None:
+        q *= np.sqrt(weights)[:, None]
+    _, s, vt = np.linalg.svd(q, full_matrices=False)
+    if s[1] <= COLLINEAR_TOL * max(s[0], np.finfo(float).tiny):
+        raise ValueError(f"{name}: all points are collinear (or coincident), so they do not determine a plane")
+    return c * scale, vt
+
+
+def check_not_collinear(points, name: str = "points") -> None:
+    """Raise ValueError if the (N, 3) ``points`` are collinear or coincident (they determine no plane)."""
+    _weighted_principal(as_points(points, name), None, name)
+
+
+def fit_plane(points) -> Plane:
+    """Total-least-squares plane: minimises the sum of squared orthogonal distances ``sum (n . p_i + d)^2``.
+
+    The minimiser passes through the centroid ``c`` and its normal is the right singular vector of the centred
+    points ``P - c`` with the smallest singular value, so ``d = -n . c``.  Unlike ``z = a x + b y + c`` it treats
+    the three coordinates alike and so fits planes of any orientation (walls included).
+    """
+    centroid, vt = _weighted_principal(as_points(points), None, "points")
+    return Plane.through(centroid, vt[2])
+
+
+def fit_plane_weighted(points, weights) -> Plane:
+    """Weighted TLS plane: minimises ``sum w_i (n . p_i + d)^2`` for weights ``w_i >= 0`` (not all zero).
+
+    It passes through the weighted centroid ``c``; its normal is the right singular vector with the least
+    singular value of the rows ``sqrt(w_i) (p_i - c)`` (the least eigenvector of the weighted scatter matrix
+    ``sum w_i (p_i - c)(p_i - c)^T``; 0/1 weights: the TLS plane of the chosen points).  Like :func:`fit_plane`
+    it refuses points (of positive weight) that are collinear.
+    """
+    p = as_points(points)
+    w = checks.real_array(weights, "weights", ndim=1)
+    if w.shape != (len(p),) or np.any(w < 0) or not w.sum() > 0:
+        raise ValueError(f"weights: need {len(p)} non-negative weights, not all zero")
+    keep = w > 0
+    centroid, vt = _weighted_principal(p[keep], w[keep], "points")
+    return Plane.through(centroid, vt[2])
+
+
+def fit_graph_plane(points) -> Plane:
+    """The least-squares plane ``z = a x + b y + c`` (minimises the squared *depth* residuals, not the
+    orthogonal ones), as the Plane ``a x + b y - z + c = 0``.  It cannot represent a plane containing the z
+    direction (a wall seen from inside a hallway); shown beside :func:`fit_plane` as the wrong model."""
+    p = as_points(points)
+    check_not_collinear(p)
+    (a, b, c), *_ = np.linalg.lstsq(np.c_[p[:, :2], np.ones(len(p))], p[:, 2], rcond=None)
+    return Plane([a, b, -1.0], c)
+
+
+def _unit(value, name: str) -> np.ndarray:
+    """``value`` (3 finite numbers, not all zero) scaled to unit length (overflow-safe, like :class:`Plane`)."""
+    v = _vector(value, name)
+    scale = float(np.abs(v).max())
+    if scale == 0.0:
+        raise ValueError(f"{name}: must not be the zero vector")
+    v = v / scale
+    return v / math.sqrt(float(v @ v))
+
+
+def rotation_between(a, b) -> np.ndarray:
+    """The rotation matrix ``R`` taking the direction of ``a`` to that of ``b`` (both non-zero 3-vectors) by
+    the smallest angle: Rodrigues' formula ``R = I + K + K^2 / (1 + cos)`` with ``K`` the cross-product matrix
+    of ``a x b`` (unit vectors); for opposite directions, a half turn about an axis perpendicular to ``a``."""
+    a, b = _unit(a, "a"), _unit(b, "b")
+    c = float(a @ b)
+    if c < -1 + 1e-12:  # opposite: turn by pi about the unit axis u perpendicular to a, R = 2 u u^T - I
+        u = np.cross(a, np.eye(3)[np.argmin(np.abs(a))])
+        u /= np.linalg.norm(u)
+        return 2 * np.outer(u, u) - np.eye(3)
+    v = np.cross(a, b)
+    k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    return np.eye(3) + k + k @ k / (1 + c)
+
+
+def mean_distance(points, plane: Plane) -> float:
+    """Mean orthogonal point-to-plane distance ``mean_i |n . p_i + d|`` in metres (the course's accuracy figure)."""
+    return float(np.mean(np.abs(_plane(plane).distance(as_points(points, minimum=1)))))
+
+
+def rms_distance(points, plane: Plane) -> float:
+    """Root-mean-square signed distance ``sqrt(mean (n . p_i + d)^2)`` in metres."""
+    return float(np.sqrt(np.mean(_plane(plane).distance(as_points(points, minimum=1)) ** 2)))
+
+
+def smoothness(points, plane: Plane) -> float:
+    """Smoothness score of a surface: RMS point-to-plane distance in metres (lower is smoother).
+
+    ``sqrt(mean_i (n . p_i + d)^2)`` over the surface's points (at least 3).  When ``plane`` is the TLS plane
+    of exactly these points this equals ``sqrt(lambda_min)`` of their covariance normalised by N (see
+    :func:`covariance_rms`).
+    """
+    return rms_distance(as_points(points), plane)
+
+
+def covariance_rms(points) -> float:
+    """``sqrt`` of the smallest eigenvalue of the N-normalised covariance ``(1/N) sum (p_i - c)(p_i - c)^T`` (m).
+
+    That eigenvalue is the mean squared orthogonal residual about the TLS plane, so this equals
+    ``smoothness(points, fit_plane(points))``; about any other plane the RMS distance is larger.
+    """
+    p = as_points(points)
+    check_not_collinear(p)
+    lam = np.linalg.eigvalsh(np.cov(p.T, bias=True))
+    return float(np.sqrt(max(lam[0], 0.0)))

@@ -1,0 +1,205 @@
+"""RANSAC for the dominant plane of a point cloud, as the textbook states it.
+
+1. Draw three points at random; the plane through them is a hypothesis (collinear samples are skipped).
+2. Score it: the number of points within the threshold of the plane.  A batch of hypotheses is scored at
+   once, by one matrix product of the hypotheses ``(n, d)`` with the points ``(p, 1)``.
+3. Stop after ``N = log(1 - p) / log(1 - w^3)`` samples, ``w`` the best inlier ratio so far: then at least
+   one sample was all inliers with probability ``p`` (:func:`required_iterations`).
+4. Local optimisation: refit the best plane by total least squares on its inliers, reselect the inliers,
+   and repeat until the set settles (:func:`local_optimisation`).
+
+Coordinates are taken relative to the cloud's coordinate-wise median, which no single far-off point can
+drag, so a glitch row is an outlier like any other.  Everything is computed in float64.  How the batch
+sizes were chosen, and what was measured against Open3D, is in ``bench/README.md``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from helpers import checks
+from helpers.pointcloud.planes import Plane, as_points, as_thresholds, check_not_collinear
+
+#: Hypotheses in the first batch; each further batch is twice as large, up to BATCH.
+FIRST_BATCH = 16
+BATCH = 64
+#: At most this many point-to-plane distances per batch (32 MB of float64): on a very large cloud the
+#: batches shrink so that memory does not grow with the number of points times BATCH.
+MAX_DISTANCES = 1 << 22
+#: At most this many refit-and-reselect rounds in the local optimisation.
+MAX_ROUNDS = 20
+#: Distances are computed for this many points per matrix product: products this small (BATCH x 4 x SLAB)
+#: run on one thread in OpenBLAS, which on a busy machine is many times faster (see bench/README.md).
+SLAB = 1024
+
+
+@dataclass(frozen=True, eq=False)
+class PlaneResult:
+    """A plane found in a cloud: the ``plane``, the boolean ``inliers`` mask over the input points, and
+    ``iterations``, the number of three-point samples drawn.  Unpacks as ``plane, inliers = result``."""
+
+    plane: Plane
+    inliers: np.ndarray
+    iterations: int
+
+    def __iter__(self):
+        return iter((self.plane, self.inliers))
+
+    @property
+    def count(self) -> int:
+        """Number of inliers."""
+        return int(np.count_nonzero(self.inliers))
+
+
+def required_iterations(inlier_ratio: float, probability: float = 0.999, sample_size: int = 3) -> float:
+    """Samples needed so that with ``probability`` at least one is all inliers: ``log(1-p) / log(1-w^s)``.
+
+    ``w`` is the inlier ratio and ``s`` the sample size (3 for a plane); ``inf`` when ``w = 0``, 1 when ``w = 1``.
+    """
+    w = checks.real(inlier_ratio, "inlier_ratio")
+    p = checks.real(probability, "probability")
+    s = checks.integer(sample_size, "sample_size", minimum=1)
+    if not 0 <= w <= 1:
+        raise ValueError(f"inlier_ratio: need a number in [0, 1], got {w}")
+    if not 0 < p < 1:
+        raise ValueError(f"probability: need a number strictly between 0 and 1, got {p}")
+    good = w ** s  # the probability that one sample is all inliers
+    if good == 0:
+        return math.inf
+    return 1.0 if good >= 1 else max(1.0, math.log(1 - p) / math.log1p(-good))
+
+
+def _hypotheses(q: np.ndarray, samples: np.ndarray) -> np.ndarray:
+    """Rows ``(n, d)``: the plane ``n . q + d = 0`` through each sample's points a, b, c of ``q`` (N, 3), with
+    ``n`` the unit vector along ``(b - a) x (c - a)``.  ``samples`` is (k, 3) indices.  Degenerate samples
+    (collinear or repeated points: ``|u x v| <= 1e-6 |u| |v|``, a sine below 1e-6) are left out."""
+    a, b, c = q[samples[:, 0]], q[samples[:, 1]], q[samples[:, 2]]
+    u, v = (b - a).T, (c - a).T
+    with np.errstate(over="ignore", invalid="ignore"):  # a glitch row far away: an inf here is skipped
+        normal = np.array([u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]])
+        square = (normal * normal).sum(axis=0)
+        ok = square > 1e-12 * (u * u).sum(axis=0) * (v * v).sum(axis=0)
+    normal = normal[:, ok] / np.sqrt(square[ok])
+    return np.vstack([normal, -(normal * a[ok].T).sum(axis=0)]).T
+
+
+def _distances(h: np.ndarray, qh: np.ndarray) -> np.ndarray:
+    """``|h @ qh|``: the distances of the homogeneous points ``qh`` (4, N) to the planes ``h`` (k, 4) or
+    (4,), SLAB points per product."""
+    d = np.empty(h.shape[:-1] + qh.shape[1:])
+    for i in range(0, qh.shape[1], SLAB):
+        np.matmul(h, qh[:, i:i + SLAB], out=d[..., i:i + SLAB])
+    return np.abs(d, out=d)
+
+
+def _inliers(qh: np.ndarray, h: np.ndarray, t) -> np.ndarray:
+    """Boolean mask of the points within ``t`` of the plane ``h = (n, d)``: ``|n . q_i + d| <= t_i``, for the
+    homogeneous points ``qh`` (4, N)."""
+    return _distances(h, qh) <= t
+
+
+def _tls_plane(qh: np.ndarray, weights) -> np.ndarray:
+    """The (weighted) TLS plane ``(n, d)`` of the homogeneous points ``qh`` (4, k): through their centroid
+    ``c``, its normal the least eigenvector of their scatter matrix ``S = sum w_i (q_i - c)(q_i - c)^T`` (the
+    SVD's least right singular vector of the centred points, by a 3x3 eigenproblem).  Both come from the 4x4
+    moments ``M = sum w_i (q_i, 1)(q_i, 1)^T``: ``c = M[:3, 3] / M[3, 3]``, ``S = M[:3, :3] - M[3, 3] c c^T``."""
+    moments = (qh if weights is None else qh * weights) @ qh.T
+    centroid = moments[:3, 3] / moments[3, 3]
+    normal = np.linalg.eigh(moments[:3, :3] - moments[3, 3] * np.outer(centroid, centroid))[1][:, 0]
+    return np.append(normal, -normal @ centroid)
+
+
+def _optimise(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Local optimisation of ``h`` on the homogeneous centred points ``qh`` (4, N): refit by TLS on the
+    inliers, reselect, while the set of inliers changes and does not shrink (at most MAX_ROUNDS).  Returns
+    the plane and its inliers."""
+    mask = _inliers(qh, h, t)
+    count = np.count_nonzero(mask)
+    for _ in range(MAX_ROUNDS):
+        if count < 3:
+            break
+        refit = _tls_plane(qh[:, mask], None if weights is None else weights[mask])
+        new = _inliers(qh, refit, t)
+        new_count = np.count_nonzero(new)
+        if new_count < count:
+            break
+        settled = np.array_equal(new, mask)
+        h, mask, count = refit, new, new_count
+        if settled:
+            break
+    return h, mask
+
+
+def _weights(t) -> np.ndarray | None:
+    """Inverse noise variances ``(t_min / t_i)^2`` for per-point thresholds (None for one threshold)."""
+    return None if np.ndim(t) == 0 else (t.min() / t) ** 2
+
+
+def _centred(points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The points relative to a centre ``m`` no single point can drag (N, 3): the coordinate-wise median of
+    a few hundred evenly spaced rows; the same as homogeneous columns ``(q, 1)`` (4, N), so that the distances
+    to planes ``(n, d)`` are one product; and ``m``."""
+    p = as_points(points)
+    m = np.median(p[::max(1, len(p) // 256)], axis=0)
+    qh = np.empty((4, len(p)))
+    np.subtract(p.T, m[:, None], out=qh[:3])
+    qh[3] = 1.0
+    return qh[:3].T, qh, m
+
+
+def _result(h: np.ndarray, m: np.ndarray, mask: np.ndarray, drawn: int) -> PlaneResult:
+    """A plane ``(n, d)`` in median-centred coordinates back in the cloud's frame: ``d - n . m``."""
+    return PlaneResult(Plane(h[:3], float(h[3] - h[:3] @ m)), mask, drawn)
+
+
+def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
+    """Improve ``plane`` for ``points`` (N, 3): refit it by TLS on its inliers (within ``threshold``, metres, a
+    number or one per point), reselect the inliers, and repeat while the set changes without shrinking.
+    Per-point thresholds weight the refit by ``1 / t_i^2`` (inverse noise variance when ``t`` is
+    proportional to the noise).  The result's inliers are exactly the points within the threshold of its
+    plane (``iterations`` = 0: nothing is sampled)."""
+    q, qh, m = _centred(points)
+    t = as_thresholds(threshold, len(q))
+    if not isinstance(plane, Plane):
+        raise TypeError(f"plane: need a Plane, got {type(plane).__name__}")
+    h, mask = _optimise(qh, t, _weights(t), np.append(plane.normal, plane.offset + plane.normal @ m))
+    return _result(h, m, mask, 0)
+
+
+def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999,
+                 max_iterations: int = 10_000) -> PlaneResult:
+    """The plane with most points within ``threshold`` (metres; a number or one per point) of it.
+
+    Samples of three points are drawn with ``numpy.random.default_rng(seed)``, in batches of FIRST_BATCH,
+    then twice as many each time up to BATCH; every batch's planes are scored by one matrix product.  The
+    sampling stops once ``required_iterations(w, probability)`` samples are drawn, ``w`` the best inlier
+    ratio so far, or ``max_iterations``.  The best hypothesis is then polished by :func:`local_optimisation`.
+    The same input and seed give the same result.
+    """
+    q, qh, m = _centred(points)
+    n = len(q)
+    t = as_thresholds(threshold, n)
+    rng = np.random.default_rng(checks.seed(seed))
+    required_iterations(0.5, probability)  # checks probability
+    max_iterations = checks.integer(max_iterations, "max_iterations", minimum=1)
+    weights = _weights(t)
+    best, best_count, drawn, needed, size = None, -1, 0, max_iterations, FIRST_BATCH
+    while drawn < min(needed, max_iterations):
+        k = min(size, BATCH, max(1, MAX_DISTANCES // n), max_iterations - drawn)
+        hyp = _hypotheses(q, rng.integers(0, n, size=(k, 3)))
+        drawn, size = drawn + k, 2 * size
+        if not len(hyp):
+            continue
+        counts = np.count_nonzero(_distances(hyp, qh) <= t, axis=1)  # (k, n) distances: every point, every plane
+        h, mask = _optimise(qh, t, weights, hyp[np.argmax(counts)])  # polish the batch's best (LO-RANSAC)
+        if np.count_nonzero(mask) > best_count:  # keep the best polished plane
+            best, best_count = (h, mask), int(np.count_nonzero(mask))
+            needed = required_iterations(best_count / n, probability)
+    if best is None:
+        check_not_collinear(q)  # collinear data make every sample degenerate: say so
+        raise ValueError(f"points: all {drawn} samples drawn were degenerate (repeated points); "
+                         "no plane hypothesis (max_iterations: draw more)")
+    return _result(best[0], m, best[1], drawn)
