@@ -186,3 +186,42 @@ def test_missing_returns_out_of_range_and_at_grazing():
     assert np.isnan(lossy).mean() == pytest.approx(0.25, abs=0.015)
 
 
+
+
+def test_a_reflection_is_not_a_camera_rotation():
+    """A mirror matrix is orthogonal, but as a camera pose it would turn the right-handed camera frame into a
+    left-handed one (left and right swapped in every scan): refused, here and for an ellipsoid's axes."""
+    mirror = np.diag([-1.0, 1.0, 1.0])
+    assert np.allclose(mirror.T @ mirror, np.eye(3))
+    with pytest.raises(ValueError, match="rotation: a reflection"):
+        Camera(rotation=mirror)
+    with pytest.raises(ValueError, match="axes: a reflection"):
+        Ellipsoid([0, 0, 3], [1, 1, 1], rotation(30.0) @ mirror)
+    Camera(rotation=rotation(30.0, 10.0, -5.0))  # a proper rotation is fine
+
+
+@pytest.mark.parametrize("call, error, match", [
+    (lambda: rotation(yaw_deg="10"), TypeError, "yaw_deg"),
+    (lambda: rotation(roll_deg=np.nan), ValueError, "roll_deg"),
+    (lambda: Camera(width=0), ValueError, "width"),
+    (lambda: Camera(height=480.0), TypeError, "height"),
+    (lambda: Camera(fov_deg=(57.0, 190.0)), ValueError, "fov_deg"),
+    (lambda: Camera(rotation=2 * np.eye(3)), ValueError, "rotation"),
+    (lambda: Camera(position=[0, 0]), ValueError, "position"),
+    (lambda: Camera().pixel_rays(0.5), ValueError, "stride"),
+    (lambda: Camera().project(np.array([[0, 0, -1.0]])), ValueError, "z > 0"),
+    (lambda: Rectangle([0, 0, 3], [1, 0, 0], [1, 1, 0]), ValueError, "perpendicular"),
+    (lambda: Triangle([0, 0, 0], [1, 1, 1], [2, 2, 2]), ValueError, "collinear"),
+    (lambda: Capsule([0, 0, 0], [0, 0, 1], -0.1), ValueError, "radius"),
+    (lambda: Ellipsoid([0, 0, 3], [1, 0, 1]), ValueError, "radii"),
+    (lambda: cast([], np.zeros(3), np.array([[0, 0, 2.0]])), ValueError, "unit"),
+    (lambda: cast([], np.zeros(3), np.ones((4, 2))), ValueError, "d"),
+    (lambda: Sensor(min_depth=3.0, max_depth=2.0), ValueError, "min_depth"),
+    (lambda: Sensor(dropout=1.0), ValueError, "dropout"),
+    (lambda: Sensor(step_coefficient=0.0), ValueError, "step_coefficient"),
+    (lambda: Sensor.axial_sigma(-1.0), ValueError, "z"),
+    (lambda: Sensor.axial_sigma(2.0, np.pi / 2), ValueError, "incidence"),
+])
+def test_rejections(call, error, match):
+    with pytest.raises(error, match=match):
+        call()

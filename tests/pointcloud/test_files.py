@@ -1,7 +1,16 @@
+"""Tests for helpers.pointcloud.files: the course's point-cloud format, locating scans, the bundled scans'
+files and ground truth."""
+
+import json
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
-from helpers.pointcloud.files import DATA_DIR, ScanSource, format_points, load_points, locate_scan
+from helpers.pointcloud import files, scenes
+from helpers.pointcloud.files import (DATA_DIR, ScanFiles, ScanSource, format_points, load_points, load_truth,
+                                      locate_scan, truth_json, write_scan)
 
 
 def write(tmp_path, text, name="scan.txt", mode="w"):
@@ -24,10 +33,6 @@ def test_reads_the_course_format(tmp_path):
 def test_format_points_is_five_significant_digits_single_spaces():
     text = format_points(np.array([[0.123456789, -1.0, 2.5], [1234567.0, 1e-7, 0.0]]))
     assert text == "0.12346 -1 2.5\n1.2346e+06 1e-07 0\n"
-    with pytest.raises(ValueError, match="points"):
-        format_points(np.zeros((2, 2)))
-    with pytest.raises(ValueError, match="finite"):
-        format_points(np.array([[np.nan, 0, 0]]))
 
 
 def test_round_trip_to_five_digits(tmp_path):
@@ -75,3 +80,138 @@ def test_locate_scan_shows_the_resolved_folder(tmp_path):
     assert ".." not in str(source)
 
 
+
+
+# ---------------------------------------------------------------- real-world files (issue 14)
+
+def test_a_utf8_byte_order_mark_is_accepted(tmp_path):
+    path = write(tmp_path, "\ufeff1 2 3\n4 5 6\n7 8 9\n".encode("utf-8"), mode="wb")  # a Windows editor's file
+    np.testing.assert_array_equal(load_points(path), [[1, 2, 3], [4, 5, 6], [7, 8, 9]])
+
+
+def test_line_numbers_count_newlines_only(tmp_path):
+    """A form feed or U+2028 inside a line is white space to numpy, not a line break: the bad line is line 3."""
+    for separator in ("\f", "\u2028", "\x0b"):
+        path = write(tmp_path, f"1 2 3\n4 5{separator}6\n7 8 x\n".encode("utf-8"), mode="wb")
+        with pytest.raises(ValueError, match=r"scan.txt, line 3: 'x' is not a number"):
+            load_points(path)
+
+
+def test_a_memory_error_names_the_file(tmp_path, monkeypatch):
+    path = write(tmp_path, "1 2 3\n4 5 6\n7 8 9\n")
+
+    def out_of_memory(*args, **kwargs):
+        raise MemoryError
+
+    monkeypatch.setattr(np, "loadtxt", out_of_memory)  # the parser is numpy's: what a huge file would do
+    with pytest.raises(MemoryError, match="scan.txt"):
+        load_points(path)
+
+
+@pytest.mark.parametrize("content, error, match", [
+    (None, IsADirectoryError, "is a directory"),
+    ("", ValueError, "empty file"),
+    ("\n\n", ValueError, "empty file"),
+    ("1 2 3\n4 5 6\n", ValueError, "only 2 point"),
+    ("1 2 3\n4 5\n7 8 9\n", ValueError, "line 2: expected 3 numbers"),
+    ("1 2 3 4\n4 5 6 7\n7 8 9 1\n", ValueError, "line 1: expected 3 numbers"),
+    ("1 2 3\n4 nan 6\n7 8 9\n", ValueError, "line 2: 'nan' is not finite"),
+    ("1 2 3\r\n4 5 6\r\n7 8 inf\r\n", ValueError, "line 3: 'inf' is not finite"),
+    (b"1 2 3\n\xff\xfe 5 6\n", ValueError, "not a UTF-8 text file"),
+])
+def test_load_points_refuses(tmp_path, content, error, match):
+    path = tmp_path if content is None else write(tmp_path, content, mode="wb" if isinstance(content, bytes) else "w")
+    with pytest.raises(error, match=match):
+        load_points(path)
+
+
+# ---------------------------------------------------------------- the bundled scans' files
+
+@pytest.fixture(scope="module")
+def scans():
+    return {name: scenes.simulate(name) for name in scenes.SCENE_NAMES}
+
+
+def test_cli_writes_the_committed_files_byte_for_byte(tmp_path, capsys):
+    assert files.main(["--out", str(tmp_path)]) == 0
+    for name in scenes.SCENE_NAMES:
+        for suffix in (".txt", ".truth.json"):
+            assert (tmp_path / f"{name}{suffix}").read_bytes() == (DATA_DIR / f"{name}{suffix}").read_bytes()
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == f"clear_table.txt: {len(load_points(DATA_DIR / 'clear_table.txt'))} points"
+    assert not list(tmp_path.glob(".*.tmp"))  # the atomic writes leave no temporary files
+
+
+def test_python_m_helpers_pointcloud_writes_the_scans(tmp_path):
+    """The command line the README documents."""
+    subprocess.run([sys.executable, "-m", "helpers.pointcloud", "--out", str(tmp_path), "--scene", "clear_table"],
+                   check=True, capture_output=True)
+    assert (tmp_path / "clear_table.txt").read_bytes() == (DATA_DIR / "clear_table.txt").read_bytes()
+
+
+def test_write_scan_returns_the_two_paths(tmp_path, scans):
+    written = write_scan(scans["clear_table"], tmp_path / "new" / "folder")
+    assert written == ScanFiles(tmp_path / "new" / "folder" / "clear_table.txt",
+                                tmp_path / "new" / "folder" / "clear_table.truth.json")
+    np.testing.assert_allclose(load_points(written.points), scans["clear_table"].points, rtol=6e-5, atol=1e-9)
+    np.testing.assert_array_equal(load_truth(written.truth).labels, scans["clear_table"].truth.labels)
+
+
+def test_bundled_files_match_their_truth(scans):
+    for name, scan in scans.items():
+        points = load_points(DATA_DIR / f"{name}.txt")
+        truth = load_truth(name)
+        assert len(points) == len(truth.labels) == len(scan.points)
+        np.testing.assert_allclose(points, scan.points, rtol=6e-5, atol=1e-9)  # 5 significant digits
+        np.testing.assert_array_equal(truth.labels, scan.truth.labels)
+        doc = json.loads((DATA_DIR / f"{name}.truth.json").read_text())
+        assert (doc["scene"], doc["seed"], doc["points"]) == (name, scenes.SEEDS[name], len(points))
+
+
+def test_truth_file_round_trip(tmp_path, scans):
+    scan = scans["clear_table"]
+    path = tmp_path / "t.truth.json"
+    path.write_text(truth_json(scan.truth, scan.scene, scan.seed))
+    back = load_truth(path)
+    np.testing.assert_array_equal(back.labels, scan.truth.labels)
+    np.testing.assert_allclose(back.surfaces[0].normal, scan.truth.surfaces[0].normal, atol=1e-9)
+    np.testing.assert_array_equal(load_truth(str(path)).labels, back.labels)  # a str path works too
+
+
+def test_truth_json_rounds_to_ten_digits_and_zeroes_residue():
+    truth = scenes.Truth(np.array([0, 0]), (scenes.Surface("s", np.array([1e-17, 0.6000000000004, -0.8]), 1.23456789012,
+                                                          True, 0.0),))
+    doc = json.loads(truth_json(truth, "s", 0))
+    assert doc["surfaces"][0]["normal"] == [0.0, 0.6, -0.8]
+    assert doc["surfaces"][0]["offset"] == 1.23456789
+
+
+def test_load_truth_refuses(tmp_path, scans):
+    scan = scans["clear_table"]
+    doc = json.loads(truth_json(scan.truth, scan.scene, scan.seed))
+    first = doc["surfaces"][0]
+    path = tmp_path / "t.truth.json"
+    with pytest.raises(FileNotFoundError, match="nothing.json"):
+        load_truth(tmp_path / "nothing.json")
+    for broken, match in [("{", "not a ground-truth"), (json.dumps({**doc, "labels": [0, 5]}), "labels"),
+                          (json.dumps({**doc, "surfaces": [{**first, "normal": [1, 1, 0]}]}), "unit normal"),
+                          (json.dumps({"labels": []}), "not a ground-truth")]:
+        path.write_text(broken)
+        with pytest.raises(ValueError, match=match):
+            load_truth(path)
+
+
+@pytest.mark.parametrize("call, error, match", [
+    (lambda tmp: locate_scan("../etc/passwd"), ValueError, "name: need a plain scan name"),
+    (lambda tmp: locate_scan(3), TypeError, "name"),
+    (lambda tmp: locate_scan("clear_table", tmp / "missing"), FileNotFoundError, "data_dir"),
+    (lambda tmp: locate_scan("no_such_scan", tmp), FileNotFoundError, "no scan 'no_such_scan'"),
+    (lambda tmp: load_points(3), TypeError, "path"),
+    (lambda tmp: load_points(tmp / "missing.txt"), FileNotFoundError, "no such point-cloud file"),
+    (lambda tmp: write_scan(np.zeros((3, 3)), tmp), TypeError, "scan"),
+    (lambda tmp: format_points(np.zeros((2, 2))), ValueError, "points"),
+    (lambda tmp: truth_json(load_truth("clear_table"), "s", -1), ValueError, "seed"),
+])
+def test_rejections(tmp_path, call, error, match):
+    with pytest.raises(error, match=match):
+        call(tmp_path)

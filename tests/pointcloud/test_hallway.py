@@ -1,12 +1,13 @@
-"""Tests for helpers.hallway: the planes of a hallway, against synthetic and simulated ground truth."""
+"""Tests for helpers.pointcloud.hallway: the planes of a hallway, against synthetic and simulated ground truth."""
 
 import numpy as np
 import pytest
 
 from _clouds import plane_points, random_rotation, true_plane
-from helpers.pointcloud.hallway import HALLWAY_SIGMAS, find_planes, hallway_names
+from helpers.pointcloud.camera import Camera, Rectangle, Sensor, rotation
+from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, find_planes, hallway_names
 from helpers.pointcloud.planes import Plane
-from helpers.pointcloud.scenes import simulate
+from helpers.pointcloud.scenes import Part, Scene, simulate
 from helpers.pointcloud.surface_noise import kinect_sigma, noise_threshold
 
 
@@ -122,3 +123,95 @@ def test_hallways_against_simulator_truth(scene, recall, precision):
             assert abs(r.plane.offset - plane.offset) < 0.01, name
         assert np.mean(r.inliers[mine]) >= recall, name
         assert np.mean(mine[r.inliers]) >= precision, name
+
+
+# ---------------------------------------------------------------- names by position, on simulated hallways
+
+def tube_scan(camera, tilt=np.eye(3), seed=0):
+    """A square tube 2 m across (floor y = 1, ceiling y = -1, walls x = -1 and x = +1 in the tube's own frame,
+    y down), 2.6 to 5.4 m along z, turned by ``tilt`` in the world, sampled uniformly by area (as the
+    course's clean hallway) and seen by ``camera``.  Returns the scan and the tube's up and right in the
+    camera frame."""
+    h, z0, z1 = 1.0, 2.6, 5.4
+    sides = {"floor": ([0, h, 4.0], [h, 0, 0], [0, 0, 1.4]), "ceiling": ([0, -h, 4.0], [h, 0, 0], [0, 0, 1.4]),
+             "left wall": ([-h, 0, 4.0], [0, h, 0], [0, 0, 1.4]), "right wall": ([h, 0, 4.0], [0, h, 0], [0, 0, 1.4])}
+    parts = tuple(Part(Rectangle(tilt @ np.array(c), tilt @ np.array(u, float), tilt @ np.array(v, float)), name)
+                  for name, (c, u, v) in sides.items())
+    scan = simulate(Scene("tube", parts, camera, Sensor(), density=740.0), seed=seed)
+    to_camera = camera.rotation.T
+    return scan, to_camera @ tilt @ [0, -1.0, 0], to_camera @ tilt @ [1.0, 0, 0]
+
+
+def named_right(results, names, truth):
+    """Each result's name is that of the true surface most of its points were measured on."""
+    for r, name in zip(results, names):
+        assert truth.surfaces[np.bincount(truth.labels[r.inliers]).argmax()].name == name
+
+
+@pytest.mark.parametrize("camera, tilt", [
+    (Camera(position=[2.5, -2.5, 0.0], rotation=rotation(yaw_deg=-32.0, pitch_deg=27.9)), np.eye(3)),  # outside
+    (Camera(position=[0.1, -0.2, 0.0], rotation=rotation(pitch_deg=10.0, roll_deg=15.0)), np.eye(3)),  # turned
+    (Camera(position=[0.0, 0.0, 0.0]), rotation(yaw_deg=8.0, pitch_deg=-6.0, roll_deg=25.0)),  # tilted hallway
+], ids=["camera outside the box", "camera rolled 15 and pitched 10 degrees", "hallway tilted in the scene"])
+def test_find_planes_and_names_on_simulated_tubes(camera, tilt):
+    scan, up, right = tube_scan(camera, tilt)
+    if camera.position[0] > 1:  # the camera really stands outside the tube's box (beyond a wall and the ceiling)
+        assert all(Plane.from_surface(s).distance(np.zeros(3)) > 0 for s in scan.truth.surfaces)
+    results = find_planes(scan.points, 4)
+    names = hallway_names(results, up=up, right=right)
+    assert sorted(names) == ["ceiling", "floor", "left wall", "right wall"]
+    named_right(results, names, scan.truth)
+
+
+@pytest.mark.parametrize("name", ["clean_hallway", "cluttered_hallway"])
+def test_names_do_not_change_when_the_scan_is_moved(name):
+    """Property: rotating and translating a bundled scan (with ``up`` and ``right`` rotated alike) leaves
+    every surface's name unchanged; the thresholds come from the camera-frame points, before the move."""
+    scan = simulate(name)
+    t = noise_threshold(scan.points, k=HALLWAY_SIGMAS)
+    here = find_planes(scan.points, 4)
+    names = hallway_names(here)
+    named_right(here, names, scan.truth)
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        rot, shift = random_rotation(rng), rng.uniform(-5, 5, 3)
+        moved = find_planes(scan.points @ rot.T + shift, 4, threshold=t)
+        moved_names = hallway_names(moved, up=rot @ [0, -1.0, 0], right=rot @ [1.0, 0, 0])
+        named_right(moved, moved_names, scan.truth)
+        # and the planes alone, moved exactly: the same names in the same order
+        assert hallway_names([r.plane.transformed(rot, shift) for r in here], up=rot @ [0, -1.0, 0],
+                             right=rot @ [1.0, 0, 0]) == names
+
+
+def test_candidate_planes_are_find_planes_first_step():
+    """Sequential RANSAC's patches: disjoint masks, each at least min_support points, each a RANSAC plane of
+    the points left by the ones before; on the cluttered hallway they include clutter (over-segmentation)."""
+    scan = simulate("cluttered_hallway")
+    patches = candidate_planes(scan.points, seed=0)
+    assert 4 < len(patches) <= 16
+    assert np.sum([p.inliers for p in patches], axis=0).max() <= 1
+    assert min(p.count for p in patches) >= 0.01 * len(scan.points)
+    labels = [scan.truth.surfaces[np.bincount(scan.truth.labels[p.inliers]).argmax()].name for p in patches]
+    assert {"floor", "ceiling"} <= set(labels) and any(" " in s and "wall" not in s for s in labels)  # clutter
+    assert candidate_planes(scan.points, seed=0)[0].plane.offset == patches[0].plane.offset  # deterministic
+
+
+@pytest.mark.parametrize("call, error, match", [
+    (lambda p: find_planes(p, 0), ValueError, "count"),
+    (lambda p: find_planes(p, 7), ValueError, "count"),
+    (lambda p: find_planes(p, 4.0), TypeError, "count"),
+    (lambda p: find_planes(p, 4, seed=-1), ValueError, "seed"),
+    (lambda p: find_planes(p, 4, threshold=-0.01), ValueError, "threshold"),
+    (lambda p: find_planes(p, 4, min_support=2), ValueError, "min_support"),
+    (lambda p: find_planes(p, 4, max_candidates=3), ValueError, "max_candidates"),
+    (lambda p: find_planes(p, 4, min_support=len(p)), ValueError, "count: 4 planes"),
+    (lambda p: find_planes(p[p[:, 1] > 1.0], 4), ValueError, "count: found only"),
+    (lambda p: candidate_planes(p, max_candidates=0), ValueError, "max_candidates"),
+    (lambda p: hallway_names([Plane([0, 1.0, 0], 1)], up=(1, 1, 0)), ValueError, "up, right"),
+    (lambda p: hallway_names([Plane([0, 1.0, 0], 1)], up=(0, 0, 0)), ValueError, "up"),
+    (lambda p: hallway_names([(0, 1, 0, 1)]), TypeError, "planes"),
+])
+def test_rejections(call, error, match):
+    points, _, _ = hallway(np.random.default_rng(1), clutter=False)
+    with pytest.raises(error, match=match):
+        call(points)

@@ -1,4 +1,4 @@
-"""Tests for helpers.ransac: robust single planes and the hallway's planes, against independent truth."""
+"""Tests for helpers.pointcloud.ransac: robust single planes and the hallway's planes, against independent truth."""
 
 import math
 import warnings
@@ -11,6 +11,7 @@ from helpers.pointcloud.planes import Plane, fit_plane, fit_plane_weighted
 from helpers.pointcloud.surface_noise import noise_threshold
 from helpers.pointcloud.ransac import (BATCH, FIRST_BATCH, PlaneResult, _hypotheses, local_optimisation,
                             ransac_plane, required_iterations)
+from helpers.pointcloud.files import DATA_DIR, load_points
 from helpers.pointcloud.scenes import simulate
 
 
@@ -209,3 +210,43 @@ def test_local_optimisation_improves_a_rough_plane():
 
 
 
+
+
+# ---------------------------------------------------------------- glitch rows (issue 12)
+
+@pytest.mark.parametrize("far", [1e11, 1e20, 1e200])
+@pytest.mark.parametrize("row", [0, 1000, -1])
+def test_a_glitch_row_far_away_changes_nothing(far, row):
+    """The bundled table scan plus one point ``far`` metres away (a sensor glitch): the same plane and the same
+    inliers as without it, whatever the row; the glitch itself is an outlier."""
+    points = load_points(DATA_DIR / "clear_table.txt")
+    clean = ransac_plane(points, 0.01)
+    glitch = np.insert(points, row if row >= 0 else len(points), [far, -far, far], axis=0)
+    at = row if row >= 0 else len(points)
+    result = ransac_plane(glitch, 0.01)
+    assert not result.inliers[at]
+    assert np.array_equal(np.delete(result.inliers, at), clean.inliers)
+    assert result.plane.angle_to(clean.plane) < 1e-9 and result.plane.offset == pytest.approx(clean.plane.offset)
+
+
+@pytest.mark.parametrize("call, error, match", [
+    (lambda p: required_iterations(1.5), ValueError, "inlier_ratio"),
+    (lambda p: required_iterations(0.5, 1.0), ValueError, "probability"),
+    (lambda p: required_iterations(0.5, 0.9, 0), ValueError, "sample_size"),
+    (lambda p: ransac_plane(p, 0.01, seed=-1), ValueError, "seed"),
+    (lambda p: ransac_plane(p, 0.01, seed=1.5), TypeError, "seed"),
+    (lambda p: ransac_plane(p, 0.01, probability=0.0), ValueError, "probability"),
+    (lambda p: ransac_plane(p, 0.01, max_iterations=0), ValueError, "max_iterations"),
+    (lambda p: ransac_plane(p, 0.0), ValueError, "threshold"),
+    (lambda p: ransac_plane(p, "0.01"), TypeError, "threshold"),
+    (lambda p: ransac_plane(p, np.full(3, 0.01)), ValueError, "threshold"),
+    (lambda p: ransac_plane(p[:, :2], 0.01), ValueError, "points"),
+    (lambda p: ransac_plane(p > 0, 0.01), TypeError, "points: need real numbers, got booleans"),
+    (lambda p: ransac_plane(np.r_[p, [[np.nan, 0, 0]]], 0.01), ValueError, "points: need finite"),
+    (lambda p: ransac_plane(np.c_[np.arange(9.0), 2 * np.arange(9.0), np.ones(9)], 0.01), ValueError, "collinear"),
+    (lambda p: local_optimisation(p, 0.01, (0, 0, 1, 1)), TypeError, "plane"),
+])
+def test_rejections(call, error, match):
+    points = plane_points(np.random.default_rng(0), [0, 0, 1.0], 2.0, 50)
+    with pytest.raises(error, match=match):
+        call(points)
