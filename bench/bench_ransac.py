@@ -94,12 +94,14 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=3, help="times the whole schedule runs (default 3)")
     parser.add_argument("--blocks", action="store_true",
                         help="time each library's runs for a seed in a block instead of alternating call by call")
+    parser.add_argument("--scans", nargs="+", default=list(SCENE_NAMES), choices=SCENE_NAMES,
+                        help="only these bundled scans (default: all four)")
     args = parser.parse_args()
     print(f"open3d {o3d.__version__}, numpy {np.__version__}; threshold {THRESHOLD} m, seeds {list(SEEDS)}")
     print("calls alternate one by one" if not args.blocks else "calls in blocks of --repeats per library and seed")
     print(f"{'scan':18s} {'points':>6s} {'ours ms':>8s} {'open3d ms':>9s} {'ratio':>6s} {'paired':>6s} "
           f"{'rounds':>9s} {'ours inliers':>13s} {'open3d inliers':>15s}  target")
-    for r in run(repeats=args.repeats, alternate=not args.blocks, rounds=args.rounds):
+    for r in run(args.scans, repeats=args.repeats, alternate=not args.blocks, rounds=args.rounds):
         print(f"{r['scan']:18s} {r['points']:6d} {r['ours_ms']:8.2f} {r['open3d_ms']:9.2f} {r['ratio']:6.2f} "
               f"{r['paired']:6.2f} {r['low']:4.2f}-{r['high']:4.2f} "
               f"{r['ours_min']:6d}-{r['ours_max']:<6d} {r['open3d_min']:7d}-{r['open3d_max']:<7d}  "

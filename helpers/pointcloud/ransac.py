@@ -8,8 +8,9 @@
 4. Local optimisation: refit the best plane by total least squares on its inliers, reselect the inliers,
    and repeat until the set settles (:func:`local_optimisation`).
 
-Coordinates are taken relative to the cloud's coordinate-wise median, which no single far-off point can
-drag, so a glitch row is an outlier like any other.  Everything is computed in float64.  How the batch
+The points are not centred on a common origin (a mean would be dragged by a single far-off point): a
+plane through three points and a distance need none, and each TLS refit is centred on its own inliers.  So
+a glitch row is an outlier like any other.  Everything is computed in float64.  How the batch
 sizes were chosen, and what was measured against Open3D, is in ``bench/README.md``.
 """
 
@@ -24,16 +25,16 @@ from helpers import checks
 from helpers.pointcloud.planes import Plane, as_points, as_thresholds, check_not_collinear
 
 #: Hypotheses in the first batch; each further batch is twice as large, up to BATCH.
-FIRST_BATCH = 16
+FIRST_BATCH = 8
 BATCH = 64
 #: At most this many point-to-plane distances per batch (32 MB of float64): on a very large cloud the
 #: batches shrink so that memory does not grow with the number of points times BATCH.
 MAX_DISTANCES = 1 << 22
 #: At most this many refit-and-reselect rounds in the local optimisation.
 MAX_ROUNDS = 20
-#: Distances are computed for this many points per matrix product: products this small (BATCH x 4 x SLAB)
-#: run on one thread in OpenBLAS, which on a busy machine is many times faster (see bench/README.md).
-SLAB = 1024
+#: At most this many distances per matrix product: products this small (64 hypotheses x 4 x 1024 points) run on
+#: one thread in OpenBLAS, which on a busy machine is many times faster (see bench/README.md).
+SLAB = 1 << 16
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,25 +74,26 @@ def required_iterations(inlier_ratio: float, probability: float = 0.999, sample_
 
 
 def _hypotheses(q: np.ndarray, samples: np.ndarray) -> np.ndarray:
-    """Rows ``(n, d)``: the plane ``n . q + d = 0`` through each sample's points a, b, c of ``q`` (N, 3), with
+    """Rows ``(n, d)``: the plane ``n . q + d = 0`` through each sample's points a, b, c of ``q`` (3, N), with
     ``n`` the unit vector along ``(b - a) x (c - a)``.  ``samples`` is (k, 3) indices.  Degenerate samples
     (collinear or repeated points: ``|u x v| <= 1e-6 |u| |v|``, a sine below 1e-6) are left out."""
-    a, b, c = q[samples[:, 0]], q[samples[:, 1]], q[samples[:, 2]]
-    u, v = (b - a).T, (c - a).T
+    a, b, c = q[:, samples[:, 0]], q[:, samples[:, 1]], q[:, samples[:, 2]]
+    u, v = b - a, c - a
     with np.errstate(over="ignore", invalid="ignore"):  # a glitch row far away: an inf here is skipped
         normal = np.array([u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]])
         square = (normal * normal).sum(axis=0)
         ok = square > 1e-12 * (u * u).sum(axis=0) * (v * v).sum(axis=0)
     normal = normal[:, ok] / np.sqrt(square[ok])
-    return np.vstack([normal, -(normal * a[ok].T).sum(axis=0)]).T
+    return np.vstack([normal, -(normal * a[:, ok]).sum(axis=0)]).T
 
 
 def _distances(h: np.ndarray, qh: np.ndarray) -> np.ndarray:
     """``|h @ qh|``: the distances of the homogeneous points ``qh`` (4, N) to the planes ``h`` (k, 4) or
-    (4,), SLAB points per product."""
+    (4,), at most SLAB values per product."""
     d = np.empty(h.shape[:-1] + qh.shape[1:])
-    for i in range(0, qh.shape[1], SLAB):
-        np.matmul(h, qh[:, i:i + SLAB], out=d[..., i:i + SLAB])
+    step = max(1, SLAB // len(h)) if h.ndim == 2 else SLAB // 32
+    for i in range(0, qh.shape[1], step):
+        np.matmul(h, qh[:, i:i + step], out=d[..., i:i + step])
     return np.abs(d, out=d)
 
 
@@ -101,15 +103,14 @@ def _inliers(qh: np.ndarray, h: np.ndarray, t) -> np.ndarray:
     return _distances(h, qh) <= t
 
 
-def _tls_plane(qh: np.ndarray, weights) -> np.ndarray:
-    """The (weighted) TLS plane ``(n, d)`` of the homogeneous points ``qh`` (4, k): through their centroid
-    ``c``, its normal the least eigenvector of their scatter matrix ``S = sum w_i (q_i - c)(q_i - c)^T`` (the
-    SVD's least right singular vector of the centred points, by a 3x3 eigenproblem).  Both come from the 4x4
-    moments ``M = sum w_i (q_i, 1)(q_i, 1)^T``: ``c = M[:3, 3] / M[3, 3]``, ``S = M[:3, :3] - M[3, 3] c c^T``."""
-    moments = (qh if weights is None else qh * weights) @ qh.T
-    centroid = moments[:3, 3] / moments[3, 3]
-    normal = np.linalg.eigh(moments[:3, :3] - moments[3, 3] * np.outer(centroid, centroid))[1][:, 0]
-    return np.append(normal, -normal @ centroid)
+def _tls_plane(q: np.ndarray, weights) -> np.ndarray:
+    """The (weighted) TLS plane ``(n, d)`` of the points ``q`` (3, k): through their centroid ``c``, its normal
+    the least eigenvector of their scatter matrix ``sum w_i (q_i - c)(q_i - c)^T`` (the SVD's least right
+    singular vector of the centred points, by a 3x3 eigenproblem)."""
+    c = q.mean(axis=1) if weights is None else q @ weights / weights.sum()
+    r = q - c[:, None]
+    normal = np.linalg.eigh((r if weights is None else r * weights) @ r.T)[1][:, 0]
+    return np.array([*normal, -normal @ c])
 
 
 def _optimise(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -121,7 +122,7 @@ def _optimise(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np
     for _ in range(MAX_ROUNDS):
         if count < 3:
             break
-        refit = _tls_plane(qh[:, mask], None if weights is None else weights[mask])
+        refit = _tls_plane(qh[:3].compress(mask, axis=1), None if weights is None else weights[mask])
         new = _inliers(qh, refit, t)
         new_count = np.count_nonzero(new)
         if new_count < count:
@@ -138,21 +139,14 @@ def _weights(t) -> np.ndarray | None:
     return None if np.ndim(t) == 0 else (t.min() / t) ** 2
 
 
-def _centred(points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The points relative to a centre ``m`` no single point can drag (N, 3): the coordinate-wise median of
-    a few hundred evenly spaced rows; the same as homogeneous columns ``(q, 1)`` (4, N), so that the distances
-    to planes ``(n, d)`` are one product; and ``m``."""
+def _homogeneous(points) -> np.ndarray:
+    """The points as homogeneous columns ``(p, 1)`` (4, N), so that the distances of all of them to planes
+    ``(n, d)`` are one matrix product.  Not centred: a plane through three points, a distance and a TLS
+    refit (centred on its own inliers) need no common origin, and a glitch row far away cannot shift one."""
     p = as_points(points)
-    m = np.median(p[::max(1, len(p) // 256)], axis=0)
     qh = np.empty((4, len(p)))
-    np.subtract(p.T, m[:, None], out=qh[:3])
-    qh[3] = 1.0
-    return qh[:3].T, qh, m
-
-
-def _result(h: np.ndarray, m: np.ndarray, mask: np.ndarray, drawn: int) -> PlaneResult:
-    """A plane ``(n, d)`` in median-centred coordinates back in the cloud's frame: ``d - n . m``."""
-    return PlaneResult(Plane(h[:3], float(h[3] - h[:3] @ m)), mask, drawn)
+    qh[:3], qh[3] = p.T, 1.0
+    return qh
 
 
 def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
@@ -161,12 +155,12 @@ def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     Per-point thresholds weight the refit by ``1 / t_i^2`` (inverse noise variance when ``t`` is
     proportional to the noise).  The result's inliers are exactly the points within the threshold of its
     plane (``iterations`` = 0: nothing is sampled)."""
-    q, qh, m = _centred(points)
-    t = as_thresholds(threshold, len(q))
+    qh = _homogeneous(points)
+    t = as_thresholds(threshold, qh.shape[1])
     if not isinstance(plane, Plane):
         raise TypeError(f"plane: need a Plane, got {type(plane).__name__}")
-    h, mask = _optimise(qh, t, _weights(t), np.append(plane.normal, plane.offset + plane.normal @ m))
-    return _result(h, m, mask, 0)
+    h, mask = _optimise(qh, t, _weights(t), np.append(plane.normal, plane.offset))
+    return PlaneResult(Plane(h[:3], h[3]), mask, 0)
 
 
 def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999,
@@ -179,8 +173,8 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     ratio so far, or ``max_iterations``.  The best hypothesis is then polished by :func:`local_optimisation`.
     The same input and seed give the same result.
     """
-    q, qh, m = _centred(points)
-    n = len(q)
+    qh = _homogeneous(points)
+    n = qh.shape[1]
     t = as_thresholds(threshold, n)
     rng = np.random.default_rng(checks.seed(seed))
     required_iterations(0.5, probability)  # checks probability
@@ -189,7 +183,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     best, best_count, drawn, needed, size = None, -1, 0, max_iterations, FIRST_BATCH
     while drawn < min(needed, max_iterations):
         k = min(size, BATCH, max(1, MAX_DISTANCES // n), max_iterations - drawn)
-        hyp = _hypotheses(q, rng.integers(0, n, size=(k, 3)))
+        hyp = _hypotheses(qh[:3], rng.integers(0, n, size=(k, 3)))
         drawn, size = drawn + k, 2 * size
         if not len(hyp):
             continue
@@ -199,7 +193,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
             best, best_count = (h, mask), int(np.count_nonzero(mask))
             needed = required_iterations(best_count / n, probability)
     if best is None:
-        check_not_collinear(q)  # collinear data make every sample degenerate: say so
+        check_not_collinear(qh[:3].T)  # collinear data make every sample degenerate: say so
         raise ValueError(f"points: all {drawn} samples drawn were degenerate (repeated points); "
                          "no plane hypothesis (max_iterations: draw more)")
-    return _result(best[0], m, best[1], drawn)
+    return PlaneResult(Plane(best[0][:3], best[0][3]), best[1], drawn)
