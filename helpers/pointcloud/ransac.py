@@ -30,7 +30,9 @@ BATCH = 64
 #: At most this many point-to-plane distances per batch (32 MB of float64): on a very large cloud the
 #: batches shrink so that memory does not grow with the number of points times BATCH.
 MAX_DISTANCES = 1 << 22
-#: At most this many refit-and-reselect rounds in the local optimisation.
+#: The local optimisation stops when at most this fraction of the inliers changes side (the set has
+#: settled), or after MAX_ROUNDS refit-and-reselect rounds.
+SETTLED = 0.001
 MAX_ROUNDS = 20
 #: At most this many distances per matrix product: products this small (64 hypotheses x 4 x 1024 points) run on
 #: one thread in OpenBLAS, which on a busy machine is many times faster (see bench/README.md).
@@ -114,9 +116,9 @@ def _tls_plane(q: np.ndarray, weights) -> np.ndarray:
 
 
 def _optimise(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Local optimisation of ``h`` on the homogeneous centred points ``qh`` (4, N): refit by TLS on the
-    inliers, reselect, while the set of inliers changes and does not shrink (at most MAX_ROUNDS).  Returns
-    the plane and its inliers."""
+    """Local optimisation of ``h`` on the homogeneous points ``qh`` (4, N): refit by TLS on the inliers and
+    reselect them, until the set settles (at most a fraction SETTLED of it changes) or would shrink, or
+    after MAX_ROUNDS.  Returns the last refit kept and its inliers."""
     mask = _inliers(qh, h, t)
     count = np.count_nonzero(mask)
     for _ in range(MAX_ROUNDS):
@@ -127,7 +129,7 @@ def _optimise(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np
         new_count = np.count_nonzero(new)
         if new_count < count:
             break
-        settled = np.array_equal(new, mask)
+        settled = np.count_nonzero(new != mask) <= SETTLED * new_count
         h, mask, count = refit, new, new_count
         if settled:
             break

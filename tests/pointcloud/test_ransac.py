@@ -131,8 +131,8 @@ def test_ransac_accepts_per_point_thresholds():
 
 def test_ransac_ends_on_a_weighted_tls_refit_and_a_reselection():
     """The result's inliers are exactly the points within the threshold of its plane, and that plane is the
-    TLS plane of those inliers weighted by 1 / t^2 (exactly once the set has settled; if a refit would have
-    lost points, the one before it, fit to nearly the same set)."""
+    TLS plane of nearly those inliers (the set before the last reselection, which changed at most 0.1 % of
+    it, or the refit before one that would have lost points), weighted by 1 / t^2."""
     rng = np.random.default_rng(10)
     pts, _, _ = outlier_scene(rng, 0.4)
     t = rng.uniform(0.005, 0.02, len(pts))  # per-point thresholds: the local optimisation weighs by 1 / t^2
@@ -140,8 +140,8 @@ def test_ransac_ends_on_a_weighted_tls_refit_and_a_reselection():
     assert np.array_equal(result.inliers, np.abs(result.plane.distance(pts)) <= t)
     weights = (t.min() / t[result.inliers]) ** 2
     assert fit_plane_weighted(pts[result.inliers], weights).angle_to(result.plane) < 0.1
-    exact = ransac_plane(pts, 0.01)  # one threshold: the unweighted refit settles here
-    assert fit_plane(pts[exact.inliers]).angle_to(exact.plane) < 1e-9
+    single = ransac_plane(pts, 0.01)  # one threshold: the plain TLS plane of (nearly: 0.1 %) its inliers
+    assert fit_plane(pts[single.inliers]).angle_to(single.plane) < 0.01
 
 
 # ---------------------------------------------------------------- against the simulator's ground truth
@@ -221,15 +221,17 @@ def test_local_optimisation_improves_a_rough_plane():
 @pytest.mark.parametrize("row", [0, 1000, -1])
 def test_a_glitch_row_far_away_changes_nothing(far, row):
     """The bundled table scan plus one point ``far`` metres away (a sensor glitch): the same plane and the same
-    inliers as without it, whatever the row; the glitch itself is an outlier."""
+    inliers as without it, whatever the row, up to where the local optimisation stops (the set settles when
+    at most 0.1 % of it changes; the samples drawn differ with the number of points); the glitch itself is an
+    outlier.  Before, one glitch at 1e11 m left 214 inliers of 3,523, and at 1e20 m none."""
     points = load_points(DATA_DIR / "clear_table.txt")
     clean = ransac_plane(points, 0.01)
     glitch = np.insert(points, row if row >= 0 else len(points), [far, -far, far], axis=0)
     at = row if row >= 0 else len(points)
     result = ransac_plane(glitch, 0.01)
     assert not result.inliers[at]
-    assert np.array_equal(np.delete(result.inliers, at), clean.inliers)
-    assert result.plane.angle_to(clean.plane) < 1e-9 and result.plane.offset == pytest.approx(clean.plane.offset)
+    assert np.count_nonzero(np.delete(result.inliers, at) != clean.inliers) <= 0.001 * clean.count
+    assert result.plane.angle_to(clean.plane) < 0.01 and abs(result.plane.offset - clean.plane.offset) < 1e-4
 
 
 @pytest.mark.parametrize("call, error, match", [
