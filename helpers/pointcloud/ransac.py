@@ -63,13 +63,21 @@ def required_iterations(inlier_ratio: float, probability: float = 0.999, sample_
     ``w`` is the inlier ratio and ``s`` the sample size (3 for a plane); ``inf`` when ``w = 0``, 1 when ``w = 1``.
     """
     w = checks.real(inlier_ratio, "inlier_ratio")
-    p = checks.real(probability, "probability")
     s = checks.integer(sample_size, "sample_size", minimum=1)
     if not 0 <= w <= 1:
         raise ValueError(f"inlier_ratio: need a number in [0, 1], got {w}")
+    return _required(w ** s, _probability(probability))
+
+
+def _probability(p) -> float:
+    p = checks.real(p, "probability")
     if not 0 < p < 1:
         raise ValueError(f"probability: need a number strictly between 0 and 1, got {p}")
-    good = w ** s  # the probability that one sample is all inliers
+    return p
+
+
+def _required(good: float, p: float) -> float:
+    """``log(1 - p) / log(1 - good)`` (at least 1) for the probability ``good`` that a sample is all inliers."""
     if good == 0:
         return math.inf
     return 1.0 if good >= 1 else max(1.0, math.log(1 - p) / math.log1p(-good))
@@ -79,7 +87,7 @@ def _hypotheses(q: np.ndarray, samples: np.ndarray) -> np.ndarray:
     """Rows ``(n, d)``: the plane ``n . q + d = 0`` through each sample's points a, b, c of ``q`` (3, N), with
     ``n`` the unit vector along ``(b - a) x (c - a)``.  ``samples`` is (k, 3) indices.  Degenerate samples
     (collinear or repeated points: ``|u x v| <= 1e-6 |u| |v|``, a sine below 1e-6) are left out."""
-    a, b, c = q[:, samples[:, 0]], q[:, samples[:, 1]], q[:, samples[:, 2]]
+    a, b, c = (q[:, corner] for corner in samples.T)  # (3, k) each
     u, v = b - a, c - a
     with np.errstate(over="ignore", invalid="ignore"):  # a glitch row far away: an inf here is skipped
         normal = np.array([u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]])
@@ -115,11 +123,10 @@ def _tls_plane(q: np.ndarray, weights) -> np.ndarray:
     return np.array([*normal, -normal @ c])
 
 
-def _optimise(qh: np.ndarray, t, weights, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _optimise(qh: np.ndarray, t, weights, h: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Local optimisation of ``h`` on the homogeneous points ``qh`` (4, N): refit by TLS on the inliers and
     reselect them, until the set settles (at most a fraction SETTLED of it changes) or would shrink, or
-    after MAX_ROUNDS.  Returns the last refit kept and its inliers."""
-    mask = _inliers(qh, h, t)
+    after MAX_ROUNDS; ``mask`` holds the inliers of ``h``.  Returns the last refit kept and its inliers."""
     count = np.count_nonzero(mask)
     for _ in range(MAX_ROUNDS):
         if count < 3:
@@ -161,7 +168,8 @@ def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     t = as_thresholds(threshold, qh.shape[1])
     if not isinstance(plane, Plane):
         raise TypeError(f"plane: need a Plane, got {type(plane).__name__}")
-    h, mask = _optimise(qh, t, _weights(t), np.append(plane.normal, plane.offset))
+    h = np.append(plane.normal, plane.offset)
+    h, mask = _optimise(qh, t, _weights(t), h, _inliers(qh, h, t))
     return PlaneResult(Plane(h[:3], h[3]), mask, 0)
 
 
@@ -179,7 +187,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     n = qh.shape[1]
     t = as_thresholds(threshold, n)
     rng = np.random.default_rng(checks.seed(seed))
-    required_iterations(0.5, probability)  # checks probability
+    probability = _probability(probability)
     max_iterations = checks.integer(max_iterations, "max_iterations", minimum=1)
     weights = _weights(t)
     best, best_count, drawn, needed, size = None, -1, 0, max_iterations, FIRST_BATCH
@@ -189,11 +197,12 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
         drawn, size = drawn + k, 2 * size
         if not len(hyp):
             continue
-        counts = np.count_nonzero(_distances(hyp, qh) <= t, axis=1)  # (k, n) distances: every point, every plane
-        h, mask = _optimise(qh, t, weights, hyp[np.argmax(counts)])  # polish the batch's best (LO-RANSAC)
+        inliers = _distances(hyp, qh) <= t  # (k, n): every point within t of every plane of the batch?
+        j = np.argmax(np.count_nonzero(inliers, axis=1))
+        h, mask = _optimise(qh, t, weights, hyp[j], inliers[j])  # polish the batch's best (LO-RANSAC)
         if np.count_nonzero(mask) > best_count:  # keep the best polished plane
             best, best_count = (h, mask), int(np.count_nonzero(mask))
-            needed = required_iterations(best_count / n, probability)
+            needed = _required((best_count / n) ** 3, probability)
     if best is None:
         check_not_collinear(qh[:3].T)  # collinear data make every sample degenerate: say so
         raise ValueError(f"points: all {drawn} samples drawn were degenerate (repeated points); "
