@@ -18,17 +18,17 @@ Problem 3 — Chebyshev polynomials
 - ``helpers.chebyshev``       Tₙ derived from cos nθ, the weighted inner product, lengths (sympy)
 - ``helpers.chebyshev_plots`` the figures of notebook 03
 
-Problem 4 — planes in point clouds
-- ``helpers.camera``          a Kinect-v1-like depth camera: rays, shapes, exact intersections, sensor noise
-- ``helpers.scenes``          the four simulated scenes and their ground truth, ``python -m helpers.scenes``
-- ``helpers.scan_files``      the bundled scans' files: writing them, reading their ground truth
-- ``helpers.io``              loading point clouds in the course's format, locating the course's own files
-- ``helpers.scene_plots``     the figures of notebook 00 and the shared 3D view of a point cloud
-- ``helpers.planes``          the plane, total-least-squares fits, smoothness
-- ``helpers.surface_noise``   the sensor's depth noise on a surface, inlier thresholds, the surface's own roughness
-- ``helpers.ransac``          RANSAC for one dominant plane
-- ``helpers.hallway``         the floor, ceiling and walls of a hallway
-- ``helpers.plane_plots``     the figures of notebook 04
+Problem 4 — planes in point clouds: the subpackage ``helpers.pointcloud`` (its ``__init__`` exports the API)
+- ``helpers.pointcloud.camera``         a Kinect-v1-like depth camera: rays, shapes, exact intersections, noise
+- ``helpers.pointcloud.scenes``         the four simulated scenes and their ground truth
+- ``helpers.pointcloud.files``          point clouds in the course's format, locating the course's own files, the
+                                        bundled scans' files and ground truth; ``python -m helpers.pointcloud``
+- ``helpers.pointcloud.planes``         the plane, total-least-squares fits, smoothness
+- ``helpers.pointcloud.surface_noise``  the sensor's depth noise on a surface, inlier thresholds, own roughness
+- ``helpers.pointcloud.ransac``         RANSAC for one dominant plane, with local optimisation
+- ``helpers.pointcloud.hallway``        candidate patches, the floor, ceiling and walls, named by position
+- ``helpers.scene_plots``               the figures of the sensor appendix and the shared 3D view of a cloud
+- ``helpers.plane_plots``               the figures of notebook 04
 
 Shared
 - ``helpers.plotting``        the companion's one figure style
