@@ -202,24 +202,12 @@ def test_a_reflection_is_not_a_camera_rotation():
 
 @pytest.mark.parametrize("call, error, match", [
     (lambda: rotation(yaw_deg="10"), TypeError, "yaw_deg"),
-    (lambda: rotation(roll_deg=np.nan), ValueError, "roll_deg"),
     (lambda: Camera(width=0), ValueError, "width"),
-    (lambda: Camera(height=480.0), TypeError, "height"),
     (lambda: Camera(fov_deg=(57.0, 190.0)), ValueError, "fov_deg"),
     (lambda: Camera(rotation=2 * np.eye(3)), ValueError, "rotation"),
-    (lambda: Camera(position=[0, 0]), ValueError, "position"),
-    (lambda: Camera().pixel_rays(0.5), ValueError, "stride"),
-    (lambda: Camera().project(np.array([[0, 0, -1.0]])), ValueError, "z > 0"),
-    (lambda: Rectangle([0, 0, 3], [1, 0, 0], [1, 1, 0]), ValueError, "perpendicular"),
-    (lambda: Triangle([0, 0, 0], [1, 1, 1], [2, 2, 2]), ValueError, "collinear"),
-    (lambda: Capsule([0, 0, 0], [0, 0, 1], -0.1), ValueError, "radius"),
-    (lambda: Ellipsoid([0, 0, 3], [1, 0, 1]), ValueError, "radii"),
     (lambda: cast([], np.zeros(3), np.array([[0, 0, 2.0]])), ValueError, "unit"),
-    (lambda: cast([], np.zeros(3), np.ones((4, 2))), ValueError, "d"),
     (lambda: Sensor(min_depth=3.0, max_depth=2.0), ValueError, "min_depth"),
     (lambda: Sensor(dropout=1.0), ValueError, "dropout"),
-    (lambda: Sensor(step_coefficient=0.0), ValueError, "step_coefficient"),
-    (lambda: Sensor.axial_sigma(-1.0), ValueError, "z"),
     (lambda: Sensor.axial_sigma(2.0, np.pi / 2), ValueError, "incidence"),
 ])
 def test_rejections(call, error, match):

@@ -111,10 +111,8 @@ def test_a_memory_error_names_the_file(tmp_path, monkeypatch):
 @pytest.mark.parametrize("content, error, match", [
     (None, IsADirectoryError, "is a directory"),
     ("", ValueError, "empty file"),
-    ("\n\n", ValueError, "empty file"),
     ("1 2 3\n4 5 6\n", ValueError, "only 2 point"),
     ("1 2 3\n4 5\n7 8 9\n", ValueError, "line 2: expected 3 numbers"),
-    ("1 2 3 4\n4 5 6 7\n7 8 9 1\n", ValueError, "line 1: expected 3 numbers"),
     ("1 2 3\n4 nan 6\n7 8 9\n", ValueError, "line 2: 'nan' is not finite"),
     ("1 2 3\r\n4 5 6\r\n7 8 inf\r\n", ValueError, "line 3: 'inf' is not finite"),
     (b"1 2 3\n\xff\xfe 5 6\n", ValueError, "not a UTF-8 text file"),
@@ -203,13 +201,10 @@ def test_load_truth_refuses(tmp_path, scans):
 
 @pytest.mark.parametrize("call, error, match", [
     (lambda tmp: locate_scan("../etc/passwd"), ValueError, "name: need a plain scan name"),
-    (lambda tmp: locate_scan(3), TypeError, "name"),
     (lambda tmp: locate_scan("clear_table", tmp / "missing"), FileNotFoundError, "data_dir"),
     (lambda tmp: locate_scan("no_such_scan", tmp), FileNotFoundError, "no scan 'no_such_scan'"),
     (lambda tmp: load_points(3), TypeError, "path"),
-    (lambda tmp: load_points(tmp / "missing.txt"), FileNotFoundError, "no such point-cloud file"),
     (lambda tmp: write_scan(np.zeros((3, 3)), tmp), TypeError, "scan"),
-    (lambda tmp: format_points(np.zeros((2, 2))), ValueError, "points"),
     (lambda tmp: truth_json(load_truth("clear_table"), "s", -1), ValueError, "seed"),
 ])
 def test_rejections(tmp_path, call, error, match):

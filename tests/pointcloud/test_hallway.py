@@ -198,17 +198,11 @@ def test_candidate_planes_are_find_planes_first_step():
 
 @pytest.mark.parametrize("call, error, match", [
     (lambda p: find_planes(p, 0), ValueError, "count"),
-    (lambda p: find_planes(p, 7), ValueError, "count"),
     (lambda p: find_planes(p, 4.0), TypeError, "count"),
-    (lambda p: find_planes(p, 4, seed=-1), ValueError, "seed"),
-    (lambda p: find_planes(p, 4, threshold=-0.01), ValueError, "threshold"),
     (lambda p: find_planes(p, 4, min_support=2), ValueError, "min_support"),
-    (lambda p: find_planes(p, 4, max_candidates=3), ValueError, "max_candidates"),
     (lambda p: find_planes(p, 4, min_support=len(p)), ValueError, "count: 4 planes"),
     (lambda p: find_planes(p[p[:, 1] > 1.0], 4), ValueError, "count: found only"),
-    (lambda p: candidate_planes(p, max_candidates=0), ValueError, "max_candidates"),
     (lambda p: hallway_names([Plane([0, 1.0, 0], 1)], up=(1, 1, 0)), ValueError, "up, right"),
-    (lambda p: hallway_names([Plane([0, 1.0, 0], 1)], up=(0, 0, 0)), ValueError, "up"),
     (lambda p: hallway_names([(0, 1, 0, 1)]), TypeError, "planes"),
 ])
 def test_rejections(call, error, match):

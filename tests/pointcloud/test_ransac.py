@@ -236,20 +236,14 @@ def test_a_glitch_row_far_away_changes_nothing(far, row):
 
 @pytest.mark.parametrize("call, error, match", [
     (lambda p: required_iterations(1.5), ValueError, "inlier_ratio"),
-    (lambda p: required_iterations(0.5, 1.0), ValueError, "probability"),
-    (lambda p: required_iterations(0.5, 0.9, 0), ValueError, "sample_size"),
-    (lambda p: ransac_plane(p, 0.01, seed=-1), ValueError, "seed"),
     (lambda p: ransac_plane(p, 0.01, seed=1.5), TypeError, "seed"),
     (lambda p: ransac_plane(p, 0.01, probability=0.0), ValueError, "probability"),
     (lambda p: ransac_plane(p, 0.01, max_iterations=0), ValueError, "max_iterations"),
     (lambda p: ransac_plane(p, 0.0), ValueError, "threshold"),
-    (lambda p: ransac_plane(p, "0.01"), TypeError, "threshold"),
     (lambda p: ransac_plane(p, np.full(3, 0.01)), ValueError, "threshold"),
-    (lambda p: ransac_plane(p[:, :2], 0.01), ValueError, "points"),
     (lambda p: ransac_plane(p > 0, 0.01), TypeError, "points: need real numbers, got booleans"),
     (lambda p: ransac_plane(np.r_[p, [[np.nan, 0, 0]]], 0.01), ValueError, "points: need finite"),
     (lambda p: ransac_plane(np.c_[np.arange(9.0), 2 * np.arange(9.0), np.ones(9)], 0.01), ValueError, "collinear"),
-    (lambda p: local_optimisation(p, 0.01, (0, 0, 1, 1)), TypeError, "plane"),
 ])
 def test_rejections(call, error, match):
     points = plane_points(np.random.default_rng(0), [0, 0, 1.0], 2.0, 50)

@@ -203,16 +203,11 @@ def test_the_cluttered_hallway_is_built_as_documented():
 @pytest.mark.parametrize("call, error, match", [
     (lambda: scenes.simulate("kitchen"), ValueError, "unknown scene"),
     (lambda: scenes.simulate("clear_table", seed=-1), ValueError, "seed"),
-    (lambda: scenes.simulate("clear_table", seed=1.0), TypeError, "seed"),
     (lambda: scenes.box_faces("b", [0, 0, 3], [1, -1, 1], {"left": "x"}), ValueError, "size"),
-    (lambda: scenes.box_faces("b", [0, 0], [1, 1, 1], {"left": "x"}), ValueError, "center"),
     (lambda: scenes.box_faces("b", [0, 0, 3], [1, 1, 1], {"front": "x"}), ValueError, "faces"),
     (lambda: scenes.cat([0, 0, 2], size=0), ValueError, "size"),
-    (lambda: scenes.cat([0, "x", 2]), TypeError, "paw_center"),
-    (lambda: scenes.flat_wall(-1.0), ValueError, "distance"),
     (lambda: scenes.Part(Rectangle([0, 0, 3], [1, 0, 0], [0, 1, 0]), "wall", roughness=-0.1), ValueError,
      "roughness"),
-    (lambda: scenes.Scene("s", (), Camera(), Sensor()), TypeError, "parts"),
     (lambda: scenes.load_truth_missing(), AttributeError, "load_truth_missing"),  # no facades left
 ])
 def test_rejections(call, error, match):

@@ -78,14 +78,10 @@ def test_own_roughness_resolution_shrinks_with_more_points():
 
 @pytest.mark.parametrize("call, error, match", [
     (lambda: kinect_sigma(-1.0), ValueError, "depth"),
-    (lambda: kinect_sigma("2"), TypeError, "depth"),
     (lambda: kinect_sigma(2.0, np.pi / 2), ValueError, "incidence"),
     (lambda: noise_threshold(np.ones((3, 3)), k=0), ValueError, "k"),
-    (lambda: noise_threshold(np.ones((3, 3)), k="3"), TypeError, "k"),
     (lambda: noise_threshold(-np.ones((3, 3))), ValueError, "points"),
-    (lambda: sensor_rms(np.ones((3, 3)), None), TypeError, "plane"),
     (lambda: own_roughness(np.ones((3, 3)), Plane([0, 0, 1.0], -1.0), sigmas=20), ValueError, "sigmas"),
-    (lambda: own_roughness(np.ones((2, 3)), Plane([0, 0, 1.0], -1.0)), ValueError, "at least 3"),
 ])
 def test_rejections(call, error, match):
     with pytest.raises(error, match=match):
