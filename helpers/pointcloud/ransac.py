@@ -5,8 +5,9 @@
    once, by one matrix product of the hypotheses ``(n, d)`` with the points ``(p, 1)``.
 3. Stop after ``N = log(1 - p) / log(1 - w^3)`` samples, ``w`` the best inlier ratio so far: then at least
    one sample was all inliers with probability ``p`` (:func:`required_iterations`).
-4. Local optimisation: refit the best plane by total least squares on its inliers, reselect the inliers,
-   and repeat until the set settles (:func:`local_optimisation`).
+4. Local optimisation (LO-RANSAC): refit each batch's best plane by total least squares on its inliers,
+   reselect the inliers, and repeat until the set settles (:func:`local_optimisation`); the polished plane
+   with most inliers wins.
 
 The points are not centred on a common origin (a mean would be dragged by a single far-off point): a
 plane through three points and a distance need none, and each TLS refit is centred on its own inliers.  So
@@ -27,16 +28,16 @@ from helpers.pointcloud.planes import Plane, as_points, as_thresholds, check_not
 #: Hypotheses in the first batch; each further batch is twice as large, up to BATCH.
 FIRST_BATCH = 8
 BATCH = 64
-#: At most this many point-to-plane distances per batch (32 MB of float64): on a very large cloud the
-#: batches shrink so that memory does not grow with the number of points times BATCH.
-MAX_DISTANCES = 1 << 22
 #: The local optimisation stops when at most this fraction of the inliers changes side (the set has
 #: settled), or after MAX_ROUNDS refit-and-reselect rounds.
 SETTLED = 0.001
 MAX_ROUNDS = 20
 #: At most this many distances per matrix product: products this small (64 hypotheses x 4 x 1024 points) run on
-#: one thread in OpenBLAS, which on a busy machine is many times faster (see bench/README.md).
+#: one thread in OpenBLAS, which on a busy machine is many times faster (see bench/README.md) ...
 SLAB = 1 << 16
+#: ... and a batch is scored on at most this many points at a time, so that its distances take at most
+#: BATCH x CHUNK x 8 bytes (16 MB) however large the cloud.
+CHUNK = 1 << 15
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,12 +100,21 @@ def _hypotheses(q: np.ndarray, samples: np.ndarray) -> np.ndarray:
 
 def _distances(h: np.ndarray, qh: np.ndarray) -> np.ndarray:
     """``|h @ qh|``: the distances of the homogeneous points ``qh`` (4, N) to the planes ``h`` (k, 4) or
-    (4,), at most SLAB values per product."""
+    (4,), by products of at most SLAB values each."""
     d = np.empty(h.shape[:-1] + qh.shape[1:])
     step = max(1, SLAB // len(h)) if h.ndim == 2 else SLAB // 32
     for i in range(0, qh.shape[1], step):
         np.matmul(h, qh[:, i:i + step], out=d[..., i:i + step])
     return np.abs(d, out=d)
+
+
+def _counts(hyp: np.ndarray, qh: np.ndarray, t) -> np.ndarray:
+    """The number of points within ``t`` of each plane of ``hyp`` (k, 4), CHUNK points at a time."""
+    counts = np.zeros(len(hyp), dtype=np.int64)
+    for i in range(0, qh.shape[1], CHUNK):
+        part = slice(i, i + CHUNK)
+        counts += np.count_nonzero(_distances(hyp, qh[:, part]) <= (t if np.ndim(t) == 0 else t[part]), axis=1)
+    return counts
 
 
 def _inliers(qh: np.ndarray, h: np.ndarray, t) -> np.ndarray:
@@ -160,7 +170,8 @@ def _homogeneous(points) -> np.ndarray:
 
 def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     """Improve ``plane`` for ``points`` (N, 3): refit it by TLS on its inliers (within ``threshold``, metres, a
-    number or one per point), reselect the inliers, and repeat while the set changes without shrinking.
+    number or one per point), reselect the inliers, and repeat until the set settles (at most 0.1 % of it
+    changes side) or a refit would lose points.
     Per-point thresholds weight the refit by ``1 / t_i^2`` (inverse noise variance when ``t`` is
     proportional to the noise).  The result's inliers are exactly the points within the threshold of its
     plane (``iterations`` = 0: nothing is sampled)."""
@@ -179,9 +190,11 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
 
     Samples of three points are drawn with ``numpy.random.default_rng(seed)``, in batches of FIRST_BATCH,
     then twice as many each time up to BATCH; every batch's planes are scored by one matrix product.  The
-    sampling stops once ``required_iterations(w, probability)`` samples are drawn, ``w`` the best inlier
-    ratio so far, or ``max_iterations``.  The best hypothesis is then polished by :func:`local_optimisation`.
-    The same input and seed give the same result.
+    sampling stops once ``required_iterations(w, probability)`` samples are drawn, ``w`` the inlier ratio of
+    the best plane so far, or ``max_iterations``.  The best hypothesis of every batch is polished as by
+    :func:`local_optimisation` (LO-RANSAC), and the polished plane with most inliers is the result: its
+    inliers are exactly the points within the threshold of it.  The same input and seed give the same
+    result.  Memory grows with the number of points only (a mask, and the points once as float64).
     """
     qh = _homogeneous(points)
     n = qh.shape[1]
@@ -192,14 +205,13 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     weights = _weights(t)
     best, best_count, drawn, needed, size = None, -1, 0, max_iterations, FIRST_BATCH
     while drawn < min(needed, max_iterations):
-        k = min(size, BATCH, max(1, MAX_DISTANCES // n), max_iterations - drawn)
+        k = min(size, BATCH, max_iterations - drawn)
         hyp = _hypotheses(qh[:3], rng.integers(0, n, size=(k, 3)))
         drawn, size = drawn + k, 2 * size
         if not len(hyp):
             continue
-        inliers = _distances(hyp, qh) <= t  # (k, n): every point within t of every plane of the batch?
-        j = np.argmax(np.count_nonzero(inliers, axis=1))
-        h, mask = _optimise(qh, t, weights, hyp[j], inliers[j])  # polish the batch's best (LO-RANSAC)
+        h = hyp[np.argmax(_counts(hyp, qh, t))]
+        h, mask = _optimise(qh, t, weights, h, _inliers(qh, h, t))  # polish the batch's best (LO-RANSAC)
         if np.count_nonzero(mask) > best_count:  # keep the best polished plane
             best, best_count = (h, mask), int(np.count_nonzero(mask))
             needed = _required((best_count / n) ** 3, probability)
