@@ -1,5 +1,7 @@
 """Tests for helpers.pointcloud.hallway: the planes of a hallway, against synthetic and simulated ground truth."""
 
+import tracemalloc
+
 import numpy as np
 import pytest
 
@@ -209,3 +211,18 @@ def test_rejections(call, error, match):
     points, _, _ = hallway(np.random.default_rng(1), clutter=False)
     with pytest.raises(error, match=match):
         call(points)
+
+
+def test_find_planes_memory_does_not_grow_with_the_candidates():
+    """Masks are boolean and the tallies are counted a chunk at a time: going from 4 to 8 patches (and their
+    partners across the hallway) adds less than a float per point to the peak (37 float masks over 5 million
+    points once took 5.2 GB)."""
+    points = simulate("cluttered_hallway").points
+    peaks = []
+    for max_candidates in (4, 16):
+        assert len(candidate_planes(points, max_candidates=max_candidates)) >= (4 if max_candidates == 4 else 8)
+        tracemalloc.start()
+        find_planes(points, 4, max_candidates=max_candidates)
+        peaks.append(tracemalloc.get_traced_memory()[1])
+        tracemalloc.stop()
+    assert peaks[1] - peaks[0] < 8 * len(points)
