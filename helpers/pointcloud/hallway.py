@@ -196,11 +196,12 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
     """The ``count`` planes that bound a hallway (floor, ceiling, two walls for ``count = 4``), largest first.
 
     1. Candidates: planar patches of at least ``min_support`` points (default 1 % of the points) found one
-       after another by :func:`ransac_plane` on the points not yet explained, and, for each patch, the
+       after another by :func:`ransac_plane` on the points not yet explained (:func:`candidate_planes`, with
+       the same ``seed``), and, for each patch, the
        planes parallel to it where the points are densest across from it (``_partners``: a small wall seen
        far away is found from the big wall facing it).
     2. Choice: a hallway is two pairs of parallel surfaces facing each other (normals turned toward the
-       cloud's centroid are opposite: the data lies between them), the pairs perpendicular, surfaces that
+       cloud's centroid are opposite: the data lies between them, wherever the camera stands), the pairs perpendicular, surfaces that
        meet at their edges (no floor extends behind a wall: that is what the extents say), and everything
        lies in front of its surfaces.  Among all sets of ``count`` candidates whose planes are pairwise
        parallel or perpendicular (``ANGLE_TOL``), form ``count // 2`` facing pairs and meet at their edges
@@ -214,8 +215,8 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
 
     ``points`` are in the camera frame (metres; x right, y down, z = depth forward, all z > 0) when
     ``threshold`` is left to its default, which depends on the depth: for a moved cloud, compute the
-    thresholds before moving it and pass them.  Seen from elsewhere, the normals point toward the origin,
-    and :func:`hallway_names` needs the ``up`` and ``right`` of that frame.
+    thresholds before moving it and pass them.  Nothing assumes the camera is inside the hallway's box;
+    :func:`hallway_names` names the results by position given the ``up`` and ``right`` of the cloud's frame.
 
     ``threshold`` (metres, a number or one per point) defaults to ``noise_threshold(points, k=2)``, twice the
     Kinect depth noise at each point's depth, so it grows with range (1.2 cm at 2 m, 8 cm at 5 m): 2 rather
