@@ -127,7 +127,7 @@ def _tls_plane(q: np.ndarray, weights) -> np.ndarray:
     """The (weighted) TLS plane ``(n, d)`` of the points ``q`` (3, k): through their centroid ``c``, its normal
     the least eigenvector of their scatter matrix ``sum w_i (q_i - c)(q_i - c)^T`` (the SVD's least right
     singular vector of the centred points, by a 3x3 eigenproblem)."""
-    c = q.mean(axis=1) if weights is None else q @ weights / weights.sum()
+    c = q.sum(axis=1) / q.shape[1] if weights is None else q @ weights / weights.sum()
     r = q - c[:, None]
     normal = np.linalg.eigh((r if weights is None else r * weights) @ r.T)[1][:, 0]
     return np.array([*normal, -normal @ c])
