@@ -125,3 +125,12 @@ def existing_file(path: object, name: str = "path", *, what: str = "file") -> Pa
 def at_line(path: object, line: int, message: str) -> ValueError:
     """The ValueError for a bad line of a data file: ``"<path>, line <line>: <message>"`` (lines from 1)."""
     return ValueError(f"{path}, line {line}: {message}")
+
+
+def vector(value: object, name: str, size: int = 3) -> np.ndarray:
+    """``value`` as a float vector of ``size`` finite reals (a point, a direction): :func:`real_array`'s
+    TypeError / ValueError, and ValueError naming ``name`` for another length."""
+    v = real_array(value, name, ndim=1)
+    if v.shape != (size,):
+        raise ValueError(f"{name}: need {size} numbers, got shape {v.shape}")
+    return v

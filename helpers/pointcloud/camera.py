@@ -23,14 +23,6 @@ from helpers import checks
 _EPS = 1e-9
 
 
-def _vec(value, name: str) -> np.ndarray:
-    """``value`` as 3 finite floats (a point or a direction, m)."""
-    v = checks.real_array(value, name, ndim=1)
-    if v.shape != (3,):
-        raise ValueError(f"{name}: need 3 numbers, got shape {v.shape}")
-    return v
-
-
 def _rotation(value, name: str) -> np.ndarray:
     """``value`` as a 3x3 rotation matrix: orthogonal with determinant +1 (a reflection is refused: it would
     mirror the scene, turning a right-handed camera frame into a left-handed one)."""
@@ -83,7 +75,7 @@ class Rectangle:
 
     def __post_init__(self):
         for name in ("center", "half_u", "half_v"):
-            object.__setattr__(self, name, _vec(getattr(self, name), name))
+            object.__setattr__(self, name, checks.vector(getattr(self, name), name))
         nu, nv = np.linalg.norm(self.half_u), np.linalg.norm(self.half_v)
         if nu == 0 or nv == 0 or abs(self.half_u @ self.half_v) > 1e-9 * nu * nv:
             raise ValueError("half_u, half_v: need two non-zero perpendicular half-edge vectors")
@@ -125,7 +117,7 @@ class Triangle:
 
     def __post_init__(self):
         for name in ("a", "b", "c"):
-            object.__setattr__(self, name, _vec(getattr(self, name), name))
+            object.__setattr__(self, name, checks.vector(getattr(self, name), name))
         if np.linalg.norm(np.cross(self.b - self.a, self.c - self.a)) < 1e-12:
             raise ValueError("a, b, c: the triangle's corners are collinear")
 
@@ -165,8 +157,8 @@ class Ellipsoid:
     axes: np.ndarray = field(default_factory=lambda: np.eye(3))
 
     def __post_init__(self):
-        object.__setattr__(self, "center", _vec(self.center, "center"))
-        object.__setattr__(self, "radii", _vec(self.radii, "radii"))
+        object.__setattr__(self, "center", checks.vector(self.center, "center"))
+        object.__setattr__(self, "radii", checks.vector(self.radii, "radii"))
         axes = _rotation(self.axes, "axes")
         if np.any(self.radii <= 0):
             raise ValueError(f"radii: need positive semi-axes, got {self.radii}")
@@ -191,8 +183,8 @@ class Capsule:
     radius: float
 
     def __post_init__(self):
-        object.__setattr__(self, "a", _vec(self.a, "a"))
-        object.__setattr__(self, "b", _vec(self.b, "b"))
+        object.__setattr__(self, "a", checks.vector(self.a, "a"))
+        object.__setattr__(self, "b", checks.vector(self.b, "b"))
         if not checks.real(self.radius, "radius") > 0 or np.allclose(self.a, self.b):
             raise ValueError("radius, a, b: need radius > 0 and a != b")
 
@@ -233,7 +225,7 @@ def cast(shapes, origin: np.ndarray, d: np.ndarray) -> Hits:
 
     Each shape's ``intersect`` gives its distance along every ray; the smallest wins, so nearer shapes
     hide farther ones (occlusion)."""
-    origin = _vec(origin, "origin")
+    origin = checks.vector(origin, "origin")
     d = _rows(d, "d")
     if not np.allclose(np.linalg.norm(d, axis=1), 1.0, atol=1e-9):
         raise ValueError("d: need unit ray directions")
@@ -267,7 +259,7 @@ class Camera:
         if fov.shape != (2,) or not np.all((0 < fov) & (fov < 180)):
             raise ValueError(f"fov_deg: need two angles (horizontal, vertical) in (0, 180) degrees, got {fov}")
         object.__setattr__(self, "fov_deg", tuple(fov.tolist()))
-        object.__setattr__(self, "position", _vec(self.position, "position"))
+        object.__setattr__(self, "position", checks.vector(self.position, "position"))
         object.__setattr__(self, "rotation", _rotation(self.rotation, "rotation"))
 
     @property

@@ -35,7 +35,7 @@ class Plane:
     offset: float
 
     def __post_init__(self) -> None:
-        n = _vector(self.normal, "normal")
+        n = checks.vector(self.normal, "normal")
         d = checks.real(self.offset, "offset")
         scale = float(np.abs(n).max())  # divided out first, so that |n| cannot overflow (1e200 * 3)
         if scale == 0.0:
@@ -53,7 +53,7 @@ class Plane:
     @classmethod
     def through(cls, point, normal) -> "Plane":
         """The plane with the given ``normal`` (any length) through ``point``: ``offset = -n . point``."""
-        p, n = _vector(point, "point"), _vector(normal, "normal")
+        p, n = checks.vector(point, "point"), checks.vector(normal, "normal")
         return cls(n, -float(n @ p))
 
     @classmethod
@@ -80,21 +80,13 @@ class Plane:
         r = checks.real_array(rotation, "rotation", ndim=2, columns=3)
         if r.shape != (3, 3) or not np.allclose(r @ r.T, np.eye(3), atol=1e-9):
             raise ValueError("rotation: need a 3x3 orthogonal matrix")
-        t = _vector(translation, "translation")
+        t = checks.vector(translation, "translation")
         n = r @ self.normal
         return Plane(n, self.offset - float(n @ t))
 
     def __repr__(self) -> str:
         nx, ny, nz = self.normal
         return f"Plane(normal=({nx:.6f}, {ny:.6f}, {nz:.6f}), offset={self.offset:.6f})"
-
-
-def _vector(value, name: str) -> np.ndarray:
-    """``value`` as 3 finite floats (TypeError / ValueError naming ``name`` otherwise)."""
-    v = checks.real_array(value, name, ndim=1)
-    if v.shape != (3,):
-        raise ValueError(f"{name}: need 3 numbers, got shape {v.shape}")
-    return v
 
 
 def _plane(value, name: str = "plane") -> "Plane":
@@ -182,7 +174,7 @@ def fit_graph_plane(points) -> Plane:
 
 def _unit(value, name: str) -> np.ndarray:
     """``value`` (3 finite numbers, not all zero) scaled to unit length (overflow-safe, like :class:`Plane`)."""
-    v = _vector(value, name)
+    v = checks.vector(value, name)
     scale = float(np.abs(v).max())
     if scale == 0.0:
         raise ValueError(f"{name}: must not be the zero vector")

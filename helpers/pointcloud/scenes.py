@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from helpers import checks
-from helpers.pointcloud.camera import Camera, Capsule, Ellipsoid, Rectangle, Sensor, Triangle, _vec, cast, rotation
+from helpers.pointcloud.camera import Camera, Capsule, Ellipsoid, Rectangle, Sensor, Triangle, cast, rotation
 
 SCENE_NAMES = ("clear_table", "cluttered_table", "clean_hallway", "cluttered_hallway")
 SEEDS = {"clear_table": 3537, "cluttered_table": 3888, "clean_hallway": 16524, "cluttered_hallway": 14594}
@@ -123,8 +123,8 @@ def box_faces(name: str, center, size, faces, yaw_deg: float = 0.0) -> list[Part
     (-x/+x), "top"/"bottom" (-y/+y, y is down), "near"/"far" (-z/+z) - to the surface names to use
     after ``name`` (e.g. {"left": "front"} names the -x face "<name> front").  Faces left out are not
     built: a face against a wall or the floor is never seen."""
-    c = _vec(center, "center")
-    size = _vec(size, "size")
+    c = checks.vector(center, "center")
+    size = checks.vector(size, "size")
     if not np.all(size > 0):
         raise ValueError(f"size: need three positive edge lengths (m), got {size}")
     hx, hy, hz = size / 2
@@ -149,7 +149,7 @@ def cat(paw_center, heading_deg: float = 0.0, size: float = 1.0) -> list[Part]:
     ``size`` 1 is a cat with a 0.42 m long body whose ear tips are 0.37 m above its paws."""
     _positive(size, "size")
     R = rotation(-heading_deg)  # cat frame: x forward along the spine, z to its left, up = -y
-    base = _vec(paw_center, "paw_center")
+    base = checks.vector(paw_center, "paw_center")
 
     def at(x, h, z):  # cat-frame offsets in metres (h = height above the paws), scaled by size
         return base + size * (R @ np.array([x, -h, z]))

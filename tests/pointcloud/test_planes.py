@@ -199,6 +199,7 @@ def test_fit_plane_weighted_refuses_collinear_points_like_fit_plane():
 
 @pytest.mark.parametrize("call, error, match", [
     (lambda: Plane([0, 0, 0], 1), ValueError, "normal: must not be the zero vector"),
+    (lambda: Plane([1, 0], 1), ValueError, "normal: need 3 numbers"),
     (lambda: Plane([1, 0, 0], "1"), TypeError, "offset"),
     (lambda: fit_plane(np.ones((5, 3), dtype=bool)), TypeError, "points: need real numbers, got booleans"),
     (lambda: fit_plane(np.ones((5, 3)) * 1j), TypeError, "points: need real numbers, got complex"),
