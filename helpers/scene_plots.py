@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from helpers.camera import Camera, Sensor
+from helpers.pointcloud.camera import Camera, Sensor
 from helpers.display import Table, table
 from helpers.plotting import COLORS, SURFACE_COLORS, figure, label, surface_colors
 
@@ -69,7 +69,7 @@ def depth_image(points, *, camera: Camera | None = None, title: str = "Depth ima
     p = _points(points)
     cam = Camera() if camera is None else camera
     if not isinstance(cam, Camera):
-        raise ValueError(f"camera: need a helpers.camera.Camera, got {camera!r}")
+        raise TypeError(f"camera: need a helpers.pointcloud.Camera, got {camera!r}")
     fig, ax = _axes(ax)
     uv = cam.project(p)
     art = ax.scatter(uv[:, 0], uv[:, 1], c=p[:, 2], s=5, marker="s", cmap="viridis", linewidths=0)
@@ -117,7 +117,7 @@ def noise_curve(sensor: Sensor | None = None, *, depths=None, measured=None, ax=
     optionally ``measured`` = (depths, sigmas) in metres, e.g. from simulated flat walls."""
     s = Sensor() if sensor is None else sensor
     if not isinstance(s, Sensor):
-        raise ValueError(f"sensor: need a helpers.camera.Sensor, got {sensor!r}")
+        raise TypeError(f"sensor: need a helpers.pointcloud.Sensor, got {sensor!r}")
     z = np.linspace(s.min_depth, s.max_depth, 200) if depths is None else np.asarray(depths, dtype=float)
     fig, ax = _axes(ax)
     for colour, th in zip(("data", "alt", "extra"), incidences_deg):
@@ -146,7 +146,7 @@ def overview(points, labels, names, *, title: str, camera: Camera | None = None)
 def surface_table(truth, *, caption: str = "", min_points: int = 1) -> Table:
     """The ground-truth surfaces with at least ``min_points`` points: count, plane (n, d), roughness."""
     if not (hasattr(truth, "counts") and hasattr(truth, "surfaces")):
-        raise ValueError(f"truth: need a helpers.scenes.Truth, got {type(truth).__name__}")
+        raise TypeError(f"truth: need a helpers.pointcloud.Truth, got {type(truth).__name__}")
     counts = truth.counts()
     rows = []
     for s, n in zip(truth.surfaces, counts):

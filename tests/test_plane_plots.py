@@ -9,7 +9,7 @@ import pytest  # noqa: E402
 from matplotlib.colors import to_hex  # noqa: E402
 
 from helpers import plane_plots  # noqa: E402
-from helpers.planes import Plane  # noqa: E402
+from helpers.pointcloud import Plane  # noqa: E402
 from helpers.plotting import COLORS, SURFACE_COLORS  # noqa: E402
 
 

@@ -6,8 +6,9 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.colors import to_hex  # noqa: E402
 
-from helpers import scene_plots, scenes  # noqa: E402
-from helpers.camera import Camera, Sensor  # noqa: E402
+from helpers import scene_plots  # noqa: E402
+from helpers.pointcloud import scenes  # noqa: E402
+from helpers.pointcloud import Camera, Sensor  # noqa: E402
 from helpers.plotting import COLORS, NAMED, SURFACE_COLORS, figure  # noqa: E402
 
 
@@ -108,7 +109,7 @@ def test_noise_curve_draws_the_model(table_scan):
     assert ax.get_ylabel() == "standard deviation (mm)" and len(ax.get_lines()) == 5
     z, mm = ax.get_lines()[0].get_data()
     np.testing.assert_allclose(mm, 1e3 * (0.0012 + 0.0019 * (z - 0.4) ** 2))  # incidence 0: Nguyen's curve
-    with pytest.raises(ValueError, match="sensor"):
+    with pytest.raises(TypeError, match="sensor"):
         scene_plots.noise_curve("kinect")
     with pytest.raises(ValueError, match="measured"):
         scene_plots.noise_curve(measured=([1, 2], [0.002]))
@@ -122,5 +123,5 @@ def test_overview_and_surface_table(table_scan):
     table = table_scan.truth.surface("table")
     assert f"{table.offset:.3f}" in text and "cat" in text
     assert "cat" not in str(scene_plots.surface_table(table_scan.truth, min_points=10 ** 6))
-    with pytest.raises(ValueError, match="truth"):
+    with pytest.raises(TypeError, match="truth"):
         scene_plots.surface_table(table_scan)

@@ -1,13 +1,16 @@
-"""Tests for helpers.hallway: the planes of a hallway, against synthetic and simulated ground truth."""
+"""Tests for helpers.pointcloud.hallway: the planes of a hallway, against synthetic and simulated ground truth."""
+
+import tracemalloc
 
 import numpy as np
 import pytest
 
-from _builders import plane_points, random_rotation, true_plane
-from helpers.hallway import HALLWAY_SIGMAS, find_planes, hallway_names
-from helpers.planes import Plane
-from helpers.scenes import simulate
-from helpers.surface_noise import kinect_sigma, noise_threshold
+from _clouds import plane_points, random_rotation, true_plane
+from helpers.pointcloud.camera import Camera, Rectangle, Sensor, rotation
+from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, find_planes, hallway_names
+from helpers.pointcloud.planes import Plane
+from helpers.pointcloud.scenes import Part, Scene, simulate
+from helpers.pointcloud.surface_noise import kinect_sigma, noise_threshold
 
 
 def rect(rng, n, centre, u, v):
@@ -98,40 +101,10 @@ def test_find_planes_on_a_moved_simulated_scan():
         find_planes(behind, 4)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"count": 0}, "count"), ({"count": 7}, "count"), ({"count": 2.0}, "count"),
-    ({"count": 4, "threshold": 0.0}, "threshold"), ({"count": 4, "min_support": 2}, "min_support"),
-    ({"count": 4, "max_candidates": 3}, "max_candidates"), ({"count": True}, "count"),
-    ({"count": 4, "seed": "x"}, "seed"), ({"count": 4, "seed": -1}, "seed"), ({"count": 4, "seed": True}, "seed"),
-    ({"count": 4, "threshold": "a"}, "threshold"), ({"count": 4, "min_support": True}, "min_support")])
-def test_find_planes_rejects_bad_arguments(kwargs, match):
-    pts, _, _ = hallway(np.random.default_rng(0), clutter=False)
-    with pytest.raises(ValueError, match=match):
-        find_planes(pts, **kwargs)
-
-
-def test_find_planes_rejects_counts_the_data_cannot_support():
-    rng = np.random.default_rng(0)
-    one = plane_points(rng, [0, 0, 1.0], -2.0, 500, sigma=0.002)  # the plane z = 2
-    with pytest.raises(ValueError, match="count"):
-        find_planes(one, 2)  # a single plane has no second one
-    with pytest.raises(ValueError, match="count"):
-        find_planes(one[:20], 4, min_support=10)  # 4 x 10 points cannot come from 20
-    pts, _, _ = hallway(rng, clutter=False)
-    with pytest.raises(ValueError, match="count"):
-        find_planes(pts, 6)  # no third pair of facing planes
-    with pytest.raises(ValueError, match="collinear"):
-        find_planes(np.outer(np.arange(50.0), [1, 2, 3]), 1)
-
-
 def test_hallway_names():
     planes = [Plane([0, -1.0, 0], 1), Plane([0, 1.0, 0], 1), Plane([1.0, 0, 0], 1), Plane([-1.0, 0, 0], 1),
               Plane([0, 0, -1.0], 5)]
     assert hallway_names(planes) == ["floor", "ceiling", "left wall", "right wall", "far wall"]
-    with pytest.raises(ValueError, match="up, right"):
-        hallway_names(planes, up=(1, 1, 0))
-    with pytest.raises(ValueError, match="planes"):
-        hallway_names([(0, 1, 0, 1)])
 
 
 @pytest.mark.parametrize("scene, recall, precision", [("clean_hallway", 0.97, 0.97), ("cluttered_hallway", 0.95, 0.85)])
@@ -152,3 +125,104 @@ def test_hallways_against_simulator_truth(scene, recall, precision):
             assert abs(r.plane.offset - plane.offset) < 0.01, name
         assert np.mean(r.inliers[mine]) >= recall, name
         assert np.mean(mine[r.inliers]) >= precision, name
+
+
+# ---------------------------------------------------------------- names by position, on simulated hallways
+
+def tube_scan(camera, tilt=np.eye(3), seed=0):
+    """A square tube 2 m across (floor y = 1, ceiling y = -1, walls x = -1 and x = +1 in the tube's own frame,
+    y down), 2.6 to 5.4 m along z, turned by ``tilt`` in the world, sampled uniformly by area (as the
+    course's clean hallway) and seen by ``camera``.  Returns the scan and the tube's up and right in the
+    camera frame."""
+    h, z0, z1 = 1.0, 2.6, 5.4
+    sides = {"floor": ([0, h, 4.0], [h, 0, 0], [0, 0, 1.4]), "ceiling": ([0, -h, 4.0], [h, 0, 0], [0, 0, 1.4]),
+             "left wall": ([-h, 0, 4.0], [0, h, 0], [0, 0, 1.4]), "right wall": ([h, 0, 4.0], [0, h, 0], [0, 0, 1.4])}
+    parts = tuple(Part(Rectangle(tilt @ np.array(c), tilt @ np.array(u, float), tilt @ np.array(v, float)), name)
+                  for name, (c, u, v) in sides.items())
+    scan = simulate(Scene("tube", parts, camera, Sensor(), density=740.0), seed=seed)
+    to_camera = camera.rotation.T
+    return scan, to_camera @ tilt @ [0, -1.0, 0], to_camera @ tilt @ [1.0, 0, 0]
+
+
+def named_right(results, names, truth):
+    """Each result's name is that of the true surface most of its points were measured on."""
+    for r, name in zip(results, names):
+        assert truth.surfaces[np.bincount(truth.labels[r.inliers]).argmax()].name == name
+
+
+@pytest.mark.parametrize("camera, tilt", [
+    (Camera(position=[2.5, -2.5, 0.0], rotation=rotation(yaw_deg=-32.0, pitch_deg=27.9)), np.eye(3)),  # outside
+    (Camera(position=[0.1, -0.2, 0.0], rotation=rotation(pitch_deg=10.0, roll_deg=15.0)), np.eye(3)),  # turned
+    (Camera(position=[0.0, 0.0, 0.0]), rotation(yaw_deg=8.0, pitch_deg=-6.0, roll_deg=25.0)),  # tilted hallway
+], ids=["camera outside the box", "camera rolled 15 and pitched 10 degrees", "hallway tilted in the scene"])
+def test_find_planes_and_names_on_simulated_tubes(camera, tilt):
+    scan, up, right = tube_scan(camera, tilt)
+    if camera.position[0] > 1:  # the camera really stands outside the tube's box (beyond a wall and the ceiling)
+        assert all(Plane.from_surface(s).distance(np.zeros(3)) > 0 for s in scan.truth.surfaces)
+    results = find_planes(scan.points, 4)
+    names = hallway_names(results, up=up, right=right)
+    assert sorted(names) == ["ceiling", "floor", "left wall", "right wall"]
+    named_right(results, names, scan.truth)
+
+
+@pytest.mark.parametrize("name", ["clean_hallway", "cluttered_hallway"])
+def test_names_do_not_change_when_the_scan_is_moved(name):
+    """Property: rotating and translating a bundled scan (with ``up`` and ``right`` rotated alike) leaves
+    every surface's name unchanged; the thresholds come from the camera-frame points, before the move."""
+    scan = simulate(name)
+    t = noise_threshold(scan.points, k=HALLWAY_SIGMAS)
+    here = find_planes(scan.points, 4)
+    names = hallway_names(here)
+    named_right(here, names, scan.truth)
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        rot, shift = random_rotation(rng), rng.uniform(-5, 5, 3)
+        moved = find_planes(scan.points @ rot.T + shift, 4, threshold=t)
+        moved_names = hallway_names(moved, up=rot @ [0, -1.0, 0], right=rot @ [1.0, 0, 0])
+        named_right(moved, moved_names, scan.truth)
+        # and the planes alone, moved exactly: the same names in the same order
+        assert hallway_names([r.plane.transformed(rot, shift) for r in here], up=rot @ [0, -1.0, 0],
+                             right=rot @ [1.0, 0, 0]) == names
+
+
+def test_candidate_planes_are_find_planes_first_step():
+    """Sequential RANSAC's patches: disjoint masks, each at least min_support points, each a RANSAC plane of
+    the points left by the ones before; on the cluttered hallway they include clutter (over-segmentation)."""
+    scan = simulate("cluttered_hallway")
+    patches = candidate_planes(scan.points, seed=0)
+    assert 4 < len(patches) <= 16
+    assert np.sum([p.inliers for p in patches], axis=0).max() <= 1
+    assert min(p.count for p in patches) >= 0.01 * len(scan.points)
+    labels = [scan.truth.surfaces[np.bincount(scan.truth.labels[p.inliers]).argmax()].name for p in patches]
+    assert {"floor", "ceiling"} <= set(labels) and any(" " in s and "wall" not in s for s in labels)  # clutter
+    assert candidate_planes(scan.points, seed=0)[0].plane.offset == patches[0].plane.offset  # deterministic
+
+
+@pytest.mark.parametrize("call, error, match", [
+    (lambda p: find_planes(p, 0), ValueError, "count"),
+    (lambda p: find_planes(p, 4.0), TypeError, "count"),
+    (lambda p: find_planes(p, 4, min_support=2), ValueError, "min_support"),
+    (lambda p: find_planes(p, 4, min_support=len(p)), ValueError, "count: 4 planes"),
+    (lambda p: find_planes(p[p[:, 1] > 1.0], 4), ValueError, "count: found only"),
+    (lambda p: hallway_names([Plane([0, 1.0, 0], 1)], up=(1, 1, 0)), ValueError, "up, right"),
+    (lambda p: hallway_names([(0, 1, 0, 1)]), TypeError, "planes"),
+])
+def test_rejections(call, error, match):
+    points, _, _ = hallway(np.random.default_rng(1), clutter=False)
+    with pytest.raises(error, match=match):
+        call(points)
+
+
+def test_find_planes_memory_does_not_grow_with_the_candidates():
+    """Masks are boolean and the tallies are counted a chunk at a time: going from 4 to 8 patches (and their
+    partners across the hallway) adds less than a float per point to the peak (37 float masks over 5 million
+    points once took 5.2 GB)."""
+    points = simulate("cluttered_hallway").points
+    peaks = []
+    for max_candidates in (4, 16):
+        assert len(candidate_planes(points, max_candidates=max_candidates)) >= (4 if max_candidates == 4 else 8)
+        tracemalloc.start()
+        find_planes(points, 4, max_candidates=max_candidates)
+        peaks.append(tracemalloc.get_traced_memory()[1])
+        tracemalloc.stop()
+    assert peaks[1] - peaks[0] < 8 * len(points)

@@ -1,0 +1,309 @@
+"""The planes of a hallway: floor, ceiling and two walls, chosen by what makes a hallway a hallway.
+
+:func:`candidate_planes` extracts planar patches one after another with
+:func:`helpers.pointcloud.ransac.ransac_plane` (an over-segmentation of the cloud); :func:`find_planes` adds for
+each patch the densest parallel slabs across from it, and chooses the arrangement of candidates that forms
+facing parallel pairs, perpendicular to each other, meeting at their edges.  :func:`hallway_names` names
+the planes by where they are: of a pair across the ``up`` direction, the lower one is the floor.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+
+from helpers import checks
+from helpers.pointcloud.planes import Plane, as_points, as_thresholds, check_not_collinear, fit_plane_weighted
+from helpers.pointcloud.ransac import PlaneResult, local_optimisation, ransac_plane
+from helpers.pointcloud.surface_noise import noise_threshold
+
+#: Two planes count as parallel when their normals are within this angle (degrees), perpendicular when
+#: within this angle of 90 degrees.
+ANGLE_TOL = 10.0
+#: At most this many planes face each other in perpendicular pairs (three pairs: a box-shaped room).
+MAX_COUNT = 6
+#: Default inlier threshold of find_planes, in Kinect noise standard deviations at each point's depth.
+HALLWAY_SIGMAS = 2.0
+#: Points per chunk when counting the points on one plane and behind another (bounded memory).
+CHUNK = 1 << 16
+
+
+def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[Plane, np.ndarray]]:
+    """Split the points among ``planes``, let each plane's band grow to its surface's roughness, refit.
+
+    A point belongs to the plane it is nearest to in units of that plane's band half-width, if within it.
+    The band is ``max(t_i, 3 s)`` with ``s = 1.4826 median |residual|`` over the plane's own points (a robust
+    Gaussian standard deviation: boxes touching a wall put strips of their faces into its band), so a
+    surface rougher than the threshold allows keeps its rough points.  Each plane is refit by TLS on its
+    points weighted by ``(1 - (r_i / band_i)^2)^2 / band_i^2`` (inverse noise variance, times Tukey's
+    biweight so that strips crossing the band pull less), until the split stops changing.
+    """
+    bands = [t] * len(planes)
+    owner = None
+    for _ in range(12):
+        scaled = np.array([np.abs(pl.distance(p)) / b for pl, b in zip(planes, bands)])
+        scaled[scaled > 1] = np.inf
+        new = np.where(np.isfinite(scaled.min(axis=0)), np.argmin(scaled, axis=0), -1)
+        if owner is not None and np.array_equal(new, owner):
+            break
+        owner = new
+        for k in range(len(planes)):
+            own = owner == k
+            if np.count_nonzero(own) < 3:
+                continue
+            mine, band = p[own], bands[k][own]
+            r = planes[k].distance(mine) / band
+            planes[k] = fit_plane_weighted(mine, (1 - r ** 2) ** 2 / band ** 2)
+            bands[k] = np.maximum(t, 3 * 1.4826 * np.median(np.abs(planes[k].distance(mine))))
+    return [(pl, owner == k) for k, pl in enumerate(planes)]
+
+
+def _candidates(p, t, min_support, max_candidates, rng) -> list[PlaneResult]:
+    """Planar patches found one after another by RANSAC on the points not yet explained (the step 1 of
+    :func:`find_planes`, see :func:`candidate_planes`); each result's inliers are a mask over ``p``.
+
+    A patch parallel to an earlier one and within twice the threshold of it (median over its points) is the
+    rest of that surface's noise or roughness, not a surface of its own: its points are set aside."""
+    left = np.arange(len(p))
+    found = []
+    while len(found) < max_candidates and len(left) >= max(min_support, 3):
+        try:
+            r = ransac_plane(p[left], t[left], seed=int(rng.integers(2**32)))
+        except ValueError:  # the rest is degenerate (collinear)
+            break
+        if r.count < min_support:
+            break
+        members = left[r.inliers]
+        reach = 2 * np.median(t[members])
+        duplicate = any(f.plane.angle_to(r.plane) < ANGLE_TOL
+                        and np.median(np.abs(f.plane.distance(p[members]))) <= reach for f in found)
+        if not duplicate:
+            mask = np.zeros(len(p), dtype=bool)
+            mask[members] = True
+            found.append(PlaneResult(r.plane, mask, r.iterations))
+        left = left[~r.inliers]
+    return found
+
+
+def candidate_planes(points, threshold=None, *, seed: int = 0, min_support: int | None = None,
+                     max_candidates: int = 16) -> tuple[PlaneResult, ...]:
+    """The planar patches that :func:`find_planes` starts from: RANSAC's best plane, then RANSAC again on the
+    points it left, and so on, until a patch has fewer than ``min_support`` points (default 1 % of them) or
+    ``max_candidates`` are found.  A patch parallel to an earlier one and within twice the threshold of it is
+    dropped (the rest of that surface's noise), its points set aside all the same.
+
+    ``threshold`` (metres, a number or one per point) defaults to ``noise_threshold(points, k=HALLWAY_SIGMAS)``
+    (camera-frame points).  Each result's ``inliers`` is a mask over all ``points``: the points that patch
+    took (so the masks do not overlap).  Sequential RANSAC like this over-segments a cluttered scene: a box
+    front or a strip of the floor is a patch of its own, which is why :func:`find_planes` chooses among them.
+    """
+    p = as_points(points)
+    t = noise_threshold(p, k=HALLWAY_SIGMAS) if threshold is None else np.broadcast_to(
+        as_thresholds(threshold, len(p)), (len(p),))
+    min_support = checks.integer(max(3, math.ceil(0.01 * len(p))) if min_support is None else min_support,
+                                 "min_support", minimum=3)
+    max_candidates = checks.integer(max_candidates, "max_candidates", minimum=1)
+    return tuple(_candidates(p, t, min_support, max_candidates, np.random.default_rng(checks.seed(seed))))
+
+
+def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plane]:
+    """Planes parallel to ``plane`` where the points are densest across from it (the other side of a
+    hallway): the ``peaks`` highest peaks, of at least ``min_support``, of the count of points within ``t_i``
+    of each offset ``u_i = n . p_i + d`` (n turned toward the inside), each polished like a RANSAC winner.
+    ``p`` should hold only points off the surfaces perpendicular to ``plane`` (those cross every slab)."""
+    side = 1.0 if np.mean(plane.distance(p)) >= 0 else -1.0
+    n, base = side * plane.normal, side * plane.offset
+    u = p @ n + base  # distance from ``plane``, positive inside the cloud
+    far = u > 4 * t
+    order = np.argsort(u[far], kind="stable")
+    us, ts = u[far][order], t[far][order]
+    found = []
+    alive = np.ones(len(us), dtype=bool)
+    for _ in range(peaks):
+        if not len(us):
+            break
+        cum = np.concatenate([[0], np.cumsum(alive)])
+        counts = cum[np.searchsorted(us, us + ts, side="right")] - cum[np.searchsorted(us, us - ts, side="left")]
+        counts[~alive] = 0
+        j = int(np.argmax(counts))
+        if counts[j] < min_support:
+            break
+        found.append(local_optimisation(p, t, Plane(n, base - us[j])).plane)
+        alive &= np.abs(us - us[j]) > 3 * ts[j]
+    return found
+
+
+def _inward(p: np.ndarray, planes: list[Plane]) -> np.ndarray:
+    """+-1 per plane: the sign that turns its normal toward the side the mean of the points is on (the
+    inside of the hallway wherever the camera stands: its points lie on the hallway's surfaces)."""
+    centre = p.mean(axis=0)
+    return np.array([1.0 if pl.distance(centre) >= 0 else -1.0 for pl in planes])
+
+
+def _tallies(p: np.ndarray, t: np.ndarray, planes: list[Plane], inward: np.ndarray):
+    """For the planes turned by ``inward``: the number of points on each (within ``t_i``), the number clearly
+    behind each (more than ``2 t_i``), and ``crossing[j, k]``, the points on ``j`` that are behind ``k``.
+    Counted CHUNK points at a time, so memory grows with the number of planes times CHUNK only."""
+    h = np.array([np.append(pl.normal, pl.offset) for pl in planes]) * inward[:, None]
+    support, beyond = np.zeros(len(planes), dtype=np.int64), np.zeros(len(planes), dtype=np.int64)
+    crossing = np.zeros((len(planes), len(planes)), dtype=np.int64)
+    for start in range(0, len(p), CHUNK):
+        pc, tc = p[start:start + CHUNK], t[start:start + CHUNK]
+        d = h[:, :3] @ pc.T + h[:, 3:]
+        on, behind = np.abs(d) <= tc, d < -2 * tc
+        support += on.sum(axis=1)
+        beyond += behind.sum(axis=1)
+        crossing += on.astype(np.int64) @ behind.T.astype(np.int64)  # small: planes x CHUNK
+    return support, beyond, crossing
+
+
+def _arrangement(planes: list[Plane], inward: np.ndarray, support, beyond, crossing, count: int):
+    """Indices of the ``count`` planes that best make a hallway (or box room), or ``None``.
+
+    ``inward`` (+-1 per plane) turns each normal toward the inside of the cloud; ``support``, ``beyond`` and
+    ``crossing`` are :func:`_tallies` (points on, behind, on one and behind another).  Admissible: every two planes
+    parallel or perpendicular (``ANGLE_TOL``), ``count // 2`` parallel pairs facing each other (opposite
+    inward normals), and the surfaces meet at their edges: at most 1 % of the chosen surfaces' points lie
+    behind another chosen plane (no floor beyond a wall).  Best: most points on, less all points behind.
+    """
+    normals = np.array([pl.normal for pl in planes]) * inward[:, None]
+    cos = normals @ normals.T
+    facing = cos <= -np.cos(np.radians(ANGLE_TOL))  # parallel, inward normals opposite: the data is between
+    square = np.abs(cos) <= np.sin(np.radians(ANGLE_TOL))  # perpendicular
+    pairs = [(i, j) for i, j in itertools.combinations(range(len(planes)), 2) if facing[i, j]]
+    best, best_score = None, -math.inf
+    for chosen_pairs in itertools.combinations(pairs, count // 2):
+        paired = [k for pair in chosen_pairs for k in pair]
+        if len(set(paired)) < len(paired):
+            continue
+        singles = [k for k in range(len(planes)) if k not in paired] if count % 2 else [None]
+        for single in singles:
+            combo = paired + ([] if single is None else [single])
+            if not all(square[i, j] for (i, j) in itertools.combinations(combo, 2) if not facing[i, j]):
+                continue
+            if crossing[np.ix_(combo, combo)].sum() > 0.01 * support[combo].sum():
+                continue
+            score = float(sum(support[k] - beyond[k] for k in combo))
+            if score > best_score:
+                best, best_score = tuple(combo), score
+    return best
+
+
+def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_support: int | None = None,
+                max_candidates: int = 16) -> list[PlaneResult]:
+    """The ``count`` planes that bound a hallway (floor, ceiling, two walls for ``count = 4``), largest first.
+
+    1. Candidates: planar patches of at least ``min_support`` points (default 1 % of the points) found one
+       after another by :func:`ransac_plane` on the points not yet explained (:func:`candidate_planes`, with
+       the same ``seed``), and, for each patch, the
+       planes parallel to it where the points are densest across from it (``_partners``: a small wall seen
+       far away is found from the big wall facing it).
+    2. Choice: a hallway is two pairs of parallel surfaces facing each other (normals turned toward the
+       cloud's centroid are opposite: the data lies between them, wherever the camera stands), the pairs perpendicular, surfaces that
+       meet at their edges (no floor extends behind a wall: that is what the extents say), and everything
+       lies in front of its surfaces.  Among all sets of ``count`` candidates whose planes are pairwise
+       parallel or perpendicular (``ANGLE_TOL``), form ``count // 2`` facing pairs and meet at their edges
+       (see ``_arrangement``), the one with most points on it, less the points behind it, wins; so a box face
+       in front of a wall, or a box top above the floor, loses to the wall or floor.
+    3. The points are split among the chosen planes, each band widened to the surface's own roughness and
+       each plane refit by weighted TLS on its points (see ``_surfaces``); the masks do not overlap.
+
+    Each result's ``iterations`` is the number of samples drawn by the RANSAC that found its patch (for a
+    partner plane: the patch across from it).
+
+    ``points`` are in the camera frame (metres; x right, y down, z = depth forward, all z > 0) when
+    ``threshold`` is left to its default, which depends on the depth: for a moved cloud, compute the
+    thresholds before moving it and pass them.  Nothing assumes the camera is inside the hallway's box;
+    :func:`hallway_names` names the results by position given the ``up`` and ``right`` of the cloud's frame.
+
+    ``threshold`` (metres, a number or one per point) defaults to ``noise_threshold(points, k=2)``, twice the
+    Kinect depth noise at each point's depth, so it grows with range (1.2 cm at 2 m, 8 cm at 5 m): 2 rather
+    than 3 standard deviations because far away a 3-sigma slab is thick enough to let a slightly tilted plane
+    through a wall and a recessed door outscore the wall itself; rough surfaces widen their own band later.
+    """
+    p = as_points(points)
+    check_not_collinear(p)
+    count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
+    t = noise_threshold(p, k=HALLWAY_SIGMAS) if threshold is None else np.broadcast_to(
+        as_thresholds(threshold, len(p)), (len(p),))
+    min_support = checks.integer(max(3, math.ceil(0.01 * len(p))) if min_support is None else min_support,
+                                 "min_support", minimum=3)
+    max_candidates = checks.integer(max_candidates, "max_candidates", minimum=count)
+    if len(p) < count * min_support:
+        raise ValueError(f"count: {count} planes of {min_support} points each need more than {len(p)} points")
+    found = _candidates(p, t, min_support, max_candidates, np.random.default_rng(checks.seed(seed)))
+    if len(found) < count:
+        raise ValueError(f"count: found only {len(found)} planar patches of >= {min_support} points, "
+                         f"fewer than count = {count}")
+    candidates = [(f.plane, f.iterations) for f in found]
+    for f in found:  # complete the hallway: parallel surfaces across from each patch
+        across = [k for k, other in enumerate(found) if abs(other.plane.normal @ f.plane.normal) < 0.5]
+        pool = np.ones(len(p), dtype=bool)
+        for k in across:  # off the surfaces perpendicular to this one (they cross every slab)
+            pool &= np.abs(found[k].plane.distance(p)) > t
+        candidates += [(partner, f.iterations) for partner in _partners(p[pool], t[pool], f.plane, min_support)]
+    planes = [pl for pl, _ in candidates]
+    inward = _inward(p, planes)
+    chosen = _arrangement(planes, inward, *_tallies(p, t, planes, inward), count)
+    if chosen is None:
+        raise ValueError(f"count: no {count} of the {len(planes)} planar patches form {count // 2} facing "
+                         "parallel pairs with all planes parallel or perpendicular")
+    fits = _surfaces(p, t, [planes[k] for k in chosen])
+    results = [PlaneResult(pl, mask, candidates[k][1]) for (pl, mask), k in zip(fits, chosen)]
+    return sorted(results, key=lambda r: -r.count)
+
+
+def _direction(value, name: str) -> np.ndarray:
+    """``value`` as a unit 3-vector (TypeError / ValueError naming ``name``)."""
+    v = checks.real_array(value, name, ndim=1)
+    if v.shape != (3,) or not np.linalg.norm(v) > 0:
+        raise ValueError(f"{name}: need a non-zero 3-vector, got {value!r}")
+    return v / np.linalg.norm(v)
+
+
+def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0)) -> list[str]:
+    """Names of the surfaces of a hallway (or box room) by where they are, one per plane in ``planes``
+    (Plane objects, or the PlaneResults of :func:`find_planes`).
+
+    Of the two parallel planes most nearly perpendicular to ``up``, the floor is the one lower along ``up``
+    and the other the ceiling; of the two left most nearly perpendicular to ``right``, the left wall is the
+    one lower along ``right``; of a last pair (a box room), the near wall is the one lower along
+    ``forward = up x right``.  "Lower along ``a``" compares the planes' positions ``-d`` along their common
+    normal turned toward ``a`` (``n . p + d = 0``), so the names depend on neither where the camera stands
+    nor which way it looks: rotating the cloud together with ``up`` and ``right``, or moving it, leaves them
+    unchanged.  Only planes within 60 degrees of perpendicular to an axis are paired along it; a plane left
+    without a partner is named by the side of the origin it lies on, along its nearest axis.
+
+    ``up`` and ``right`` are directions in the cloud's frame (defaults: a camera's y down, x right); they
+    need to be perpendicular (within 1e-6).
+    """
+    up, right = _direction(up, "up"), _direction(right, "right")
+    if abs(up @ right) > 1e-6:
+        raise ValueError(f"up, right: need two perpendicular directions, got cos = {up @ right:.3g}")
+    planes = [pl.plane if isinstance(pl, PlaneResult) else pl for pl in planes]
+    for pl in planes:
+        if not isinstance(pl, Plane):
+            raise TypeError(f"planes: need Plane or PlaneResult objects, got {type(pl).__name__}")
+    axes = [(up, ("floor", "ceiling")), (right, ("left wall", "right wall")),
+            (np.cross(up, right), ("near wall", "far wall"))]
+    names: list = [None] * len(planes)
+    for axis, (low, high) in axes:
+        near = [k for k in range(len(planes)) if names[k] is None and abs(planes[k].normal @ axis) >= 0.5]
+        if not near:
+            continue
+        pairs = [(i, j) for i, j in itertools.combinations(near, 2) if planes[i].angle_to(planes[j]) < ANGLE_TOL]
+        lone = (max(near, key=lambda k: abs(planes[k].normal @ axis)),)
+        chosen = max(pairs, default=lone, key=lambda ij: min(abs(planes[k].normal @ axis) for k in ij))
+        n = planes[chosen[0]].normal * (1.0 if planes[chosen[0]].normal @ axis >= 0 else -1.0)
+        position = {k: -planes[k].offset * float(np.sign(planes[k].normal @ n)) for k in chosen}
+        if len(chosen) == 1:
+            names[chosen[0]] = low if position[chosen[0]] < 0 else high
+        else:
+            i, j = sorted(chosen, key=position.get)
+            names[i], names[j] = low, high
+    for k in [k for k in range(len(planes)) if names[k] is None]:  # a third plane along an axis: by side
+        axis, (low, high) = max(axes, key=lambda a: abs(planes[k].normal @ a[0]))
+        names[k] = low if planes[k].offset * np.sign(planes[k].normal @ axis) > 0 else high
+    return names

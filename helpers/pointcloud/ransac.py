@@ -1,0 +1,222 @@
+"""RANSAC for the dominant plane of a point cloud, as the textbook states it.
+
+1. Draw three points at random; the plane through them is a hypothesis (collinear samples are skipped).
+2. Score it: the number of points within the threshold of the plane.  A batch of hypotheses is scored at
+   once, by one matrix product of the hypotheses ``(n, d)`` with the points ``(p, 1)``.
+3. Stop after ``N = log(1 - p) / log(1 - w^3)`` samples, ``w`` the best inlier ratio so far: then at least
+   one sample was all inliers with probability ``p`` (:func:`required_iterations`).
+4. Local optimisation (LO-RANSAC): refit each batch's best plane by total least squares on its inliers,
+   reselect the inliers, and repeat until the set settles (:func:`local_optimisation`); the polished plane
+   with most inliers wins.
+
+The points are not centred on a common origin (a mean would be dragged by a single far-off point): a
+plane through three points and a distance need none, and each TLS refit is centred on its own inliers.  So
+a glitch row is an outlier like any other.  Everything is computed in float64.  How the batch
+sizes were chosen, and what was measured against Open3D, is in ``bench/README.md``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from helpers import checks
+from helpers.pointcloud.planes import Plane, as_points, as_thresholds, check_not_collinear
+
+#: Hypotheses in the first batch; each further batch is twice as large, up to BATCH.
+FIRST_BATCH = 8
+BATCH = 64
+#: The local optimisation stops when at most this fraction of the inliers changes side (the set has
+#: settled), or after MAX_ROUNDS refit-and-reselect rounds.
+SETTLED = 0.001
+MAX_ROUNDS = 20
+#: At most this many distances per matrix product: products this small (64 hypotheses x 4 x 1024 points) run on
+#: one thread in OpenBLAS, which on a busy machine is many times faster (see bench/README.md) ...
+SLAB = 1 << 16
+#: ... and a batch is scored on at most this many points at a time, so that its distances take at most
+#: BATCH x CHUNK x 8 bytes (16 MB) however large the cloud.
+CHUNK = 1 << 15
+
+
+@dataclass(frozen=True, eq=False)
+class PlaneResult:
+    """A plane found in a cloud: the ``plane``, the boolean ``inliers`` mask over the input points, and
+    ``iterations``, the number of three-point samples drawn.  Unpacks as ``plane, inliers = result``."""
+
+    plane: Plane
+    inliers: np.ndarray
+    iterations: int
+
+    def __iter__(self):
+        return iter((self.plane, self.inliers))
+
+    @property
+    def count(self) -> int:
+        """Number of inliers."""
+        return int(np.count_nonzero(self.inliers))
+
+
+def required_iterations(inlier_ratio: float, probability: float = 0.999, sample_size: int = 3) -> float:
+    """Samples needed so that with ``probability`` at least one is all inliers: ``log(1-p) / log(1-w^s)``.
+
+    ``w`` is the inlier ratio and ``s`` the sample size (3 for a plane); ``inf`` when ``w = 0``, 1 when ``w = 1``.
+    """
+    w = checks.real(inlier_ratio, "inlier_ratio")
+    s = checks.integer(sample_size, "sample_size", minimum=1)
+    if not 0 <= w <= 1:
+        raise ValueError(f"inlier_ratio: need a number in [0, 1], got {w}")
+    return _required(w ** s, _probability(probability))
+
+
+def _probability(p) -> float:
+    p = checks.real(p, "probability")
+    if not 0 < p < 1:
+        raise ValueError(f"probability: need a number strictly between 0 and 1, got {p}")
+    return p
+
+
+def _required(good: float, p: float) -> float:
+    """``log(1 - p) / log(1 - good)`` (at least 1) for the probability ``good`` that a sample is all inliers."""
+    if good == 0:
+        return math.inf
+    return 1.0 if good >= 1 else max(1.0, math.log(1 - p) / math.log1p(-good))
+
+
+def _hypotheses(q: np.ndarray, samples: np.ndarray) -> np.ndarray:
+    """Rows ``(n, d)``: the plane ``n . q + d = 0`` through each sample's points a, b, c of ``q`` (3, N), with
+    ``n`` the unit vector along ``(b - a) x (c - a)``.  ``samples`` is (k, 3) indices.  Degenerate samples
+    (collinear or repeated points: ``|u x v| <= 1e-6 |u| |v|``, a sine below 1e-6) are left out."""
+    a, b, c = (q[:, corner] for corner in samples.T)  # (3, k) each
+    u, v = b - a, c - a
+    with np.errstate(over="ignore", invalid="ignore"):  # a glitch row far away: an inf here is skipped
+        normal = np.array([u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]])
+        square = (normal * normal).sum(axis=0)
+        ok = square > 1e-12 * (u * u).sum(axis=0) * (v * v).sum(axis=0)
+    normal = normal[:, ok] / np.sqrt(square[ok])
+    return np.vstack([normal, -(normal * a[:, ok]).sum(axis=0)]).T
+
+
+def _distances(h: np.ndarray, qh: np.ndarray) -> np.ndarray:
+    """``|h @ qh|``: the distances of the homogeneous points ``qh`` (4, N) to the planes ``h`` (k, 4) or
+    (4,), by products of at most SLAB values each."""
+    d = np.empty(h.shape[:-1] + qh.shape[1:])
+    step = max(1, SLAB // len(h)) if h.ndim == 2 else SLAB // 32
+    for i in range(0, qh.shape[1], step):
+        np.matmul(h, qh[:, i:i + step], out=d[..., i:i + step])
+    return np.abs(d, out=d)
+
+
+def _counts(hyp: np.ndarray, qh: np.ndarray, t) -> np.ndarray:
+    """The number of points within ``t`` of each plane of ``hyp`` (k, 4), CHUNK points at a time."""
+    counts = np.zeros(len(hyp), dtype=np.int64)
+    for i in range(0, qh.shape[1], CHUNK):
+        part = slice(i, i + CHUNK)
+        counts += np.count_nonzero(_distances(hyp, qh[:, part]) <= (t if np.ndim(t) == 0 else t[part]), axis=1)
+    return counts
+
+
+def _inliers(qh: np.ndarray, h: np.ndarray, t) -> np.ndarray:
+    """Boolean mask of the points within ``t`` of the plane ``h = (n, d)``: ``|n . q_i + d| <= t_i``, for the
+    homogeneous points ``qh`` (4, N)."""
+    return _distances(h, qh) <= t
+
+
+def _tls_plane(q: np.ndarray, weights) -> np.ndarray:
+    """The (weighted) TLS plane ``(n, d)`` of the points ``q`` (3, k): through their centroid ``c``, its normal
+    the least eigenvector of their scatter matrix ``sum w_i (q_i - c)(q_i - c)^T`` (the SVD's least right
+    singular vector of the centred points, by a 3x3 eigenproblem)."""
+    c = q.sum(axis=1) / q.shape[1] if weights is None else q @ weights / weights.sum()
+    r = q - c[:, None]
+    normal = np.linalg.eigh((r if weights is None else r * weights) @ r.T)[1][:, 0]
+    return np.array([*normal, -normal @ c])
+
+
+def _optimise(qh: np.ndarray, t, weights, h: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Local optimisation of ``h`` on the homogeneous points ``qh`` (4, N): refit by TLS on the inliers and
+    reselect them, until the set settles (at most a fraction SETTLED of it changes) or would shrink, or
+    after MAX_ROUNDS; ``mask`` holds the inliers of ``h``.  Returns the last refit kept and its inliers."""
+    count = np.count_nonzero(mask)
+    for _ in range(MAX_ROUNDS):
+        if count < 3:
+            break
+        refit = _tls_plane(qh[:3].compress(mask, axis=1), None if weights is None else weights[mask])
+        new = _inliers(qh, refit, t)
+        new_count = np.count_nonzero(new)
+        if new_count < count:
+            break
+        settled = np.count_nonzero(new != mask) <= SETTLED * new_count
+        h, mask, count = refit, new, new_count
+        if settled:
+            break
+    return h, mask
+
+
+def _weights(t) -> np.ndarray | None:
+    """Inverse noise variances ``(t_min / t_i)^2`` for per-point thresholds (None for one threshold)."""
+    return None if np.ndim(t) == 0 else (t.min() / t) ** 2
+
+
+def _homogeneous(points) -> np.ndarray:
+    """The points as homogeneous columns ``(p, 1)`` (4, N), so that the distances of all of them to planes
+    ``(n, d)`` are one matrix product.  Not centred: a plane through three points, a distance and a TLS
+    refit (centred on its own inliers) need no common origin, and a glitch row far away cannot shift one."""
+    p = as_points(points)
+    qh = np.empty((4, len(p)))
+    qh[:3], qh[3] = p.T, 1.0
+    return qh
+
+
+def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
+    """Improve ``plane`` for ``points`` (N, 3): refit it by TLS on its inliers (within ``threshold``, metres, a
+    number or one per point), reselect the inliers, and repeat until the set settles (at most 0.1 % of it
+    changes side) or a refit would lose points.
+    Per-point thresholds weight the refit by ``1 / t_i^2`` (inverse noise variance when ``t`` is
+    proportional to the noise).  The result's inliers are exactly the points within the threshold of its
+    plane (``iterations`` = 0: nothing is sampled)."""
+    qh = _homogeneous(points)
+    t = as_thresholds(threshold, qh.shape[1])
+    if not isinstance(plane, Plane):
+        raise TypeError(f"plane: need a Plane, got {type(plane).__name__}")
+    h = np.append(plane.normal, plane.offset)
+    h, mask = _optimise(qh, t, _weights(t), h, _inliers(qh, h, t))
+    return PlaneResult(Plane(h[:3], h[3]), mask, 0)
+
+
+def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999,
+                 max_iterations: int = 10_000) -> PlaneResult:
+    """The plane with most points within ``threshold`` (metres; a number or one per point) of it.
+
+    Samples of three points are drawn with ``numpy.random.default_rng(seed)``, in batches of FIRST_BATCH,
+    then twice as many each time up to BATCH; every batch's planes are scored by one matrix product.  The
+    sampling stops once ``required_iterations(w, probability)`` samples are drawn, ``w`` the inlier ratio of
+    the best plane so far, or ``max_iterations``.  The best hypothesis of every batch is polished as by
+    :func:`local_optimisation` (LO-RANSAC), and the polished plane with most inliers is the result: its
+    inliers are exactly the points within the threshold of it.  The same input and seed give the same
+    result.  Memory grows with the number of points only (a mask, and the points once as float64).
+    """
+    qh = _homogeneous(points)
+    n = qh.shape[1]
+    t = as_thresholds(threshold, n)
+    rng = np.random.default_rng(checks.seed(seed))
+    probability = _probability(probability)
+    max_iterations = checks.integer(max_iterations, "max_iterations", minimum=1)
+    weights = _weights(t)
+    best, best_count, drawn, needed, size = None, -1, 0, max_iterations, FIRST_BATCH
+    while drawn < min(needed, max_iterations):
+        k = min(size, BATCH, max_iterations - drawn)
+        hyp = _hypotheses(qh[:3], rng.integers(0, n, size=(k, 3)))
+        drawn, size = drawn + k, 2 * size
+        if not len(hyp):
+            continue
+        h = hyp[np.argmax(_counts(hyp, qh, t))]
+        h, mask = _optimise(qh, t, weights, h, _inliers(qh, h, t))  # polish the batch's best (LO-RANSAC)
+        if np.count_nonzero(mask) > best_count:  # keep the best polished plane
+            best, best_count = (h, mask), int(np.count_nonzero(mask))
+            needed = _required((best_count / n) ** 3, probability)
+    if best is None:
+        check_not_collinear(qh[:3].T)  # collinear data make every sample degenerate: say so
+        raise ValueError(f"points: all {drawn} samples drawn were degenerate (repeated points); "
+                         "no plane hypothesis (max_iterations: draw more)")
+    return PlaneResult(Plane(best[0][:3], best[0][3]), best[1], drawn)
