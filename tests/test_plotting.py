@@ -50,3 +50,27 @@ def test_curve_colors_are_the_roles_then_distinct_extras():
     assert colors[:6] == [plotting.COLORS[k] for k in ("data", "fit", "alt", "extra", "accent", "muted")]
     assert len(colors) == 8 and len(set(colors)) == 8
     assert all(matplotlib.colors.is_color_like(c) for c in colors)
+
+
+def _run_in_kernel(source: str, env: dict) -> list[dict]:
+    """Outputs of one code cell executed in a fresh IPython kernel started with the environment ``env``."""
+    import nbformat
+    from nbclient import NotebookClient
+
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(source)])
+    NotebookClient(nb, timeout=120, kernel_name="python3").execute(env=env)
+    return nb.cells[0].outputs
+
+
+def test_figures_are_drawn_inline_in_a_kernel_started_with_MPLBACKEND_Agg():
+    import os
+
+    env = {**os.environ, "MPLBACKEND": "Agg"}  # a headless shell's setting, inherited by the kernel
+    outputs = _run_in_kernel("import matplotlib.pyplot as plt\nfrom helpers import plotting\n"
+                             "fig, ax = plotting.figure()\nax.plot([0, 1], [0, 1])\nplt.show()", env)
+    assert any("image/png" in o.get("data", {}) for o in outputs), outputs
+
+
+def test_draw_inline_in_kernel_does_nothing_outside_a_kernel():
+    assert plotting.draw_inline_in_kernel() is False
+    assert matplotlib.get_backend().lower() == "agg"
