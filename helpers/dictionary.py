@@ -180,7 +180,7 @@ def _number(v: float) -> str:
 def _magnitude(c: float, tol: float | None, latex: bool) -> tuple[str, bool]:
     """(text of |c|, whether it is exactly 1): a simple fraction p/q when c is one to within tol, else decimals."""
     tol = 1e-12 * max(1.0, abs(c)) if tol is None else tol
-    f = as_fraction(abs(c), tol=tol)
+    f = as_fraction(abs(c), tol=tol) if abs(c) < 1e15 else None  # 1e300 is no integer worth printing in full
     if f is not None:
         if f.denominator == 1:
             return str(f.numerator), f == 1

@@ -17,38 +17,48 @@ import numpy as np
 import sympy
 from scipy.optimize import brentq
 
+from helpers import checks
 from helpers.dictionary import Atom, Piece, dictionary, significant
-from helpers.sparse import MAX_LIMIT, rounding_noise, sparse_fit
+from helpers.sparse import MAX_LIMIT, _check_digits, rounding_noise, sparse_fit
 
 MIN_PIECE = 10  # fewest samples a piece (and the data) may have
 MIN_CONTRAST = 10.0  # a break must stand out this much above the differences' background
 
 
 def load_samples(path: str | Path) -> np.ndarray:
-    """The numbers in a text file in the course's format (values separated by white space, any lines)."""
-    path = Path(path)
-    if path.is_dir():
-        raise ValueError(f"{path}: is a directory, not a sample file")
-    if not path.is_file():
-        raise FileNotFoundError(f"{path}: sample file not found")
+    """The numbers in a text file in the course's format: one series of values separated by white space, on
+    any number of lines (UTF-8, a byte-order mark allowed).  Lines are counted by newlines only.
+
+    A file whose every line holds exactly two numbers looks like an ``x y`` table, not one series: it is
+    refused (ValueError) rather than read as x and y interleaved; read it with ``numpy.loadtxt(path,
+    unpack=True)``.  FileNotFoundError / IsADirectoryError when ``path`` is not a file."""
+    path = checks.existing_file(path, "path", what="sample file")
     raw = path.read_bytes()
     try:
-        text = raw.decode("utf-8")
+        text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as err:
-        line = raw[:err.start].count(b"\n") + 1
-        raise ValueError(f"{path}, line {line}: not UTF-8 text (byte {raw[err.start]:#04x})") from None
-    values = []
-    for lineno, line in enumerate(text.splitlines(), start=1):
-        for token in line.split():
+        start = err.start + (3 if raw.startswith(b"\xef\xbb\xbf") else 0)
+        line = raw[:start].count(b"\n") + 1
+        raise ValueError(f"{path}, line {line}: not UTF-8 text (byte {raw[start]:#04x})") from None
+    values, per_line = [], []
+    for lineno, line in enumerate(text.split("\n"), start=1):  # str.splitlines would also break at \f, U+2028
+        tokens = line.split()
+        for token in tokens:
             try:
                 v = float(token)
             except ValueError:
-                raise ValueError(f"{path}, line {lineno}: {token!r} is not a number") from None
+                raise checks.at_line(path, lineno, f"{token!r} is not a number") from None
             if not math.isfinite(v):
-                raise ValueError(f"{path}, line {lineno}: {token!r} is not a finite number")
+                raise checks.at_line(path, lineno, f"{token!r} is not a finite number")
             values.append(v)
+        if tokens:
+            per_line.append(len(tokens))
     if not values:
         raise ValueError(f"{path}: the file holds no numbers")
+    if len(per_line) >= 3 and set(per_line) == {2}:
+        raise ValueError(f"{path}: every one of its {len(per_line)} lines holds two numbers, like an x y table; "
+                         f"load_samples reads one series of values (the course's format), so it does not "
+                         f"guess: read the columns with numpy.loadtxt(path, unpack=True)")
     return np.array(values)
 
 
@@ -100,21 +110,22 @@ class BreakEstimate:
     contrast: float
 
 
-def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8) -> BreakEstimate:
+def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8, noise: float | None = None) -> BreakEstimate:
     """The most isolated jump of the m-th differences D^m y_i = sum_k (-1)^(m-k) C(m, k) y_(i+k), m = 1..max_order.
 
     A smooth piece sampled at spacing h has D^m y ~ (omega h)^m, shrinking with m when omega h < 1, while a
     jump of the j-th derivative gives D^m y ~ 2^m h^j at the m stencils that straddle it.  Each |D^m y_i| is
     compared with the largest |D^m y| on its flanks -- the 2(m + 1) values on each side beyond the m + 1
     nearest (the smooth background; other breaks further away do not interfere) -- plus the rounding noise
-    sqrt(C(2m, m)) * max sigma_i (:func:`helpers.sparse.rounding_noise`).  The largest ratio wins.
+    sqrt(C(2m, m)) * max sigma_i (:func:`helpers.sparse.rounding_noise`; or ``noise``, when given, for
+    max sigma_i, units of y).  The largest ratio wins.
     """
     y = np.asarray(y, dtype=float)
     if y.ndim != 1 or y.size < 4:
         raise ValueError(f"y: need a 1-D array of at least 4 samples, got shape {y.shape}")
     if isinstance(max_order, bool) or not (isinstance(max_order, (int, np.integer)) and max_order >= 1):
         raise ValueError(f"max_order: must be an integer >= 1, got {max_order!r}")
-    noise = float(np.max(rounding_noise(y, digits)))
+    noise = float(np.max(rounding_noise(y, digits))) if noise is None else noise
     best = BreakEstimate(0, 1, 0.0)
     for m in range(1, min(max_order, y.size - 3) + 1):
         d = np.abs(np.diff(y, m))
@@ -244,7 +255,17 @@ def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_de
     significant digits (:func:`helpers.sparse.rounding_noise`).  Raises ValueError when no description exists.
     """
     x, y = check_samples(x, y)
-    sigma = rounding_noise(y, digits)  # validates digits
+    _check_digits(digits)
+    if not np.any(y):
+        return IdentifiedFunction((Piece(float(x[0]), float(x[-1]), (), (), 0.0, 0, x.size - 1, ()),))  # f = 0
+    # Work on y * 2**-E, of magnitude about 1 (exact: a power of two), so that samples of any size (1e-300,
+    # 1e300) neither underflow nor overflow in the weights 1/sigma; the result is scaled back at the end.
+    if np.max(np.abs(y)) < np.finfo(float).tiny:
+        raise ValueError(f"y: every sample is subnormal (|y| < {np.finfo(float).tiny:.3g}), so none holds {digits} "
+                         f"significant digits; multiply y by a power of ten first")
+    E = int(np.frexp(np.max(np.abs(y)))[1])
+    y_given, y = y, np.ldexp(y, -E)
+    sigma = rounding_noise(y_given, digits, exponent=E)
     dictionary(x[0], x[-1], max_degree, max_frequency)  # validates max_degree, max_frequency
     for name, v, low in (("max_terms", max_terms, 1), ("max_pieces", max_pieces, 1)):
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
@@ -266,7 +287,8 @@ def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_de
         found[i, j] = None if (single := fit(i, j)) is None else (single,)
         if single is None and max_pieces > 1 and j - i + 1 >= 2 * MIN_PIECE - 1:
             _require_uniform(x[i:j + 1])
-            est = locate_break(y[i:j + 1], digits=digits)
+            est = locate_break(y[i:j + 1], digits=digits,
+                               noise=float(np.max(rounding_noise(y_given[i:j + 1], digits, exponent=E))))
             if est.contrast < MIN_CONTRAST:
                 return None  # the differences show no isolated jump: there is no break to split at
             start, best_score = i + est.index, None
@@ -294,7 +316,15 @@ def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_de
             f"(powers up to x^{max_degree}, sin/cos up to k = {max_frequency}) on <= {max_pieces} pieces "
             f"reproduces the samples to {digits} significant digits, or several do equally well "
             f"(too few digits to tell them apart, or a term from zero)")
-    return _join(pieces, x, sigma)
+    joined = _join(pieces, x, sigma)
+    return replace(joined, pieces=tuple(_scaled(p, E) for p in joined.pieces))
+
+
+def _scaled(piece: Piece, exponent: int) -> Piece:
+    """``piece`` with its coefficients, their uncertainties and its RMS residual times 2**exponent (exact)."""
+    up = lambda v: tuple(float(np.ldexp(t, exponent)) for t in v)  # noqa: E731
+    return replace(piece, coefficients=up(piece.coefficients), uncertainties=up(piece.uncertainties),
+                   rms_residual=float(np.ldexp(piece.rms_residual, exponent)))
 
 
 def _require_uniform(x: np.ndarray, rtol: float = 1e-6) -> None:

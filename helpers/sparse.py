@@ -5,6 +5,14 @@ equations, which square the condition number.  "Exact" is judged against each sa
 sigma_i (:func:`rounding_noise`: the half unit of its last given digit, with a float64 floor): the
 residuals divided by sigma_i must have RMS <= RMS_LIMIT and none may exceed MAX_LIMIT.  Rows are weighted
 by 1/sigma_i, so samples given to more absolute precision count more.
+
+The solver's own round-off is part of the acceptance, so that the answer does not depend on the number of
+samples: a fitted combination sum_j c_j a_j(x_i) is only known to about eps * sum_j |c_j a_j(x_i)| (its
+terms may cancel: -37.5 + 37.5x - 7.5x^2 + 0.5x^3 at x = 10 sums terms of up to 750 to 87.5), so each
+residual is allowed ROUNDOFF_ULPS times that on top of the data's error level (:func:`_fit`).  The search
+screens supports by projections y - Q Q^T y, whose round-off grows with the length of y (measured on the
+2015 data: up to 33 sigma at 2,000 samples, against 2.8 sigma for y - A c), so a screen allows for that
+(PROJECTION_ULPS * eps * ||y||_2, weighted) and every support it passes is then judged by y - A c.
 """
 
 from __future__ import annotations
@@ -22,7 +30,10 @@ MAX_LIMIT = 3.0  # largest |residual|/sigma still called exact (rounding alone g
 UNCERTAINTY_SAFETY = 10.0  # coefficient uncertainty = this * RMS_LIMIT * (its noise amplification)
 FLOAT_ULPS = 16.0  # float64 floor of sigma, in units of eps*max|y| (round-off of evaluating the terms)
 SIGNIFICANCE = 2.0  # each coefficient at least this many times its (conservative) uncertainty, else not established
+EPS = float(np.finfo(float).eps)
 MIN_DISTANCE = 1e-7  # an atom closer than this (unit-norm columns) to the span of the chosen ones is skipped
+ROUNDOFF_ULPS = 4.0  # round-off allowed in a residual, in units of eps*sum_j |c_j a_j(x_i)| (measured <= 2.4)
+PROJECTION_ULPS = 64.0  # round-off of a projection residual, in units of eps*||y||_2 (weighted; measured <= 28)
 
 
 def _check_digits(digits) -> None:
@@ -30,11 +41,13 @@ def _check_digits(digits) -> None:
         raise ValueError(f"digits: must be an integer from 1 to 17, got {digits!r}")
 
 
-def rounding_noise(y: np.ndarray, digits: int = 15) -> np.ndarray:
+def rounding_noise(y: np.ndarray, digits: int = 15, *, exponent: int = 0) -> np.ndarray:
     """Each sample's error level sigma_i (units of y) when y is given to ``digits`` significant digits.
 
     sigma_i = sqrt(u_i^2 + (FLOAT_ULPS*eps*max|y|)^2) with the rounding half unit
     u_i = 0.5 * 10**(floor(log10|y_i|) + 1 - digits) (0 for y_i = 0): |rounding error| <= u_i.
+    ``exponent`` E returns sigma_i * 2**-E instead, computed without underflow or overflow: the noise of
+    y * 2**-E, for data far from 1 in magnitude (1e-300, 1e300); exactly 2**-E sigma_i otherwise.
     """
     _check_digits(digits)
     y = np.asarray(y, dtype=float)
@@ -43,8 +56,11 @@ def rounding_noise(y: np.ndarray, digits: int = 15) -> np.ndarray:
     a = np.abs(y)
     u = np.zeros_like(a)
     nz = a > 0
-    u[nz] = 0.5 * 10.0 ** (np.floor(np.log10(a[nz])) + 1 - digits)
-    floor = FLOAT_ULPS * np.finfo(float).eps * float(np.max(a))
+    power = np.floor(np.log10(a[nz])) + 1 - digits  # u_i = 0.5 * 10**power * 2**-E
+    direct = np.abs(power) < 300  # 10**power and the power of two are then exact scalings of normal numbers
+    u[np.flatnonzero(nz)[direct]] = np.ldexp(0.5 * 10.0 ** power[direct], -exponent)
+    u[np.flatnonzero(nz)[~direct]] = np.exp(np.log(0.5) + power[~direct] * np.log(10.0) - exponent * np.log(2.0))
+    floor = FLOAT_ULPS * EPS * float(np.max(np.ldexp(a, -exponent)))
     return np.sqrt(u**2 + floor**2) if floor > 0 else np.maximum(u, np.finfo(float).tiny)
 
 
@@ -111,17 +127,29 @@ def _rms(r: np.ndarray) -> float:
     return float(np.sqrt(np.mean(r**2)))
 
 
-def _exact(r: np.ndarray) -> bool:
-    """Whether weighted residuals r_i / sigma_i are at the data's own error level."""
-    return _rms(r) <= RMS_LIMIT and float(np.max(np.abs(r), initial=0.0)) <= MAX_LIMIT
+def _exact(r: np.ndarray, slack: np.ndarray | float = 0.0) -> bool:
+    """Whether weighted residuals r_i / sigma_i are at the data's own error level, plus the round-off
+    ``slack`` (per sample or one value, units of sigma_i) the solver itself leaves in them (see :func:`_fit`)."""
+    slack = np.broadcast_to(np.asarray(slack, dtype=float), r.shape)
+    return _rms(r) <= RMS_LIMIT + _rms(slack) and float(np.max(np.abs(r) - slack, initial=0.0)) <= MAX_LIMIT
 
 
-def _refit(A: np.ndarray, y: np.ndarray, support: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
-    """SVD least squares on the columns ``support`` of A: (coefficients, residual vector)."""
+def _fit(A: np.ndarray, y: np.ndarray, support: Sequence[int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """SVD least squares on the columns ``support`` of A: (coefficients c, residual y - A c, round-off slack).
+
+    The slack ROUNDOFF_ULPS * eps * sum_j |A_ij c_j| is what float64 leaves in residual i whatever the
+    solver: the error of evaluating the (possibly cancelling) combination, and of c itself."""
     if not support:
-        return np.empty(0), y.copy()
-    c = np.linalg.lstsq(A[:, list(support)], y, rcond=None)[0]
-    return c, y - A[:, list(support)] @ c
+        return np.empty(0), y.copy(), np.zeros_like(y)
+    cols = A[:, list(support)]
+    c = np.linalg.lstsq(cols, y, rcond=None)[0]
+    return c, y - cols @ c, ROUNDOFF_ULPS * EPS * (np.abs(cols) @ np.abs(c))
+
+
+def _screen(R: np.ndarray, slack: float) -> np.ndarray:
+    """Which columns of the projection residuals R (n, m) may be exact, allowing ``slack`` (units of sigma)
+    for their round-off: those that pass must still be judged by :func:`_fit` and :func:`_exact`."""
+    return (np.sqrt(np.mean(R**2, axis=0)) <= RMS_LIMIT + slack) & (np.max(np.abs(R), axis=0) <= MAX_LIMIT + slack)
 
 
 def _extend(P: np.ndarray, Q: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -159,7 +187,7 @@ def _prune(A: np.ndarray, y: np.ndarray, support: tuple[int, ...]) -> tuple[int,
     while support:
         i = int(np.argmin(_removal_growth(A, y, support)))
         trial = support[:i] + support[i + 1:]
-        if not _exact(_refit(A, y, trial)[1]):
+        if not _exact(*_fit(A, y, trial)[1:]):
             break
         support = trial
     return support
@@ -189,14 +217,14 @@ def _rival(A: np.ndarray, y: np.ndarray, support: tuple[int, ...], candidates: S
     others = np.array([j for j in candidates if j not in support], dtype=int)
     if others.size == 0:
         return False
+    screen = PROJECTION_ULPS * EPS * float(np.linalg.norm(y))
     for i in range(len(support)):
         rest = list(support[:i] + support[i + 1:])
         Q = np.linalg.qr(A[:, rest])[0] if rest else np.empty((y.size, 0))
         _, R = _extend(A[:, others], Q[None], (y - Q @ (Q.T @ y))[None])
-        R = R[0]
-        exact = (np.sqrt(np.mean(R**2, axis=0)) <= RMS_LIMIT) & (np.max(np.abs(R), axis=0) <= MAX_LIMIT)
-        if np.any(exact):  # NaN columns (dependent on the rest) compare False
-            return True
+        for j in others[_screen(R[0], screen)]:  # NaN columns (dependent on the rest) compare False
+            if _exact(*_fit(A, y, rest + [int(j)])[1:]):
+                return True
     return False
 
 
@@ -247,16 +275,17 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, noise: fl
     others = np.array([j for j in range(len(atoms)) if atoms[j].kind != "power" and usable[j]], dtype=int)
 
     column = {int(j): i for i, j in enumerate(others)}  # atom index -> its position in ``others``
+    screen = PROJECTION_ULPS * EPS * float(np.linalg.norm(b))  # round-off of the projections below
 
     def exact_support(base: tuple[int, ...]) -> tuple[int, ...] | None:
         Q = np.linalg.qr(A[:, list(base)])[0] if base else np.empty((x.size, 0))
         beam = [(base, Q, b - Q @ (Q.T @ b))]  # (support, orthonormal basis of its columns, residual)
         for _ in range(max_terms + 1):
-            res = np.stack([e[2] for e in beam])
-            rms, top = np.sqrt(np.mean(res**2, axis=1)), np.max(np.abs(res), axis=1)
-            hits = np.flatnonzero((rms <= RMS_LIMIT) & (top <= MAX_LIMIT))
-            if hits.size:
-                return beam[int(hits[np.argmin(rms[hits])])][0]
+            res = np.stack([e[2] for e in beam], axis=1)
+            hits = np.flatnonzero(_screen(res, screen))
+            for h in hits[np.argsort(np.mean(res[:, hits] ** 2, axis=0), kind="stable")]:
+                if _exact(*_fit(A, b, beam[int(h)][0])[1:]):  # the screen passed it: judge it by y - A c
+                    return beam[int(h)][0]
             live = [e for e in beam if len(e[0]) < limit]
             if not live or others.size == 0:
                 return None
@@ -288,20 +317,20 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, noise: fl
         if len(base) > limit or (best is not None and len(base) >= best[0]):
             break  # more powers alone would not give fewer terms
         Q = np.linalg.qr(A[:, list(base) + list(others)])[0]  # Householder: spans every column given
-        if _rms(b - Q @ (Q.T @ b)) > RMS_LIMIT:
+        if _rms(b - Q @ (Q.T @ b)) > RMS_LIMIT + screen:
             continue  # not even all atoms together reproduce y at this degree, so no subset does
         support = exact_support(base)
         if support is not None:
             support = tuple(sorted(_prune(A, b, support)))
-            r = _refit(A, b, support)[1]
-            if _exact(r) and (best is None or (len(support), _rms(r)) < best[:2]):
+            _, r, slack = _fit(A, b, support)
+            if _exact(r, slack) and (best is None or (len(support), _rms(r)) < best[:2]):
                 best = (len(support), _rms(r), support)
     if best is None:
         return None
     support = _improve(A, b, best[2], candidates, limit)
     if len(support) > max_terms or _rival(A, b, support, candidates):
         return None
-    c, _ = _refit(A, b, support)
+    c = _fit(A, b, support)[0]
     coef = c / wscale[list(support)]
     gain = np.sqrt(np.sum(_inverse_r(A, support)[1] ** 2, axis=1)) if support else np.empty(0)
     spread = UNCERTAINTY_SAFETY * RMS_LIMIT * gain

@@ -1,4 +1,5 @@
 import importlib.util
+import warnings
 from fractions import Fraction
 from pathlib import Path
 
@@ -253,7 +254,7 @@ def test_loader_errors_name_file_and_line(tmp_path):
         load_samples(empty)
     with pytest.raises(FileNotFoundError, match="missing.txt"):
         load_samples(tmp_path / "missing.txt")
-    with pytest.raises(ValueError, match="is a directory"):
+    with pytest.raises(IsADirectoryError, match="is a directory"):
         load_samples(tmp_path)
     latin = tmp_path / "latin.txt"
     latin.write_bytes(b"1 2\n3 \xe94\n")
@@ -382,3 +383,56 @@ def test_identify_is_fast_on_the_2015_data():
     start = time.process_time()
     identify(x, y)
     assert time.process_time() - start < 2.0  # CPU time, so other jobs on the machine count less
+
+
+# --- real-world input (issue 14) ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize("n", [501, 1001, 1601])  # 1,001 (step 0.01) failed: round-off of the solver > 3 sigma
+def test_the_2015_function_is_identified_whatever_the_sample_count(n):
+    x = np.linspace(0, 10, n)
+    model = identify(x, rounded(f_2015(x)))
+    t = sympy.Symbol("x")
+    assert model.sympy(t) == [10 * t - t**2, sympy.Rational(-75, 2) + sympy.Rational(75, 2) * t
+                              - sympy.Rational(15, 2) * t**2 + t**3 / 2]
+    assert model.breakpoints == (5.0,)
+
+
+def test_all_zero_samples_are_the_zero_function_and_subnormal_ones_are_refused():
+    x = np.linspace(0, 1, 20)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no overflow warnings on the way
+        zero = identify(x, np.zeros(20))
+    assert zero.n_terms == 0 and str(zero).startswith("0 ") and np.all(zero(x) == 0)
+    with pytest.raises(ValueError, match="^y: every sample is subnormal"):
+        identify(x, np.full(20, 1e-320))
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e-150, 1e150, 1e300])
+def test_samples_of_any_magnitude_give_the_same_terms(scale):
+    x = np.linspace(0, 1, 20)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        model = identify(x, rounded(scale * (1 + x - x**2 / 3)))
+    assert [a.label for a in model.pieces[0].atoms] == ["1", "x", "x^2"]
+    np.testing.assert_allclose(model.pieces[0].coefficients, scale * np.array([1, 1, -1 / 3]), rtol=1e-12)
+    assert "e+" in str(model) or "e-" in str(model) or scale < 1e15  # huge values print in exponent form
+
+
+def test_loader_reads_a_byte_order_mark_and_counts_lines_by_newlines_only(tmp_path):
+    bom = tmp_path / "bom.txt"
+    bom.write_bytes(b"\xef\xbb\xbf1 2 3\n")
+    np.testing.assert_array_equal(load_samples(bom), [1, 2, 3])
+    breaks = tmp_path / "breaks.txt"
+    breaks.write_text("1\f2\u2028 3\n4 x\n", encoding="utf-8")  # a form feed and U+2028 are not newlines
+    with pytest.raises(ValueError, match=r"breaks\.txt, line 2: 'x' is not a number"):
+        load_samples(breaks)
+    crlf = tmp_path / "crlf.txt"
+    crlf.write_bytes(b"1 2\r\n3 4 5\r\n")
+    np.testing.assert_array_equal(load_samples(crlf), [1, 2, 3, 4, 5])
+
+
+def test_loader_refuses_a_two_column_table_rather_than_interleave_it(tmp_path):
+    table = tmp_path / "xy.txt"
+    table.write_text("".join(f"{i / 10} {i * i / 100}\n" for i in range(101)))
+    with pytest.raises(ValueError, match=r"xy\.txt: every one of its 101 lines holds two numbers"):
+        load_samples(table)
