@@ -23,17 +23,37 @@ from numpy.polynomial import chebyshev as C
 from numpy.polynomial import legendre as L
 from scipy import integrate
 
+from helpers import checks
 from helpers.norms import EPS, Function, _chebyshev_points, check_interval, evaluate, l2_norm, local_extrema
 from helpers.norms import sup_norm  # noqa: F401  re-exported: helpers.approx is where the notebooks find the norms
 
 
 # --------------------------------------------------------------------------------------------- input checks
+#: The highest degrees the methods support.  minimax: each Remez step solves a dense system of degree + 2
+#: unknowns (O(n^3) work) and searches 16 (n + 2) grid points, so a step at degree 1000 already takes seconds
+#: (degree 10**6 would need terabytes); least_squares: its Gauss-Legendre rules of up to 8 (2n + 8) points
+#: cost O(points^3) each (about 40 s at degree 300), and the L2 error of a smooth f reaches its round-off
+#: floor 4 (n + 2) eps max|f| at far lower degrees.
+MAX_DEGREE = {"minimax": 1000, "least_squares": 200}
+
+
+def _degree(degree: object, method: str) -> int:
+    """``degree`` checked: an integer (TypeError) from 0 to MAX_DEGREE[method] (ValueError saying why)."""
+    n = checks.integer(degree, "degree", minimum=0)
+    if n > MAX_DEGREE[method]:
+        why = ("each Remez step solves a dense system of degree + 2 unknowns (O(degree^3) work) on a grid of "
+               "16 (degree + 2) points" if method == "minimax" else
+               "the Gauss-Legendre rules cost O(degree^3) and the L2 error of a smooth f reaches round-off "
+               "long before")
+        raise ValueError(f"degree: {method} supports degrees up to {MAX_DEGREE[method]} ({why}), got {n}")
+    return n
+
+
 def check_degree(degree: int) -> int:
-    """Return ``degree`` as an ``int`` after checking it is a non-negative integer (bool and 2.0 are rejected)."""
-    if isinstance(degree, bool) or not isinstance(degree, (numbers.Integral, np.integer)):
+    """Kept for helpers/approx_plots.py until it calls :func:`helpers.checks.integer`: ``degree`` as an int,
+    ValueError unless a non-negative integer (bool and 2.0 are rejected)."""
+    if isinstance(degree, bool) or not isinstance(degree, (numbers.Integral, np.integer)) or degree < 0:
         raise ValueError(f"degree: must be a non-negative integer, got {degree!r}")
-    if degree < 0:
-        raise ValueError(f"degree: must be a non-negative integer, got {degree}")
     return int(degree)
 
 
@@ -137,31 +157,70 @@ def _certificate(err: Function, candidates: list[np.ndarray], m: int, norm: floa
     return np.empty(0)
 
 
+def _top_alternation(x: np.ndarray, e: np.ndarray, norm: float, tol: float) -> np.ndarray:
+    """The points, in order, of the longest sign-alternating run of extrema where |e| >= norm - tol (greedy:
+    each such extremum whose sign differs from the last one taken).  n + 2 of them certify p (Chebyshev)."""
+    picked, last = [], 0.0
+    for xi, ei in zip(x, e):
+        if abs(ei) >= norm - tol and np.sign(ei) != last:
+            picked.append(xi)
+            last = np.sign(ei)
+    return np.array(picked)
+
+
+def _extrema(err: Function, grid: np.ndarray, floor: float) -> tuple[np.ndarray, np.ndarray]:
+    """All local extrema of ``err`` on the grid (see :func:`local_extrema`), both endpoints always included
+    (they may be zeros of e, see :func:`_alternating`); maxima refined until flat to half the round-off floor."""
+    xs, es = local_extrema(err, grid, floor / 2)
+    if xs[0] > -1:
+        xs, es = np.r_[-1.0, xs], np.r_[err(np.array([-1.0])), es]
+    if xs[-1] < 1:
+        xs, es = np.r_[xs, 1.0], np.r_[es, err(np.array([1.0]))]
+    return xs, es
+
+
 def _remez(fx: Function, n: int, grid: np.ndarray, ref: np.ndarray, fnorm: float, floor: float,
            max_iterations: int) -> tuple[np.ndarray, float, list[np.ndarray], int]:
     """Remez steps on one sampling grid of [-1, 1] from the reference ``ref``, until converged.
+
+    p = 0 is tried first: when f itself equioscillates at n + 2 points or more (sin(100x) has 64 extrema of
+    modulus 1, so for every degree up to 62), 0 is the best approximation and any reference of n + 2 of those
+    extrema would be ill-conditioned (p would fit their round-off and grow between them: the exchange cycles).
+    After each step, p is accepted as soon as its error equioscillates at n + 2 points to round-off.  When the
+    grid shows fewer than n + 2 alternating extrema (an early p that oscillates between grid points), the
+    extrema are sought again on grids 4 times finer, up to 2^17 + 1 points.
 
     Returns (Chebyshev coefficients, max |e| over the local extrema, candidate alternation sets, iterations).
     """
     m = n + 2
     signs = (-1.0) ** np.arange(m)
+    xs, es = _extrema(fx, grid, floor)
+    norm = float(np.max(np.abs(es)))
+    top = _top_alternation(xs, es, norm, 1e-12 * norm + floor)
+    if len(top) >= m and norm > floor:
+        return np.zeros(n + 1), norm, [top[:m]], 0
     for iteration in range(1, max_iterations + 1):
-        system = np.column_stack([C.chebvander(ref, n), signs])
-        solution = np.linalg.solve(system, fx(ref))
+        solution = np.linalg.solve(np.column_stack([C.chebvander(ref, n), signs]), fx(ref))
         coef, level = solution[:-1], abs(solution[-1])
         err = lambda t: fx(t) - C.chebval(t, coef)  # noqa: E731
-        xs, es = local_extrema(err, np.union1d(grid, ref), floor / 2)  # max|e| to half the round-off floor
-        if xs[0] > -1:  # the endpoints are always candidates (they may be zeros of e, see _alternating)
-            xs, es = np.r_[-1.0, xs], np.r_[err(np.array([-1.0])), es]
-        if xs[-1] < 1:
-            xs, es = np.r_[xs, 1.0], np.r_[es, err(np.array([1.0]))]
-        norm = float(np.max(np.abs(es)))
+        search = np.union1d(grid, ref)
+        xs, es = _extrema(err, search, floor)
         new_ref, _ = _exchange(xs, es, m, floor)
-        if norm <= floor or norm - level <= 1e-12 * norm + floor:  # converged (or f is a polynomial of degree n)
+        norm = float(np.max(np.abs(es)))
+        converged = lambda: norm <= floor or norm - level <= 1e-12 * norm + floor  # noqa: E731  (or f is of degree n)
+        while len(new_ref) < m and not converged() and len(search) < _MAX_GRID:
+            search = np.union1d(_chebyshev_points(4 * (len(search) - 1) + 1), ref)
+            xs, es = _extrema(err, search, floor)
+            new_ref, _ = _exchange(xs, es, m, floor)
+            norm = float(np.max(np.abs(es)))
+        if converged():
             return coef, norm, [new_ref, ref], iteration
+        top = _top_alternation(xs, es, norm, 1e-12 * norm + floor)
+        if len(top) >= m:  # e already equioscillates at n + 2 points or more: p is best (Chebyshev)
+            return coef, norm, [top[:m], new_ref], iteration
         if len(new_ref) < m:
             raise RuntimeError(f"minimax: found only {len(new_ref)} alternating extrema of the error, need {m} "
-                               f"(degree {n}); f may be too rough to resolve on the sampling grid")
+                               f"(degree {n}), even on a grid of {len(search)} points")
         ref = new_ref
     raise RuntimeError(f"minimax: no convergence in {max_iterations} iterations (degree {n}): levelled error "
                        f"{level:.6g} vs max error {norm:.6g}")
@@ -191,18 +250,13 @@ def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int
 
     Raises ValueError for bad input, RuntimeError if no alternating reference exists or it does not converge.
     """
-    a, b = check_interval(a, b)
-    n = check_degree(degree)
-    if isinstance(max_iterations, bool) or not isinstance(max_iterations, (numbers.Integral, np.integer)) \
-            or max_iterations < 1:
-        raise ValueError(f"max_iterations: must be a positive integer, got {max_iterations!r}")
+    checks.function(f)
+    a, b = checks.interval(a, b)
+    n = _degree(degree, "minimax")
+    checks.integer(max_iterations, "max_iterations", minimum=1)
     m = n + 2
-    if samples is None:
-        samples = max(16 * m, 1025)
-    elif isinstance(samples, bool) or not isinstance(samples, (numbers.Integral, np.integer)) \
-            or not 2 * m <= samples <= _MAX_GRID:
-        raise ValueError(f"samples: must be an integer from 2 (degree + 2) = {2 * m} to {_MAX_GRID}, "
-                         f"got {samples!r}")
+    samples = max(16 * m, 1025) if samples is None else \
+        checks.integer(samples, "samples", minimum=2 * m, maximum=_MAX_GRID)  # 2 (degree + 2)
     to_x = lambda t: (a + b) / 2 + (b - a) / 2 * t  # noqa: E731  window [-1, 1] -> domain [a, b]
     fx = lambda t: evaluate(f, to_x(t))  # noqa: E731
     grid = _chebyshev_points(int(samples))
@@ -224,7 +278,7 @@ def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int
         if len(finer) > _MAX_GRID:
             raise RuntimeError(f"minimax: max |f - p| still grows on a grid of {len(finer)} points (degree {n}): "
                                f"f oscillates too fast to resolve (pass a larger samples= up to {_MAX_GRID})")
-        grid, ref = finer, candidates[0] if len(candidates[0]) == m else candidates[1]
+        grid, ref = finer, next((c for c in candidates if len(c) == m), _chebyshev_points(m))
     points = _certificate(err, candidates, m, norm, floor)
     return Minimax(Chebyshev(coef, domain=[a, b]), norm, to_x(points), total)
 
@@ -255,8 +309,9 @@ def least_squares(f: Function, a: float, b: float, degree: int) -> LeastSquares:
     ``noise`` = 4 (n + 2) eps max|f|).  Far below round-off (exp at degree 20, say) the computed error is the
     size of that round-off, not the true, smaller error.
     """
-    a, b = check_interval(a, b)
-    n = check_degree(degree)
+    checks.function(f)
+    a, b = checks.interval(a, b)
+    n = _degree(degree, "least_squares")
     half, mid = (b - a) / 2, (a + b) / 2
     ft = lambda t: evaluate(f, mid + half * np.asarray(t, dtype=float))  # noqa: E731
     scale = max(1.0, float(np.max(np.abs(ft(_chebyshev_points(33))))))
@@ -311,12 +366,10 @@ def discrete_least_squares(f: Function, a: float, b: float, degree: int, samples
     sqrt(w_i) p(x_i) = sqrt(w_i) f(x_i) is solved by the SVD (``numpy.linalg.lstsq``) in the Legendre basis of
     [a, b], which stays well-conditioned at any degree (the power basis does not).
     """
-    a, b = check_interval(a, b)
-    n = check_degree(degree)
-    if isinstance(samples, bool) or not isinstance(samples, (numbers.Integral, np.integer)) or samples < n + 1 \
-            or samples < 2:
-        raise ValueError(f"samples: must be an integer >= max(degree + 1, 2) = {max(n + 1, 2)}, got {samples!r}")
-    samples = int(samples)
+    checks.function(f)
+    a, b = checks.interval(a, b)
+    n = checks.integer(degree, "degree", minimum=0)
+    samples = checks.integer(samples, "samples", minimum=max(n + 1, 2))  # degree + 1
     x = np.linspace(a, b, samples)
     if isinstance(weights, str):
         if weights not in ("equal", "trapezoid"):
@@ -325,12 +378,10 @@ def discrete_least_squares(f: Function, a: float, b: float, degree: int, samples
         if weights == "trapezoid":
             w[[0, -1]] = 0.5
     else:
-        try:
-            w = np.array(weights, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"weights: must be 'equal', 'trapezoid' or an array of numbers ({exc})") from exc
-        if w.shape != (samples,) or not np.all(np.isfinite(w)) or np.any(w < 0) or np.count_nonzero(w) < n + 1:
-            raise ValueError(f"weights: need {samples} finite weights >= 0, at least {n + 1} of them positive")
+        w = checks.real_array(weights, "weights", ndim=1)
+        if w.shape != (samples,) or np.any(w < 0) or np.count_nonzero(w) < n + 1:
+            raise ValueError(f"weights: need {samples} weights >= 0, at least {n + 1} of them positive, "
+                             f"got shape {w.shape}")
     root = np.sqrt(w)
     design = root[:, None] * L.legvander((2 * x - a - b) / (b - a), n)
     coef, *_ = np.linalg.lstsq(design, root * evaluate(f, x), rcond=None)

@@ -12,11 +12,12 @@ non-real or a non-finite value is rejected with a ``ValueError`` naming the argu
 
 from __future__ import annotations
 
-import numbers
 from typing import Callable
 
 import numpy as np
 from scipy import integrate
+
+from helpers import checks
 
 EPS = float(np.finfo(float).eps)
 _GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0  # 0.618..., the golden-section shrink factor
@@ -26,18 +27,12 @@ Function = Callable[[np.ndarray], np.ndarray]
 
 # --------------------------------------------------------------------------------------------- input checks
 def check_interval(a: float, b: float) -> tuple[float, float]:
-    """Return ``(float(a), float(b))`` after checking that both are finite reals with ``a < b``."""
-    out = []
-    for name, v in (("a", a), ("b", b)):
-        if isinstance(v, bool) or not isinstance(v, (numbers.Real, np.floating, np.integer)):
-            raise ValueError(f"{name}: the interval bound must be a real number, got {v!r}")
-        v = float(v)
-        if not np.isfinite(v):
-            raise ValueError(f"{name}: the interval bound must be finite, got {v}")
-        out.append(v)
-    if not out[0] < out[1]:
-        raise ValueError(f"a, b: need a < b, got a={out[0]}, b={out[1]}")
-    return out[0], out[1]
+    """Kept for helpers/approx_plots.py until it calls :func:`helpers.checks.interval` (which raises TypeError
+    for a wrong type): ``(float(a), float(b))``, ValueError unless both are finite reals with ``a < b``."""
+    try:
+        return checks.interval(a, b)
+    except TypeError as exc:
+        raise ValueError(str(exc)) from None
 
 
 def evaluate(f: Function, x: np.ndarray, name: str = "f") -> np.ndarray:
@@ -119,21 +114,11 @@ def local_extrema(g: Function, grid: np.ndarray, ytol: float = 0.0) -> tuple[np.
     ``grid`` must be a 1-D array of at least 3 finite, strictly increasing points; ``g`` a vectorised callable
     (it is called as given: wrap it with :func:`evaluate` for checked values); ``ytol`` >= 0 (units of g).
     """
-    if not callable(g):
-        raise ValueError(f"g: must be a callable, got {type(g).__name__}")
-    try:
-        grid = np.asarray(grid, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"grid: must be an array of real numbers ({exc})") from exc
-    if grid.ndim != 1 or len(grid) < 3:
-        raise ValueError(f"grid: need a 1-D array of at least 3 points, got shape {grid.shape}")
-    if not np.all(np.isfinite(grid)):
-        raise ValueError("grid: all points must be finite")
+    checks.function(g, "g")
+    grid = checks.real_array(grid, "grid", ndim=1, min_rows=3)
     if not np.all(np.diff(grid) > 0):
         raise ValueError("grid: points must be strictly increasing (sort them, drop duplicates)")
-    if isinstance(ytol, bool) or not isinstance(ytol, (numbers.Real, np.floating, np.integer)) \
-            or not np.isfinite(ytol) or ytol < 0:
-        raise ValueError(f"ytol: must be a finite number >= 0, got {ytol!r}")
+    ytol = checks.real(ytol, "ytol", nonnegative=True)
     y = g(grid)
     s = np.where(y < 0, -1.0, 1.0)
     sy = s * y
@@ -164,10 +149,9 @@ def sup_norm(g: Function, a: float, b: float, *, samples: int = 2049) -> float:
     |g| is sampled on ``samples`` Chebyshev points of [a, b] and every local maximum is refined by golden-section
     search, so the result is accurate to round-off provided no two extrema of g fall between neighbouring samples.
     """
-    a, b = check_interval(a, b)
-    if isinstance(samples, bool) or not isinstance(samples, (numbers.Integral, np.integer)) or samples < 3:
-        raise ValueError(f"samples: must be an integer >= 3, got {samples!r}")
-    grid = _resolution_grid(a, b, int(samples))
+    checks.function(g, "g")
+    a, b = checks.interval(a, b)
+    grid = _resolution_grid(a, b, checks.integer(samples, "samples", minimum=3))
     gg = lambda t: evaluate(g, t, "g")  # noqa: E731
     _, vals = local_extrema(gg, grid, EPS * float(np.max(np.abs(gg(grid)))))
     return float(np.max(np.abs(vals)))
@@ -183,10 +167,9 @@ def l2_norm(g: Function, a: float, b: float, *, noise: float = 0.0) -> float:
     of g^2 impose on any quadrature, (b - a) (2 max|g| + noise) (noise + 8 eps max|g|).
     RuntimeError only when the estimate exceeds both (quadrature genuinely failed).
     """
-    a, b = check_interval(a, b)
-    if isinstance(noise, bool) or not isinstance(noise, (numbers.Real, np.floating, np.integer)) \
-            or not np.isfinite(noise) or noise < 0:
-        raise ValueError(f"noise: must be a finite number >= 0, got {noise!r}")
+    checks.function(g, "g")
+    a, b = checks.interval(a, b)
+    noise = checks.real(noise, "noise", nonnegative=True)
     probe = evaluate(g, _resolution_grid(a, b, 33), "g")  # g must be vectorised (quad calls it point by point)
     square = lambda t: float(evaluate(g, np.array([t]), "g")[0] ** 2)  # noqa: E731
     out = integrate.quad(square, a, b, epsabs=1e-300, epsrel=1e-13, limit=1000, full_output=1)

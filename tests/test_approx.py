@@ -8,7 +8,6 @@ import sympy as sp
 from numpy.polynomial import Chebyshev, Legendre, Polynomial
 from scipy import integrate, optimize
 
-from _builders import BAD_FUNCTIONS, BAD_INTERVALS
 from helpers.approx import DiscreteLeastSquares, discrete_least_squares, least_squares, minimax
 
 
@@ -233,45 +232,58 @@ def test_least_squares_residual_is_orthogonal_to_polynomials():
 
 
 # ----------------------------------------------------------------------------------------------- bad input
-FUNCS = {
-    "minimax": lambda f, a, b: minimax(f, a, b, 2),
-    "least_squares": lambda f, a, b: least_squares(f, a, b, 2),
-    "discrete_least_squares": lambda f, a, b: discrete_least_squares(f, a, b, 2, 11),
+def _not_vectorised(x):
+    return math.sin(x)
+
+
+#: One row per check: (call, exception, start of the message).  TypeError for a wrong type, ValueError for a
+#: bad value; every message starts with the argument's name.  The checks themselves are tested in test_checks.
+REJECTED = {
+    "interval empty": (lambda: minimax(np.exp, 1, 1, 2), ValueError, "a, b: need a < b"),
+    "bound not finite": (lambda: least_squares(np.exp, np.nan, 1, 2), ValueError, "a: need a finite number"),
+    "bound a string": (lambda: discrete_least_squares(np.exp, 0, "1", 2, 11), TypeError, "b: need a real number"),
+    "f not callable": (lambda: minimax("exp", 0, 1, 2), TypeError, "f: need a callable"),
+    "f not vectorised": (lambda: least_squares(_not_vectorised, 0, 1, 2), ValueError, "f: must accept a numpy"),
+    "f wrong shape": (lambda: minimax(lambda x: x[:-1], 0, 1, 2), ValueError, "f: returned shape"),
+    "f complex": (lambda: discrete_least_squares(lambda x: x + 1j, 0, 1, 2, 11), ValueError, "f: must return real"),
+    "f NaN": (lambda: minimax(lambda x: np.where(x > 0.5, np.nan, x), 0, 1, 2), ValueError,
+              "f: returned a non-finite value nan"),
+    "degree a float": (lambda: minimax(np.exp, 0, 1, 2.0), TypeError, "degree: need an integer"),
+    "degree a bool": (lambda: discrete_least_squares(np.exp, 0, 1, True, 11), TypeError, "degree: need an integer"),
+    "degree negative": (lambda: least_squares(np.exp, 0, 1, -1), ValueError, "degree: need an integer >= 0"),
+    "minimax degree 1e6": (lambda: minimax(np.sinh, -2, 2, 10**6), ValueError,
+                           r"degree: minimax supports degrees up to 1000 \(each Remez step solves a dense"),
+    "least_squares degree 2000": (lambda: least_squares(np.sinh, -2, 2, 2000), ValueError,
+                                  r"degree: least_squares supports degrees up to 200 \(the Gauss-Legendre"),
+    "max_iterations 0": (lambda: minimax(np.exp, 0, 1, 2, max_iterations=0), ValueError, "max_iterations: need"),
+    "samples too few": (lambda: minimax(np.exp, 0, 1, 2, samples=7), ValueError, "samples: need an integer >= 8"),
+    "samples too many": (lambda: minimax(np.exp, 0, 1, 2, samples=2 ** 17 + 2), ValueError,
+                         "samples: need an integer <= 131073"),
+    "samples below degree + 1": (lambda: discrete_least_squares(np.exp, 0, 1, 2, 2), ValueError,
+                                 "samples: need an integer >= 3"),
+    "samples a float": (lambda: discrete_least_squares(np.exp, 0, 1, 2, 11.0), TypeError, "samples: need an integer"),
+    "weights unknown": (lambda: discrete_least_squares(np.exp, 0, 1, 2, 11, weights="simpson"), ValueError,
+                        "weights: must be 'equal', 'trapezoid'"),
+    "weights too few": (lambda: discrete_least_squares(np.exp, 0, 1, 2, 11, weights=np.ones(10)), ValueError,
+                        r"weights: need 11 weights >= 0"),
+    "weights negative": (lambda: discrete_least_squares(np.exp, 0, 1, 2, 11, weights=np.r_[-1.0, np.ones(10)]),
+                         ValueError, "weights: need 11 weights >= 0"),
+    "weights NaN": (lambda: discrete_least_squares(np.exp, 0, 1, 2, 11, weights=np.r_[np.nan, np.ones(10)]),
+                    ValueError, "weights: need finite numbers"),
+    "weights strings": (lambda: discrete_least_squares(np.exp, 0, 1, 2, 11, weights=["a"] * 11), TypeError,
+                        "weights: need real numbers"),
 }
 
 
-@pytest.mark.parametrize("call", FUNCS.values(), ids=FUNCS.keys())
-@pytest.mark.parametrize("a, b, match", BAD_INTERVALS)
-def test_bad_interval(call, a, b, match):
-    with pytest.raises(ValueError, match=match):
-        call(np.exp, a, b)
-
-
-@pytest.mark.parametrize("call", FUNCS.values(), ids=FUNCS.keys())
-@pytest.mark.parametrize("f, match", BAD_FUNCTIONS)
-def test_bad_function(call, f, match):
-    with pytest.raises(ValueError, match=match):
-        call(f, 0, 1)
-
-
-@pytest.mark.parametrize("fn", [minimax, least_squares, lambda f, a, b, n: discrete_least_squares(f, a, b, n, 50)])
-@pytest.mark.parametrize("degree", [-1, 2.5, 2.0, "2", True, None])
-def test_bad_degree(fn, degree):
-    with pytest.raises(ValueError, match="degree"):
-        fn(np.exp, 0, 1, degree)
+@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
+def test_rejects_bad_input(call, error, match):
+    with pytest.raises(error, match="^" + match):
+        call()
 
 
 def test_numpy_integer_degree_and_bounds_are_accepted():
     r = minimax(np.exp, np.int64(0), np.float32(1), np.int64(1))
     assert_equioscillates(r, np.exp, 0, 1, 1)
-
-
-def test_bad_options():
-    with pytest.raises(ValueError, match="max_iterations"):
-        minimax(np.exp, 0, 1, 2, max_iterations=0)
-    for samples in (7, 2 ** 17 + 2, 100.0, True, "1025"):  # degree 2 needs at least 2 (2 + 2) = 8 samples
-        with pytest.raises(ValueError, match="samples"):
-            minimax(np.exp, 0, 1, 2, samples=samples)
 
 
 def test_non_convergence_is_reported():
@@ -416,16 +428,33 @@ def test_discrete_least_squares_interpolates_with_degree_plus_one_samples():
     assert np.allclose(r.poly(r.samples), np.exp(r.samples), atol=1e-14)
 
 
-def test_bad_discrete_least_squares_inputs():
-    for samples in (2, 0, 3.0, True, "10"):  # degree 2 needs 3 samples
-        with pytest.raises(ValueError, match="samples"):
-            discrete_least_squares(np.exp, 0, 1, 2, samples)
-    with pytest.raises(ValueError, match="samples"):
-        discrete_least_squares(np.exp, 0, 1, 0, 1)
-    for weights in ("simpson", np.ones(10), np.r_[-1.0, np.ones(10)], np.r_[np.nan, np.ones(10)], np.zeros(11),
-                    ["a"] * 11, np.ones((11, 1))):
-        with pytest.raises(ValueError, match="weights"):
-            discrete_least_squares(np.exp, 0, 1, 2, 11, weights=weights)
+def test_discrete_least_squares_result_is_frozen():
     with pytest.raises(AttributeError):
         discrete_least_squares(np.exp, 0, 1, 2, 11).step = 0.2
     assert isinstance(discrete_least_squares(np.exp, 0, 1, 2, 11), DiscreteLeastSquares)
+
+
+# ----------------------------------------------------- issue 14: many more extrema than n + 2, jumps, limits
+@pytest.mark.parametrize("k, n", [(100, 24), (100, 30), (100, 45), (100, 60), (50, 19), (50, 23), (50, 28)])
+def test_a_function_that_already_equioscillates_is_approximated_by_zero(k, n):
+    # sin(kx) has 2 floor(k/pi + 1/2) extrema of modulus 1 and alternating sign on [-1, 1] (64 for k = 100, 32
+    # for k = 50): for n + 2 <= that count, p = 0 is the best approximation (Chebyshev) with error 1.
+    f = lambda x: np.sin(k * x)  # noqa: E731
+    r = minimax(f, -1, 1, n)
+    assert r.error == pytest.approx(1, abs=1e-12)
+    assert np.max(np.abs(r.poly.coef)) < 1e-9
+    assert_equioscillates(r, f, -1, 1, n)
+
+
+@pytest.mark.parametrize("n", [45, 46])
+def test_sin_50x_beyond_its_extrema_count_converges_and_is_certified(n):
+    f = lambda x: np.sin(50 * x)  # noqa: E731  32 extrema < n + 2: the best p is not 0
+    r = minimax(f, -1, 1, n)
+    assert r.error < 1 and r.error >= linear_program_error(f, -1, 1, n, m=4001) - 1e-9
+    assert_equioscillates(r, f, -1, 1, n)
+
+
+def test_a_discontinuous_function_converges_to_half_its_jump():
+    r = minimax(lambda x: np.floor(4 * x), -1, 1, 10)
+    assert r.error == pytest.approx(0.5, abs=1e-9)  # no continuous p comes closer than half a jump of 1
+    assert not r.certified  # the extremes are one-sided limits at the jumps: no point attains them

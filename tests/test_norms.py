@@ -7,7 +7,6 @@ import pytest
 from numpy.polynomial import Chebyshev
 from scipy import integrate
 
-from _builders import BAD_FUNCTIONS, BAD_INTERVALS
 from helpers.norms import l2_norm, local_extrema, sup_norm
 
 
@@ -42,46 +41,33 @@ def test_l2_norm_values():
 
 
 # ----------------------------------------------------------------------------------------------- bad input
-FUNCS = {
-    "sup_norm": lambda f, a, b: sup_norm(f, a, b),
-    "l2_norm": lambda f, a, b: l2_norm(f, a, b),
+GRID = np.linspace(0, 1, 11)
+
+#: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
+REJECTED = {
+    "interval empty": (lambda: sup_norm(np.exp, 1, 0), ValueError, "a, b: need a < b"),
+    "bound infinite": (lambda: l2_norm(np.exp, 0, np.inf), ValueError, "b: need a finite number"),
+    "g not callable": (lambda: sup_norm("exp", 0, 1), TypeError, "g: need a callable"),
+    "g not vectorised": (lambda: l2_norm(lambda x: math.sin(x), 0, 1), ValueError, "g: must accept a numpy array"),
+    "g NaN": (lambda: sup_norm(lambda x: np.where(x > 0.5, np.nan, x), 0, 1), ValueError, "g: returned a non-finite"),
+    "samples too few": (lambda: sup_norm(np.exp, 0, 1, samples=2), ValueError, "samples: need an integer >= 3"),
+    "noise negative": (lambda: l2_norm(np.exp, 0, 1, noise=-1e-16), ValueError, "noise: need a number >= 0"),
+    "noise a string": (lambda: l2_norm(np.exp, 0, 1, noise="0"), TypeError, "noise: need a real number"),
+    "extrema of a string": (lambda: local_extrema("sin", GRID), TypeError, "g: need a callable"),
+    "grid decreasing": (lambda: local_extrema(np.sin, GRID[::-1]), ValueError, "grid: points must be strictly"),
+    "grid NaN": (lambda: local_extrema(np.sin, np.r_[GRID, np.nan]), ValueError, "grid: need finite numbers"),
+    "grid too short": (lambda: local_extrema(np.sin, GRID[:2]), ValueError, "grid: need at least 3 values"),
+    "grid 2-D": (lambda: local_extrema(np.sin, GRID.reshape(1, -1)), ValueError, "grid: need a 1-d array"),
+    "grid strings": (lambda: local_extrema(np.sin, "abc"), TypeError, "grid: need real numbers"),
+    "ytol negative": (lambda: local_extrema(np.sin, GRID, -1.0), ValueError, "ytol: need a number >= 0"),
+    "ytol a bool": (lambda: local_extrema(np.sin, GRID, True), TypeError, "ytol: need a real number"),
 }
 
 
-@pytest.mark.parametrize("call", FUNCS.values(), ids=FUNCS.keys())
-@pytest.mark.parametrize("a, b, match", BAD_INTERVALS)
-def test_bad_interval(call, a, b, match):
-    with pytest.raises(ValueError, match=match):
-        call(np.exp, a, b)
-
-
-@pytest.mark.parametrize("call", FUNCS.values(), ids=FUNCS.keys())
-@pytest.mark.parametrize("f, match", BAD_FUNCTIONS)
-def test_bad_function(call, f, match):
-    with pytest.raises(ValueError, match=match):
-        call(f, 0, 1)
-
-
-def test_bad_options():
-    with pytest.raises(ValueError, match="samples"):
-        sup_norm(np.exp, 0, 1, samples=2)
-    for noise in (-1e-16, np.nan, np.inf, "0", True):
-        with pytest.raises(ValueError, match="noise"):
-            l2_norm(np.exp, 0, 1, noise=noise)
-
-
-def test_bad_local_extrema_inputs():
-    grid = np.linspace(0, 1, 11)
-    with pytest.raises(ValueError, match="g: must be a callable"):
-        local_extrema("sin", grid)
-    for bad, match in [(grid[::-1], "increasing"), (np.r_[grid, 1.0], "increasing"), (np.r_[grid, np.nan], "finite"),
-                       (grid[:2], "at least 3"), (grid.reshape(1, -1), "1-D"), ("abc", "real numbers"),
-                       (np.r_[0.0, 0.5, np.inf], "finite")]:
-        with pytest.raises(ValueError, match=f"grid: .*{match}"):
-            local_extrema(np.sin, bad)
-    for ytol in (-1.0, np.nan, "0", True):
-        with pytest.raises(ValueError, match="ytol"):
-            local_extrema(np.sin, grid, ytol)
+@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
+def test_rejects_bad_input(call, error, match):
+    with pytest.raises(error, match="^" + match):
+        call()
 
 
 def test_local_extrema_of_sine_are_the_crests_and_the_ends():
