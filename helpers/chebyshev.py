@@ -15,9 +15,9 @@ The inner product is ⟨g, h⟩ = ∫₋₁¹ g(x) h(x) (1 − x²)^(−1/2) dx 
 ∫₀^π g(cos θ) h(cos θ) dθ; for polynomials it is evaluated exactly from the moments
 ∫₋₁¹ x²ᵏ (1 − x²)^(−1/2) dx = π (2k−1)!!/(2k)!! = π C(2k, k)/4ᵏ (odd moments vanish).
 
-Degrees: a degree is a non-negative Python/numpy/sympy *integer*.  ``bool`` and every float (even ``2.0``)
-are rejected with ``ValueError``: a float degree is almost always a bug upstream, and silently truncating it
-would hide it.
+Degrees: a degree is a non-negative Python/numpy/sympy *integer* (:func:`helpers.checks.integer`): ``bool``
+and every float (even ``2.0``) are a ``TypeError`` -- a float degree is almost always a bug upstream, and
+silently truncating it would hide it -- and a negative degree a ``ValueError``.
 """
 
 from __future__ import annotations
@@ -29,39 +29,24 @@ from typing import Sequence
 
 import sympy as sp
 
+from helpers import checks
+
 #: The default variable of the polynomials.
 X = sp.Symbol("x")
 
 
-def _degree(n: object, name: str = "n") -> int:
-    """``n`` as a Python int, or ValueError naming ``name`` (bool, floats, negatives and symbols rejected)."""
-    if isinstance(n, bool):
-        raise ValueError(f"{name}: must be a non-negative integer degree, got the bool {n!r}")
-    if isinstance(n, numbers.Integral):
-        value = int(n)
-    elif isinstance(n, sp.Basic) and n.is_Integer:
-        value = int(n)
-    else:
-        raise ValueError(f"{name}: must be a non-negative integer degree, got {n!r} of type {type(n).__name__}")
-    if value < 0:
-        raise ValueError(f"{name}: must be a non-negative integer degree, got {value}")
-    return value
-
-
 def _expr(value: object, name: str) -> sp.Expr:
-    """A sympy expression from a sympy expression or a Python/numpy number; ValueError otherwise."""
-    if isinstance(value, bool):
-        raise ValueError(f"{name}: must be a sympy expression or a number, got the bool {value!r}")
+    """A sympy expression from a sympy expression or a Python/numpy number; TypeError otherwise."""
     if isinstance(value, sp.Expr):
         return value
-    if isinstance(value, numbers.Number):
+    if isinstance(value, numbers.Number) and not isinstance(value, bool):
         return sp.sympify(value)
-    raise ValueError(f"{name}: must be a sympy expression or a number, got {type(value).__name__}")
+    raise TypeError(f"{name}: need a sympy expression or a number, got {value!r} of type {type(value).__name__}")
 
 
 def _symbol(x: object, name: str = "x") -> sp.Symbol:
     if not isinstance(x, sp.Symbol):
-        raise ValueError(f"{name}: must be a sympy Symbol, got {x!r} of type {type(x).__name__}")
+        raise TypeError(f"{name}: need a sympy Symbol, got {x!r} of type {type(x).__name__}")
     return x
 
 
@@ -79,7 +64,7 @@ def chebyshev_T(n: int, x: sp.Expr = X) -> sp.Expr:
     ``x`` may be a symbol (default ``x``) or any sympy expression, e.g. ``cos(theta)``.  Integer arithmetic
     on exact coefficients, so T₀ … T₄₀ take a few tens of milliseconds.
     """
-    n = _degree(n)
+    n = checks.integer(n, "n", minimum=0)
     coefficients: dict[int, int] = {}  # power of x -> integer coefficient
     for j in range(n // 2 + 1):
         outer = comb(n, 2 * j) * (-1) ** j
@@ -91,7 +76,7 @@ def chebyshev_T(n: int, x: sp.Expr = X) -> sp.Expr:
 
 def chebyshev_T_by_recurrence(n: int, x: sp.Expr = X) -> sp.Expr:
     """Tₙ from T₀ = 1, T₁ = x, Tₖ₊₁ = 2x Tₖ − Tₖ₋₁ (from cos((k+1)θ) + cos((k−1)θ) = 2 cos θ cos kθ)."""
-    n = _degree(n)
+    n = checks.integer(n, "n", minimum=0)
     previous, current = sp.Poly(1, X, domain=sp.ZZ), sp.Poly(X, X, domain=sp.ZZ)
     if n == 0:
         return _as_expr(previous, x)
@@ -103,9 +88,7 @@ def chebyshev_T_by_recurrence(n: int, x: sp.Expr = X) -> sp.Expr:
 
 def monic_chebyshev(n: int, x: sp.Expr = X) -> sp.Expr:
     """2¹⁻ⁿ Tₙ(x) for n ≥ 1: the monic degree-n polynomial of least sup norm 2¹⁻ⁿ on [−1, 1]."""
-    n = _degree(n)
-    if n == 0:
-        raise ValueError("n: the monic Chebyshev polynomial 2^(1-n) T_n is defined for n >= 1 (T_0 = 1 is monic)")
+    n = checks.integer(n, "n", minimum=1)  # 2^(1-n) T_n is monic for n >= 1 (T_0 = 1 already is)
     return sp.expand(sp.Rational(1, 2 ** (n - 1)) * chebyshev_T(n, x))
 
 
@@ -126,7 +109,7 @@ class DeMoivreDerivation:
 
 def de_moivre_derivation(n: int, c: sp.Symbol, s: sp.Symbol) -> DeMoivreDerivation:
     """cos(nθ) = Σⱼ C(n, 2j)(−1)ʲ cⁿ⁻²ʲ s²ʲ = Σⱼ C(n, 2j)(−1)ʲ cⁿ⁻²ʲ (1 − c²)ʲ = Tₙ(c), step by step."""
-    n = _degree(n)
+    n = checks.integer(n, "n", minimum=0)
     c, s = _symbol(c, "c"), _symbol(s, "s")
     if c == s:
         raise ValueError("s: must be a different symbol from c")
@@ -177,8 +160,6 @@ def inner_product(g: sp.Expr, h: sp.Expr, x: sp.Symbol = X) -> sp.Expr:
 def gram_matrix(functions: Sequence[sp.Expr], x: sp.Symbol = X) -> sp.Matrix:
     """The symmetric matrix Gᵢⱼ = ⟨fᵢ, fⱼ⟩ of the Chebyshev inner product."""
     functions = list(functions)
-    if not functions:
-        raise ValueError("functions: need at least one function")
     m = len(functions)
     entries = {}
     for i in range(m):
@@ -202,5 +183,5 @@ def chebyshev_length(n: int | sp.Expr) -> sp.Expr:
         if square.has(sp.Integral, sp.Piecewise):  # pragma: no cover - sympy 1.14 evaluates it
             raise ValueError(f"n: sympy cannot evaluate the length for the symbolic degree {n!r}")
         return sp.sqrt(square)
-    tn = chebyshev_T(_degree(n))
+    tn = chebyshev_T(n)
     return sp.sqrt(inner_product(tn, tn))

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import sympy as sp
+
+from helpers import checks
 from numpy.polynomial import Polynomial
 from sympy.series.formal import Coeff, FormalPowerSeries
 
@@ -46,11 +48,11 @@ class TaylorSeries:
 
     def coefficient_at(self, k: int) -> sp.Expr:
         """The exact coefficient a_k = f^(k)(x0) / k!, by differentiation."""
-        return self.coefficients(_check_order(k, "k"))[-1]
+        return self.coefficients(checks.integer(k, "k", minimum=0))[-1]
 
     def coefficients(self, order: int) -> list[sp.Expr]:
         """The exact coefficients [a_0, ..., a_order], by repeated differentiation."""
-        order = _check_order(order, "order")
+        order = checks.integer(order, "order", minimum=0)
         out, derivative = [], self.expr
         for k in range(order + 1):
             out.append(derivative.subs(self.variable, self.center) / sp.factorial(k))
@@ -67,9 +69,8 @@ class TaylorSeries:
 
         Only meaningful for m j + r >= ``start``; ``None`` without a formula.
         """
-        modulus, residue = _check_order(modulus, "modulus"), _check_order(residue, "residue")
-        if modulus < 1 or residue >= modulus:
-            raise ValueError(f"modulus, residue: need 0 <= residue < modulus, got {residue}, {modulus}")
+        modulus = checks.integer(modulus, "modulus", minimum=1)
+        residue = checks.integer(residue, "residue", minimum=0, maximum=modulus - 1)
         if self.coefficient is None:
             return None
         a = sp.piecewise_fold(self.coefficient.subs(self.index, modulus * J + residue))
@@ -80,12 +81,6 @@ class TaylorSeries:
         x = self.variable
         coef = sp.Poly(sp.expand(self.partial_sum(order)), x).all_coeffs()[::-1]
         return Polynomial(np.array([float(c) for c in coef] + [0.0] * (order + 1 - len(coef))))
-
-
-def _check_order(k: int, name: str) -> int:
-    if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 0:
-        raise ValueError(f"{name}: must be a non-negative integer, got {k!r}")
-    return int(k)
 
 
 def _is_zero(value: sp.Expr) -> bool:
@@ -108,18 +103,26 @@ def taylor_series(expr: sp.Expr, x: sp.Symbol, x0: sp.Expr = 0, *, check_terms: 
 
     ``sympy.fps`` proposes a formula for a_k; it is kept only if it equals f^(k)(x0)/k! for every
     k = ``start`` .. ``check_terms``, where ``start`` is the smallest index from which it holds.
+    Symbolic parameters are allowed (``sinh(a*x)``): the coefficients and partial sums are exact expressions
+    in them; the general term is None when sympy's fps finds no formula (it finds none for sinh(a*x)).
+    TypeError unless ``x`` is a sympy Symbol and ``expr`` a sympy expression (or a number); ValueError when
+    ``expr`` does not contain x, x0 is not a finite number, or a coefficient is infinite (not analytic at x0).
     """
-    expr, x0 = sp.sympify(expr), sp.sympify(x0)
     if not isinstance(x, sp.Symbol):
-        raise ValueError(f"x: must be a sympy Symbol, got {x!r}")
-    if not isinstance(expr, sp.Expr) or x not in expr.free_symbols:
-        raise ValueError(f"expr: must be a sympy expression in {x}, got {expr!r}")
+        raise TypeError(f"x: need a sympy Symbol, got {x!r} of type {type(x).__name__}")
+    expr, x0 = sp.sympify(expr), sp.sympify(x0)
+    if not isinstance(expr, sp.Expr):
+        raise TypeError(f"expr: need a sympy expression, got {expr!r} of type {type(expr).__name__}")
+    if x not in expr.free_symbols:
+        raise ValueError(f"expr: need an expression in {x}, got {expr!r}")
     if not x0.is_number or not x0.is_finite:
-        raise ValueError(f"x0: must be a finite number, got {x0!r}")
-    _check_order(check_terms, "check_terms")
+        raise ValueError(f"x0: need a finite number, got {x0!r}")
+    checks.integer(check_terms, "check_terms", minimum=0)
     draft = TaylorSeries(expr, x, x0, None)
     exact = draft.coefficients(check_terms)
-    if any(not c.is_finite for c in exact):
+    # is_finite is None (unknown) for a coefficient in a symbolic parameter, a**k/k!: only a known infinity
+    # (or zoo/nan after substituting x0) means f is not analytic there
+    if any(c.is_finite is False or c.has(sp.zoo, sp.oo, -sp.oo, sp.nan) for c in exact):
         raise ValueError(f"expr: {expr} is not analytic at x0 = {x0} (a Taylor coefficient is not finite)")
     try:
         series = sp.fps(expr, x, x0)

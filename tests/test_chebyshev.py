@@ -165,64 +165,35 @@ def test_symbolic_length():
 
 
 # --- bad input -----------------------------------------------------------------------------------------------------
+N_POSITIVE = sp.Symbol("n", integer=True, positive=True)
 
-# Decision (documented in the module): a degree must be an integer; bool and floats - even 2.0 - are rejected.
-BAD_DEGREES = [-1, -7, 2.5, 2.0, np.float64(3.0), True, False, "3", None, sp.Rational(1, 2), sp.Float(2.0),
-               sp.Integer(-2), 1j]
-
-
-@pytest.mark.parametrize("n", BAD_DEGREES, ids=repr)
-@pytest.mark.parametrize("func", [chebyshev_T, chebyshev_T_by_recurrence, monic_chebyshev, chebyshev_length])
-def test_bad_degree(func, n):
-    with pytest.raises(ValueError, match="n:"):
-        func(n)
-
-
-def test_symbolic_degree_rejected_where_a_polynomial_is_needed():
-    n = sp.Symbol("n", integer=True, positive=True)
-    for func in (chebyshev_T, chebyshev_T_by_recurrence, monic_chebyshev):
-        with pytest.raises(ValueError, match="n:"):
-            func(n)
-
-
-@pytest.mark.parametrize("n", [sp.Symbol("n"), sp.Symbol("n", integer=True), sp.Symbol("n", integer=True,
-                                                                                       nonnegative=True),
-                               sp.Symbol("n", positive=True), sp.Symbol("n", integer=True, negative=True)],
-                         ids=["plain", "integer", "nonnegative", "positive-real", "negative"])
-def test_symbolic_length_needs_positive_integer(n):
-    with pytest.raises(ValueError, match="n:"):
-        chebyshev_length(n)
-
-
-def test_monic_rejects_degree_zero():
-    with pytest.raises(ValueError, match="n:"):
-        monic_chebyshev(0)
+#: One row per check: (call, exception, start of the message).  A degree must be an integer: bool and floats,
+#: even 2.0, are a TypeError (see the module); the checks themselves are tested in test_checks.
+REJECTED = {
+    "degree negative": (lambda: chebyshev_T(-1), ValueError, "n: need an integer >= 0"),
+    "degree sympy negative": (lambda: chebyshev_T_by_recurrence(sp.Integer(-2)), ValueError, "n: need an integer >= 0"),
+    "degree 2.0": (lambda: chebyshev_T(2.0), TypeError, "n: need an integer"),
+    "degree a bool": (lambda: chebyshev_T_by_recurrence(True), TypeError, "n: need an integer"),
+    "degree 1/2": (lambda: chebyshev_length(sp.Rational(1, 2)), TypeError, "n: need an integer"),
+    "degree symbolic": (lambda: chebyshev_T(N_POSITIVE), TypeError, "n: need an integer"),
+    "monic degree 0": (lambda: monic_chebyshev(0), ValueError, "n: need an integer >= 1"),
+    "length of a plain symbol": (lambda: chebyshev_length(sp.Symbol("n")), ValueError,
+                                 "n: a symbolic degree must be declared a positive integer"),
+    "length of a negative symbol": (lambda: chebyshev_length(sp.Symbol("n", integer=True, negative=True)),
+                                    ValueError, "n: a symbolic degree must be declared"),
+    "x a string": (lambda: chebyshev_T(3, "x"), TypeError, "x: need a sympy expression or a number"),
+    "x a bool": (lambda: chebyshev_T(3, True), TypeError, "x: need a sympy expression or a number"),
+    "g a string": (lambda: inner_product("x**2", X), TypeError, "g: need a sympy expression or a number"),
+    "h None": (lambda: inner_product(X, None), TypeError, "h: need a sympy expression or a number"),
+    "x not a symbol": (lambda: inner_product(X, X, x=2 * X), TypeError, "x: need a sympy Symbol"),
+    "divergent integral": (lambda: inner_product(1 / (1 - X), 1), ValueError, "g, h: sympy cannot evaluate"),
+    "s equal to c": (lambda: de_moivre_derivation(3, sp.Symbol("c"), sp.Symbol("c")), ValueError,
+                     "s: must be a different symbol from c"),
+    "c a string": (lambda: de_moivre_derivation(3, "c", sp.Symbol("s")), TypeError, "c: need a sympy Symbol"),
+}
 
 
-@pytest.mark.parametrize("x", ["x", None, [1, 2], True])
-def test_bad_argument_x(x):
-    with pytest.raises(ValueError, match="x:"):
-        chebyshev_T(3, x)
-
-
-def test_bad_inner_product_inputs():
-    with pytest.raises(ValueError, match="g:"):
-        inner_product("x**2", X)
-    with pytest.raises(ValueError, match="h:"):
-        inner_product(X, None)
-    with pytest.raises(ValueError, match="x:"):
-        inner_product(X, X, x=2 * X)
-    with pytest.raises(ValueError, match="g, h:"):
-        inner_product(1 / (1 - X), 1)  # diverges at x = 1
-
-
-def test_bad_gram_and_derivation_inputs():
-    c = sp.Symbol("c")
-    with pytest.raises(ValueError, match="functions:"):
-        gram_matrix([])
-    with pytest.raises(ValueError, match="s:"):
-        de_moivre_derivation(3, c, c)
-    with pytest.raises(ValueError, match="c:"):
-        de_moivre_derivation(3, "c", sp.Symbol("s"))
-    with pytest.raises(ValueError, match="n:"):
-        de_moivre_derivation(-1, c, sp.Symbol("s"))
+@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
+def test_rejects_bad_input(call, error, match):
+    with pytest.raises(error, match="^" + match.replace("(", r"\(").replace("*", r"\*")):
+        call()

@@ -63,22 +63,33 @@ def test_numpy_polynomial_matches_partial_sum():
     assert taylor_series(x ** 2, x).polynomial(4).coef.tolist() == [0, 0, 1, 0, 0]
 
 
-def test_bad_input():
-    with pytest.raises(ValueError, match="x:"):
-        taylor_series(sp.sin(x), "x")
-    with pytest.raises(ValueError, match="expr"):
-        taylor_series(sp.Integer(3), x)
-    with pytest.raises(ValueError, match="x0"):
-        taylor_series(sp.sin(x), x, sp.oo)
-    with pytest.raises(ValueError, match="x0"):
-        taylor_series(sp.sin(x), x, sp.Symbol("c"))
+SIN = taylor_series(sp.sin(x), x)
+
+#: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
+REJECTED = {
+    "x a string": (lambda: taylor_series(sp.sin(x), "x"), TypeError, "x: need a sympy Symbol"),
+    "expr a string": (lambda: taylor_series([x], x), TypeError, "expr: need a sympy expression"),
+    "expr without x": (lambda: taylor_series(sp.Integer(3), x), ValueError, "expr: need an expression in x"),
+    "x0 infinite": (lambda: taylor_series(sp.sin(x), x, sp.oo), ValueError, "x0: need a finite number"),
+    "x0 symbolic": (lambda: taylor_series(sp.sin(x), x, sp.Symbol("c")), ValueError, "x0: need a finite number"),
+    "not analytic": (lambda: taylor_series(1 / x, x), ValueError, "expr: 1/x is not analytic at x0 = 0"),
+    "order negative": (lambda: SIN.partial_sum(-1), ValueError, "order: need an integer >= 0"),
+    "order a float": (lambda: SIN.partial_sum(2.5), TypeError, "order: need an integer"),
+    "residue >= modulus": (lambda: SIN.subseries_coefficient(2, 2), ValueError, "residue: need an integer <= 1"),
+    "check_terms negative": (lambda: taylor_series(sp.sin(x), x, check_terms=-1), ValueError, "check_terms: need"),
+}
+
+
+@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
+def test_rejects_bad_input(call, error, match):
+    with pytest.raises(error, match="^" + match):
+        call()
+
+
+def test_a_symbolic_parameter_is_not_taken_for_a_singularity():
+    a = sp.Symbol("a")
+    t = taylor_series(sp.sinh(a * x), x)  # was: "not analytic at x0 = 0"
+    assert sp.expand(t.partial_sum(5) - (a * x + (a * x) ** 3 / 6 + (a * x) ** 5 / 120)) == 0
+    assert [t.coefficient_at(k) for k in (6, 7)] == [0, a**7 / 5040]
     with pytest.raises(ValueError, match="not analytic"):
-        taylor_series(1 / x, x)
-    t = taylor_series(sp.sin(x), x)
-    for bad in (-1, 2.5, True):
-        with pytest.raises(ValueError, match="order"):
-            t.partial_sum(bad)
-    with pytest.raises(ValueError, match="modulus"):
-        t.subseries_coefficient(2, 2)
-    with pytest.raises(ValueError, match="check_terms"):
-        taylor_series(sp.sin(x), x, check_terms=-1)
+        taylor_series(sp.sqrt(a + x) / x, x)  # a genuine pole, with a parameter
