@@ -24,7 +24,8 @@ from numpy.polynomial import legendre as L
 from scipy import integrate
 
 from helpers import checks
-from helpers.norms import EPS, Function, _chebyshev_points, check_interval, evaluate, l2_norm, local_extrema
+from helpers.norms import EPS, Function, _chebyshev_points, evaluate, l2_norm, local_extrema
+from helpers.norms import check_interval  # noqa: F401  re-exported for helpers/approx_plots.py (nb123)
 from helpers.norms import sup_norm  # noqa: F401  re-exported: helpers.approx is where the notebooks find the norms
 
 

@@ -18,6 +18,8 @@ from typing import Mapping, Sequence
 import numpy as np
 import sympy
 
+from helpers import checks
+
 KINDS = ("power", "cos", "sin")
 
 
@@ -36,10 +38,8 @@ class Atom:
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
             raise ValueError(f"kind: must be one of {KINDS}, got {self.kind!r}")
-        if not isinstance(self.k, (int, np.integer)) or self.k < (0 if self.kind == "power" else 1):
-            raise ValueError(f"k: must be an integer >= {0 if self.kind == 'power' else 1}, got {self.k!r}")
-        if not (math.isfinite(self.a) and math.isfinite(self.b) and self.b > self.a):
-            raise ValueError(f"a, b: need finite a < b, got a={self.a!r}, b={self.b!r}")
+        checks.integer(self.k, "k", minimum=0 if self.kind == "power" else 1)
+        checks.interval(self.a, self.b)
         if self.kind == "power":  # powers do not depend on the interval: one x**k whatever a, b
             object.__setattr__(self, "a", 0.0)
             object.__setattr__(self, "b", 1.0)
@@ -54,8 +54,7 @@ class Atom:
 
     def derivative(self, x: np.ndarray | float, order: int = 1) -> np.ndarray:
         """The ``order``-th derivative at x: k!/(k-m)! x**(k-m) for a power, omega**m cos/sin(phase + m pi/2)."""
-        if not isinstance(order, (int, np.integer)) or order < 0:
-            raise ValueError(f"order: must be an integer >= 0, got {order!r}")
+        checks.integer(order, "order", minimum=0)  # a negative order would silently scale a sinusoid
         x = np.asarray(x, dtype=float)
         if self.kind == "power":
             if order > self.k:
@@ -102,12 +101,9 @@ class Atom:
 
 def dictionary(a: float, b: float, max_degree: int = 8, max_frequency: int = 10) -> tuple[Atom, ...]:
     """The atoms for samples spanning [a, b]: x**0..x**max_degree, then cos and sin for k = 1..max_frequency."""
-    for name, v, low in (("max_degree", max_degree, 0), ("max_frequency", max_frequency, 0)):
-        if not isinstance(v, (int, np.integer)) or v < low:
-            raise ValueError(f"{name}: must be an integer >= {low}, got {v!r}")
-    a, b = float(a), float(b)
-    if not (math.isfinite(a) and math.isfinite(b) and b > a):
-        raise ValueError(f"a, b: need finite a < b, got a={a!r}, b={b!r}")
+    checks.integer(max_degree, "max_degree", minimum=0)
+    checks.integer(max_frequency, "max_frequency", minimum=0)
+    a, b = checks.interval(a, b)
     powers = [Atom("power", j, a, b) for j in range(max_degree + 1)]
     waves = [Atom(kind, k, a, b) for k in range(1, max_frequency + 1) for kind in ("cos", "sin")]
     return tuple(powers + waves)
@@ -147,15 +143,10 @@ def as_fraction(c: float, *, tol: float | None = None, max_denominator: int | No
     1/(0.6 Q^2) apart, so a number with no simple form is within tol of one with chance ~0.6 Q^2 tol; the
     default max_denominator Q = sqrt(FALSE_MATCH/(0.6 tol)) keeps that chance <= FALSE_MATCH (capped at 1e6).
     """
-    if not math.isfinite(c):
-        raise ValueError(f"c: must be finite, got {c!r}")
-    tol = 1e-12 * max(1.0, abs(c)) if tol is None else tol
-    if not (math.isfinite(tol) and tol > 0):
-        raise ValueError(f"tol: must be finite and > 0, got {tol!r}")
+    tol = 1e-12 * max(1.0, abs(c)) if tol is None else checks.real(tol, "tol", positive=True)
     if max_denominator is None:
         max_denominator = int(min(MAX_DENOMINATOR, max(1.0, math.sqrt(FALSE_MATCH / (0.6 * tol)))))
-    if isinstance(max_denominator, bool) or not isinstance(max_denominator, (int, np.integer)) or max_denominator < 1:
-        raise ValueError(f"max_denominator: must be an integer >= 1, got {max_denominator!r}")
+    checks.integer(max_denominator, "max_denominator", minimum=1)
     for f in _convergents(Fraction(abs(c))):
         if f.denominator > max_denominator:
             return None
@@ -251,9 +242,6 @@ class Piece:
                              f"and {len(self.coefficients)}")
         if self.uncertainties and len(self.uncertainties) != len(self.coefficients):
             raise ValueError(f"uncertainties: need none or one per coefficient, got {len(self.uncertainties)}")
-        if not (math.isfinite(self.lo) and math.isfinite(self.hi)) or not 0 <= self.first <= self.last:
-            raise ValueError(f"lo, hi, first, last: need finite lo, hi and 0 <= first <= last, got "
-                             f"{self.lo}, {self.hi}, {self.first}, {self.last}")
 
     @property
     def terms(self) -> Mapping[str, float]:

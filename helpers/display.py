@@ -60,8 +60,6 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[object]], *, floatfmt:
           caption: str = "") -> Table:
     """Make a :class:`Table`; floats are formatted with ``floatfmt`` (a ``format`` spec)."""
     headers = tuple(str(h) for h in headers)
-    if not headers:
-        raise ValueError("headers: need at least one column")
     out = []
     for i, row in enumerate(rows):
         row = tuple(_fmt(v, floatfmt) for v in row)
@@ -88,6 +86,8 @@ class Math:
 
 def math(latex: str) -> Math:
     """Wrap a LaTeX string (without ``$`` delimiters) for display."""
-    if not isinstance(latex, str) or not latex.strip():
+    if not isinstance(latex, str):
+        raise TypeError(f"latex: need a str, got {type(latex).__name__}")
+    if not latex.strip():
         raise ValueError("latex: need a non-empty LaTeX string")
     return Math(latex.strip())

@@ -19,7 +19,7 @@ from scipy.optimize import brentq
 
 from helpers import checks
 from helpers.dictionary import Atom, Piece, dictionary, significant
-from helpers.sparse import MAX_LIMIT, _check_digits, rounding_noise, sparse_fit
+from helpers.sparse import MAX_LIMIT, rounding_noise, sparse_fit
 
 MIN_PIECE = 10  # fewest samples a piece (and the data) may have
 MIN_CONTRAST = 10.0  # a break must stand out this much above the differences' background
@@ -64,33 +64,16 @@ def load_samples(path: str | Path) -> np.ndarray:
 
 def sample_points(n: int, x0: float, step: float) -> np.ndarray:
     """The grid x_i = x0 + i*step, i = 0..n-1 (units of x)."""
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n: must be a positive integer, got {n!r}")
-    if not (math.isfinite(x0) and math.isfinite(step) and step > 0):
-        raise ValueError(f"x0, step: need finite x0 and step > 0, got x0={x0!r}, step={step!r}")
-    return x0 + step * np.arange(n)
+    n = checks.integer(n, "n", minimum=1)
+    return checks.real(x0, "x0") + checks.real(step, "step", positive=True) * np.arange(n)
 
 
 def check_samples(x: Sequence[float], y: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
     """x and y as float arrays, after checking: 1-D, equal lengths, >= 10 samples, finite, x increasing."""
-    arrays = []
-    for name, v in (("x", x), ("y", y)):
-        v = np.asarray(v)
-        if v.dtype.kind not in "iuf":
-            raise ValueError(f"{name}: must hold real numbers, got dtype {v.dtype}")
-        arrays.append(v.astype(float))
-    x, y = arrays
-    for name, v in (("x", x), ("y", y)):
-        if v.ndim != 1:
-            raise ValueError(f"{name}: must be one-dimensional, got shape {v.shape}")
+    x = checks.real_array(x, "x", ndim=1, min_rows=MIN_PIECE)
+    y = checks.real_array(y, "y", ndim=1)
     if x.size != y.size:
         raise ValueError(f"x, y: lengths differ ({x.size} x values, {y.size} y values)")
-    if x.size < MIN_PIECE:
-        raise ValueError(f"x, y: need at least {MIN_PIECE} samples, got {x.size}")
-    for name, v in (("x", x), ("y", y)):
-        bad = np.flatnonzero(~np.isfinite(v))
-        if bad.size:
-            raise ValueError(f"{name}: non-finite value {v[bad[0]]} at index {bad[0]}")
     steps = np.diff(x)
     if np.any(steps <= 0):
         i = int(np.flatnonzero(steps <= 0)[0])
@@ -120,11 +103,8 @@ def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8, noise: 
     sqrt(C(2m, m)) * max sigma_i (:func:`helpers.sparse.rounding_noise`; or ``noise``, when given, for
     max sigma_i, units of y).  The largest ratio wins.
     """
-    y = np.asarray(y, dtype=float)
-    if y.ndim != 1 or y.size < 4:
-        raise ValueError(f"y: need a 1-D array of at least 4 samples, got shape {y.shape}")
-    if isinstance(max_order, bool) or not (isinstance(max_order, (int, np.integer)) and max_order >= 1):
-        raise ValueError(f"max_order: must be an integer >= 1, got {max_order!r}")
+    y = checks.real_array(y, "y", ndim=1, min_rows=4)
+    checks.integer(max_order, "max_order", minimum=1)
     noise = float(np.max(rounding_noise(y, digits))) if noise is None else noise
     best = BreakEstimate(0, 1, 0.0)
     for m in range(1, min(max_order, y.size - 3) + 1):
@@ -255,7 +235,7 @@ def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_de
     significant digits (:func:`helpers.sparse.rounding_noise`).  Raises ValueError when no description exists.
     """
     x, y = check_samples(x, y)
-    _check_digits(digits)
+    checks.integer(digits, "digits", minimum=1, maximum=17)
     if not np.any(y):
         return IdentifiedFunction((Piece(float(x[0]), float(x[-1]), (), (), 0.0, 0, x.size - 1, ()),))  # f = 0
     # Work on y * 2**-E, of magnitude about 1 (exact: a power of two), so that samples of any size (1e-300,
@@ -267,9 +247,8 @@ def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_de
     y_given, y = y, np.ldexp(y, -E)
     sigma = rounding_noise(y_given, digits, exponent=E)
     dictionary(x[0], x[-1], max_degree, max_frequency)  # validates max_degree, max_frequency
-    for name, v, low in (("max_terms", max_terms, 1), ("max_pieces", max_pieces, 1)):
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
-            raise ValueError(f"{name}: must be an integer >= {low}, got {v!r}")
+    checks.integer(max_terms, "max_terms", minimum=1)
+    checks.integer(max_pieces, "max_pieces", minimum=1)
     fits: dict[tuple[int, int], Piece | None] = {}
     found: dict[tuple[int, int], tuple[Piece, ...] | None] = {}
 

@@ -19,6 +19,8 @@ import matplotlib.pyplot as plt
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from helpers import checks
+
 #: Backends that draw nowhere on screen (``matplotlib.backends.BackendFilter.NON_INTERACTIVE``).
 NON_INTERACTIVE = ("agg", "cairo", "pdf", "pgf", "ps", "svg", "template")
 
@@ -101,8 +103,7 @@ def figure(ncols: int = 1, nrows: int = 1, *, size: tuple[float, float] | None =
     Returns ``(fig, ax)`` for a single panel, else ``(fig, axes)`` with ``axes``
     a flat list.  ``projection="3d"`` gives 3D axes.
     """
-    if ncols < 1 or nrows < 1:
-        raise ValueError(f"ncols and nrows must be >= 1, got ncols={ncols}, nrows={nrows}")
+    ncols, nrows = checks.integer(ncols, "ncols", minimum=1), checks.integer(nrows, "nrows", minimum=1)
     if size is None:
         size = (SIZE[0], SIZE[1] * nrows) if ncols == 1 else (SIZE[0] * min(ncols, 2) * 0.75, SIZE[1] * nrows)
     with plt.rc_context(STYLE):

@@ -23,6 +23,7 @@ from typing import Sequence
 
 import numpy as np
 
+from helpers import checks
 from helpers.dictionary import Atom, Piece, design_matrix
 
 RMS_LIMIT = 2.0  # RMS of residual/sigma still called exact (rounding alone gives <= 1/sqrt(3))
@@ -36,11 +37,6 @@ ROUNDOFF_ULPS = 4.0  # round-off allowed in a residual, in units of eps*sum_j |c
 PROJECTION_ULPS = 64.0  # round-off of a projection residual, in units of eps*||y||_2 (weighted; measured <= 28)
 
 
-def _check_digits(digits) -> None:
-    if isinstance(digits, bool) or not isinstance(digits, (int, np.integer)) or not 1 <= digits <= 17:
-        raise ValueError(f"digits: must be an integer from 1 to 17, got {digits!r}")
-
-
 def rounding_noise(y: np.ndarray, digits: int = 15, *, exponent: int = 0) -> np.ndarray:
     """Each sample's error level sigma_i (units of y) when y is given to ``digits`` significant digits.
 
@@ -49,11 +45,8 @@ def rounding_noise(y: np.ndarray, digits: int = 15, *, exponent: int = 0) -> np.
     ``exponent`` E returns sigma_i * 2**-E instead, computed without underflow or overflow: the noise of
     y * 2**-E, for data far from 1 in magnitude (1e-300, 1e300); exactly 2**-E sigma_i otherwise.
     """
-    _check_digits(digits)
-    y = np.asarray(y, dtype=float)
-    if y.ndim != 1 or y.size == 0 or not np.all(np.isfinite(y)):
-        raise ValueError("y: need a non-empty 1-D array of finite values")
-    a = np.abs(y)
+    checks.integer(digits, "digits", minimum=1, maximum=17)
+    a = np.abs(checks.real_array(y, "y", ndim=1, min_rows=1))
     u = np.zeros_like(a)
     nz = a > 0
     power = np.floor(np.log10(a[nz])) + 1 - digits  # u_i = 0.5 * 10**power * 2**-E
@@ -82,12 +75,10 @@ class LeastSquares:
 
 
 def least_squares(A: np.ndarray, y: np.ndarray) -> LeastSquares:
-    """min ||A c - y||_2 by ``numpy.linalg.lstsq`` (SVD-based; singular values < eps*max(n, N)*s_max dropped)."""
-    A, y = np.asarray(A, dtype=float), np.asarray(y, dtype=float)
-    if A.ndim != 2 or y.ndim != 1 or A.shape[0] != y.size:
-        raise ValueError(f"A, y: need A of shape (n, N) and y of length n, got {A.shape} and {y.shape}")
-    if not (np.all(np.isfinite(A)) and np.all(np.isfinite(y))):
-        raise ValueError("A, y: must be finite")
+    """min ||A c - y||_2 by ``numpy.linalg.lstsq`` (SVD-based; singular values < eps*max(n, N)*s_max dropped).
+
+    A NaN would only give "SVD did not converge", so finiteness is checked; numpy reports shapes itself."""
+    A, y = checks.real_array(A, "A", ndim=2), checks.real_array(y, "y", ndim=1)
     c, _, rank, s = np.linalg.lstsq(A, y, rcond=None)
     return LeastSquares(c, float(np.sqrt(np.mean((A @ c - y) ** 2))), s, int(rank))
 
@@ -110,11 +101,7 @@ class DenseFit:
 
 def dense_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom]) -> DenseFit:
     """min ||A c - y||_2 over all ``atoms`` together, A[i, j] = atoms[j](x_i), by the SVD on unit-norm columns."""
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-    if x.ndim != 1 or y.shape != x.shape:
-        raise ValueError(f"x, y: need two 1-D arrays of one length, got shapes {x.shape} and {y.shape}")
-    if not atoms:
-        raise ValueError("atoms: need at least one dictionary function")
+    x, y = checks.real_array(x, "x", ndim=1), checks.real_array(y, "y", ndim=1)
     A = design_matrix(atoms, x)
     scale = np.linalg.norm(A, axis=0)
     if np.any(scale == 0):
@@ -246,17 +233,11 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, noise: fl
     (n - 1)/2 atoms, so that an exact fit is evidence.  Coefficients come from the SVD; their uncertainties
     UNCERTAINTY_SAFETY * RMS_LIMIT * ||row of R^-1|| (weighted QR, no normal equations) go into the Piece.
     """
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-    if x.ndim != 1 or y.shape != x.shape or x.size < 4:
-        raise ValueError(f"x, y: need two 1-D arrays of one length >= 4, got shapes {x.shape} and {y.shape}")
-    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
-        raise ValueError("x, y: must be finite")
-    if not atoms:
-        raise ValueError("atoms: need at least one dictionary function")
-    if isinstance(max_terms, bool) or not (isinstance(max_terms, (int, np.integer)) and max_terms >= 0):
-        raise ValueError(f"max_terms: must be an integer >= 0, got {max_terms!r}")
-    if isinstance(beam_width, bool) or not (isinstance(beam_width, (int, np.integer)) and beam_width >= 1):
-        raise ValueError(f"beam_width: must be an integer >= 1, got {beam_width!r}")
+    x, y = checks.real_array(x, "x", ndim=1, min_rows=4), checks.real_array(y, "y", ndim=1)
+    if y.shape != x.shape:
+        raise ValueError(f"x, y: need two arrays of one length, got shapes {x.shape} and {y.shape}")
+    checks.integer(max_terms, "max_terms", minimum=0)
+    checks.integer(beam_width, "beam_width", minimum=1)
     sigma = np.asarray(noise, dtype=float)
     sigma = np.full(y.shape, float(sigma)) if sigma.ndim == 0 else sigma
     if sigma.shape != y.shape or not np.all(np.isfinite(sigma) & (sigma > 0)):

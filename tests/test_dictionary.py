@@ -102,43 +102,36 @@ def test_piece_maps_labels_to_coefficients_and_evaluates():
         p.terms["x"] = 3.0  # read-only
 
 
-def test_bad_pieces():
-    x = (Atom("power", 1),)
-    with pytest.raises(ValueError, match=r"^atoms, coefficients: need one Atom per coefficient"):
-        Piece(0.0, 1.0, x, (1.0, 2.0), 0.0, 0, 10)
-    with pytest.raises(ValueError, match=r"^uncertainties: need none or one per coefficient"):
-        Piece(0.0, 1.0, x, (1.0,), 0.0, 0, 10, (1e-3, 1e-3))
-    with pytest.raises(ValueError, match=r"^lo, hi, first, last:"):
-        Piece(0.0, 1.0, x, (1.0,), 0.0, 5, 4)
+X1 = (Atom("power", 1),)
+
+#: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
+REJECTED = {
+    "coefficients for atoms": (lambda: Piece(0.0, 1.0, X1, (1.0, 2.0), 0.0, 0, 10), ValueError,
+                               "atoms, coefficients: need one Atom per coefficient"),
+    "uncertainties of a piece": (lambda: Piece(0.0, 1.0, X1, (1.0,), 0.0, 0, 10, (1e-3, 1e-3)), ValueError,
+                                 "uncertainties: need none or one per coefficient"),
+    "kind": (lambda: Atom("tan", 1), ValueError, "kind: must be one of"),
+    "power k negative": (lambda: Atom("power", -1), ValueError, "k: need an integer >= 0"),
+    "sinusoid k 0": (lambda: Atom("sin", 0), ValueError, "k: need an integer >= 1"),
+    "k a float": (lambda: Atom("power", 1.5), TypeError, "k: need an integer"),
+    "atom interval": (lambda: Atom("sin", 1, 1.0, 1.0), ValueError, "a, b: need a < b"),
+    "atom b infinite": (lambda: Atom("cos", 1, 0.0, math.inf), ValueError, "b: need a finite number"),
+    "max_degree": (lambda: dictionary(0, 1, max_degree=-1), ValueError, "max_degree: need an integer >= 0"),
+    "max_frequency": (lambda: dictionary(0, 1, max_frequency=2.5), TypeError, "max_frequency: need an integer"),
+    "dictionary interval": (lambda: dictionary(1, 0), ValueError, "a, b: need a < b"),
+    "design on 2-D x": (lambda: design_matrix(dictionary(0, 1), np.zeros((2, 2))), ValueError,
+                        "x: must be one-dimensional"),
+    "order negative": (lambda: Atom("sin", 2).derivative(1.0, -1), ValueError, "order: need an integer >= 0"),
+    "max_denominator": (lambda: as_fraction(0.5, max_denominator=0), ValueError, "max_denominator: need"),
+    "tol negative": (lambda: as_fraction(0.5, tol=-1.0), ValueError, "tol: need a positive number"),
+    "coefficients per atom": (lambda: format_sum(dictionary(0, 1, 1, 0), [1.0]), ValueError,
+                              "coefficients: need one per atom"),
+    "uncertainties per coefficient": (lambda: format_sum(dictionary(0, 1, 1, 0), [1.0, 2.0], uncertainties=[1e-3]),
+                                      ValueError, "uncertainties: need one per coefficient"),
+}
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"kind": "tan", "k": 1}, "kind"), ({"kind": "power", "k": -1}, "k"), ({"kind": "sin", "k": 0}, "k"),
-    ({"kind": "sin", "k": 1, "a": 1.0, "b": 1.0}, "a, b"), ({"kind": "cos", "k": 1, "b": math.inf}, "a, b"),
-    ({"kind": "power", "k": 1.5}, "k")])
-def test_bad_atoms(kwargs, match):
-    with pytest.raises(ValueError, match=match):
-        Atom(**kwargs)
-
-
-def test_bad_inputs():
-    with pytest.raises(ValueError, match=r"^max_degree:"):
-        dictionary(0, 1, max_degree=-1)
-    with pytest.raises(ValueError, match=r"^max_frequency:"):
-        dictionary(0, 1, max_frequency=2.5)
-    with pytest.raises(ValueError, match=r"^a, b:"):
-        dictionary(1, 0)
-    with pytest.raises(ValueError, match=r"^x: must be one-dimensional"):
-        design_matrix(dictionary(0, 1), np.zeros((2, 2)))
-    with pytest.raises(ValueError, match=r"^order:"):
-        Atom("power", 2).derivative(1.0, -1)
-    with pytest.raises(ValueError, match=r"^c: must be finite"):
-        as_fraction(math.nan)
-    with pytest.raises(ValueError, match=r"^max_denominator:"):
-        as_fraction(0.5, max_denominator=0)
-    with pytest.raises(ValueError, match=r"^tol:"):
-        as_fraction(0.5, tol=-1.0)
-    with pytest.raises(ValueError, match=r"^coefficients: need one per atom"):
-        format_sum(dictionary(0, 1, 1, 0), [1.0])
-    with pytest.raises(ValueError, match=r"^uncertainties: need one per coefficient"):
-        format_sum(dictionary(0, 1, 1, 0), [1.0, 2.0], uncertainties=[1e-3])
+@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
+def test_rejects_bad_input(call, error, match):
+    with pytest.raises(error, match="^" + match):
+        call()

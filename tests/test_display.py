@@ -16,17 +16,19 @@ def test_table_escapes_html():
     assert "&lt;b&gt;" in table(["x"], [("<b>",)])._repr_html_()
 
 
-def test_table_rejects_ragged_rows():
-    with pytest.raises(ValueError, match=r"rows\[1\]"):
-        table(["a", "b"], [(1, 2), (3,)])
-
-
-def test_table_needs_headers():
-    with pytest.raises(ValueError, match="headers"):
-        table([], [])
-
-
 def test_math_wraps_latex():
     assert math(r" \frac{1}{2} ")._repr_latex_() == r"$$ \frac{1}{2} $$"
-    with pytest.raises(ValueError, match="latex"):
-        math("  ")
+
+
+#: One row per check: (call, exception, start of the message).
+REJECTED = {
+    "ragged rows": (lambda: table(["a", "b"], [(1, 2), (3,)]), ValueError, r"rows\[1\]: has 1 cells, expected 2"),
+    "latex blank": (lambda: math("  "), ValueError, "latex: need a non-empty LaTeX string"),
+    "latex not a str": (lambda: math(0.5), TypeError, "latex: need a str"),
+}
+
+
+@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
+def test_rejects_bad_input(call, error, match):
+    with pytest.raises(error, match="^" + match):
+        call()

@@ -202,38 +202,10 @@ def test_no_sparse_description_found():
         identify(x, np.random.default_rng(0).normal(size=101))
 
 
-@pytest.mark.parametrize("x, y, match", [
-    (np.linspace(0, 1, 20), np.zeros(19), "lengths differ"),
-    (np.linspace(0, 1, 9), np.zeros(9), "at least 10"),
-    (np.linspace(0, 1, 20), np.r_[np.zeros(19), np.nan], "y: non-finite"),
-    (np.r_[np.linspace(0, 1, 19), np.inf], np.zeros(20), "x: non-finite"),
-    (np.r_[np.linspace(0, 1, 19), 0.5], np.zeros(20), "strictly increasing"),
-    (np.zeros((4, 5)), np.zeros((4, 5)), "one-dimensional"),
-    (np.linspace(0, 1, 20), np.zeros(20) + 1j, r"^y: must hold real numbers, got dtype complex128"),
-    (np.array(["0"] * 20), np.zeros(20), r"^x: must hold real numbers"),
-])
-def test_bad_samples(x, y, match):
-    with pytest.raises(ValueError, match=match):
-        identify(x, y)
-    with pytest.raises(ValueError, match=match):
-        check_samples(x, y)
-
-
 def test_non_uniform_spacing_is_refused_when_a_break_is_needed():
     x = np.linspace(0, 1, 101) ** 1.3
     with pytest.raises(ValueError, match="uniformly spaced"):
         identify(x, np.abs(x - 0.4))
-
-
-@pytest.mark.parametrize("kwargs, match", [
-    ({"digits": 0}, "digits"), ({"digits": True}, "digits"), ({"digits": 15.0}, "digits"),
-    ({"max_terms": 0}, "max_terms"), ({"max_terms": True}, "max_terms"), ({"max_pieces": 0}, "max_pieces"),
-    ({"max_degree": -1}, "max_degree"), ({"max_frequency": -1}, "max_frequency"),
-    ({"max_frequency": 2.5}, "max_frequency")])
-def test_bad_options(kwargs, match):
-    x = np.linspace(0, 1, 20)
-    with pytest.raises(ValueError, match=rf"^{match}: must be an integer"):
-        identify(x, x + 1, **kwargs)
 
 
 def test_loader_errors_name_file_and_line(tmp_path):
@@ -262,21 +234,10 @@ def test_loader_errors_name_file_and_line(tmp_path):
         load_samples(latin)
 
 
-def test_sample_points_and_their_bad_inputs():
+def test_sample_points_are_the_grid_and_need_the_data_s_own_step():
     np.testing.assert_allclose(sample_points(101, 0.0, 0.1), np.arange(101) / 10, rtol=1e-15, atol=1e-15)
-    with pytest.raises(ValueError, match=r"^n: must be a positive integer"):
-        sample_points(0, 0.0, 0.1)
-    with pytest.raises(ValueError, match=r"^x0, step:"):
-        sample_points(5, 0.0, -0.1)
     with pytest.raises(TypeError):
         sample_points(5)  # the step is the data's own: no 2015 default
-
-
-def test_locate_break_bad_inputs():
-    with pytest.raises(ValueError, match=r"^y: need a 1-D array"):
-        locate_break(np.zeros(3))
-    with pytest.raises(ValueError, match=r"^max_order:"):
-        locate_break(np.zeros(10), max_order=0)
 
 
 # --- the reviewer's cases: breaks with sinusoids of the whole span, low precision, smooth joins ----------
@@ -365,18 +326,6 @@ def test_coefficients_print_with_supported_digits_and_sympy_agrees():
     assert model.sympy(X)[0] != X**2 / 3 and "1/3" not in str(model)
 
 
-def test_identified_function_checks_its_pieces():
-    p = Piece(0.0, 1.0, (Atom("power", 1),), (1.0,), 0.0, 0, 10)
-    with pytest.raises(ValueError, match=r"^pieces: need a non-empty tuple"):
-        IdentifiedFunction(())
-    with pytest.raises(ValueError, match=r"^pieces: piece 1 starts at 2.0"):
-        IdentifiedFunction((p, Piece(2.0, 3.0, (), (), 0.0, 10, 20)))
-    with pytest.raises(ValueError, match=r"^pieces: piece 0 has lo"):
-        IdentifiedFunction((Piece(1.0, 0.0, (), (), 0.0, 0, 10),))
-    with pytest.raises(ValueError, match=r"^resolution:"):
-        IdentifiedFunction((p,), (0.1,))
-
-
 def test_identify_is_fast_on_the_2015_data():
     import time
     x, y = sample_points(101, 0.0, 0.1), load_samples(DATA)
@@ -436,3 +385,45 @@ def test_loader_refuses_a_two_column_table_rather_than_interleave_it(tmp_path):
     table.write_text("".join(f"{i / 10} {i * i / 100}\n" for i in range(101)))
     with pytest.raises(ValueError, match=r"xy\.txt: every one of its 101 lines holds two numbers"):
         load_samples(table)
+
+
+# --- bad input ----------------------------------------------------------------------------------------------------
+X20 = np.linspace(0, 1, 20)
+P = Piece(0.0, 1.0, (Atom("power", 1),), (1.0,), 0.0, 0, 10)
+
+#: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
+#: Loader errors (file and line) are tested above, with real files.
+REJECTED = {
+    "lengths differ": (lambda: identify(X20, np.zeros(19)), ValueError, r"x, y: lengths differ"),
+    "too few samples": (lambda: check_samples(X20[:9], np.zeros(9)), ValueError, "x: need at least 10 values"),
+    "y NaN": (lambda: identify(X20, np.r_[np.zeros(19), np.nan]), ValueError,
+              r"y: need finite numbers, got nan at index 19"),
+    "x not increasing": (lambda: identify(np.r_[X20[:19], 0.5], np.zeros(20)), ValueError,
+                         r"x: must be strictly increasing"),
+    "x 2-D": (lambda: check_samples(np.zeros((4, 5)), np.zeros((4, 5))), ValueError, r"x: need a 1-d array"),
+    "y complex": (lambda: identify(X20, np.zeros(20) + 1j), TypeError, "y: need real numbers, got complex"),
+    "x strings": (lambda: identify(np.array(["0"] * 20), np.zeros(20)), TypeError, "x: need real numbers"),
+    "x booleans": (lambda: check_samples(np.arange(20) > 5, np.zeros(20)), TypeError, "x: need real numbers"),
+    "digits 0": (lambda: identify(X20, X20 + 1, digits=0), ValueError, "digits: need an integer >= 1"),
+    "digits a float": (lambda: identify(X20, X20 + 1, digits=15.0), TypeError, "digits: need an integer"),
+    "max_terms 0": (lambda: identify(X20, X20 + 1, max_terms=0), ValueError, "max_terms: need an integer >= 1"),
+    "max_pieces a bool": (lambda: identify(X20, X20 + 1, max_pieces=True), TypeError, "max_pieces: need"),
+    "max_degree negative": (lambda: identify(X20, X20 + 1, max_degree=-1), ValueError, "max_degree: need"),
+    "max_frequency 2.5": (lambda: identify(X20, X20 + 1, max_frequency=2.5), TypeError, "max_frequency: need"),
+    "n 0": (lambda: sample_points(0, 0.0, 0.1), ValueError, "n: need an integer >= 1"),
+    "step negative": (lambda: sample_points(5, 0.0, -0.1), ValueError, "step: need a positive number"),
+    "break of 3 samples": (lambda: locate_break(np.zeros(3)), ValueError, "y: need at least 4 values"),
+    "max_order 0": (lambda: locate_break(np.zeros(10), max_order=0), ValueError, "max_order: need an integer >= 1"),
+    "no pieces": (lambda: IdentifiedFunction(()), ValueError, "pieces: need a non-empty tuple"),
+    "pieces apart": (lambda: IdentifiedFunction((P, Piece(2.0, 3.0, (), (), 0.0, 10, 20))), ValueError,
+                     "pieces: piece 1 starts at 2.0"),
+    "piece reversed": (lambda: IdentifiedFunction((Piece(1.0, 0.0, (), (), 0.0, 0, 10),)), ValueError,
+                       "pieces: piece 0 has lo"),
+    "resolution without a break": (lambda: IdentifiedFunction((P,), (0.1,)), ValueError, "resolution:"),
+}
+
+
+@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
+def test_rejects_bad_input(call, error, match):
+    with pytest.raises(error, match="^" + match):
+        call()

@@ -26,11 +26,6 @@ def test_label_sets_everything_and_legend():
     plt.close(fig)
 
 
-def test_figure_rejects_bad_grid():
-    with pytest.raises(ValueError, match="ncols"):
-        plotting.figure(0)
-
-
 def test_surface_colors_fixed_by_name_and_distinct():
     names = ["box", "ceiling", "cat", "floor", "left wall"]
     colours = plotting.surface_colors(names)
@@ -40,9 +35,19 @@ def test_surface_colors_fixed_by_name_and_distinct():
     assert plotting.surface_colors(["ceiling"]) == [colours[1]]  # the same in every figure
 
 
-def test_surface_colors_rejects_too_many():
-    with pytest.raises(ValueError, match="names"):
-        plotting.surface_colors([f"s{i}" for i in range(len(plotting.SURFACE_COLORS) + 1)])
+#: One row per check: (call, exception, start of the message).
+REJECTED = {
+    "no columns": (lambda: plotting.figure(0), ValueError, "ncols: need an integer >= 1"),
+    "rows a float": (lambda: plotting.figure(1, 2.0), TypeError, "nrows: need an integer"),
+    "too many surfaces": (lambda: plotting.surface_colors([f"s{i}" for i in range(len(plotting.SURFACE_COLORS) + 1)]),
+                          ValueError, "names: at most 8 surfaces"),
+}
+
+
+@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
+def test_rejects_bad_input(call, error, match):
+    with pytest.raises(error, match="^" + match):
+        call()
 
 
 def test_curve_colors_are_the_roles_then_distinct_extras():

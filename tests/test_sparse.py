@@ -122,10 +122,6 @@ def test_dense_fit_reports_rank_and_evaluates():
     assert fit.fit.condition_number > 0.01 / np.finfo(float).eps
     np.testing.assert_allclose(fit(x), design_matrix(atoms, x) @ fit.coefficients)
     np.testing.assert_allclose(fit(x), np.sin(x), atol=1e-6)
-    with pytest.raises(ValueError, match=r"^x, y:"):
-        dense_fit(x, x[:-1], atoms)
-    with pytest.raises(ValueError, match=r"^atoms:"):
-        dense_fit(x, x, [])
 
 
 def test_least_squares_matches_the_svd():
@@ -151,29 +147,29 @@ def test_rank_deficient_design_reports_its_rank_and_a_huge_condition_number():
     np.testing.assert_allclose(fit.coefficients, [0.5, 0.5])  # the minimum-norm one of many solutions
 
 
-def test_bad_inputs():
-    x = np.linspace(0, 1, 11)
-    atoms = dictionary(0, 1)
-    for digits in (0, 18, True, 2.5):
-        with pytest.raises(ValueError, match=r"^digits: must be an integer from 1 to 17"):
-            rounding_noise(x, digits)
-    with pytest.raises(ValueError, match=r"^y: need a non-empty"):
-        rounding_noise([], 15)
-    with pytest.raises(ValueError, match=r"^A, y: need A of shape"):
-        least_squares(np.ones((3, 2)), np.ones(4))
-    with pytest.raises(ValueError, match=r"^A, y: must be finite"):
-        least_squares(np.full((3, 2), np.nan), np.ones(3))
-    with pytest.raises(ValueError, match=r"^x, y: need two 1-D arrays"):
-        sparse_fit(x, x[:-1], atoms, noise=1e-12)
-    with pytest.raises(ValueError, match=r"^x, y: must be finite"):
-        sparse_fit(x, np.full(11, np.inf), atoms, noise=1e-12)
-    with pytest.raises(ValueError, match=r"^atoms:"):
-        sparse_fit(x, x, [], noise=1e-12)
-    with pytest.raises(ValueError, match=r"^max_terms:"):
-        sparse_fit(x, x, atoms, noise=1e-12, max_terms=-1)
-    with pytest.raises(ValueError, match=r"^beam_width:"):
-        sparse_fit(x, x, atoms, noise=1e-12, beam_width=0)
-    for noise in (-1.0, 0.0, np.ones(3), np.nan):
-        with pytest.raises(ValueError, match=r"^noise:"):
-            sparse_fit(x, x, atoms, noise=noise)
-    assert design_matrix(atoms, x).shape == (11, len(atoms))
+X11 = np.linspace(0, 1, 11)
+ATOMS = dictionary(0, 1)
+
+#: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
+REJECTED = {
+    "digits 18": (lambda: rounding_noise(X11, 18), ValueError, "digits: need an integer <= 17"),
+    "digits a float": (lambda: rounding_noise(X11, 2.5), TypeError, "digits: need an integer"),
+    "no samples": (lambda: rounding_noise([], 15), ValueError, "y: need at least 1 values"),
+    "A NaN": (lambda: least_squares(np.full((3, 2), np.nan), np.ones(3)), ValueError, "A: need finite numbers"),
+    "lengths differ": (lambda: sparse_fit(X11, X11[:-1], ATOMS, noise=1e-12), ValueError, "x, y: need two arrays"),
+    "y infinite": (lambda: sparse_fit(X11, np.full(11, np.inf), ATOMS, noise=1e-12), ValueError, "y: need finite"),
+    "max_terms": (lambda: sparse_fit(X11, X11, ATOMS, noise=1e-12, max_terms=-1), ValueError, "max_terms: need"),
+    "beam_width": (lambda: sparse_fit(X11, X11, ATOMS, noise=1e-12, beam_width=0), ValueError, "beam_width: need"),
+    "noise negative": (lambda: sparse_fit(X11, X11, ATOMS, noise=-1.0), ValueError, "noise: need a positive"),
+    "noise per sample": (lambda: sparse_fit(X11, X11, ATOMS, noise=np.ones(3)), ValueError, "noise: need a positive"),
+}
+
+
+@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
+def test_rejects_bad_input(call, error, match):
+    with pytest.raises(error, match="^" + match):
+        call()
+
+
+def test_design_matrix_has_one_column_per_atom():
+    assert design_matrix(ATOMS, X11).shape == (11, len(ATOMS))
