@@ -1,0 +1,68 @@
+"""helpers.checks: numpy's convention (TypeError for a wrong type, ValueError for a bad value), messages that
+start with the argument's name, and the values that must pass through unchanged."""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from helpers import checks
+
+
+def test_accepted_values_come_back_as_plain_python_or_float_arrays(tmp_path):
+    assert checks.integer(np.int64(3), "n") == 3 and type(checks.integer(sp.Integer(3), "n")) is int
+    assert checks.real(np.float32(0.5), "x") == 0.5 and checks.real(2, "x") == 2.0
+    assert checks.real(np.inf, "x", finite=False) == np.inf
+    assert checks.interval(np.int64(0), 1.5) == (0.0, 1.5)
+    arr = checks.real_array([[1, 2, 3]], "points", ndim=2, columns=3, min_rows=1)
+    assert arr.dtype == float and arr.shape == (1, 3)
+    assert checks.function(np.sin) is np.sin and checks.seed(0) == 0
+    f = tmp_path / "a.txt"
+    f.write_text("1\n")
+    assert checks.existing_file(str(f)) == f
+    err = checks.at_line(f, 12, "'x' is not a number")
+    assert isinstance(err, ValueError) and str(err) == f"{f}, line 12: 'x' is not a number"
+
+
+REJECTED = {
+    "integer from a bool": (lambda: checks.integer(True, "n"), TypeError, "n: need an integer, got True"),
+    "integer from 2.0": (lambda: checks.integer(2.0, "n"), TypeError, "n: need an integer, got 2.0 of type float"),
+    "integer from a string": (lambda: checks.integer("3", "n"), TypeError, "n: need an integer"),
+    "integer from a symbol": (lambda: checks.integer(sp.Symbol("n"), "n"), TypeError, "n: need an integer"),
+    "integer below": (lambda: checks.integer(-1, "n", minimum=0), ValueError, "n: need an integer >= 0, got -1"),
+    "integer above": (lambda: checks.integer(18, "digits", maximum=17), ValueError, "digits: need an integer <= 17"),
+    "real from a string": (lambda: checks.real("1", "x"), TypeError, "x: need a real number"),
+    "real from a bool": (lambda: checks.real(False, "x"), TypeError, "x: need a real number"),
+    "real complex": (lambda: checks.real(1j, "x"), TypeError, "x: need a real number"),
+    "real NaN": (lambda: checks.real(np.nan, "x"), ValueError, "x: need a finite number, got nan"),
+    "real not positive": (lambda: checks.real(0.0, "step", positive=True), ValueError, "step: need a positive"),
+    "real negative": (lambda: checks.real(-1e-300, "tol", nonnegative=True), ValueError, "tol: need a number >= 0"),
+    "interval empty": (lambda: checks.interval(1, 1), ValueError, "a, b: need a < b, got 1.0 and 1.0"),
+    "interval named": (lambda: checks.interval(0, "1", ("lo", "hi")), TypeError, "hi: need a real number"),
+    "array of booleans": (lambda: checks.real_array([True, False], "w"), TypeError, "w: need real numbers, got booleans"),
+    "array of complex": (lambda: checks.real_array([1j], "w"), TypeError, "w: need real numbers, got complex"),
+    "array of strings": (lambda: checks.real_array(["1"], "w"), TypeError, "w: need real numbers, got strings"),
+    "array of objects": (lambda: checks.real_array([1, None], "w"), TypeError, "w: need real numbers, got Python"),
+    "array ndim": (lambda: checks.real_array([1, 2], "p", ndim=2, columns=3), ValueError,
+                   r"p: need a \(N, 3\) array, got shape \(2,\)"),
+    "array columns": (lambda: checks.real_array(np.zeros((4, 2)), "p", columns=3), ValueError, "p: need 3 columns"),
+    "array rows": (lambda: checks.real_array(np.zeros((2, 3)), "p", min_rows=3), ValueError, "p: need at least 3 rows"),
+    "array NaN located": (lambda: checks.real_array([[0, 1], [np.nan, 2]], "p"), ValueError,
+                          r"p: need finite numbers, got nan at index \(1, 0\) \(0-based\)"),
+    "not callable": (lambda: checks.function("sin"), TypeError, "f: need a callable, got 'sin'"),
+    "seed negative": (lambda: checks.seed(-1), ValueError, "seed: need an integer >= 0"),
+    "seed a float": (lambda: checks.seed(1.0), TypeError, "seed: need an integer"),
+    "path a number": (lambda: checks.existing_file(3), TypeError, "path: need a file path"),
+}
+
+
+@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
+def test_rejects_bad_input(call, error, match):
+    with pytest.raises(error, match="^" + match):
+        call()
+
+
+def test_files_that_are_missing_or_directories(tmp_path):
+    with pytest.raises(FileNotFoundError, match="missing.txt: no such scan file"):
+        checks.existing_file(tmp_path / "missing.txt", what="scan file")
+    with pytest.raises(IsADirectoryError, match="is a directory, not a file"):
+        checks.existing_file(tmp_path)
