@@ -249,6 +249,9 @@ def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_de
     dictionary(x[0], x[-1], max_degree, max_frequency)  # validates max_degree, max_frequency
     checks.integer(max_terms, "max_terms", minimum=1)
     checks.integer(max_pieces, "max_pieces", minimum=1)
+    if max_degree * math.log10(max(float(np.max(np.abs(x))), 1.0)) > 300:  # the design matrix would overflow
+        raise ValueError(f"x: |x| up to {np.max(np.abs(x)):.3g} overflows x^{max_degree} in double precision; "
+                         f"rescale x (to [0, 1], say) or lower max_degree")
     fits: dict[tuple[int, int], Piece | None] = {}
     found: dict[tuple[int, int], tuple[Piece, ...] | None] = {}
 

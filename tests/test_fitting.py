@@ -410,6 +410,8 @@ REJECTED = {
     "max_pieces a bool": (lambda: identify(X20, X20 + 1, max_pieces=True), TypeError, "max_pieces: need"),
     "max_degree negative": (lambda: identify(X20, X20 + 1, max_degree=-1), ValueError, "max_degree: need"),
     "max_frequency 2.5": (lambda: identify(X20, X20 + 1, max_frequency=2.5), TypeError, "max_frequency: need"),
+    "x overflowing x^8": (lambda: identify(1e40 * X20, X20), ValueError,
+                          r"x: \|x\| up to 1e\+40 overflows x\^8 in double"),
     "n 0": (lambda: sample_points(0, 0.0, 0.1), ValueError, "n: need an integer >= 1"),
     "step negative": (lambda: sample_points(5, 0.0, -0.1), ValueError, "step: need a positive number"),
     "break of 3 samples": (lambda: locate_break(np.zeros(3)), ValueError, "y: need at least 4 values"),
