@@ -3,14 +3,48 @@
 Every figure is made by :func:`figure`, so all notebooks share one size, font,
 colour cycle and grid.  The style is applied through ``matplotlib.rc_context``
 around figure creation and through explicit artist settings, so importing this
-module changes no global state.
+module changes no global style.
+
+One exception, made on purpose: inside a Jupyter (IPython) kernel whose matplotlib
+backend is a non-interactive one such as Agg -- what a kernel gets when the shell
+that started Jupyter set ``MPLBACKEND=Agg``, common on servers and CI machines --
+importing this module switches to the inline backend (``%matplotlib inline``), so
+that figures appear in the notebook.  Elsewhere (scripts, tests) nothing changes.
 """
 
 from __future__ import annotations
 
+import matplotlib
 import matplotlib.pyplot as plt
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+
+from helpers import checks
+
+#: Backends that draw nowhere on screen (``matplotlib.backends.BackendFilter.NON_INTERACTIVE``).
+NON_INTERACTIVE = ("agg", "cairo", "pdf", "pgf", "ps", "svg", "template")
+
+
+def draw_inline_in_kernel() -> bool:
+    """In a Jupyter kernel with a non-interactive backend, switch to the inline backend; True if it did.
+
+    A kernel keeps the ``MPLBACKEND`` of the shell that started it; with ``Agg`` its figures would be drawn
+    off-screen and never shown.  Outside a kernel (no IPython, or a terminal IPython) nothing happens."""
+    try:
+        from IPython import get_ipython
+    except ImportError:  # pragma: no cover - IPython is pinned in environment.txt
+        return False
+    shell = get_ipython()
+    if shell is None or getattr(shell, "kernel", None) is None:
+        return False
+    backend = matplotlib.get_backend(auto_select=False)
+    if backend is None or backend.lower() not in NON_INTERACTIVE:
+        return False
+    shell.run_line_magic("matplotlib", "inline")
+    return True
+
+
+draw_inline_in_kernel()
 
 #: Colours by role, so the same quantity has the same colour in every notebook.
 COLORS = {
@@ -69,8 +103,7 @@ def figure(ncols: int = 1, nrows: int = 1, *, size: tuple[float, float] | None =
     Returns ``(fig, ax)`` for a single panel, else ``(fig, axes)`` with ``axes``
     a flat list.  ``projection="3d"`` gives 3D axes.
     """
-    if ncols < 1 or nrows < 1:
-        raise ValueError(f"ncols and nrows must be >= 1, got ncols={ncols}, nrows={nrows}")
+    ncols, nrows = checks.integer(ncols, "ncols", minimum=1), checks.integer(nrows, "nrows", minimum=1)
     if size is None:
         size = (SIZE[0], SIZE[1] * nrows) if ncols == 1 else (SIZE[0] * min(ncols, 2) * 0.75, SIZE[1] * nrows)
     with plt.rc_context(STYLE):

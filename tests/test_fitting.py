@@ -1,4 +1,5 @@
 import importlib.util
+import warnings
 from fractions import Fraction
 from pathlib import Path
 
@@ -201,38 +202,10 @@ def test_no_sparse_description_found():
         identify(x, np.random.default_rng(0).normal(size=101))
 
 
-@pytest.mark.parametrize("x, y, match", [
-    (np.linspace(0, 1, 20), np.zeros(19), "lengths differ"),
-    (np.linspace(0, 1, 9), np.zeros(9), "at least 10"),
-    (np.linspace(0, 1, 20), np.r_[np.zeros(19), np.nan], "y: non-finite"),
-    (np.r_[np.linspace(0, 1, 19), np.inf], np.zeros(20), "x: non-finite"),
-    (np.r_[np.linspace(0, 1, 19), 0.5], np.zeros(20), "strictly increasing"),
-    (np.zeros((4, 5)), np.zeros((4, 5)), "one-dimensional"),
-    (np.linspace(0, 1, 20), np.zeros(20) + 1j, r"^y: must hold real numbers, got dtype complex128"),
-    (np.array(["0"] * 20), np.zeros(20), r"^x: must hold real numbers"),
-])
-def test_bad_samples(x, y, match):
-    with pytest.raises(ValueError, match=match):
-        identify(x, y)
-    with pytest.raises(ValueError, match=match):
-        check_samples(x, y)
-
-
 def test_non_uniform_spacing_is_refused_when_a_break_is_needed():
     x = np.linspace(0, 1, 101) ** 1.3
     with pytest.raises(ValueError, match="uniformly spaced"):
         identify(x, np.abs(x - 0.4))
-
-
-@pytest.mark.parametrize("kwargs, match", [
-    ({"digits": 0}, "digits"), ({"digits": True}, "digits"), ({"digits": 15.0}, "digits"),
-    ({"max_terms": 0}, "max_terms"), ({"max_terms": True}, "max_terms"), ({"max_pieces": 0}, "max_pieces"),
-    ({"max_degree": -1}, "max_degree"), ({"max_frequency": -1}, "max_frequency"),
-    ({"max_frequency": 2.5}, "max_frequency")])
-def test_bad_options(kwargs, match):
-    x = np.linspace(0, 1, 20)
-    with pytest.raises(ValueError, match=rf"^{match}: must be an integer"):
-        identify(x, x + 1, **kwargs)
 
 
 def test_loader_errors_name_file_and_line(tmp_path):
@@ -253,7 +226,7 @@ def test_loader_errors_name_file_and_line(tmp_path):
         load_samples(empty)
     with pytest.raises(FileNotFoundError, match="missing.txt"):
         load_samples(tmp_path / "missing.txt")
-    with pytest.raises(ValueError, match="is a directory"):
+    with pytest.raises(IsADirectoryError, match="is a directory"):
         load_samples(tmp_path)
     latin = tmp_path / "latin.txt"
     latin.write_bytes(b"1 2\n3 \xe94\n")
@@ -261,21 +234,10 @@ def test_loader_errors_name_file_and_line(tmp_path):
         load_samples(latin)
 
 
-def test_sample_points_and_their_bad_inputs():
+def test_sample_points_are_the_grid_and_need_the_data_s_own_step():
     np.testing.assert_allclose(sample_points(101, 0.0, 0.1), np.arange(101) / 10, rtol=1e-15, atol=1e-15)
-    with pytest.raises(ValueError, match=r"^n: must be a positive integer"):
-        sample_points(0, 0.0, 0.1)
-    with pytest.raises(ValueError, match=r"^x0, step:"):
-        sample_points(5, 0.0, -0.1)
     with pytest.raises(TypeError):
         sample_points(5)  # the step is the data's own: no 2015 default
-
-
-def test_locate_break_bad_inputs():
-    with pytest.raises(ValueError, match=r"^y: need a 1-D array"):
-        locate_break(np.zeros(3))
-    with pytest.raises(ValueError, match=r"^max_order:"):
-        locate_break(np.zeros(10), max_order=0)
 
 
 # --- the reviewer's cases: breaks with sinusoids of the whole span, low precision, smooth joins ----------
@@ -364,21 +326,106 @@ def test_coefficients_print_with_supported_digits_and_sympy_agrees():
     assert model.sympy(X)[0] != X**2 / 3 and "1/3" not in str(model)
 
 
-def test_identified_function_checks_its_pieces():
-    p = Piece(0.0, 1.0, (Atom("power", 1),), (1.0,), 0.0, 0, 10)
-    with pytest.raises(ValueError, match=r"^pieces: need a non-empty tuple"):
-        IdentifiedFunction(())
-    with pytest.raises(ValueError, match=r"^pieces: piece 1 starts at 2.0"):
-        IdentifiedFunction((p, Piece(2.0, 3.0, (), (), 0.0, 10, 20)))
-    with pytest.raises(ValueError, match=r"^pieces: piece 0 has lo"):
-        IdentifiedFunction((Piece(1.0, 0.0, (), (), 0.0, 0, 10),))
-    with pytest.raises(ValueError, match=r"^resolution:"):
-        IdentifiedFunction((p,), (0.1,))
-
-
 def test_identify_is_fast_on_the_2015_data():
     import time
     x, y = sample_points(101, 0.0, 0.1), load_samples(DATA)
     start = time.process_time()
     identify(x, y)
     assert time.process_time() - start < 2.0  # CPU time, so other jobs on the machine count less
+
+
+# --- real-world input (issue 14) ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize("n", [501, 1001, 1601])  # 1,001 (step 0.01) failed: round-off of the solver > 3 sigma
+def test_the_2015_function_is_identified_whatever_the_sample_count(n):
+    x = np.linspace(0, 10, n)
+    model = identify(x, rounded(f_2015(x)))
+    t = sympy.Symbol("x")
+    assert model.sympy(t) == [10 * t - t**2, sympy.Rational(-75, 2) + sympy.Rational(75, 2) * t
+                              - sympy.Rational(15, 2) * t**2 + t**3 / 2]
+    assert model.breakpoints == (5.0,)
+
+
+def test_all_zero_samples_are_the_zero_function_and_subnormal_ones_are_refused():
+    x = np.linspace(0, 1, 20)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no overflow warnings on the way
+        zero = identify(x, np.zeros(20))
+    assert zero.n_terms == 0 and str(zero).startswith("0 ") and np.all(zero(x) == 0)
+    with pytest.raises(ValueError, match="^y: every sample is subnormal"):
+        identify(x, np.full(20, 1e-320))
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e-150, 1e150, 1e300])
+def test_samples_of_any_magnitude_give_the_same_terms(scale):
+    x = np.linspace(0, 1, 20)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        model = identify(x, rounded(scale * (1 + x - x**2 / 3)))
+    assert [a.label for a in model.pieces[0].atoms] == ["1", "x", "x^2"]
+    np.testing.assert_allclose(model.pieces[0].coefficients, scale * np.array([1, 1, -1 / 3]), rtol=1e-12)
+    assert "e+" in str(model) or "e-" in str(model) or scale < 1e15  # huge values print in exponent form
+
+
+def test_loader_reads_a_byte_order_mark_and_counts_lines_by_newlines_only(tmp_path):
+    bom = tmp_path / "bom.txt"
+    bom.write_bytes(b"\xef\xbb\xbf1 2 3\n")
+    np.testing.assert_array_equal(load_samples(bom), [1, 2, 3])
+    breaks = tmp_path / "breaks.txt"
+    breaks.write_text("1\f2\u2028 3\n4 x\n", encoding="utf-8")  # a form feed and U+2028 are not newlines
+    with pytest.raises(ValueError, match=r"breaks\.txt, line 2: 'x' is not a number"):
+        load_samples(breaks)
+    crlf = tmp_path / "crlf.txt"
+    crlf.write_bytes(b"1 2\r\n3 4 5\r\n")
+    np.testing.assert_array_equal(load_samples(crlf), [1, 2, 3, 4, 5])
+
+
+def test_loader_refuses_a_two_column_table_rather_than_interleave_it(tmp_path):
+    table = tmp_path / "xy.txt"
+    table.write_text("".join(f"{i / 10} {i * i / 100}\n" for i in range(101)))
+    with pytest.raises(ValueError, match=r"xy\.txt: every one of its 101 lines holds two numbers"):
+        load_samples(table)
+
+
+# --- bad input ----------------------------------------------------------------------------------------------------
+X20 = np.linspace(0, 1, 20)
+P = Piece(0.0, 1.0, (Atom("power", 1),), (1.0,), 0.0, 0, 10)
+
+#: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
+#: Loader errors (file and line) are tested above, with real files.
+REJECTED = {
+    "lengths differ": (lambda: identify(X20, np.zeros(19)), ValueError, r"x, y: lengths differ"),
+    "too few samples": (lambda: check_samples(X20[:9], np.zeros(9)), ValueError, "x: need at least 10 values"),
+    "y NaN": (lambda: identify(X20, np.r_[np.zeros(19), np.nan]), ValueError,
+              r"y: need finite numbers, got nan at index 19"),
+    "x not increasing": (lambda: identify(np.r_[X20[:19], 0.5], np.zeros(20)), ValueError,
+                         r"x: must be strictly increasing"),
+    "x 2-D": (lambda: check_samples(np.zeros((4, 5)), np.zeros((4, 5))), ValueError, r"x: need a 1-d array"),
+    "y complex": (lambda: identify(X20, np.zeros(20) + 1j), TypeError, "y: need real numbers, got complex"),
+    "x strings": (lambda: identify(np.array(["0"] * 20), np.zeros(20)), TypeError, "x: need real numbers"),
+    "x booleans": (lambda: check_samples(np.arange(20) > 5, np.zeros(20)), TypeError, "x: need real numbers"),
+    "digits 0": (lambda: identify(X20, X20 + 1, digits=0), ValueError, "digits: need an integer >= 1"),
+    "digits a float": (lambda: identify(X20, X20 + 1, digits=15.0), TypeError, "digits: need an integer"),
+    "max_terms 0": (lambda: identify(X20, X20 + 1, max_terms=0), ValueError, "max_terms: need an integer >= 1"),
+    "max_pieces a bool": (lambda: identify(X20, X20 + 1, max_pieces=True), TypeError, "max_pieces: need"),
+    "max_degree negative": (lambda: identify(X20, X20 + 1, max_degree=-1), ValueError, "max_degree: need"),
+    "max_frequency 2.5": (lambda: identify(X20, X20 + 1, max_frequency=2.5), TypeError, "max_frequency: need"),
+    "x overflowing x^8": (lambda: identify(1e40 * X20, X20), ValueError,
+                          r"x: \|x\| up to 1e\+40 overflows x\^8 in double"),
+    "n 0": (lambda: sample_points(0, 0.0, 0.1), ValueError, "n: need an integer >= 1"),
+    "step negative": (lambda: sample_points(5, 0.0, -0.1), ValueError, "step: need a positive number"),
+    "break of 3 samples": (lambda: locate_break(np.zeros(3)), ValueError, "y: need at least 4 values"),
+    "max_order 0": (lambda: locate_break(np.zeros(10), max_order=0), ValueError, "max_order: need an integer >= 1"),
+    "no pieces": (lambda: IdentifiedFunction(()), ValueError, "pieces: need a non-empty tuple"),
+    "pieces apart": (lambda: IdentifiedFunction((P, Piece(2.0, 3.0, (), (), 0.0, 10, 20))), ValueError,
+                     "pieces: piece 1 starts at 2.0"),
+    "piece reversed": (lambda: IdentifiedFunction((Piece(1.0, 0.0, (), (), 0.0, 0, 10),)), ValueError,
+                       "pieces: piece 0 has lo"),
+    "resolution without a break": (lambda: IdentifiedFunction((P,), (0.1,)), ValueError, "resolution:"),
+}
+
+
+@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
+def test_rejects_bad_input(call, error, match):
+    with pytest.raises(error, match="^" + match):
+        call()
