@@ -14,7 +14,6 @@ Legendre for least squares), so they are evaluated in a well-conditioned basis a
 
 from __future__ import annotations
 
-import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,7 +24,6 @@ from scipy import integrate
 
 from helpers import checks
 from helpers.norms import EPS, Function, _chebyshev_points, evaluate, l2_norm, local_extrema
-from helpers.norms import check_interval  # noqa: F401  re-exported for helpers/approx_plots.py (nb123)
 from helpers.norms import sup_norm  # noqa: F401  re-exported: helpers.approx is where the notebooks find the norms
 
 
@@ -48,14 +46,6 @@ def _degree(degree: object, method: str) -> int:
                "long before")
         raise ValueError(f"degree: {method} supports degrees up to {MAX_DEGREE[method]} ({why}), got {n}")
     return n
-
-
-def check_degree(degree: int) -> int:
-    """Kept for helpers/approx_plots.py until it calls :func:`helpers.checks.integer`: ``degree`` as an int,
-    ValueError unless a non-negative integer (bool and 2.0 are rejected)."""
-    if isinstance(degree, bool) or not isinstance(degree, (numbers.Integral, np.integer)) or degree < 0:
-        raise ValueError(f"degree: must be a non-negative integer, got {degree!r}")
-    return int(degree)
 
 
 # ------------------------------------------------------------------------------------------------ minimax

@@ -7,7 +7,6 @@ dimensionless (x and function values carry no units), so the axis labels carry n
 
 from __future__ import annotations
 
-import numbers
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
@@ -15,7 +14,8 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from numpy.polynomial import Polynomial
 
-from helpers.approx import check_degree, check_interval, evaluate
+from helpers import checks
+from helpers.norms import evaluate
 from helpers.plotting import COLORS, CURVE_COLORS as _CYCLE, figure, label
 
 Function = Callable[[np.ndarray], np.ndarray]
@@ -24,25 +24,19 @@ X_LABEL = "x"
 
 def _curves(curves: Mapping[str, Function], name: str) -> Mapping[str, Function]:
     if not isinstance(curves, Mapping) or not curves:
-        raise ValueError(f"{name}: need a non-empty mapping label -> curve")
+        raise (TypeError if not isinstance(curves, Mapping) else ValueError)(
+            f"{name}: need a non-empty mapping label -> curve")
     return curves
 
 
 def _samples(samples: int) -> int:
-    if isinstance(samples, bool) or not isinstance(samples, (numbers.Integral, np.integer)) or samples < 2:
-        raise ValueError(f"samples: must be an integer >= 2, got {samples!r}")
-    return int(samples)
+    return checks.integer(samples, "samples", minimum=2)
 
 
 def _values(values: Sequence[float], name: str, *, positive: bool = False) -> np.ndarray:
-    """A 1-D float array of finite values >= 0 (> 0 when ``positive``), or ValueError naming ``name``."""
-    try:
-        out = np.asarray(values, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name}: must be a sequence of numbers ({exc})") from exc
-    if out.ndim != 1 or out.size == 0:
-        raise ValueError(f"{name}: need a non-empty 1-D sequence, got shape {out.shape}")
-    if not np.all(np.isfinite(out)) or np.any(out <= 0 if positive else out < 0):
+    """A 1-D float array of finite values >= 0 (> 0 when ``positive``: a log axis), checked, naming ``name``."""
+    out = checks.real_array(values, name, ndim=1, min_rows=1)
+    if np.any(out <= 0 if positive else out < 0):
         raise ValueError(f"{name}: values must be finite and {'> 0' if positive else '>= 0'} (log axis), "
                          f"got {out.tolist()}")
     return out
@@ -52,7 +46,7 @@ def plot_functions(curves: Mapping[str, Function], a: float, b: float, *, title:
                    xlabel: str = X_LABEL, samples: int = 801, ylim: tuple[float, float] | None = None,
                    ax: Axes | None = None) -> tuple[Figure, Axes]:
     """Plot each ``label -> vectorised callable`` on [a, b]; the first curve is drawn thicker (the function)."""
-    a, b = check_interval(a, b)
+    a, b = checks.interval(a, b)
     curves = _curves(curves, "curves")
     t = np.linspace(a, b, _samples(samples))
     fig, ax = figure() if ax is None else (ax.figure, ax)
@@ -71,13 +65,11 @@ def plot_errors(errors: Mapping[str, Function], a: float, b: float, *, title: st
                 ylabel: str = "error f(x) - p(x)", samples: int = 1601,
                 ax: Axes | None = None) -> tuple[Figure, Axes]:
     """Plot error curves on [a, b]; mark ``points[label]`` on that curve and dash the lines +-``levels[label]``."""
-    a, b = check_interval(a, b)
+    a, b = checks.interval(a, b)
     errors = _curves(errors, "errors")
     points, levels = points or {}, levels or {}
     for name, level in levels.items():
-        if isinstance(level, bool) or not isinstance(level, (numbers.Real, np.floating, np.integer)) \
-                or not np.isfinite(level) or level < 0:
-            raise ValueError(f"levels[{name!r}]: must be a finite number >= 0, got {level!r}")
+        checks.real(level, f"levels[{name!r}]", nonnegative=True)
     t = np.linspace(a, b, _samples(samples))
     fig, ax = figure() if ax is None else (ax.figure, ax)
     for i, (name, e) in enumerate(errors.items()):
@@ -100,13 +92,11 @@ def plot_errors(errors: Mapping[str, Function], a: float, b: float, *, title: st
 def plot_error_vs_degree(degrees: Sequence[int], errors: Mapping[str, Sequence[float]], *, title: str,
                          ylabel: str = "max |f - p| on [a, b]") -> tuple[Figure, Axes]:
     """Semi-log plot of the sup-norm error against the degree, one marked line per method (zeros not drawn)."""
-    if isinstance(degrees, (str, bytes)) or not isinstance(degrees, (Sequence, np.ndarray, range)) \
-            or len(degrees) == 0:
-        raise ValueError(f"degrees: need a non-empty sequence of non-negative integers, got {degrees!r}")
-    for d in degrees:
-        if isinstance(d, bool) or not isinstance(d, (numbers.Integral, np.integer)) or d < 0:
-            raise ValueError(f"degrees: each degree must be a non-negative integer, got {d!r}")
-    degrees = np.array([int(d) for d in degrees])
+    if isinstance(degrees, (str, bytes)) or not isinstance(degrees, (Sequence, np.ndarray, range)):
+        raise TypeError(f"degrees: need a sequence of non-negative integers, got {degrees!r}")
+    if len(degrees) == 0:
+        raise ValueError("degrees: need at least one degree")
+    degrees = np.array([checks.integer(d, "degrees", minimum=0) for d in degrees])
     errors = _curves(errors, "errors")
     fig, ax = figure()
     markers = "os^Dv"
@@ -138,8 +128,7 @@ def plot_grid_convergence(steps: Sequence[float], deviations: Mapping[str, Seque
             raise ValueError(f"deviations[{name!r}]: {devs[name].size} values for {steps.size} steps")
     orders = list(orders)
     for order in orders:
-        if isinstance(order, bool) or not isinstance(order, (numbers.Real, np.integer)) or not order > 0:
-            raise ValueError(f"orders: each order must be a positive number, got {order!r}")
+        checks.real(order, "orders", positive=True)
     fig, ax = figure()
     for i, (name, dev) in enumerate(devs.items()):
         ax.loglog(steps, dev, marker="os"[i % 2], color=_CYCLE[i % len(_CYCLE)], label=name)
@@ -158,9 +147,9 @@ def plot_grid_convergence(steps: Sequence[float], deviations: Mapping[str, Seque
 
 def power_coefficients(poly, degree: int) -> np.ndarray:
     """The coefficients c_0..c_degree of ``poly`` in the power basis of x (any numpy series; zero-padded)."""
-    degree = check_degree(degree)
+    degree = checks.integer(degree, "degree", minimum=0)
     if not hasattr(poly, "convert"):
-        raise ValueError(f"poly: must be a numpy.polynomial series, got {type(poly).__name__}")
+        raise TypeError(f"poly: must be a numpy.polynomial series, got {type(poly).__name__}")
     coef = np.asarray(poly.convert(kind=Polynomial).coef, dtype=float)
     if len(coef) > degree + 1 and np.any(coef[degree + 1:] != 0):
         raise ValueError(f"degree: the polynomial has degree {len(coef) - 1} > {degree}")
@@ -174,9 +163,8 @@ def polynomial_text(poly, digits: int = 4, var: str = "x") -> str:
     changes the text (stable notebook output).
     """
     if not hasattr(poly, "convert"):
-        raise ValueError(f"poly: must be a numpy.polynomial series, got {type(poly).__name__}")
-    if isinstance(digits, bool) or not isinstance(digits, (numbers.Integral, np.integer)) or digits < 0:
-        raise ValueError(f"digits: must be a non-negative integer, got {digits!r}")
+        raise TypeError(f"poly: must be a numpy.polynomial series, got {type(poly).__name__}")
+    digits = checks.integer(digits, "digits", minimum=0)
     coef = np.asarray(poly.convert(kind=Polynomial).coef, dtype=float)
     scale = float(np.max(np.abs(coef))) if coef.size else 0.0
     terms = []

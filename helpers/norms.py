@@ -3,7 +3,7 @@
 - :func:`sup_norm` -- max |g| on [a, b], sampled and refined at every local extremum;
 - :func:`l2_norm` -- sqrt(integral_a^b g^2 dx), by adaptive quadrature;
 - :func:`local_extrema` -- all local extrema of g over a grid, endpoints and kinks included;
-- :func:`check_interval`, :func:`evaluate` -- the input checks of an interval and of a function.
+- :func:`evaluate` -- the checked evaluation of a function on a grid.
 
 Functions are *vectorised* callables: ``f(x)`` for a float ndarray ``x`` returns a real array of the same shape.
 A 0-d (scalar) result is broadcast, so constants such as ``lambda x: 1.0`` are accepted; any other shape, a
@@ -26,19 +26,9 @@ Function = Callable[[np.ndarray], np.ndarray]
 
 
 # --------------------------------------------------------------------------------------------- input checks
-def check_interval(a: float, b: float) -> tuple[float, float]:
-    """Kept for helpers/approx_plots.py until it calls :func:`helpers.checks.interval` (which raises TypeError
-    for a wrong type): ``(float(a), float(b))``, ValueError unless both are finite reals with ``a < b``."""
-    try:
-        return checks.interval(a, b)
-    except TypeError as exc:
-        raise ValueError(str(exc)) from None
-
-
 def evaluate(f: Function, x: np.ndarray, name: str = "f") -> np.ndarray:
     """``f(x)`` as a float array of ``x``'s shape, checked: real, finite, same shape (0-d results broadcast)."""
-    if not callable(f):
-        raise ValueError(f"{name}: must be a callable, got {type(f).__name__}")
+    checks.function(f, name)
     x = np.asarray(x, dtype=float)
     try:
         y = f(x)

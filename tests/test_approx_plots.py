@@ -77,68 +77,53 @@ def test_grid_convergence_reference_lines_clear_the_data():
     assert "Δx" in ax.get_xlabel()
 
 
-@pytest.mark.parametrize("samples", [0, 1, -5, "abc", 2.5, True, None])
-def test_bad_samples(samples):
-    with pytest.raises(ValueError, match="samples:"):
-        plot_functions({"f": np.sin}, 0, 1, title="t", ylabel="v", samples=samples)
-    with pytest.raises(ValueError, match="samples:"):
-        plot_errors({"e": np.sin}, 0, 1, title="t", samples=samples)
+OK = {"d": [1e-2, 1e-3]}
+BAD_INPUTS = {  # one call per check that stops a silent wrong figure or a baffling traceback
+    "too few samples": (lambda: plot_functions({"f": np.sin}, 0, 1, title="t", ylabel="v", samples=1),
+                        ValueError, "samples:"),
+    "samples not an integer": (lambda: plot_errors({"e": np.sin}, 0, 1, title="t", samples=2.5), TypeError,
+                               "samples:"),
+    "no curves": (lambda: plot_functions({}, 0, 1, title="t", ylabel="v"), ValueError, "curves"),
+    "curves not a mapping": (lambda: plot_functions([np.sin], 0, 1, title="t", ylabel="v"), TypeError, "curves"),
+    "empty interval": (lambda: plot_errors({"e": np.sin}, 1, 0, title="t"), ValueError, "a, b"),
+    "curve not callable": (lambda: plot_errors({"e": "sin"}, 0, 1, title="t"), TypeError, "e: need a callable"),
+    "negative level": (lambda: plot_errors({"e": np.sin}, 0, 1, title="t", levels={"e": -1}), ValueError,
+                       r"levels\['e'\]"),
+    "NaN level": (lambda: plot_errors({"e": np.sin}, 0, 1, title="t", levels={"e": np.nan}), ValueError,
+                  r"levels\['e'\]"),
+    "degrees a string": (lambda: plot_error_vs_degree("012", {"E": [1.0, 0.1]}, title="t"), TypeError, "degrees:"),
+    "no degrees": (lambda: plot_error_vs_degree([], {"E": []}, title="t"), ValueError, "degrees:"),
+    "negative degree": (lambda: plot_error_vs_degree([0, -1], {"E": [1.0, 0.1]}, title="t"), ValueError,
+                        "degrees:"),
+    "bool degree": (lambda: plot_error_vs_degree([True, 1], {"E": [1.0, 0.1]}, title="t"), TypeError, "degrees:"),
+    "errors of the wrong length": (lambda: plot_error_vs_degree([0, 1], {"E": [1.0]}, title="t"), ValueError,
+                                   r"errors\['E'\]: 1 values for 2 degrees"),
+    "negative error": (lambda: plot_error_vs_degree([0, 1], {"E": [1.0, -0.1]}, title="t"), ValueError,
+                       r"errors\['E'\]"),
+    "zero step on a log axis": (lambda: plot_grid_convergence([0.1, 0.0], OK, title="t", ylabel="d"), ValueError,
+                                "steps:"),
+    "steps 2-d": (lambda: plot_grid_convergence([[0.1, 0.01]], OK, title="t", ylabel="d"), ValueError, "steps:"),
+    "infinite step": (lambda: plot_grid_convergence([0.1, np.inf], OK, title="t", ylabel="d"), ValueError,
+                      "steps:"),
+    "deviations of the wrong length": (lambda: plot_grid_convergence([0.1, 0.01], {"d": [1, 2, 3]}, title="t",
+                                                                     ylabel="d"),
+                                       ValueError, r"deviations\['d'\]: 3 values for 2 steps"),
+    "zero deviation on a log axis": (lambda: plot_grid_convergence([0.1, 0.01], {"d": [1e-2, 0.0]}, title="t",
+                                                                   ylabel="d"),
+                                     ValueError, r"deviations\['d'\]"),
+    "order 0": (lambda: plot_grid_convergence([0.1, 0.01], OK, title="t", ylabel="d", orders=[0]), ValueError,
+                "orders:"),
+    "order a string": (lambda: plot_grid_convergence([0.1, 0.01], OK, title="t", ylabel="d", orders=["1"]),
+                       TypeError, "orders:"),
+    "negative degree to pad to": (lambda: power_coefficients(Polynomial([1, 2]), -1), ValueError, "degree:"),
+    "degree not an integer": (lambda: power_coefficients(Polynomial([1, 2]), 1.5), TypeError, "degree:"),
+    "coefficients, not a series": (lambda: power_coefficients([1, 2], 1), TypeError, "poly:"),
+    "an array, not a series": (lambda: polynomial_text(np.array([1.0, 2.0])), TypeError, "poly:"),
+    "negative digits": (lambda: polynomial_text(Polynomial([1.0]), digits=-1), ValueError, "digits:"),
+}
 
 
-def test_bad_curves_interval_and_levels():
-    with pytest.raises(ValueError, match="curves"):
-        plot_functions({}, 0, 1, title="t", ylabel="v")
-    with pytest.raises(ValueError, match="curves"):
-        plot_functions([np.sin], 0, 1, title="t", ylabel="v")
-    with pytest.raises(ValueError, match="a, b"):
-        plot_errors({"e": np.sin}, 1, 0, title="t")
-    with pytest.raises(ValueError, match="errors"):
-        plot_errors({}, 0, 1, title="t")
-    with pytest.raises(ValueError, match="e: must be a callable"):
-        plot_errors({"e": "sin"}, 0, 1, title="t")
-    for level in (-1, np.nan, "0.1"):
-        with pytest.raises(ValueError, match=r"levels\['e'\]"):
-            plot_errors({"e": np.sin}, 0, 1, title="t", levels={"e": level})
-
-
-def test_bad_error_vs_degree_inputs():
-    for degrees in ([], "012", 3, [0, -1], [0, 1.5], [True, 1]):
-        with pytest.raises(ValueError, match="degrees:"):
-            plot_error_vs_degree(degrees, {"E": [1.0, 0.1]}, title="t")
-    with pytest.raises(ValueError, match="errors"):
-        plot_error_vs_degree([0, 1], {"E": [1.0]}, title="t")
-    with pytest.raises(ValueError, match="errors"):
-        plot_error_vs_degree([0, 1], {}, title="t")
-    for bad in ([1.0, -0.1], [1.0, np.nan], ["a", "b"]):
-        with pytest.raises(ValueError, match=r"errors\['E'\]"):
-            plot_error_vs_degree([0, 1], {"E": bad}, title="t")
-
-
-def test_bad_grid_convergence_inputs():
-    ok = {"d": [1e-2, 1e-3]}
-    for steps in ([0.1, -0.01], [0.1, 0.0], [], [[0.1, 0.01]], [0.1, np.inf], ["a", "b"]):
-        with pytest.raises(ValueError, match="steps:"):
-            plot_grid_convergence(steps, ok, title="t", ylabel="d")
-    with pytest.raises(ValueError, match=r"deviations\['d'\]: 3 values for 2 steps"):
-        plot_grid_convergence([0.1, 0.01], {"d": [1, 2, 3]}, title="t", ylabel="d")
-    for dev in ([1e-2, -1e-3], [1e-2, 0.0], [1e-2, np.nan]):
-        with pytest.raises(ValueError, match=r"deviations\['d'\]"):
-            plot_grid_convergence([0.1, 0.01], {"d": dev}, title="t", ylabel="d")
-    with pytest.raises(ValueError, match="deviations"):
-        plot_grid_convergence([0.1, 0.01], {}, title="t", ylabel="d")
-    for orders in ([0], [-1], ["1"], [True]):
-        with pytest.raises(ValueError, match="orders:"):
-            plot_grid_convergence([0.1, 0.01], ok, title="t", ylabel="d", orders=orders)
-
-
-def test_bad_formatter_inputs():
-    for degree in (-1, 1.5, "2", True):
-        with pytest.raises(ValueError, match="degree: must be a non-negative integer"):
-            power_coefficients(Polynomial([1, 2]), degree)
-    with pytest.raises(ValueError, match="poly:"):
-        power_coefficients([1, 2], 1)
-    with pytest.raises(ValueError, match="poly:"):
-        polynomial_text(np.array([1.0, 2.0]))
-    for digits in (-1, 1.5, True):
-        with pytest.raises(ValueError, match="digits:"):
-            polynomial_text(Polynomial([1.0]), digits=digits)
+@pytest.mark.parametrize("call, error, match", BAD_INPUTS.values(), ids=BAD_INPUTS.keys())
+def test_bad_inputs_are_refused_naming_the_argument(call, error, match):
+    with pytest.raises(error, match=match):
+        call()

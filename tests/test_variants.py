@@ -8,7 +8,6 @@ from fractions import Fraction
 from pathlib import Path
 
 import papermill
-import pytest
 import sympy as sp
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"

@@ -5,7 +5,7 @@ import tracemalloc
 import numpy as np
 import pytest
 
-from _clouds import plane_points, random_rotation, true_plane
+from _clouds import random_rotation, true_plane
 from helpers.pointcloud.camera import Camera, Rectangle, Sensor, rotation
 from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, find_planes, hallway_names
 from helpers.pointcloud.planes import Plane
@@ -134,7 +134,7 @@ def tube_scan(camera, tilt=np.eye(3), seed=0):
     y down), 2.6 to 5.4 m along z, turned by ``tilt`` in the world, sampled uniformly by area (as the
     course's clean hallway) and seen by ``camera``.  Returns the scan and the tube's up and right in the
     camera frame."""
-    h, z0, z1 = 1.0, 2.6, 5.4
+    h = 1.0  # half the width; the centre 4.0 m and half-length 1.4 m put the tube 2.6 to 5.4 m along z
     sides = {"floor": ([0, h, 4.0], [h, 0, 0], [0, 0, 1.4]), "ceiling": ([0, -h, 4.0], [h, 0, 0], [0, 0, 1.4]),
              "left wall": ([-h, 0, 4.0], [0, h, 0], [0, 0, 1.4]), "right wall": ([h, 0, 4.0], [0, h, 0], [0, 0, 1.4])}
     parts = tuple(Part(Rectangle(tilt @ np.array(c), tilt @ np.array(u, float), tilt @ np.array(v, float)), name)

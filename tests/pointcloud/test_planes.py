@@ -5,7 +5,7 @@ import pytest
 
 from _clouds import plane_points, random_rotation, true_plane
 from helpers.pointcloud.files import load_truth
-from helpers.pointcloud.planes import (Plane, as_points, as_thresholds, check_not_collinear, covariance_rms,
+from helpers.pointcloud.planes import (Plane, covariance_rms,
                             fit_graph_plane, fit_plane, fit_plane_weighted, mean_distance, rms_distance, rotation_between, smoothness)
 
 

@@ -1,7 +1,6 @@
 """Tests for helpers.pointcloud.ransac: robust single planes and the hallway's planes, against independent truth."""
 
 import math
-import warnings
 
 import numpy as np
 import pytest
