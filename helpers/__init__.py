@@ -4,7 +4,8 @@ One module per concept, each importable on its own:
 
 Problem 1 — approximation
 - ``helpers.approx``          best uniform (Remez) and least-squares (Legendre) polynomials
-- ``helpers.norms``           sup and L2 norms of a function on an interval, its local extrema, input checks
+- ``helpers.norms``           sup and L2 norms of a function on an interval, its local extrema, checked evaluation
+- ``helpers.equioscillation`` the de la Vallée Poussin bounds that certify a best uniform approximation
 - ``helpers.taylor``          Taylor series with a symbolic general term and exact partial sums (sympy)
 - ``helpers.approx_plots``    the figures of notebook 01
 
@@ -31,7 +32,9 @@ Problem 4 — planes in point clouds: the subpackage ``helpers.pointcloud`` (its
 - ``helpers.plane_plots``               the figures of notebook 04
 
 Shared
-- ``helpers.plotting``        the companion's one figure style
+- ``helpers.checks``          the input checks every module uses (TypeError for a type, ValueError for a value)
+- ``helpers.parameters``      a notebook's parameters cell read: a sympy-readable function, exact interval ends, paths
+- ``helpers.plotting``        the companion's one figure style (inline in any Jupyter kernel)
 - ``helpers.display``         small tables and LaTeX for notebook output
 """
 
