@@ -96,7 +96,22 @@ def execute(path: Path) -> nbformat.NotebookNode:
             km.shutdown_kernel(now=True)
     for cell in nb.cells:  # keep stored notebooks free of per-run noise
         cell.metadata.pop("execution", None)
+        if cell.cell_type == "code":
+            cell.outputs = coalesce_streams(cell.outputs)
     return nb
+
+
+def coalesce_streams(outputs: list) -> list:
+    """Consecutive stream outputs of one name (stdout, stderr) merged into one, as nbval compares them: how a
+    print is cut into messages depends on when the kernel flushed, which varies from run to run."""
+    merged = []
+    for out in outputs:
+        if merged and out.get("output_type") == "stream" and merged[-1].get("output_type") == "stream" \
+                and merged[-1].get("name") == out.get("name"):
+            merged[-1]["text"] = merged[-1]["text"] + out["text"]
+        else:
+            merged.append(out)
+    return merged
 
 
 def _first_line(source: str) -> str:

@@ -157,6 +157,17 @@ def test_refresh_stores_outputs_without_timing_and_is_stable(tmp_path, monkeypat
     assert path.read_bytes() == first  # nothing changed, so not a byte changed
 
 
+def test_stream_outputs_cut_by_the_kernel_are_stored_merged():
+    """How a print reaches the notebook in pieces depends on when the kernel flushed; what is stored may not."""
+    cut = [new_output("stream", name="stdout", text="scans:"), new_output("stream", name="stdout", text=" a, b\n"),
+           new_output("stream", name="stderr", text="x\n"), new_output("execute_result", data={"text/plain": "1"}),
+           new_output("stream", name="stdout", text="after\n")]
+    merged = refresh.coalesce_streams(cut)
+    assert [(o.output_type, o.get("name"), o.get("text")) for o in merged] == [
+        ("stream", "stdout", "scans: a, b\n"), ("stream", "stderr", "x\n"), ("execute_result", None, None),
+        ("stream", "stdout", "after\n")]
+
+
 def test_a_failing_cell_names_itself_and_leaves_the_notebook_byte_identical(tmp_path, capsys):
     bad, good = tmp_path / "01_bad.ipynb", tmp_path / "02_good.ipynb"
     nbformat.write(tiny_notebook([new_code_cell("x = 1\nraise ValueError('broken on purpose')")]), bad)
