@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from helpers import checks
-from helpers.pointcloud.planes import Plane, as_points, as_thresholds, check_not_collinear, fit_plane_weighted
+from helpers.pointcloud.planes import Plane, as_points, as_thresholds, fit_plane_weighted
 from helpers.pointcloud.ransac import PlaneResult, local_optimisation, ransac_plane
 from helpers.pointcloud.surface_noise import noise_threshold
 
@@ -113,7 +113,7 @@ def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plan
     hallway): the ``peaks`` highest peaks, of at least ``min_support``, of the count of points within ``t_i``
     of each offset ``u_i = n . p_i + d`` (n turned toward the inside), each polished like a RANSAC winner.
     ``p`` should hold only points off the surfaces perpendicular to ``plane`` (those cross every slab)."""
-    side = 1.0 if np.mean(plane.distance(p)) >= 0 else -1.0
+    side = 1.0 if np.median(plane.distance(p)) >= 0 else -1.0  # a median: one far-off point cannot turn it
     n, base = side * plane.normal, side * plane.offset
     u = p @ n + base  # distance from ``plane``, positive inside the cloud
     far = u > 4 * t
@@ -136,9 +136,10 @@ def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plan
 
 
 def _inward(p: np.ndarray, planes: list[Plane]) -> np.ndarray:
-    """+-1 per plane: the sign that turns its normal toward the side the mean of the points is on (the
-    inside of the hallway wherever the camera stands: its points lie on the hallway's surfaces)."""
-    centre = p.mean(axis=0)
+    """+-1 per plane: the sign that turns its normal toward the side the median of the points is on (the
+    inside of the hallway wherever the camera stands: its points lie on the hallway's surfaces).  The
+    coordinate-wise median, not the mean, so that a glitch row far away cannot move it."""
+    centre = np.median(p, axis=0)
     return np.array([1.0 if pl.distance(centre) >= 0 else -1.0 for pl in planes])
 
 
@@ -223,8 +224,7 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
     than 3 standard deviations because far away a 3-sigma slab is thick enough to let a slightly tilted plane
     through a wall and a recessed door outscore the wall itself; rough surfaces widen their own band later.
     """
-    p = as_points(points)
-    check_not_collinear(p)
+    p = as_points(points)  # collinear points are refused by the first RANSAC, which finds no plane in them
     count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
     t = noise_threshold(p, k=HALLWAY_SIGMAS) if threshold is None else np.broadcast_to(
         as_thresholds(threshold, len(p)), (len(p),))
@@ -263,7 +263,7 @@ def _direction(value, name: str) -> np.ndarray:
     return v / np.linalg.norm(v)
 
 
-def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0)) -> list[str]:
+def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0), *, points=None) -> list[str]:
     """Names of the surfaces of a hallway (or box room) by where they are, one per plane in ``planes``
     (Plane objects, or the PlaneResults of :func:`find_planes`).
 
@@ -273,8 +273,11 @@ def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0)) -> list[st
     ``forward = up x right``.  "Lower along ``a``" compares the planes' positions ``-d`` along their common
     normal turned toward ``a`` (``n . p + d = 0``), so the names depend on neither where the camera stands
     nor which way it looks: rotating the cloud together with ``up`` and ``right``, or moving it, leaves them
-    unchanged.  Only planes within 60 degrees of perpendicular to an axis are paired along it; a plane left
-    without a partner is named by the side of the origin it lies on, along its nearest axis.
+    unchanged.  Only planes within 60 degrees of perpendicular to an axis are paired along it.  A plane left
+    without a partner (the only wall found, say) is named by where it lies against the cloud: with
+    ``points`` given, the floor if the median point is above it along ``up`` (and so on); without them, by the
+    side of the origin (the camera, for a scan in its own frame) it lies on, which is right only when the
+    camera stands between the surfaces.
 
     ``up`` and ``right`` are directions in the cloud's frame (defaults: a camera's y down, x right); they
     need to be perpendicular (within 1e-6).
@@ -283,6 +286,7 @@ def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0)) -> list[st
     if abs(up @ right) > 1e-6:
         raise ValueError(f"up, right: need two perpendicular directions, got cos = {up @ right:.3g}")
     planes = [pl.plane if isinstance(pl, PlaneResult) else pl for pl in planes]
+    inside = np.zeros(3) if points is None else np.median(as_points(points), axis=0)  # robust to glitch rows
     for pl in planes:
         if not isinstance(pl, Plane):
             raise TypeError(f"planes: need Plane or PlaneResult objects, got {type(pl).__name__}")
@@ -298,12 +302,12 @@ def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0)) -> list[st
         chosen = max(pairs, default=lone, key=lambda ij: min(abs(planes[k].normal @ axis) for k in ij))
         n = planes[chosen[0]].normal * (1.0 if planes[chosen[0]].normal @ axis >= 0 else -1.0)
         position = {k: -planes[k].offset * float(np.sign(planes[k].normal @ n)) for k in chosen}
-        if len(chosen) == 1:
-            names[chosen[0]] = low if position[chosen[0]] < 0 else high
+        if len(chosen) == 1:  # lower along the axis than the inside of the cloud: the low one
+            names[chosen[0]] = low if position[chosen[0]] < float(inside @ n) else high
         else:
             i, j = sorted(chosen, key=position.get)
             names[i], names[j] = low, high
     for k in [k for k in range(len(planes)) if names[k] is None]:  # a third plane along an axis: by side
         axis, (low, high) = max(axes, key=lambda a: abs(planes[k].normal @ a[0]))
-        names[k] = low if planes[k].offset * np.sign(planes[k].normal @ axis) > 0 else high
+        names[k] = low if planes[k].distance(inside) * np.sign(planes[k].normal @ axis) > 0 else high
     return names

@@ -105,11 +105,15 @@ def as_points(points, name: str = "points", *, minimum: int = 3) -> np.ndarray:
 def as_thresholds(threshold, n: int) -> np.ndarray | float:
     """An inlier ``threshold`` (metres): one positive number (returned as a float) or one per point for ``n``
     points (an (n,) array)."""
-    if np.ndim(threshold) == 0:
-        return checks.real(threshold, "threshold", positive=True)
+    if np.ndim(threshold) == 0:  # a number, or a 0-d array
+        return checks.real(threshold.item() if isinstance(threshold, np.ndarray) else threshold, "threshold",
+                           positive=True)
     t = checks.real_array(threshold, "threshold", ndim=1)
-    if t.shape != (n,) or not np.all(t > 0):
-        raise ValueError(f"threshold: need one positive distance (m) per point, {n}, got shape {t.shape}")
+    if t.shape != (n,):
+        raise ValueError(f"threshold: need one distance (m) per point, {n}, got shape {t.shape}")
+    if not np.all(t > 0):
+        bad = int(np.flatnonzero(~(t > 0))[0])
+        raise ValueError(f"threshold: need positive distances, got {t[bad]} at index {bad} (0-based)")
     return t
 
 

@@ -185,6 +185,34 @@ def test_names_do_not_change_when_the_scan_is_moved(name):
                              right=rot @ [1.0, 0, 0]) == names
 
 
+@pytest.mark.parametrize("far", [1e6, 1e11])
+def test_a_glitch_row_far_away_changes_neither_the_surfaces_nor_their_names(far):
+    """One far-off point (a sensor glitch) is an outlier like any other: the sides of the planes come from
+    medians, which it cannot drag (with means it turned the hallway inside out, or looked collinear)."""
+    scan = simulate("cluttered_hallway")
+    t = noise_threshold(scan.points, k=HALLWAY_SIGMAS)
+    glitched = np.vstack([scan.points, [far, 0.0, far]])
+    results = find_planes(glitched, 4, threshold=np.append(t, t.max()))
+    names = hallway_names(results, points=glitched)
+    assert sorted(names) == ["ceiling", "floor", "left wall", "right wall"]
+    assert not any(r.inliers[-1] for r in results)
+    named_right([type(r)(r.plane, r.inliers[:-1], r.iterations) for r in results], names, scan.truth)
+
+
+def test_a_lone_plane_is_named_against_the_cloud_not_the_camera():
+    """With the camera above the ceiling (outside the box), a floor found without its ceiling lies below the
+    camera and below the cloud: named against the cloud's median it is the floor, against the origin too; the
+    ceiling alone lies below the camera but above the cloud, so only the cloud names it right."""
+    camera = Camera(position=[2.5, -2.5, 0.0], rotation=rotation(yaw_deg=-32.0, pitch_deg=27.9))
+    scan, up, right = tube_scan(camera)
+    planes = {s.name: Plane.from_surface(s) for s in scan.truth.surfaces}
+    assert hallway_names([planes["ceiling"]], up=up, right=right, points=scan.points) == ["ceiling"]
+    assert hallway_names([planes["floor"]], up=up, right=right, points=scan.points) == ["floor"]
+    assert hallway_names([planes["ceiling"]], up=up, right=right) == ["floor"]  # the camera's side: wrong here
+    assert hallway_names([planes["left wall"], planes["floor"], planes["ceiling"]], up=up, right=right,
+                         points=scan.points) == ["left wall", "floor", "ceiling"]
+
+
 def test_candidate_planes_are_find_planes_first_step():
     """Sequential RANSAC's patches: disjoint masks, each at least min_support points, each a RANSAC plane of
     the points left by the ones before; on the cluttered hallway they include clutter (over-segmentation)."""

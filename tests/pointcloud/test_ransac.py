@@ -233,13 +233,21 @@ def test_a_glitch_row_far_away_changes_nothing(far, row):
     assert result.plane.angle_to(clean.plane) < 0.01 and abs(result.plane.offset - clean.plane.offset) < 1e-4
 
 
+def test_a_0d_array_threshold_is_the_number():
+    points = plane_points(np.random.default_rng(0), [0, 0, 1.0], 2.0, 50)
+    a, b = ransac_plane(points, np.array(0.01)), ransac_plane(points, 0.01)
+    assert np.array_equal(a.inliers, b.inliers) and np.array_equal(a.plane.normal, b.plane.normal)
+    assert a.plane.offset == b.plane.offset
+
+
 @pytest.mark.parametrize("call, error, match", [
     (lambda p: required_iterations(1.5), ValueError, "inlier_ratio"),
     (lambda p: ransac_plane(p, 0.01, seed=1.5), TypeError, "seed"),
     (lambda p: ransac_plane(p, 0.01, probability=0.0), ValueError, "probability"),
     (lambda p: ransac_plane(p, 0.01, max_iterations=0), ValueError, "max_iterations"),
     (lambda p: ransac_plane(p, 0.0), ValueError, "threshold"),
-    (lambda p: ransac_plane(p, np.full(3, 0.01)), ValueError, "threshold"),
+    (lambda p: ransac_plane(p, np.full(3, 0.01)), ValueError, "threshold: need one distance"),
+    (lambda p: ransac_plane(p, np.r_[np.full(49, 0.01), 0.0]), ValueError, "threshold: .* at index 49"),
     (lambda p: ransac_plane(p > 0, 0.01), TypeError, "points: need real numbers, got booleans"),
     (lambda p: ransac_plane(np.r_[p, [[np.nan, 0, 0]]], 0.01), ValueError, "points: need finite"),
     (lambda p: ransac_plane(np.c_[np.arange(9.0), 2 * np.arange(9.0), np.ones(9)], 0.01), ValueError, "collinear"),
