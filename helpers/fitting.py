@@ -3,7 +3,8 @@
 ``identify(x, y)`` finds where a low-order finite difference of the samples jumps (a breakpoint), and on
 each piece picks the fewest functions of :func:`helpers.dictionary.dictionary` (powers and sinusoids)
 whose least-squares combination reproduces the samples to the data's precision
-(:func:`helpers.sparse.sparse_fit`).  Also here: reading a samples file in the course's format.
+(:func:`helpers.sparse.sparse_fit`).  Also here: reading a samples file (one series of values separated by
+white space).
 """
 
 from __future__ import annotations
@@ -26,8 +27,8 @@ MIN_CONTRAST = 10.0  # a break must stand out this much above the differences' b
 
 
 def load_samples(path: str | Path) -> np.ndarray:
-    """The numbers in a text file in the course's format: one series of values separated by white space, on
-    any number of lines (UTF-8, a byte-order mark allowed).  Lines are counted by newlines only.
+    """The numbers in a text file holding one series of values separated by white space, on any number of
+    lines (UTF-8, a byte-order mark allowed).  Lines are counted by newlines only.
 
     A file whose every line holds exactly two numbers looks like an ``x y`` table, not one series: it is
     refused (ValueError) rather than read as x and y interleaved; read it with ``numpy.loadtxt(path,
@@ -57,7 +58,7 @@ def load_samples(path: str | Path) -> np.ndarray:
         raise ValueError(f"{path}: the file holds no numbers")
     if len(per_line) >= 3 and set(per_line) == {2}:
         raise ValueError(f"{path}: every one of its {len(per_line)} lines holds two numbers, like an x y table; "
-                         f"load_samples reads one series of values (the course's format), so it does not "
+                         f"load_samples reads one series of values separated by white space, so it does not "
                          f"guess: read the columns with numpy.loadtxt(path, unpack=True)")
     return np.array(values)
 

@@ -61,7 +61,8 @@ def exact_samples(f, xs, digits: int = 15) -> str:
 
 
 def test_02_on_a_generated_file_with_another_break_and_grid(tmp_path, monkeypatch):
-    # Known formula: a quadratic up to x = 5/2, then the same plus (x - 5/2)^3 / 4 (value and slope continuous),
+    # Known formula: a quadratic up to x = 5/2, then the same plus (x - 5/2)^3 / 4, which keeps f, f' and f''
+    # continuous (C^2; only f''' jumps, by 3/2: Delta^2 has no step, Delta^3 steps, Delta^4 bursts at x = 5/2),
     # sampled at x_i = 1 + i/20, i = 0..60 (on [1, 4]), written with 15 significant digits.
     x = sp.Symbol("x")
     left = 3 - x + 2 * x**2
