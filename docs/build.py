@@ -16,6 +16,7 @@ whatever ``MPLBACKEND`` the shell sets.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import shutil
 import signal
@@ -65,6 +66,18 @@ def swap_in(new: Path, out: Path, attic: Path) -> None:
         raise
 
 
+def this_interpreters_kernel(folder: Path) -> Path:
+    """Write a ``python3`` kernelspec that starts this very interpreter (the pinned environment) under
+    ``folder/kernels``, and return ``folder``: put first on ``JUPYTER_PATH``, it wins over any other ``python3``
+    kernel (a user-level one from another environment, say) when MyST-NB asks for the notebooks' kernel."""
+    spec = folder / "kernels" / "python3"
+    spec.mkdir(parents=True)
+    (spec / "kernel.json").write_text(json.dumps({
+        "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
+        "display_name": "Python 3 (the companion's environment)", "language": "python"}), encoding="utf-8")
+    return folder
+
+
 def sphinx(source: Path, html: Path, doctrees: Path, jobs: int) -> int:
     """Run sphinx-build (HTML, warnings are errors) and return its exit status."""
     from sphinx.cmd.build import build_main
@@ -79,7 +92,10 @@ def build(out: Path, notebooks: Path, jobs: int = 2) -> Path:
     check_arguments(out, notebooks)
     os.environ["MPLBACKEND"] = INLINE_BACKEND  # the kernels inherit it: figures inline, Agg or not
     work = Path(tempfile.mkdtemp(prefix=".site-build-", dir=out.resolve().parent))
+    jupyter_path = os.environ.get("JUPYTER_PATH")
     try:
+        kernels = this_interpreters_kernel(work / "jupyter")
+        os.environ["JUPYTER_PATH"] = os.pathsep.join([str(kernels), *filter(None, [jupyter_path])])
         source = work / "source"
         source.mkdir()
         shutil.copy(DOCS / "index.md", source / "index.md")
@@ -88,6 +104,10 @@ def build(out: Path, notebooks: Path, jobs: int = 2) -> Path:
             raise BuildError("the build failed (see the messages above); the previous site is unchanged")
         swap_in(work / "html", out, work / "previous")
     finally:
+        if jupyter_path is None:
+            os.environ.pop("JUPYTER_PATH", None)
+        else:
+            os.environ["JUPYTER_PATH"] = jupyter_path
         shutil.rmtree(work, ignore_errors=True)
     return out / "index.html"
 

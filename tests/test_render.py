@@ -157,6 +157,23 @@ def test_refresh_stores_outputs_without_timing_and_is_stable(tmp_path, monkeypat
     assert path.read_bytes() == first  # nothing changed, so not a byte changed
 
 
+def test_the_build_runs_the_notebooks_in_this_interpreter_whatever_other_kernels_exist(tmp_path, monkeypatch):
+    """A user-level ``python3`` kernelspec from another environment must not be the one the build starts."""
+    from jupyter_client.kernelspec import KernelSpecManager
+
+    other = tmp_path / "user" / "kernels" / "python3"
+    other.mkdir(parents=True)
+    (other / "kernel.json").write_text(json.dumps({"argv": ["/elsewhere/bin/python", "-m", "ipykernel_launcher",
+                                                            "-f", "{connection_file}"], "language": "python",
+                                                   "display_name": "another environment"}))
+    monkeypatch.setenv("JUPYTER_DATA_DIR", str(tmp_path / "user"))  # where a user's kernelspecs live
+    monkeypatch.setenv("JUPYTER_PREFER_ENV_PATH", "0")  # as outside a virtual environment: the user's wins
+    assert KernelSpecManager().get_kernel_spec("python3").argv[0] == "/elsewhere/bin/python"
+    ours = build.this_interpreters_kernel(tmp_path / "ours")
+    monkeypatch.setenv("JUPYTER_PATH", str(ours))
+    assert KernelSpecManager().get_kernel_spec("python3").argv[0] == sys.executable
+
+
 def test_stream_outputs_cut_by_the_kernel_are_stored_merged():
     """How a print reaches the notebook in pieces depends on when the kernel flushed; what is stored may not."""
     cut = [new_output("stream", name="stdout", text="scans:"), new_output("stream", name="stdout", text=" a, b\n"),
