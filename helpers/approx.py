@@ -196,15 +196,15 @@ def _remez(fx: Function, n: int, grid: np.ndarray, ref: np.ndarray, fnorm: float
         err = lambda t: fx(t) - C.chebval(t, coef)  # noqa: E731
         search = np.union1d(grid, ref)
         xs, es = _extrema(err, search, floor)
-        new_ref, _ = _exchange(xs, es, m, floor)
-        norm = float(np.max(np.abs(es)))
-        converged = lambda: norm <= floor or norm - level <= 1e-12 * norm + floor  # noqa: E731  (or f is of degree n)
-        while len(new_ref) < m and not converged() and len(search) < _MAX_GRID:
-            search = np.union1d(_chebyshev_points(4 * (len(search) - 1) + 1), ref)
-            xs, es = _extrema(err, search, floor)
+        while True:
             new_ref, _ = _exchange(xs, es, m, floor)
             norm = float(np.max(np.abs(es)))
-        if converged():
+            converged = norm <= floor or norm - level <= 1e-12 * norm + floor  # (or f is of degree n)
+            if len(new_ref) >= m or converged or len(search) >= _MAX_GRID:
+                break
+            search = np.union1d(_chebyshev_points(4 * (len(search) - 1) + 1), ref)  # too few extrema: finer
+            xs, es = _extrema(err, search, floor)
+        if converged:
             return coef, norm, [new_ref, ref], iteration
         top = _top_alternation(xs, es, norm, 1e-12 * norm + floor)
         if len(top) >= m:  # e already equioscillates at n + 2 points or more: p is best (Chebyshev)

@@ -39,6 +39,12 @@ def _rows(value, name: str) -> np.ndarray:
     return checks.real_array(value, name, ndim=2, columns=3)
 
 
+def _vector_fields(shape, *names: str) -> None:
+    """Check and store the named fields of a frozen dataclass ``shape`` as 3-vectors of floats."""
+    for name in names:
+        object.__setattr__(shape, name, checks.vector(getattr(shape, name), name))
+
+
 def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
@@ -74,8 +80,7 @@ class Rectangle:
     half_v: np.ndarray
 
     def __post_init__(self):
-        for name in ("center", "half_u", "half_v"):
-            object.__setattr__(self, name, checks.vector(getattr(self, name), name))
+        _vector_fields(self, "center", "half_u", "half_v")
         nu, nv = np.linalg.norm(self.half_u), np.linalg.norm(self.half_v)
         if nu == 0 or nv == 0 or abs(self.half_u @ self.half_v) > 1e-9 * nu * nv:
             raise ValueError("half_u, half_v: need two non-zero perpendicular half-edge vectors")
@@ -116,8 +121,7 @@ class Triangle:
     c: np.ndarray
 
     def __post_init__(self):
-        for name in ("a", "b", "c"):
-            object.__setattr__(self, name, checks.vector(getattr(self, name), name))
+        _vector_fields(self, "a", "b", "c")
         if np.linalg.norm(np.cross(self.b - self.a, self.c - self.a)) < 1e-12:
             raise ValueError("a, b, c: the triangle's corners are collinear")
 
