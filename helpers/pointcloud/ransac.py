@@ -1,13 +1,16 @@
 """RANSAC for the dominant plane of a point cloud, as the textbook states it.
 
 1. Draw three points at random; the plane through them is a hypothesis (collinear samples are skipped).
-2. Score it: the number of points within the threshold of the plane.  A batch of hypotheses is scored at
-   once, by one matrix product of the hypotheses ``(n, d)`` with the points ``(p, 1)``.
+2. Score it: the number of points within the threshold of the plane, counted on a random sample of
+   SCORED points drawn once (all the points of a smaller cloud).  The inlier ratio of 1,024 random points
+   has a standard error of at most ``sqrt(0.25 / 1024)``, 1.6 %, which tells a good hypothesis from a bad
+   one; the polished planes of step 4 are counted exactly.  A batch of hypotheses is scored at once, by one
+   matrix product of the hypotheses ``(n, d)`` with the sampled points ``(p, 1)``.
 3. Stop after ``N = log(1 - p) / log(1 - w^3)`` samples, ``w`` the best inlier ratio so far: then at least
    one sample was all inliers with probability ``p`` (:func:`required_iterations`).
-4. Local optimisation (LO-RANSAC): refit each batch's best plane by total least squares on its inliers,
-   reselect the inliers, and repeat until the set settles (:func:`local_optimisation`); the polished plane
-   with most inliers wins.
+4. Local optimisation (LO-RANSAC): refit each batch's best plane by total least squares on its inliers
+   in the whole cloud, reselect them, and repeat while the count grows (:func:`local_optimisation`); the
+   polished plane with most inliers wins, and its inlier ratio is the ``w`` of step 3.
 
 The points are not centred on a common origin (a mean would be dragged by a single far-off point): a
 plane through three points and a distance need none, and each TLS refit is centred on its own inliers.  So
@@ -26,18 +29,16 @@ from helpers import checks
 from helpers.pointcloud.planes import Plane, as_points, as_thresholds, check_not_collinear
 
 #: Hypotheses in the first batch; each further batch is twice as large, up to BATCH.
-FIRST_BATCH = 8
-BATCH = 64
-#: The local optimisation stops when at most this fraction of the inliers changes side (the set has
-#: settled), or after MAX_ROUNDS refit-and-reselect rounds.
-SETTLED = 0.001
+FIRST_BATCH = 16
+BATCH = 128
+#: The local optimisation stops when a refit wins no more points, or after MAX_ROUNDS refit-and-reselect rounds.
 MAX_ROUNDS = 20
-#: At most this many distances per matrix product: products this small (64 hypotheses x 4 x 1024 points) run on
-#: one thread in OpenBLAS, which on a busy machine is many times faster (see bench/README.md) ...
+#: Hypotheses are scored on a random sample of this many points (drawn once per call, with replacement), so
+#: a batch's distances take at most BATCH x SCORED x 8 bytes (1 MB) however large the cloud.
+SCORED = 1024
+#: At most this many distances per matrix product: products this small (128 hypotheses x 4 x 512 points) run on
+#: one thread in OpenBLAS, which on a busy machine is many times faster (see bench/README.md).
 SLAB = 1 << 16
-#: ... and a batch is scored on at most this many points at a time, so that its distances take at most
-#: BATCH x CHUNK x 8 bytes (16 MB) however large the cloud.
-CHUNK = 1 << 15
 
 
 @dataclass(frozen=True, eq=False)
@@ -108,15 +109,6 @@ def _distances(h: np.ndarray, qh: np.ndarray) -> np.ndarray:
     return np.abs(d, out=d)
 
 
-def _counts(hyp: np.ndarray, qh: np.ndarray, t) -> np.ndarray:
-    """The number of points within ``t`` of each plane of ``hyp`` (k, 4), CHUNK points at a time."""
-    counts = np.zeros(len(hyp), dtype=np.int64)
-    for i in range(0, qh.shape[1], CHUNK):
-        part = slice(i, i + CHUNK)
-        counts += np.count_nonzero(_distances(hyp, qh[:, part]) <= (t if np.ndim(t) == 0 else t[part]), axis=1)
-    return counts
-
-
 def _inliers(qh: np.ndarray, h: np.ndarray, t) -> np.ndarray:
     """Boolean mask of the points within ``t`` of the plane ``h = (n, d)``: ``|n . q_i + d| <= t_i``, for the
     homogeneous points ``qh`` (4, N)."""
@@ -129,14 +121,14 @@ def _tls_plane(q: np.ndarray, weights) -> np.ndarray:
     singular vector of the centred points, by a 3x3 eigenproblem)."""
     c = q.sum(axis=1) / q.shape[1] if weights is None else q @ weights / weights.sum()
     r = q - c[:, None]
-    normal = np.linalg.eigh((r if weights is None else r * weights) @ r.T)[1][:, 0]
-    return np.array([*normal, -normal @ c])
+    normal = np.linalg.eigh((r if weights is None else r * weights) @ r.T).eigenvectors[:, 0]
+    return np.append(normal, -normal @ c)
 
 
 def _optimise(qh: np.ndarray, t, weights, h: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Local optimisation of ``h`` on the homogeneous points ``qh`` (4, N): refit by TLS on the inliers and
-    reselect them, until the set settles (at most a fraction SETTLED of it changes) or would shrink, or
-    after MAX_ROUNDS; ``mask`` holds the inliers of ``h``.  Returns the last refit kept and its inliers."""
+    reselect them, while the count grows (at most MAX_ROUNDS times); ``mask`` holds the inliers of ``h``.
+    A refit that loses points is not kept.  Returns the last plane kept and its inliers."""
     count = np.count_nonzero(mask)
     for _ in range(MAX_ROUNDS):
         if count < 3:
@@ -144,11 +136,11 @@ def _optimise(qh: np.ndarray, t, weights, h: np.ndarray, mask: np.ndarray) -> tu
         refit = _tls_plane(qh[:3].compress(mask, axis=1), None if weights is None else weights[mask])
         new = _inliers(qh, refit, t)
         new_count = np.count_nonzero(new)
-        if new_count < count:
+        if new_count < count:  # the refit lost points: keep the plane before it
             break
-        settled = np.count_nonzero(new != mask) <= SETTLED * new_count
+        grew = new_count > count
         h, mask, count = refit, new, new_count
-        if settled:
+        if not grew:  # no more points to win: the set has settled
             break
     return h, mask
 
@@ -170,8 +162,8 @@ def _homogeneous(points) -> np.ndarray:
 
 def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     """Improve ``plane`` for ``points`` (N, 3): refit it by TLS on its inliers (within ``threshold``, metres, a
-    number or one per point), reselect the inliers, and repeat until the set settles (at most 0.1 % of it
-    changes side) or a refit would lose points.
+    number or one per point), reselect the inliers, and repeat while the count grows (a refit that would
+    lose points is not kept).
     Per-point thresholds weight the refit by ``1 / t_i^2`` (inverse noise variance when ``t`` is
     proportional to the noise).  The result's inliers are exactly the points within the threshold of its
     plane (``iterations`` = 0: nothing is sampled)."""
@@ -191,10 +183,11 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     Samples of three points are drawn with ``numpy.random.default_rng(seed)``, in batches of FIRST_BATCH,
     then twice as many each time up to BATCH; every batch's planes are scored by one matrix product.  The
     sampling stops once ``required_iterations(w, probability)`` samples are drawn, ``w`` the inlier ratio of
-    the best plane so far, or ``max_iterations``.  The best hypothesis of every batch is polished as by
+    the best plane so far, or ``max_iterations``.  Hypotheses are scored on a random sample of SCORED
+    points, drawn once (all the points if there are no more).  The best hypothesis of every batch is polished as by
     :func:`local_optimisation` (LO-RANSAC), and the polished plane with most inliers is the result: its
     inliers are exactly the points within the threshold of it.  The same input and seed give the same
-    result.  Memory grows with the number of points only (a mask, and the points once as float64).
+    result.  Memory grows with the number of points only (a few masks, and the points once as float64).
     """
     qh = _homogeneous(points)
     n = qh.shape[1]
@@ -203,6 +196,10 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     probability = _probability(probability)
     max_iterations = checks.integer(max_iterations, "max_iterations", minimum=1)
     weights = _weights(t)
+    qs, ts = qh, t  # the points hypotheses are scored on: all of them, or a random sample of SCORED
+    if n > SCORED:
+        scored = rng.integers(0, n, SCORED)
+        qs, ts = qh.take(scored, axis=1), (t if np.ndim(t) == 0 else t[scored])
     best, best_count, drawn, needed, size = None, -1, 0, max_iterations, FIRST_BATCH
     while drawn < min(needed, max_iterations):
         k = min(size, BATCH, max_iterations - drawn)
@@ -210,8 +207,10 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
         drawn, size = drawn + k, 2 * size
         if not len(hyp):
             continue
-        h = hyp[np.argmax(_counts(hyp, qh, t))]
-        h, mask = _optimise(qh, t, weights, h, _inliers(qh, h, t))  # polish the batch's best (LO-RANSAC)
+        within = _distances(hyp, qs) <= ts  # (k, scored points): the points each hypothesis explains
+        top = np.argmax(within.sum(axis=1))  # the batch's best hypothesis, and its inliers in the whole cloud
+        h, mask = hyp[top], (within[top] if qs is qh else _inliers(qh, hyp[top], t))
+        h, mask = _optimise(qh, t, weights, h, mask)  # polished (LO-RANSAC)
         if np.count_nonzero(mask) > best_count:  # keep the best polished plane
             best, best_count = (h, mask), int(np.count_nonzero(mask))
             needed = _required((best_count / n) ** 3, probability)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from _clouds import random_rotation, true_plane
+from helpers.pointcloud import hallway as hallway_module
 from helpers.pointcloud.camera import Camera, Rectangle, Sensor, rotation
 from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, find_planes, hallway_names
 from helpers.pointcloud.planes import Plane
@@ -241,10 +242,12 @@ def test_rejections(call, error, match):
         call(points)
 
 
-def test_find_planes_memory_does_not_grow_with_the_candidates():
-    """Masks are boolean and the tallies are counted a chunk at a time: going from 4 to 8 patches (and their
-    partners across the hallway) adds less than a float per point to the peak (37 float masks over 5 million
-    points once took 5.2 GB)."""
+def test_find_planes_memory_does_not_grow_with_the_candidates(monkeypatch):
+    """Masks are boolean and the tallies are counted CHUNK points at a time, here 1,024 so that this cloud is
+    many chunks long, as a 5-million-point scan is at the default: going from 4 to 8 or more patches (and
+    their partners across the hallway) adds less than a float per point to the peak, where float masks would
+    add a float per point per patch (37 of them over 5 million points once took 5.2 GB)."""
+    monkeypatch.setattr(hallway_module, "CHUNK", 1024)
     points = simulate("cluttered_hallway").points
     peaks = []
     for max_candidates in (4, 16):

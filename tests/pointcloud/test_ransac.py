@@ -130,8 +130,8 @@ def test_ransac_accepts_per_point_thresholds():
 
 def test_ransac_ends_on_a_weighted_tls_refit_and_a_reselection():
     """The result's inliers are exactly the points within the threshold of its plane, and that plane is the
-    TLS plane of nearly those inliers (the set before the last reselection, which changed at most 0.1 % of
-    it, or the refit before one that would have lost points), weighted by 1 / t^2."""
+    TLS plane of nearly those inliers (the set before the last reselection, which won no points, or the
+    refit before one that would have lost points), weighted by 1 / t^2."""
     rng = np.random.default_rng(10)
     pts, _, _ = outlier_scene(rng, 0.4)
     t = rng.uniform(0.005, 0.02, len(pts))  # per-point thresholds: the local optimisation weighs by 1 / t^2
@@ -139,23 +139,28 @@ def test_ransac_ends_on_a_weighted_tls_refit_and_a_reselection():
     assert np.array_equal(result.inliers, np.abs(result.plane.distance(pts)) <= t)
     weights = (t.min() / t[result.inliers]) ** 2
     assert fit_plane_weighted(pts[result.inliers], weights).angle_to(result.plane) < 0.1
-    single = ransac_plane(pts, 0.01)  # one threshold: the plain TLS plane of (nearly: 0.1 %) its inliers
+    single = ransac_plane(pts, 0.01)  # one threshold: the plain TLS plane of (nearly) its inliers
     assert fit_plane(pts[single.inliers]).angle_to(single.plane) < 0.01
 
 
 # ---------------------------------------------------------------- against the simulator's ground truth
 
 def test_tables_against_simulator_truth():
+    """The plain fit is tilted by the cat; RANSAC with a 2-sigma band is not, whatever the seed.  (A 3-sigma
+    depth band is 5 to 8 standard deviations along this table's normal: planes leaning about 1 degree onto
+    the cat's feet keep every table point and gain some of the cat's, so the consensus maximum leans; see
+    notebook 04, part (c).)"""
     clear, cat = simulate("clear_table"), simulate("cluttered_table")
     plane = true_plane(clear.truth, "table")
     fit = fit_plane(clear.points)
     assert fit.angle_to(plane) < 1 and abs(fit.offset - plane.offset) < 0.01
     on_table = cat.truth.labels == cat.truth.index("table")
     assert fit_plane(cat.points).angle_to(plane) > 1  # the plain fit is tilted by the cat ...
-    robust = ransac_plane(cat.points, noise_threshold(cat.points))  # ... RANSAC is not
-    assert robust.plane.angle_to(true_plane(cat.truth, "table")) < 1
-    assert abs(robust.plane.offset - true_plane(cat.truth, "table").offset) < 0.01
-    assert np.mean(robust.inliers[on_table]) > 0.97 and np.mean(on_table[robust.inliers]) > 0.97
+    for seed in range(10):  # ... RANSAC is not
+        robust = ransac_plane(cat.points, noise_threshold(cat.points, k=2.0), seed=seed)
+        assert robust.plane.angle_to(true_plane(cat.truth, "table")) < 0.2
+        assert abs(robust.plane.offset - true_plane(cat.truth, "table").offset) < 0.003
+        assert np.mean(robust.inliers[on_table]) > 0.97 and np.mean(on_table[robust.inliers]) > 0.97
 
 
 # ---------------------------------------------------------------- the local optimisation's building blocks
@@ -188,8 +193,8 @@ def test_ransac_on_three_points_is_the_plane_through_them():
 
 
 def test_ransac_far_from_the_origin():
-    # the cloud is centred on its centroid before the float32 scoring: a kilometre away it works as well as
-    # at the origin
+    # nothing is centred on a common origin and every refit is centred on its own inliers: a kilometre away
+    # it works as well as at the origin
     rng = np.random.default_rng(23)
     pts, on_plane, truth = outlier_scene(rng, 0.4)
     shift = np.array([1000.0, -2000.0, 500.0])
@@ -219,9 +224,10 @@ def test_local_optimisation_improves_a_rough_plane():
 @pytest.mark.parametrize("far", [1e11, 1e20, 1e200])
 @pytest.mark.parametrize("row", [0, 1000, -1])
 def test_a_glitch_row_far_away_changes_nothing(far, row):
-    """The bundled table scan plus one point ``far`` metres away (a sensor glitch): the same plane and the same
-    inliers as without it, whatever the row, up to where the local optimisation stops (the set settles when
-    at most 0.1 % of it changes; the samples drawn differ with the number of points); the glitch itself is an
+    """The bundled table scan plus one point ``far`` metres away (a sensor glitch): the same inliers as without
+    it (up to 0.1 %), whatever the row, and the same plane up to where the local optimisation ends, which
+    depends on the samples drawn (one more point: other samples).  Clean runs with seeds 0-19 end up to
+    0.005 degrees and 0.1 mm apart, 1 % of the threshold: the bound is 2 %.  The glitch itself is an
     outlier.  Before, one glitch at 1e11 m left 214 inliers of 3,523, and at 1e20 m none."""
     points = load_points(DATA_DIR / "clear_table.txt")
     clean = ransac_plane(points, 0.01)
@@ -230,7 +236,7 @@ def test_a_glitch_row_far_away_changes_nothing(far, row):
     result = ransac_plane(glitch, 0.01)
     assert not result.inliers[at]
     assert np.count_nonzero(np.delete(result.inliers, at) != clean.inliers) <= 0.001 * clean.count
-    assert result.plane.angle_to(clean.plane) < 0.01 and abs(result.plane.offset - clean.plane.offset) < 1e-4
+    assert result.plane.angle_to(clean.plane) < 0.01 and abs(result.plane.offset - clean.plane.offset) < 2e-4
 
 
 def test_a_0d_array_threshold_is_the_number():
