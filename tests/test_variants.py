@@ -1,5 +1,6 @@
-"""Notebooks 01 and 02 on problems they were not written for, run through papermill as a student would
-(``papermill -p NAME VALUE``), with what they print checked against closed forms and known formulas."""
+"""Notebooks 01, 02 and 04 on problems they were not written for, run through papermill as a student would
+(``papermill -p NAME VALUE``), with what they print checked against closed forms, known formulas, the geometry
+a scan was built from, and invariance under moving the scans."""
 
 import os
 import re
@@ -7,8 +8,14 @@ import sys
 from fractions import Fraction
 from pathlib import Path
 
+import nbformat
+import numpy as np
 import papermill
 import sympy as sp
+
+from helpers.pointcloud import SCENE_NAMES, DATA_DIR, load_points
+from helpers.pointcloud.camera import Camera, Sensor, rotation
+from helpers.pointcloud.files import format_points
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 
@@ -81,3 +88,77 @@ def test_02_on_a_generated_file_with_another_break_and_grid(tmp_path, monkeypatc
         assert sp.expand(sp.sympify(formula.replace("^", "**"), locals={"x": x}) - truth) == 0, formula
     # the assignment's route (differences, then lstsq on 1, x, x^2 and 1, x, x^2, x^3) finds the same fractions
     assert "identify and the route agree exactly: True" in text(tagged(cells, "check")[-1])
+
+
+# ---------------------------------------------------------------- notebook 04 on other scans
+
+def surfaces_of_d(cells) -> dict:
+    """The table of (d): {name: (normal, offset, points)} as printed."""
+    row = re.compile(r"^\s*(floor|ceiling|left wall|right wall)\s+\(([^)]*)\)\s+([-\d.]+)\s+(\d+)\s*$")
+    for cell in cells:
+        found = [row.match(line) for line in text(cell).splitlines()]
+        found = [m for m in found if m]
+        if len(found) == 4:
+            return {m[1]: (np.array([float(v) for v in m[2].split(",")]), float(m[3]), int(m[4])) for m in found}
+    raise AssertionError("no table of four named surfaces")
+
+
+def yaml_directions(up, right) -> dict:
+    return {"UP": [float(v) for v in up], "RIGHT": [float(v) for v in right]}
+
+
+def test_04_on_a_hallway_seen_from_outside_its_box(tmp_path, monkeypatch):
+    # A square tube 2 m across (floor y = +1, ceiling y = -1, walls x = -1 and x = +1 in a world whose y points
+    # down), 4,200 points uniform on each surface, seen by a Kinect standing 1.8 m right of the axis and 1.5 m
+    # above it (outside the box), yawed and pitched 12 degrees: every normal faces the camera from the same side
+    # for both walls.  In the camera's frame each surface is the plane R^T n . p = n . (p_w - position), so its
+    # distance from the camera is known: floor 2.5 m, ceiling 0.5, left wall 2.8, right wall 0.8, at least 0.3 m
+    # apart, so a swapped name is off by that much.  A sequential-RANSAC plane may lean a fraction of a degree at
+    # a corner (notebook 04, (d)), which moves its offset by up to a few centimetres: the bound is 5 cm.
+    rng = np.random.default_rng(5)
+    walls = []
+    for axis, value in ((1, 1.0), (1, -1.0), (0, -1.0), (0, 1.0)):
+        p = np.empty((4200, 3))
+        p[:, axis], p[:, 1 - axis], p[:, 2] = value, rng.uniform(-1, 1, 4200), rng.uniform(2.6, 5.4, 4200)
+        walls.append(p)
+    camera = Camera(position=[1.8, -1.5, 0.0], rotation=rotation(yaw_deg=-12.0, pitch_deg=12.0))
+    seen = camera.to_camera(np.vstack(walls))
+    z = Sensor().measure(seen[:, 2], np.zeros(len(seen)), np.random.default_rng(6))
+    seen = seen[np.isfinite(z)] * (z[np.isfinite(z)] / seen[np.isfinite(z), 2])[:, None]
+    course = tmp_path / "scans" / "course"
+    course.mkdir(parents=True)
+    (course / "clean_hallway.txt").write_text(format_points(seen))
+    for name in ("clear_table", "cluttered_table", "cluttered_hallway"):  # the other parts: the bundled scans
+        (course / f"{name}.txt").write_text((DATA_DIR / f"{name}.txt").read_text())
+    up, right = camera.rotation.T @ [0, -1, 0], camera.rotation.T @ [1, 0, 0]
+    cells = run("04_planes_in_point_clouds", tmp_path, monkeypatch, DATA_DIR=str(tmp_path / "scans"),
+                **yaml_directions(up, right))
+    surfaces = surfaces_of_d(cells)
+    for name, offset, direction in (("floor", 2.5, up), ("ceiling", 0.5, up), ("left wall", 2.8, right),
+                                    ("right wall", 0.8, right)):
+        normal, found, count = surfaces[name]
+        assert abs(found - offset) < 0.05 and abs(normal @ direction) > 0.999, (name, normal, found)
+        assert count > 2500, (name, count)
+
+
+def test_04_on_scans_turned_about_the_view_axis_and_moved(tmp_path, monkeypatch):
+    # Every bundled scan turned 15 degrees about the camera's z axis and moved 3 m sideways, with UP and RIGHT
+    # turned alike: the depths are unchanged, so every threshold is too, and the surfaces, their names, counts and
+    # smoothness scores are the bundled scans' (up to the files' 5 significant digits).
+    turn = rotation(roll_deg=15.0)
+    course = tmp_path / "scans" / "course"
+    course.mkdir(parents=True)
+    for name in SCENE_NAMES:
+        (course / f"{name}.txt").write_text(format_points(load_points(DATA_DIR / f"{name}.txt") @ turn.T + [3, 0, 0]))
+    moved = run("04_planes_in_point_clouds", tmp_path, monkeypatch, DATA_DIR=str(tmp_path / "scans"),
+                **yaml_directions(turn @ [0, -1, 0], turn @ [1, 0, 0]))
+    bundled = [c for c in nbformat.read(NOTEBOOKS / "04_planes_in_point_clouds.ipynb", as_version=4).cells
+               if c.cell_type == "code"]  # its stored outputs, which nbval keeps true to the bundled scans
+    for part in ("(c) robust fit", "(d) clean hallway", "(e) safest surface"):
+        theirs, ours = answer(bundled, part)[1], answer(moved, part)[1]
+        names = lambda row: re.findall(r"[a-z][a-z ]*[a-z]", row)
+        numbers = lambda row: [float(v) for v in re.findall(r"\d+\.?\d*", row)]
+        assert names(ours) == names(theirs), (part, ours, theirs)
+        assert np.allclose(numbers(ours), numbers(theirs), rtol=0.01, atol=0.01), (part, ours, theirs)
+    scores = lambda cells: [float(v) for v in re.findall(r"([\d.]+) mm", answer(cells, "(e) smoothness")[1])]
+    assert np.allclose(scores(moved), scores(bundled), rtol=0.01)
