@@ -110,19 +110,21 @@ def yaml_directions(up, right) -> dict:
 def test_04_on_a_hallway_seen_from_outside_its_box(tmp_path, monkeypatch):
     # A square tube 2 m across (floor y = +1, ceiling y = -1, walls x = -1 and x = +1 in a world whose y points
     # down), 4,200 points uniform on each surface, seen by a Kinect standing 1.8 m right of the axis and 1.5 m
-    # above it (outside the box), yawed and pitched 12 degrees: every normal faces the camera from the same side
-    # for both walls.  In the camera's frame each surface is the plane R^T n . p = n . (p_w - position), so its
+    # above it (outside the box), yawed 20 and pitched 25 degrees so that the whole tube is in its field of view:
+    # both walls face the camera with normals pointing the same way, and so do floor and ceiling.  In the camera's frame each surface is the plane R^T n . p = n . (p_w - position), so its
     # distance from the camera is known: floor 2.5 m, ceiling 0.5, left wall 2.8, right wall 0.8, at least 0.3 m
-    # apart, so a swapped name is off by that much.  A sequential-RANSAC plane may lean a fraction of a degree at
-    # a corner (notebook 04, (d)), which moves its offset by up to a few centimetres: the bound is 5 cm.
+    # apart, so a swapped name is off by that much.  A sequential-RANSAC plane may lean a degree or so at a
+    # corner (notebook 04, (d)), which moves its offset by up to a few centimetres: the bound is 5 cm.
     rng = np.random.default_rng(5)
     walls = []
     for axis, value in ((1, 1.0), (1, -1.0), (0, -1.0), (0, 1.0)):
         p = np.empty((4200, 3))
         p[:, axis], p[:, 1 - axis], p[:, 2] = value, rng.uniform(-1, 1, 4200), rng.uniform(2.6, 5.4, 4200)
         walls.append(p)
-    camera = Camera(position=[1.8, -1.5, 0.0], rotation=rotation(yaw_deg=-12.0, pitch_deg=12.0))
+    camera = Camera(position=[1.8, -1.5, 0.0], rotation=rotation(yaw_deg=-20.0, pitch_deg=25.0))
     seen = camera.to_camera(np.vstack(walls))
+    fov = np.tan(np.radians(np.array(camera.fov_deg) / 2))
+    assert np.all(seen[:, 2] > 0) and np.all(np.abs(seen[:, :2] / seen[:, 2:]) <= fov)  # all in view
     z = Sensor().measure(seen[:, 2], np.zeros(len(seen)), np.random.default_rng(6))
     seen = seen[np.isfinite(z)] * (z[np.isfinite(z)] / seen[np.isfinite(z), 2])[:, None]
     course = tmp_path / "scans" / "course"
@@ -141,11 +143,13 @@ def test_04_on_a_hallway_seen_from_outside_its_box(tmp_path, monkeypatch):
         assert count > 2500, (name, count)
 
 
-def test_04_on_scans_turned_about_the_view_axis_and_moved(tmp_path, monkeypatch):
-    # Every bundled scan turned 15 degrees about the camera's z axis and moved 3 m sideways, with UP and RIGHT
-    # turned alike: the depths are unchanged, so every threshold is too, and the surfaces, their names, counts and
-    # smoothness scores are the bundled scans' (up to the files' 5 significant digits).
-    turn = rotation(roll_deg=15.0)
+def test_04_on_scans_turned_upside_down_about_the_view_axis_and_moved(tmp_path, monkeypatch):
+    # Every bundled scan turned 160 degrees about the camera's z axis (nearly upside down) and moved 3 m sideways,
+    # with UP and RIGHT turned alike: the depths are unchanged, so every threshold is too, and the surfaces, their
+    # names, counts and smoothness scores are those of the bundled scans, as their stored outputs show (nbval keeps
+    # those true), up to the files' 5 significant digits.  With UP and RIGHT left at their defaults the floor
+    # would be named the ceiling and the walls swapped.
+    turn = rotation(roll_deg=160.0)
     course = tmp_path / "scans" / "course"
     course.mkdir(parents=True)
     for name in SCENE_NAMES:
@@ -157,7 +161,7 @@ def test_04_on_scans_turned_about_the_view_axis_and_moved(tmp_path, monkeypatch)
     for part in ("(c) robust fit", "(d) clean hallway", "(e) safest surface"):
         theirs, ours = answer(bundled, part)[1], answer(moved, part)[1]
         names = lambda row: re.findall(r"[a-z][a-z ]*[a-z]", row)
-        numbers = lambda row: [float(v) for v in re.findall(r"\d+\.?\d*", row)]
+        numbers = lambda row: [float(v) for v in re.findall(r"-?\d+\.?\d*", row)]
         assert names(ours) == names(theirs), (part, ours, theirs)
         assert np.allclose(numbers(ours), numbers(theirs), rtol=0.01, atol=0.01), (part, ours, theirs)
     scores = lambda cells: [float(v) for v in re.findall(r"([\d.]+) mm", answer(cells, "(e) smoothness")[1])]

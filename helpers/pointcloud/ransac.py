@@ -1,11 +1,12 @@
-"""RANSAC for the dominant plane of a point cloud, as the textbook states it.
+"""RANSAC for the dominant plane of a point cloud: the textbook algorithm, its hypotheses scored on a sample.
 
 1. Draw three points at random; the plane through them is a hypothesis (collinear samples are skipped).
 2. Score it: the number of points within the threshold of the plane, counted on a random sample of
    SCORED points drawn once (all the points of a smaller cloud).  The inlier ratio of 1,024 random points
    has a standard error of at most ``sqrt(0.25 / 1024)``, 1.6 %, which tells a good hypothesis from a bad
-   one; the polished planes of step 4 are counted exactly.  A batch of hypotheses is scored at once, by one
-   matrix product of the hypotheses ``(n, d)`` with the sampled points ``(p, 1)``.
+   one; the polished planes of step 4 are counted exactly.  A batch of hypotheses is scored at once, by a
+   matrix product of the hypotheses ``(n, d)`` with the sampled points ``(p, 1)`` (computed in slabs of at
+   most SLAB distances).
 3. Stop after ``N = log(1 - p) / log(1 - w^3)`` samples, ``w`` the best inlier ratio so far: then at least
    one sample was all inliers with probability ``p`` (:func:`required_iterations`).
 4. Local optimisation (LO-RANSAC): refit each batch's best plane by total least squares on its inliers
@@ -140,7 +141,7 @@ def _optimise(qh: np.ndarray, t, weights, h: np.ndarray, mask: np.ndarray) -> tu
             break
         grew = new_count > count
         h, mask, count = refit, new, new_count
-        if not grew:  # no more points to win: the set has settled
+        if not grew:  # no more points to win: stop (points at the band's edge may still swap in and out)
             break
     return h, mask
 
@@ -181,7 +182,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     """The plane with most points within ``threshold`` (metres; a number or one per point) of it.
 
     Samples of three points are drawn with ``numpy.random.default_rng(seed)``, in batches of FIRST_BATCH,
-    then twice as many each time up to BATCH; every batch's planes are scored by one matrix product.  The
+    then twice as many each time up to BATCH; every batch's planes are scored by a matrix product.  The
     sampling stops once ``required_iterations(w, probability)`` samples are drawn, ``w`` the inlier ratio of
     the best plane so far, or ``max_iterations``.  Hypotheses are scored on a random sample of SCORED
     points, drawn once (all the points if there are no more).  The best hypothesis of every batch is polished as by

@@ -57,7 +57,10 @@ def noise_threshold(points, *, k: float = 3.0) -> np.ndarray:
     the depth: a rotated or shifted cloud needs its thresholds computed before it is moved.  The depth error
     moves a point along its viewing ray, changing its distance to a plane by at most ``|p| / z`` (<= 1.204 in a
     Kinect's 57 x 43 degree field of view) times the depth error (see :func:`sensor_rms`), so ``k = 3`` keeps
-    practically all of a flat surface's points under Gaussian depth noise, at any range.
+    practically all of a flat surface's points under Gaussian depth noise, at any range.  Keeping every point
+    is not all a band is for: on a surface seen obliquely (``|n . p| / z`` well below 1) a band of several of
+    its points' own deviations lets the plane with most inliers lean onto clutter that touches the surface,
+    which is why notebook 04 uses ``k = 2`` (its part (c)).
     """
     k = checks.real(k, "k", positive=True)
     p = as_points(points, minimum=1)

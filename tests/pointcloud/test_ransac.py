@@ -8,8 +8,8 @@ import pytest
 from _clouds import plane_points, random_rotation, true_plane
 from helpers.pointcloud.planes import Plane, fit_plane, fit_plane_weighted
 from helpers.pointcloud.surface_noise import noise_threshold
-from helpers.pointcloud.ransac import (BATCH, FIRST_BATCH, PlaneResult, _hypotheses, local_optimisation,
-                            ransac_plane, required_iterations)
+from helpers.pointcloud.ransac import (BATCH, FIRST_BATCH, SCORED, PlaneResult, _hypotheses, local_optimisation,
+                                       ransac_plane, required_iterations)
 from helpers.pointcloud.files import DATA_DIR, load_points
 from helpers.pointcloud.scenes import simulate
 
@@ -158,7 +158,7 @@ def test_tables_against_simulator_truth():
     assert fit_plane(cat.points).angle_to(plane) > 1  # the plain fit is tilted by the cat ...
     for seed in range(10):  # ... RANSAC is not
         robust = ransac_plane(cat.points, noise_threshold(cat.points, k=2.0), seed=seed)
-        assert robust.plane.angle_to(true_plane(cat.truth, "table")) < 0.2
+        assert robust.plane.angle_to(true_plane(cat.truth, "table")) < 0.05  # leaning runs at 3 sigma: from 0.2 deg
         assert abs(robust.plane.offset - true_plane(cat.truth, "table").offset) < 0.003
         assert np.mean(robust.inliers[on_table]) > 0.97 and np.mean(on_table[robust.inliers]) > 0.97
 
@@ -227,7 +227,7 @@ def test_a_glitch_row_far_away_changes_nothing(far, row):
     """The bundled table scan plus one point ``far`` metres away (a sensor glitch): the same inliers as without
     it (up to 0.1 %), whatever the row, and the same plane up to where the local optimisation ends, which
     depends on the samples drawn (one more point: other samples).  Clean runs with seeds 0-19 end up to
-    0.005 degrees and 0.1 mm apart, 1 % of the threshold: the bound is 2 %.  The glitch itself is an
+    0.005 degrees and 0.11 mm apart, about 1 % of the threshold: the bound is 2 %.  The glitch itself is an
     outlier.  Before, one glitch at 1e11 m left 214 inliers of 3,523, and at 1e20 m none."""
     points = load_points(DATA_DIR / "clear_table.txt")
     clean = ransac_plane(points, 0.01)
@@ -237,6 +237,24 @@ def test_a_glitch_row_far_away_changes_nothing(far, row):
     assert not result.inliers[at]
     assert np.count_nonzero(np.delete(result.inliers, at) != clean.inliers) <= 0.001 * clean.count
     assert result.plane.angle_to(clean.plane) < 0.01 and abs(result.plane.offset - clean.plane.offset) < 2e-4
+
+
+@pytest.mark.parametrize("far", [1e11, 1e20, 1e200])
+@pytest.mark.parametrize("row", [0, 400, -1])
+def test_a_glitch_row_among_the_scored_points_is_an_outlier(far, row):
+    """Every 4th point of the table scan (898, so that all of them, the glitch too, are the points the
+    hypotheses are scored on) plus one far-off point: the glitch is an outlier and the plane loses none of
+    the table's consensus (at least as many of the 898 points within the threshold as without the glitch,
+    up to 0.1 %) and stays the table's (within 0.5 degrees).  On so few points the consensus is flat enough
+    that the runs may end on different planes holding as many points, so the plane is not compared closer."""
+    points = load_points(DATA_DIR / "clear_table.txt")[::4]
+    assert len(points) + 1 <= SCORED
+    clean = ransac_plane(points, 0.01)
+    at = row if row >= 0 else len(points)
+    result = ransac_plane(np.insert(points, at, [far, -far, far], axis=0), 0.01)
+    assert not result.inliers[at]
+    assert np.count_nonzero(np.delete(result.inliers, at)) >= clean.count - 0.001 * clean.count
+    assert result.plane.angle_to(clean.plane) < 0.5
 
 
 def test_a_0d_array_threshold_is_the_number():
