@@ -111,8 +111,9 @@ def test_04_on_a_hallway_seen_from_outside_its_box(tmp_path, monkeypatch):
     # A square tube 2 m across (floor y = +1, ceiling y = -1, walls x = -1 and x = +1 in a world whose y points
     # down), 4,200 points uniform on each surface, seen by a Kinect standing 1.8 m right of the axis and 1.5 m
     # above it (outside the box), yawed 20 and pitched 25 degrees so that the whole tube is in its field of view:
-    # both walls face the camera with normals pointing the same way, and so do floor and ceiling.  In the camera's frame each surface is the plane R^T n . p = n . (p_w - position), so its
-    # distance from the camera is known: floor 2.5 m, ceiling 0.5, left wall 2.8, right wall 0.8, at least 0.3 m
+    # both walls face the camera with normals pointing the same way, and so do floor and ceiling.  In the
+    # camera's frame each surface is the plane R^T n . p = n . (p_w - position), so its distance from the camera
+    # is known: floor 2.5 m, ceiling 0.5, left wall 2.8, right wall 0.8, at least 0.3 m
     # apart, so a swapped name is off by that much.  A sequential-RANSAC plane may lean a degree or so at a
     # corner (notebook 04, (d)), which moves its offset by up to a few centimetres: the bound is 5 cm.
     rng = np.random.default_rng(5)

@@ -185,8 +185,8 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     then twice as many each time up to BATCH; every batch's planes are scored by a matrix product.  The
     sampling stops once ``required_iterations(w, probability)`` samples are drawn, ``w`` the inlier ratio of
     the best plane so far, or ``max_iterations``.  Hypotheses are scored on a random sample of SCORED
-    points, drawn once (all the points if there are no more).  The best hypothesis of every batch is polished as by
-    :func:`local_optimisation` (LO-RANSAC), and the polished plane with most inliers is the result: its
+    points, drawn once (all the points if there are no more).  The best hypothesis of every batch is
+    polished as by :func:`local_optimisation` (LO-RANSAC), and the polished plane with most inliers is the result: its
     inliers are exactly the points within the threshold of it.  The same input and seed give the same
     result.  Memory grows with the number of points only (a few masks, and the points once as float64).
     """
@@ -212,8 +212,9 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
         top = np.argmax(within.sum(axis=1))  # the batch's best hypothesis, and its inliers in the whole cloud
         h, mask = hyp[top], (within[top] if qs is qh else _inliers(qh, hyp[top], t))
         h, mask = _optimise(qh, t, weights, h, mask)  # polished (LO-RANSAC)
-        if np.count_nonzero(mask) > best_count:  # keep the best polished plane
-            best, best_count = (h, mask), int(np.count_nonzero(mask))
+        count = int(np.count_nonzero(mask))
+        if count > best_count:  # keep the best polished plane
+            best, best_count = (h, mask), count
             needed = _required((best_count / n) ** 3, probability)
     if best is None:
         check_not_collinear(qh[:3].T)  # collinear data make every sample degenerate: say so
