@@ -103,8 +103,27 @@ def surfaces_of_d(cells) -> dict:
     raise AssertionError("no table of four named surfaces")
 
 
-def yaml_directions(up, right) -> dict:
+def directions(up, right) -> dict:
+    """Notebook 04's UP and RIGHT parameters (lists of floats, as papermill passes them)."""
     return {"UP": [float(v) for v in up], "RIGHT": [float(v) for v in right]}
+
+
+def course_folder(tmp_path: Path, points: dict) -> str:
+    """A DATA_DIR whose course/ subfolder holds a scan per name: the given points, else the bundled scan."""
+    course = tmp_path / "scans" / "course"
+    course.mkdir(parents=True)
+    for name in SCENE_NAMES:
+        (course / f"{name}.txt").write_text(format_points(points[name]) if name in points
+                                            else (DATA_DIR / f"{name}.txt").read_text())
+    return str(tmp_path / "scans")
+
+
+def words(row: str) -> list:
+    return re.findall(r"[a-z][a-z ]*[a-z]", row)
+
+
+def numbers(row: str) -> list:
+    return [float(v) for v in re.findall(r"-?\d+\.?\d*", row)]
 
 
 def test_04_on_a_hallway_seen_from_outside_its_box(tmp_path, monkeypatch):
@@ -113,8 +132,8 @@ def test_04_on_a_hallway_seen_from_outside_its_box(tmp_path, monkeypatch):
     # above it (outside the box), yawed 20 and pitched 25 degrees so that the whole tube is in its field of view:
     # both walls face the camera with normals pointing the same way, and so do floor and ceiling.  In the
     # camera's frame each surface is the plane R^T n . p = n . (p_w - position), so its distance from the camera
-    # is known: floor 2.5 m, ceiling 0.5, left wall 2.8, right wall 0.8, at least 0.3 m
-    # apart, so a swapped name is off by that much.  A sequential-RANSAC plane may lean a degree or so at a
+    # is known: floor 2.5 m, ceiling 0.5, left wall 2.8, right wall 0.8, at least 0.3 m apart, so a swapped
+    # name is off by that much.  A sequential-RANSAC plane may lean a degree or so at a
     # corner (notebook 04, (d)), which moves its offset by up to a few centimetres: the bound is 5 cm.
     rng = np.random.default_rng(5)
     walls = []
@@ -127,15 +146,11 @@ def test_04_on_a_hallway_seen_from_outside_its_box(tmp_path, monkeypatch):
     fov = np.tan(np.radians(np.array(camera.fov_deg) / 2))
     assert np.all(seen[:, 2] > 0) and np.all(np.abs(seen[:, :2] / seen[:, 2:]) <= fov)  # all in view
     z = Sensor().measure(seen[:, 2], np.zeros(len(seen)), np.random.default_rng(6))
-    seen = seen[np.isfinite(z)] * (z[np.isfinite(z)] / seen[np.isfinite(z), 2])[:, None]
-    course = tmp_path / "scans" / "course"
-    course.mkdir(parents=True)
-    (course / "clean_hallway.txt").write_text(format_points(seen))
-    for name in ("clear_table", "cluttered_table", "cluttered_hallway"):  # the other parts: the bundled scans
-        (course / f"{name}.txt").write_text((DATA_DIR / f"{name}.txt").read_text())
+    kept = np.isfinite(z)
+    seen = seen[kept] * (z[kept] / seen[kept, 2])[:, None]  # each point moved along its ray to its measured depth
     up, right = camera.rotation.T @ [0, -1, 0], camera.rotation.T @ [1, 0, 0]
-    cells = run("04_planes_in_point_clouds", tmp_path, monkeypatch, DATA_DIR=str(tmp_path / "scans"),
-                **yaml_directions(up, right))
+    cells = run("04_planes_in_point_clouds", tmp_path, monkeypatch,
+                DATA_DIR=course_folder(tmp_path, {"clean_hallway": seen}), **directions(up, right))
     surfaces = surfaces_of_d(cells)
     for name, offset, direction in (("floor", 2.5, up), ("ceiling", 0.5, up), ("left wall", 2.8, right),
                                     ("right wall", 0.8, right)):
@@ -151,19 +166,14 @@ def test_04_on_scans_turned_upside_down_about_the_view_axis_and_moved(tmp_path, 
     # those true), up to the files' 5 significant digits.  With UP and RIGHT left at their defaults the floor
     # would be named the ceiling and the walls swapped.
     turn = rotation(roll_deg=160.0)
-    course = tmp_path / "scans" / "course"
-    course.mkdir(parents=True)
-    for name in SCENE_NAMES:
-        (course / f"{name}.txt").write_text(format_points(load_points(DATA_DIR / f"{name}.txt") @ turn.T + [3, 0, 0]))
-    moved = run("04_planes_in_point_clouds", tmp_path, monkeypatch, DATA_DIR=str(tmp_path / "scans"),
-                **yaml_directions(turn @ [0, -1, 0], turn @ [1, 0, 0]))
+    turned = {name: load_points(DATA_DIR / f"{name}.txt") @ turn.T + [3, 0, 0] for name in SCENE_NAMES}
+    moved = run("04_planes_in_point_clouds", tmp_path, monkeypatch, DATA_DIR=course_folder(tmp_path, turned),
+                **directions(turn @ [0, -1, 0], turn @ [1, 0, 0]))
     bundled = [c for c in nbformat.read(NOTEBOOKS / "04_planes_in_point_clouds.ipynb", as_version=4).cells
                if c.cell_type == "code"]  # its stored outputs, which nbval keeps true to the bundled scans
     for part in ("(c) robust fit", "(d) clean hallway", "(e) safest surface"):
         theirs, ours = answer(bundled, part)[1], answer(moved, part)[1]
-        names = lambda row: re.findall(r"[a-z][a-z ]*[a-z]", row)
-        numbers = lambda row: [float(v) for v in re.findall(r"-?\d+\.?\d*", row)]
-        assert names(ours) == names(theirs), (part, ours, theirs)
+        assert words(ours) == words(theirs), (part, ours, theirs)
         assert np.allclose(numbers(ours), numbers(theirs), rtol=0.01, atol=0.01), (part, ours, theirs)
-    scores = lambda cells: [float(v) for v in re.findall(r"([\d.]+) mm", answer(cells, "(e) smoothness")[1])]
-    assert np.allclose(scores(moved), scores(bundled), rtol=0.01)
+    ours, theirs = answer(moved, "(e) smoothness")[1], answer(bundled, "(e) smoothness")[1]
+    assert np.allclose(numbers(ours), numbers(theirs), rtol=0.01)
