@@ -18,7 +18,7 @@ from helpers.pointcloud.camera import Camera, Capsule, Ellipsoid, Rectangle, Sen
 from helpers.pointcloud.files import (DATA_DIR, ScanSource, format_points, load_points, load_truth, locate_scan,
                                       truth_json, write_scan)
 from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, find_planes, hallway_names
-from helpers.pointcloud.planes import (Plane, covariance_rms, fit_graph_plane, fit_plane, fit_plane_weighted,
+from helpers.pointcloud.planes import (Plane, fit_graph_plane, fit_plane, fit_plane_weighted,
                                        mean_distance, rms_distance, rotation_between, smoothness)
 from helpers.pointcloud.ransac import (BATCH, FIRST_BATCH, PlaneResult, local_optimisation, ransac_plane,
                                        required_iterations)
@@ -30,7 +30,7 @@ from helpers.pointcloud.surface_noise import (CORE_SIGMAS, MAX_INCIDENCE_DEG, Ro
 __all__ = ["BATCH", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ellipsoid", "FIRST_BATCH", "HALLWAY_SIGMAS",
            "MAX_INCIDENCE_DEG", "Part", "Plane", "PlaneResult", "Rectangle", "Roughness", "SCENE_NAMES", "Scan",
            "ScanSource", "Scene", "Sensor", "Surface", "Triangle", "Truth", "box_faces", "candidate_planes", "cast",
-           "cat", "covariance_rms", "find_planes", "fit_graph_plane", "fit_plane", "fit_plane_weighted",
+           "cat", "find_planes", "fit_graph_plane", "fit_plane", "fit_plane_weighted",
            "flat_wall", "format_points", "hallway_names", "kinect_sigma", "load_points", "load_truth",
            "local_optimisation", "locate_scan", "mean_distance", "noise_threshold", "own_roughness",
            "ransac_plane", "required_iterations", "rms_distance", "rotation", "rotation_between", "scene",

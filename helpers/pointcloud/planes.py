@@ -20,6 +20,8 @@ from helpers import checks
 #: Relative size of the second singular value of the centred points below which they count as collinear
 #: (the one collinearity test of problem 4: fitting, RANSAC and the hallway all use :func:`check_not_collinear`).
 COLLINEAR_TOL = 1e-9
+#: Per-point inlier thresholds may span at most this ratio (see :func:`as_thresholds`).
+MAX_THRESHOLD_RATIO = 1e100
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,14 +37,8 @@ class Plane:
     offset: float
 
     def __post_init__(self) -> None:
-        n = checks.vector(self.normal, "normal")
-        d = checks.real(self.offset, "offset")
-        scale = float(np.abs(n).max())  # divided out first, so that |n| cannot overflow (1e200 * 3)
-        if scale == 0.0:
-            raise ValueError("normal: must not be the zero vector")
-        n, d = n / scale, d / scale
-        length = math.sqrt(float(n @ n))
-        n, d = n / length, d / length
+        n, scale, length = _normalise(checks.vector(self.normal, "normal"), "normal")
+        d = checks.real(self.offset, "offset") / scale / length
         if d < 0 or (d == 0 and n[np.argmax(np.abs(n))] < 0):
             n, d = -n, -d
         n = n + 0.0  # turns -0.0 into 0.0 so printing is stable
@@ -104,7 +100,8 @@ def as_points(points, name: str = "points", *, minimum: int = 3) -> np.ndarray:
 
 def as_thresholds(threshold, n: int) -> np.ndarray | float:
     """An inlier ``threshold`` (metres): one positive number (returned as a float) or one per point for ``n``
-    points (an (n,) array)."""
+    points (an (n,) array), at most MAX_THRESHOLD_RATIO apart: a refit weighs each point by ``(t_min / t_i)^2``,
+    and a wider span would leave every weight but the least threshold's at round-off or zero."""
     if np.ndim(threshold) == 0:  # a number, or a 0-d array
         return checks.real(threshold.item() if isinstance(threshold, np.ndarray) else threshold, "threshold",
                            positive=True)
@@ -114,13 +111,34 @@ def as_thresholds(threshold, n: int) -> np.ndarray | float:
     if not np.all(t > 0):
         bad = int(np.flatnonzero(~(t > 0))[0])
         raise ValueError(f"threshold: need positive distances, got {t[bad]} at index {bad} (0-based)")
+    if t.max() > MAX_THRESHOLD_RATIO * t.min():
+        raise ValueError(f"threshold: need distances at most {MAX_THRESHOLD_RATIO:g} times apart, got {t.min():g} m "
+                         f"(index {int(t.argmin())}) to {t.max():g} m (index {int(t.argmax())})")
     return t
 
 
-def _weighted_principal(points: np.ndarray, weights: np.ndarray | None, name: str):
-    """Weighted centroid ``c`` and right singular vectors of ``sqrt(w_i) (p_i - c)``; ValueError if the
-    points of positive weight are collinear: the second singular value at most ``COLLINEAR_TOL`` times the
-    first.  The points are divided by their largest ``|coordinate|`` first, so the squares cannot overflow."""
+def _normalise(v: np.ndarray, name: str) -> tuple[np.ndarray, float, float]:
+    """``(v / scale / length, scale, length)``: the unit vector along the finite 3-vector ``v``, with ``scale``
+    its largest ``|component|`` (divided out first, so that ``|v|`` cannot overflow: 1e300 * 3) and ``length``
+    ``|v / scale|``.  The one normaliser of problem 4's directions; ValueError for the zero vector."""
+    scale = float(np.abs(v).max())
+    if scale == 0.0:
+        raise ValueError(f"{name}: must not be the zero vector")
+    length = math.sqrt(float((v / scale) @ (v / scale)))
+    return v / scale / length, scale, length
+
+
+def unit_vector(value, name: str) -> np.ndarray:
+    """``value`` (3 finite numbers, not all zero) scaled to unit length, overflow-safe (TypeError / ValueError
+    naming ``name``)."""
+    return _normalise(checks.vector(value, name), name)[0]
+
+
+def principal_axes(points: np.ndarray, weights: np.ndarray | None = None):
+    """Weighted centroid ``c``, singular values ``s`` and right singular vectors ``vt`` of the rows
+    ``sqrt(w_i) (p_i - c)`` of a checked (N, 3) array (weights >= 0, largest 1; None: all 1); ``vt[2]`` is the
+    TLS plane's normal.  The points are divided by their largest ``|coordinate|`` first, so the squares
+    cannot overflow; ``s`` is in those units.  The one TLS fit of problem 4 (fitting, RANSAC, hallway)."""
     scale = max(float(np.abs(points).max()), np.finfo(float).tiny)
     q = points / scale
     c = q.mean(axis=0) if weights is None else weights @ q / weights.sum()
@@ -128,14 +146,30 @@ def _weighted_principal(points: np.ndarray, weights: np.ndarray | None, name: st
     if weights is not None:
         q *= np.sqrt(weights)[:, None]
     _, s, vt = np.linalg.svd(q, full_matrices=False)
-    if s[1] <= COLLINEAR_TOL * max(s[0], np.finfo(float).tiny):
-        raise ValueError(f"{name}: all points are collinear (or coincident), so they do not determine a plane")
-    return c * scale, vt
+    return c * scale, s, vt
+
+
+def is_flat(s: np.ndarray) -> bool:
+    """Whether singular values ``s`` of :func:`principal_axes` span a plane: the second above
+    ``COLLINEAR_TOL`` times the first (otherwise the points are collinear or coincident)."""
+    return len(s) > 1 and s[1] > COLLINEAR_TOL * max(s[0], np.finfo(float).tiny)
+
+
+def _fit(points: np.ndarray, weights: np.ndarray | None, name: str = "points") -> Plane:
+    """The (weighted) TLS plane of checked points; ValueError if they do not span a plane, naming the row
+    farthest from the median point (a glitch row far away makes the rest look like one point)."""
+    centroid, s, vt = principal_axes(points, weights)
+    if not is_flat(s):
+        far = int(np.argmax(np.abs(points - np.median(points, axis=0)).max(axis=1)))
+        raise ValueError(f"{name}: the points do not determine a plane: they lie within {COLLINEAR_TOL:g} of "
+                         f"their extent of one line (collinear or coincident; the farthest from the median "
+                         f"point is row {far}, {points[far].tolist()})")
+    return Plane.through(centroid, vt[2])
 
 
 def check_not_collinear(points, name: str = "points") -> None:
-    """Raise ValueError if the (N, 3) ``points`` are collinear or coincident (they determine no plane)."""
-    _weighted_principal(as_points(points, name), None, name)
+    """Raise ValueError if the checked (N, 3) ``points`` are collinear or coincident (no plane)."""
+    _fit(points, None, name)
 
 
 def fit_plane(points) -> Plane:
@@ -145,8 +179,7 @@ def fit_plane(points) -> Plane:
     points ``P - c`` with the smallest singular value, so ``d = -n . c``.  Unlike ``z = a x + b y + c`` it treats
     the three coordinates alike and so fits planes of any orientation (walls included).
     """
-    centroid, vt = _weighted_principal(as_points(points), None, "points")
-    return Plane.through(centroid, vt[2])
+    return _fit(as_points(points), None)
 
 
 def fit_plane_weighted(points, weights) -> Plane:
@@ -154,16 +187,16 @@ def fit_plane_weighted(points, weights) -> Plane:
 
     It passes through the weighted centroid ``c``; its normal is the right singular vector with the least
     singular value of the rows ``sqrt(w_i) (p_i - c)`` (the least eigenvector of the weighted scatter matrix
-    ``sum w_i (p_i - c)(p_i - c)^T``; 0/1 weights: the TLS plane of the chosen points).  Like :func:`fit_plane`
-    it refuses points (of positive weight) that are collinear.
+    ``sum w_i (p_i - c)(p_i - c)^T``; 0/1 weights: the TLS plane of the chosen points).  The weights are
+    divided by the largest first (the plane does not change; 1e308 cannot overflow their sum).  Like
+    :func:`fit_plane` it refuses points (of positive weight) that are collinear.
     """
     p = as_points(points)
     w = checks.real_array(weights, "weights", ndim=1)
-    if w.shape != (len(p),) or np.any(w < 0) or not w.sum() > 0:
+    if w.shape != (len(p),) or np.any(w < 0) or not w.max() > 0:
         raise ValueError(f"weights: need {len(p)} non-negative weights, not all zero")
     keep = w > 0
-    centroid, vt = _weighted_principal(p[keep], w[keep], "points")
-    return Plane.through(centroid, vt[2])
+    return _fit(p[keep], w[keep] / w.max())
 
 
 def fit_graph_plane(points) -> Plane:
@@ -176,21 +209,11 @@ def fit_graph_plane(points) -> Plane:
     return Plane([a, b, -1.0], c)
 
 
-def _unit(value, name: str) -> np.ndarray:
-    """``value`` (3 finite numbers, not all zero) scaled to unit length (overflow-safe, like :class:`Plane`)."""
-    v = checks.vector(value, name)
-    scale = float(np.abs(v).max())
-    if scale == 0.0:
-        raise ValueError(f"{name}: must not be the zero vector")
-    v = v / scale
-    return v / math.sqrt(float(v @ v))
-
-
 def rotation_between(a, b) -> np.ndarray:
     """The rotation matrix ``R`` taking the direction of ``a`` to that of ``b`` (both non-zero 3-vectors) by
     the smallest angle: Rodrigues' formula ``R = I + K + K^2 / (1 + cos)`` with ``K`` the cross-product matrix
     of ``a x b`` (unit vectors); for opposite directions, a half turn about an axis perpendicular to ``a``."""
-    a, b = _unit(a, "a"), _unit(b, "b")
+    a, b = unit_vector(a, "a"), unit_vector(b, "b")
     c = float(a @ b)
     if c < -1 + 1e-12:  # opposite: turn by pi about the unit axis u perpendicular to a, R = 2 u u^T - I
         u = np.cross(a, np.eye(3)[np.argmin(np.abs(a))])
@@ -215,19 +238,7 @@ def smoothness(points, plane: Plane) -> float:
     """Smoothness score of a surface: RMS point-to-plane distance in metres (lower is smoother).
 
     ``sqrt(mean_i (n . p_i + d)^2)`` over the surface's points (at least 3).  When ``plane`` is the TLS plane
-    of exactly these points this equals ``sqrt(lambda_min)`` of their covariance normalised by N (see
-    :func:`covariance_rms`).
+    of exactly these points this equals ``sqrt(lambda_min)`` of their covariance normalised by N: that
+    eigenvalue is the mean squared orthogonal residual about the TLS plane.
     """
     return rms_distance(as_points(points), plane)
-
-
-def covariance_rms(points) -> float:
-    """``sqrt`` of the smallest eigenvalue of the N-normalised covariance ``(1/N) sum (p_i - c)(p_i - c)^T`` (m).
-
-    That eigenvalue is the mean squared orthogonal residual about the TLS plane, so this equals
-    ``smoothness(points, fit_plane(points))``; about any other plane the RMS distance is larger.
-    """
-    p = as_points(points)
-    check_not_collinear(p)
-    lam = np.linalg.eigvalsh(np.cov(p.T, bias=True))
-    return float(np.sqrt(max(lam[0], 0.0)))

@@ -22,12 +22,13 @@ sizes were chosen, and what was measured against Open3D, is in ``bench/README.md
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from helpers import checks
-from helpers.pointcloud.planes import Plane, as_points, as_thresholds, check_not_collinear
+from helpers.pointcloud.planes import Plane, as_points, as_thresholds, check_not_collinear, is_flat, principal_axes
 
 #: Hypotheses in the first batch; each further batch is twice as large, up to BATCH.
 FIRST_BATCH = 16
@@ -44,15 +45,24 @@ SLAB = 1 << 16
 
 @dataclass(frozen=True, eq=False)
 class PlaneResult:
-    """A plane found in a cloud: the ``plane``, the boolean ``inliers`` mask over the input points, and
-    ``iterations``, the number of three-point samples drawn.  Unpacks as ``plane, inliers = result``."""
+    """A plane found in a cloud: the ``plane``, the boolean ``inliers`` mask over the input points,
+    ``iterations``, the number of three-point samples drawn, and ``required``, the number the stopping bound
+    :func:`required_iterations` asked for at the best plane's inlier ratio (0 when nothing was sampled).
+    ``iterations < required`` (:attr:`capped`) means ``max_iterations`` stopped the search early.  Unpacks as
+    ``plane, inliers = result``."""
 
     plane: Plane
     inliers: np.ndarray
     iterations: int
+    required: float = 0.0
 
     def __iter__(self):
         return iter((self.plane, self.inliers))
+
+    @property
+    def capped(self) -> bool:
+        """Whether ``max_iterations`` stopped the sampling before the bound was met."""
+        return self.iterations < self.required
 
     @property
     def count(self) -> int:
@@ -116,14 +126,11 @@ def _inliers(qh: np.ndarray, h: np.ndarray, t) -> np.ndarray:
     return _distances(h, qh) <= t
 
 
-def _tls_plane(q: np.ndarray, weights) -> np.ndarray:
-    """The (weighted) TLS plane ``(n, d)`` of the points ``q`` (3, k): through their centroid ``c``, its normal
-    the least eigenvector of their scatter matrix ``sum w_i (q_i - c)(q_i - c)^T`` (the SVD's least right
-    singular vector of the centred points, by a 3x3 eigenproblem)."""
-    c = q.sum(axis=1) / q.shape[1] if weights is None else q @ weights / weights.sum()
-    r = q - c[:, None]
-    normal = np.linalg.eigh((r if weights is None else r * weights) @ r.T).eigenvectors[:, 0]
-    return np.append(normal, -normal @ c)
+def _tls_plane(q: np.ndarray, weights) -> np.ndarray | None:
+    """The (weighted) TLS plane ``(n, d)`` of the points ``q`` (3, k) by :func:`principal_axes`, or None if
+    they do not span a plane."""
+    c, s, vt = principal_axes(q.T, None if weights is None else weights / weights.max())
+    return np.append(vt[2], -vt[2] @ c) if is_flat(s) else None
 
 
 def _optimise(qh: np.ndarray, t, weights, h: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -135,6 +142,8 @@ def _optimise(qh: np.ndarray, t, weights, h: np.ndarray, mask: np.ndarray) -> tu
         if count < 3:
             break
         refit = _tls_plane(qh[:3].compress(mask, axis=1), None if weights is None else weights[mask])
+        if refit is None:  # the inliers are collinear: nothing to refit
+            break
         new = _inliers(qh, refit, t)
         new_count = np.count_nonzero(new)
         if new_count < count:  # the refit lost points: keep the plane before it
@@ -151,11 +160,11 @@ def _weights(t) -> np.ndarray | None:
     return None if np.ndim(t) == 0 else (t.min() / t) ** 2
 
 
-def _homogeneous(points) -> np.ndarray:
-    """The points as homogeneous columns ``(p, 1)`` (4, N), so that the distances of all of them to planes
-    ``(n, d)`` are one matrix product.  Not centred: a plane through three points, a distance and a TLS
-    refit (centred on its own inliers) need no common origin, and a glitch row far away cannot shift one."""
-    p = as_points(points)
+def _homogeneous(p: np.ndarray) -> np.ndarray:
+    """The checked (N, 3) points as homogeneous columns ``(p, 1)`` (4, N), so that the distances of all of
+    them to planes ``(n, d)`` are one matrix product.  Not centred: a plane through three points, a distance
+    and a TLS refit (centred on its own inliers) need no common origin, and a glitch row far away cannot
+    shift one."""
     qh = np.empty((4, len(p)))
     qh[:3], qh[3] = p.T, 1.0
     return qh
@@ -168,10 +177,15 @@ def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     Per-point thresholds weight the refit by ``1 / t_i^2`` (inverse noise variance when ``t`` is
     proportional to the noise).  The result's inliers are exactly the points within the threshold of its
     plane (``iterations`` = 0: nothing is sampled)."""
-    qh = _homogeneous(points)
+    qh = _homogeneous(as_points(points))
     t = as_thresholds(threshold, qh.shape[1])
     if not isinstance(plane, Plane):
         raise TypeError(f"plane: need a Plane, got {type(plane).__name__}")
+    return polish(qh, t, plane)
+
+
+def polish(qh: np.ndarray, t, plane: Plane) -> PlaneResult:
+    """:func:`local_optimisation` on checked homogeneous points ``qh`` (4, N) and thresholds ``t``."""
     h = np.append(plane.normal, plane.offset)
     h, mask = _optimise(qh, t, _weights(t), h, _inliers(qh, h, t))
     return PlaneResult(Plane(h[:3], h[3]), mask, 0)
@@ -184,24 +198,42 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     Samples of three points are drawn with ``numpy.random.default_rng(seed)``, in batches of FIRST_BATCH,
     then twice as many each time up to BATCH; every batch's planes are scored by a matrix product.  The
     sampling stops once ``required_iterations(w, probability)`` samples are drawn, ``w`` the inlier ratio of
-    the best plane so far, or ``max_iterations``.  Hypotheses are scored on a random sample of SCORED
+    the best plane so far, or ``max_iterations``: then a RuntimeWarning says how many the bound asked for,
+    and the result records it (``required``, ``capped``).  Hypotheses are scored on a random sample of SCORED
     points, drawn once (all the points if there are no more).  The best hypothesis of every batch is
-    polished as by :func:`local_optimisation` (LO-RANSAC), and the polished plane with most inliers is the result: its
-    inliers are exactly the points within the threshold of it.  The same input and seed give the same
-    result.  Memory grows with the number of points only (a few masks, and the points once as float64).
+    polished as by :func:`local_optimisation` (LO-RANSAC), and the polished plane with most inliers is the
+    result: its inliers are exactly the points within the threshold of it.  The same input and seed give the
+    same result.  Memory grows with the number of points only (a few masks, and the points once as float64).
     """
-    qh = _homogeneous(points)
-    n = qh.shape[1]
-    t = as_thresholds(threshold, n)
+    p = as_points(points)
+    t = as_thresholds(threshold, len(p))
     rng = np.random.default_rng(checks.seed(seed))
     probability = _probability(probability)
     max_iterations = checks.integer(max_iterations, "max_iterations", minimum=1)
+    result = search(_homogeneous(p), t, rng, probability, max_iterations)
+    if result is None:
+        check_not_collinear(p)  # collinear data make every sample degenerate: say so
+        raise ValueError(f"points: all {max_iterations} samples drawn were degenerate (repeated points); "
+                         "no plane hypothesis (max_iterations: draw more)")
+    if result.capped:
+        warnings.warn(f"ransac_plane: stopped at max_iterations = {max_iterations} samples, but for "
+                      f"probability {probability} the bound asks for {result.required:,.0f} at the best plane's "
+                      f"inlier ratio {result.count / len(p):.3g}; the plane may be wrong (raise max_iterations)",
+                      RuntimeWarning, stacklevel=2)
+    return result
+
+
+def search(qh: np.ndarray, t, rng: np.random.Generator, probability: float,
+           max_iterations: int) -> PlaneResult | None:
+    """:func:`ransac_plane` on checked homogeneous points ``qh`` (4, N) and thresholds ``t``, without the
+    warning; None if every sample was degenerate."""
+    n = qh.shape[1]
     weights = _weights(t)
     qs, ts = qh, t  # the points hypotheses are scored on: all of them, or a random sample of SCORED
     if n > SCORED:
         scored = rng.integers(0, n, SCORED)
         qs, ts = qh.take(scored, axis=1), (t if np.ndim(t) == 0 else t[scored])
-    best, best_count, drawn, needed, size = None, -1, 0, max_iterations, FIRST_BATCH
+    best, best_count, drawn, needed, size = None, -1, 0, math.inf, FIRST_BATCH
     while drawn < min(needed, max_iterations):
         k = min(size, BATCH, max_iterations - drawn)
         hyp = _hypotheses(qh[:3], rng.integers(0, n, size=(k, 3)))
@@ -217,7 +249,5 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
             best, best_count = (h, mask), count
             needed = _required((best_count / n) ** 3, probability)
     if best is None:
-        check_not_collinear(qh[:3].T)  # collinear data make every sample degenerate: say so
-        raise ValueError(f"points: all {drawn} samples drawn were degenerate (repeated points); "
-                         "no plane hypothesis (max_iterations: draw more)")
-    return PlaneResult(Plane(best[0][:3], best[0][3]), best[1], drawn)
+        return None
+    return PlaneResult(Plane(best[0][:3], best[0][3]), best[1], drawn, needed)

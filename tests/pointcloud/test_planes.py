@@ -5,8 +5,8 @@ import pytest
 
 from _clouds import plane_points, random_rotation, true_plane
 from helpers.pointcloud.files import load_truth
-from helpers.pointcloud.planes import (Plane, covariance_rms,
-                            fit_graph_plane, fit_plane, fit_plane_weighted, mean_distance, rms_distance, rotation_between, smoothness)
+from helpers.pointcloud.planes import (Plane, fit_graph_plane, fit_plane, fit_plane_weighted, mean_distance,
+                                       rms_distance, rotation_between, smoothness)
 
 
 # ---------------------------------------------------------------- Plane
@@ -123,9 +123,8 @@ def test_smoothness_equals_sqrt_lambda_min_only_for_the_tls_plane():
     pts = plane_points(rng, [0.1, -1.0, -0.3], 1.5, 500, sigma=0.005)
     lam_min = np.linalg.eigvalsh(np.cov(pts.T, bias=True))[0]  # N-normalised covariance
     assert smoothness(pts, fit_plane(pts)) == pytest.approx(np.sqrt(lam_min), rel=1e-9)
-    assert covariance_rms(pts) == pytest.approx(np.sqrt(lam_min), rel=1e-12)
     tilted = Plane(fit_plane(pts).normal + [0.02, 0, 0], fit_plane(pts).offset)
-    assert smoothness(pts, tilted) > covariance_rms(pts)
+    assert smoothness(pts, tilted) > np.sqrt(lam_min)
 
 
 # ---------------------------------------------------------------- small tools
@@ -195,6 +194,20 @@ def test_fit_plane_weighted_refuses_collinear_points_like_fit_plane():
     weights = np.r_[np.ones(10), 0.0]
     with pytest.raises(ValueError, match="collinear"):
         fit_plane_weighted(np.vstack([line, [5.0, 0, 0]]), weights)
+
+
+def test_huge_weights_give_the_plane_of_unit_weights():
+    # issue 21: weights of 1e308 overflowed their sum ("SVD did not converge"); scaling them changes nothing
+    rng = np.random.default_rng(15)
+    pts = plane_points(rng, [0.2, -1, 0.4], 1.1, 100, sigma=0.004)
+    assert fit_plane_weighted(pts, np.full(100, 1e308)).angle_to(fit_plane(pts)) < 1e-9
+
+
+def test_one_far_row_is_named_when_the_points_look_like_a_line():
+    # issue 21: with one row at 1e154 the rest shrink to a point beside it; the message names that row
+    pts = np.vstack([plane_points(np.random.default_rng(16), [0, 0, 1.0], 2.0, 50), [1e154, 0, 0]])
+    with pytest.raises(ValueError, match=r"row 50, \[1e\+154"):
+        fit_plane(pts)
 
 
 @pytest.mark.parametrize("call, error, match", [

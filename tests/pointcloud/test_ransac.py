@@ -76,7 +76,26 @@ def test_ransac_iteration_count_follows_the_formula():
     result = ransac_plane(pts, 0.01, probability=0.999)
     needed = required_iterations(result.count / len(pts), 0.999)  # w: the best inlier ratio found
     assert needed <= result.iterations < needed + BATCH and 0.25 <= result.count / len(pts) < 0.26
-    assert ransac_plane(pts, 0.01, max_iterations=50).iterations == 50
+    with pytest.warns(RuntimeWarning, match="max_iterations = 50"):
+        assert ransac_plane(pts, 0.01, max_iterations=50).iterations == 50
+
+
+def test_a_search_stopped_by_max_iterations_says_so_and_records_the_bound():
+    # issue 21: 1 % plane points among uniform outliers; the cap stops the search long before the bound
+    rng = np.random.default_rng(21)
+    pts = np.vstack([plane_points(rng, [0, 0, 1.0], 2.0, 200, half=0.5), rng.uniform(-3, 3, (19_800, 3))])
+    with pytest.warns(RuntimeWarning, match=r"the bound asks for [\d,]+ at the best plane's inlier ratio"):
+        result = ransac_plane(pts, 0.003, max_iterations=300)
+    assert result.iterations == 300 and result.capped
+    assert result.required == pytest.approx(required_iterations(result.count / len(pts)), rel=1e-12)
+    assert not ransac_plane(plane_points(rng, [0, 0, 1.0], 2.0, 500), 0.01).capped  # w = 1: 16 samples do
+
+
+def test_thresholds_too_far_apart_for_the_refit_weights_are_refused():
+    # issue 21: "Eigenvalues did not converge" for thresholds 1e-300 and 0.003 (the weights underflow)
+    pts = plane_points(np.random.default_rng(22), [0, 0, 1.0], 2.0, 1000)
+    with pytest.raises(ValueError, match=r"threshold: need distances at most 1e\+100 times apart.*index 0"):
+        ransac_plane(pts, np.r_[1e-300, np.full(999, 0.003)])
 
 
 def test_ransac_is_equivariant_under_rotation_and_translation():
