@@ -15,8 +15,8 @@ import math
 import numpy as np
 
 from helpers import checks
-from helpers.pointcloud.planes import Plane, as_points, as_thresholds, fit_plane_weighted
-from helpers.pointcloud.ransac import PlaneResult, local_optimisation, ransac_plane
+from helpers.pointcloud.planes import Plane, _fit, as_points, as_thresholds, check_not_collinear, unit_vector
+from helpers.pointcloud.ransac import PlaneResult, _homogeneous, polish, search
 from helpers.pointcloud.surface_noise import noise_threshold
 
 #: Two planes count as parallel when their normals are within this angle (degrees), perpendicular when
@@ -26,6 +26,9 @@ ANGLE_TOL = 10.0
 MAX_COUNT = 6
 #: Default inlier threshold of find_planes, in Kinect noise standard deviations at each point's depth.
 HALLWAY_SIGMAS = 2.0
+#: The default thresholds' noise model (fitted over a Kinect's 0.5-5.5 m) is refused for points deeper than
+#: this (metres): there it gives thresholds of metres, and such a row would be an inlier of every plane.
+MAX_MODEL_DEPTH = 100.0
 #: Points per chunk when counting the points on one plane and behind another (bounded memory).
 CHUNK = 1 << 16
 
@@ -55,7 +58,8 @@ def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[P
                 continue
             mine, band = p[own], bands[k][own]
             r = planes[k].distance(mine) / band
-            planes[k] = fit_plane_weighted(mine, (1 - r ** 2) ** 2 / band ** 2)
+            w = (1 - r ** 2) ** 2 / band ** 2
+            planes[k] = _fit(mine[w > 0], w[w > 0] / w.max())
             bands[k] = np.maximum(t, 3 * 1.4826 * np.median(np.abs(planes[k].distance(mine))))
     return [(pl, owner == k) for k, pl in enumerate(planes)]
 
@@ -65,15 +69,16 @@ def _candidates(p, t, min_support, max_candidates, rng) -> list[PlaneResult]:
     :func:`find_planes`, see :func:`candidate_planes`); each result's inliers are a mask over ``p``.
 
     A patch parallel to an earlier one and within twice the threshold of it (median over its points) is the
-    rest of that surface's noise or roughness, not a surface of its own: its points are set aside."""
+    rest of that surface's noise or roughness, not a surface of its own: its points are set aside.  Each
+    RANSAC runs with the default ``max_iterations``, and on the small patches at the end that cap stops it
+    before its bound, by design and without a warning: the search only proposes, :func:`find_planes`
+    checks what it chooses."""
+    qh = _homogeneous(p)
     left = np.arange(len(p))
     found = []
     while len(found) < max_candidates and len(left) >= max(min_support, 3):
-        try:
-            r = ransac_plane(p[left], t[left], seed=int(rng.integers(2**32)))
-        except ValueError:  # the rest is degenerate (collinear)
-            break
-        if r.count < min_support:
+        r = search(qh[:, left], t[left], np.random.default_rng(int(rng.integers(2**32))), 0.999, 10_000)
+        if r is None or r.count < min_support:  # None: every sample of the rest was degenerate
             break
         members = left[r.inliers]
         reach = 2 * np.median(t[members])
@@ -99,13 +104,26 @@ def candidate_planes(points, threshold=None, *, seed: int = 0, min_support: int 
     took (so the masks do not overlap).  Sequential RANSAC like this over-segments a cluttered scene: a box
     front or a strip of the floor is a patch of its own, which is why :func:`find_planes` chooses among them.
     """
+    p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
+    max_candidates = checks.integer(max_candidates, "max_candidates", minimum=1)
+    return tuple(_candidates(p, t, min_support, max_candidates, rng))
+
+
+def _inputs(points, threshold, seed, min_support):
+    """The checked inputs of :func:`candidate_planes` and :func:`find_planes`: points that span a plane, one
+    threshold per point, the support, the random generator."""
     p = as_points(points)
-    t = noise_threshold(p, k=HALLWAY_SIGMAS) if threshold is None else np.broadcast_to(
-        as_thresholds(threshold, len(p)), (len(p),))
+    if threshold is None:
+        if p[:, 2].max() > MAX_MODEL_DEPTH:  # a glitch row: its threshold would make it everyone's inlier
+            far = int(np.argmax(p[:, 2]))
+            raise ValueError(f"points: row {far} lies {p[far, 2]:g} m deep, beyond the {MAX_MODEL_DEPTH:g} m "
+                             "up to which the default threshold's noise model is used; pass threshold= (metres)")
+        t = noise_threshold(p, k=HALLWAY_SIGMAS)
+    else:
+        t = np.broadcast_to(as_thresholds(threshold, len(p)), (len(p),))
     min_support = checks.integer(max(3, math.ceil(0.01 * len(p))) if min_support is None else min_support,
                                  "min_support", minimum=3)
-    max_candidates = checks.integer(max_candidates, "max_candidates", minimum=1)
-    return tuple(_candidates(p, t, min_support, max_candidates, np.random.default_rng(checks.seed(seed))))
+    return p, t, min_support, np.random.default_rng(checks.seed(seed))
 
 
 def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plane]:
@@ -130,7 +148,7 @@ def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plan
         j = int(np.argmax(counts))
         if counts[j] < min_support:
             break
-        found.append(local_optimisation(p, t, Plane(n, base - us[j])).plane)
+        found.append(polish(_homogeneous(p), t, Plane(n, base - us[j])).plane)
         alive &= np.abs(us - us[j]) > 3 * ts[j]
     return found
 
@@ -169,10 +187,7 @@ def _arrangement(planes: list[Plane], inward: np.ndarray, support, beyond, cross
     inward normals), and the surfaces meet at their edges: at most 1 % of the chosen surfaces' points lie
     behind another chosen plane (no floor beyond a wall).  Best: most points on, less all points behind.
     """
-    normals = np.array([pl.normal for pl in planes]) * inward[:, None]
-    cos = normals @ normals.T
-    facing = cos <= -np.cos(np.radians(ANGLE_TOL))  # parallel, inward normals opposite: the data is between
-    square = np.abs(cos) <= np.sin(np.radians(ANGLE_TOL))  # perpendicular
+    facing, square = _relations(planes, inward)
     pairs = [(i, j) for i, j in itertools.combinations(range(len(planes)), 2) if facing[i, j]]
     best, best_score = None, -math.inf
     for chosen_pairs in itertools.combinations(pairs, count // 2):
@@ -224,26 +239,18 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
     than 3 standard deviations because far away a 3-sigma slab is thick enough to let a slightly tilted plane
     through a wall and a recessed door outscore the wall itself; rough surfaces widen their own band later.
     """
-    p = as_points(points)  # collinear points are refused by the first RANSAC, which finds no plane in them
+    p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
     count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
-    t = noise_threshold(p, k=HALLWAY_SIGMAS) if threshold is None else np.broadcast_to(
-        as_thresholds(threshold, len(p)), (len(p),))
-    min_support = checks.integer(max(3, math.ceil(0.01 * len(p))) if min_support is None else min_support,
-                                 "min_support", minimum=3)
     max_candidates = checks.integer(max_candidates, "max_candidates", minimum=count)
     if len(p) < count * min_support:
         raise ValueError(f"count: {count} planes of {min_support} points each need more than {len(p)} points")
-    found = _candidates(p, t, min_support, max_candidates, np.random.default_rng(checks.seed(seed)))
+    found = _candidates(p, t, min_support, max_candidates, rng)
+    if not found:
+        check_not_collinear(p)  # collinear points: say so
     if len(found) < count:
         raise ValueError(f"count: found only {len(found)} planar patches of >= {min_support} points, "
                          f"fewer than count = {count}")
-    candidates = [(f.plane, f.iterations) for f in found]
-    for f in found:  # complete the hallway: parallel surfaces across from each patch
-        across = [k for k, other in enumerate(found) if abs(other.plane.normal @ f.plane.normal) < 0.5]
-        pool = np.ones(len(p), dtype=bool)
-        for k in across:  # off the surfaces perpendicular to this one (they cross every slab)
-            pool &= np.abs(found[k].plane.distance(p)) > t
-        candidates += [(partner, f.iterations) for partner in _partners(p[pool], t[pool], f.plane, min_support)]
+    candidates = _with_partners(p, t, found, min_support)
     planes = [pl for pl, _ in candidates]
     inward = _inward(p, planes)
     chosen = _arrangement(planes, inward, *_tallies(p, t, planes, inward), count)
@@ -251,16 +258,43 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
         raise ValueError(f"count: no {count} of the {len(planes)} planar patches form {count // 2} facing "
                          "parallel pairs with all planes parallel or perpendicular")
     fits = _surfaces(p, t, [planes[k] for k in chosen])
+    refit = [pl for pl, _ in fits]
+    if not _square(refit, _inward(p, refit), count):
+        raise ValueError(f"points: refit on their surfaces, the {count} planes chosen are no longer "
+                         f"{count // 2} facing pair(s), all parallel or perpendicular (within {ANGLE_TOL:g} deg): "
+                         "the scan is not a hallway")
     results = [PlaneResult(pl, mask, candidates[k][1]) for (pl, mask), k in zip(fits, chosen)]
     return sorted(results, key=lambda r: -r.count)
 
 
-def _direction(value, name: str) -> np.ndarray:
-    """``value`` as a unit 3-vector (TypeError / ValueError naming ``name``)."""
-    v = checks.real_array(value, name, ndim=1)
-    if v.shape != (3,) or not np.linalg.norm(v) > 0:
-        raise ValueError(f"{name}: need a non-zero 3-vector, got {value!r}")
-    return v / np.linalg.norm(v)
+def _with_partners(p, t, found: list[PlaneResult], min_support: int) -> list[tuple[Plane, int]]:
+    """The candidates of :func:`find_planes` as (plane, samples drawn): each patch, then for each patch the
+    parallel surfaces across from it (:func:`_partners`, on the points off the patches perpendicular to it,
+    which cross every slab)."""
+    candidates = [(f.plane, f.iterations) for f in found]
+    for f in found:
+        pool = np.ones(len(p), dtype=bool)
+        for other in found:
+            if abs(other.plane.normal @ f.plane.normal) < 0.5:
+                pool &= np.abs(other.plane.distance(p)) > t
+        candidates += [(partner, f.iterations) for partner in _partners(p[pool], t[pool], f.plane, min_support)]
+    return candidates
+
+
+def _relations(planes: list[Plane], inward: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``facing[i, j]``: planes i and j parallel (``ANGLE_TOL``) with their ``inward``-turned normals opposite
+    (the data between them); ``square[i, j]``: perpendicular within ``ANGLE_TOL``."""
+    normals = np.array([pl.normal for pl in planes]) * inward[:, None]
+    cos = normals @ normals.T
+    return cos <= -np.cos(np.radians(ANGLE_TOL)), np.abs(cos) <= np.sin(np.radians(ANGLE_TOL))
+
+
+def _square(planes: list[Plane], inward: np.ndarray, count: int) -> bool:
+    """Whether ``planes`` still hold ``count // 2`` facing pairs, every two planes facing or perpendicular."""
+    facing, square = _relations(planes, inward)
+    pairs = list(itertools.combinations(range(len(planes)), 2))
+    return (all(facing[i, j] or square[i, j] for i, j in pairs)
+            and sum(facing[i, j] for i, j in pairs) >= count // 2)
 
 
 def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0), *, points=None) -> list[str]:
@@ -270,44 +304,69 @@ def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0), *, points=
     Of the two parallel planes most nearly perpendicular to ``up``, the floor is the one lower along ``up``
     and the other the ceiling; of the two left most nearly perpendicular to ``right``, the left wall is the
     one lower along ``right``; of a last pair (a box room), the near wall is the one lower along
-    ``forward = up x right``.  "Lower along ``a``" compares the planes' positions ``-d`` along their common
-    normal turned toward ``a`` (``n . p + d = 0``), so the names depend on neither where the camera stands
+    ``forward = up x right``.  "Lower along ``a``" compares where the planes cross the line through a
+    reference point ``c`` along their common normal ``n`` turned toward ``a``: plane ``k`` at
+    ``s_k = -(n_k . c + d_k) / (n_k . n)``.  ``c`` is the median of ``points`` (where the surfaces are, so
+    that two planes a fraction of a degree apart are not compared kilometres away) or, without them, the
+    origin (the camera, for a scan in its own frame).  So the names depend neither on where the camera stands
     nor which way it looks: rotating the cloud together with ``up`` and ``right``, or moving it, leaves them
-    unchanged.  Only planes within 60 degrees of perpendicular to an axis are paired along it.  A plane left
-    without a partner (the only wall found, say) is named by where it lies against the cloud: with
-    ``points`` given, the floor if the median point is above it along ``up`` (and so on); without them, by the
-    side of the origin (the camera, for a scan in its own frame) it lies on, which is right only when the
-    camera stands between the surfaces.
+    unchanged.  Only planes within 60 degrees of perpendicular to an axis are paired along it; two planes
+    of a pair that coincide are refused.  A plane left without a partner (the only wall found, say) is
+    named by the side of it ``c`` lies on: the floor if ``c`` is above it along ``up``, and so on; for a
+    PlaneResult, ``c`` is the median of the points off its own inliers (its own points straddle it).
+    Without ``points`` that is right only when the camera stands between the surfaces.
 
     ``up`` and ``right`` are directions in the cloud's frame (defaults: a camera's y down, x right); they
     need to be perpendicular (within 1e-6).
     """
-    up, right = _direction(up, "up"), _direction(right, "right")
+    up, right = unit_vector(up, "up"), unit_vector(right, "right")
     if abs(up @ right) > 1e-6:
         raise ValueError(f"up, right: need two perpendicular directions, got cos = {up @ right:.3g}")
-    planes = [pl.plane if isinstance(pl, PlaneResult) else pl for pl in planes]
-    inside = np.zeros(3) if points is None else np.median(as_points(points), axis=0)  # robust to glitch rows
     for pl in planes:
-        if not isinstance(pl, Plane):
+        if not isinstance(pl, (Plane, PlaneResult)):
             raise TypeError(f"planes: need Plane or PlaneResult objects, got {type(pl).__name__}")
+    p = None if points is None else as_points(points)
+    centre, centres = np.zeros(3) if p is None else np.median(p, axis=0), [_reference(pl, p) for pl in planes]
+    planes = [pl.plane if isinstance(pl, PlaneResult) else pl for pl in planes]
     axes = [(up, ("floor", "ceiling")), (right, ("left wall", "right wall")),
             (np.cross(up, right), ("near wall", "far wall"))]
     names: list = [None] * len(planes)
     for axis, (low, high) in axes:
         near = [k for k in range(len(planes)) if names[k] is None and abs(planes[k].normal @ axis) >= 0.5]
-        if not near:
-            continue
         pairs = [(i, j) for i, j in itertools.combinations(near, 2) if planes[i].angle_to(planes[j]) < ANGLE_TOL]
-        lone = (max(near, key=lambda k: abs(planes[k].normal @ axis)),)
-        chosen = max(pairs, default=lone, key=lambda ij: min(abs(planes[k].normal @ axis) for k in ij))
-        n = planes[chosen[0]].normal * (1.0 if planes[chosen[0]].normal @ axis >= 0 else -1.0)
-        position = {k: -planes[k].offset * float(np.sign(planes[k].normal @ n)) for k in chosen}
-        if len(chosen) == 1:  # lower along the axis than the inside of the cloud: the low one
-            names[chosen[0]] = low if position[chosen[0]] < float(inside @ n) else high
-        else:
-            i, j = sorted(chosen, key=position.get)
-            names[i], names[j] = low, high
+        if pairs:
+            i, j = max(pairs, key=lambda ij: min(abs(planes[k].normal @ axis) for k in ij))
+            names[i], names[j] = _order(planes, i, j, axis, centre, low, high)
+        elif near:
+            k = max(near, key=lambda k: abs(planes[k].normal @ axis))
+            names[k] = _side(planes[k], centres[k], axis, low, high)
     for k in [k for k in range(len(planes)) if names[k] is None]:  # a third plane along an axis: by side
         axis, (low, high) = max(axes, key=lambda a: abs(planes[k].normal @ a[0]))
-        names[k] = low if planes[k].distance(inside) * np.sign(planes[k].normal @ axis) > 0 else high
+        names[k] = _side(planes[k], centres[k], axis, low, high)
     return names
+
+
+def _reference(plane, p: np.ndarray | None) -> np.ndarray:
+    """The point a lone ``plane`` is named against: the origin without points; the median of the points
+    off its inliers for a PlaneResult whose mask fits them; else the median of the points."""
+    if p is None:
+        return np.zeros(3)
+    if isinstance(plane, PlaneResult) and plane.inliers.shape == (len(p),) and not plane.inliers.all():
+        return np.median(p[~plane.inliers], axis=0)
+    return np.median(p, axis=0)
+
+
+def _side(plane: Plane, centre: np.ndarray, axis: np.ndarray, low: str, high: str) -> str:
+    """``low`` if ``centre`` lies above ``plane`` along ``axis`` (the plane is below it), else ``high``."""
+    return low if plane.distance(centre) * np.sign(plane.normal @ axis) > 0 else high
+
+
+def _order(planes: list[Plane], i: int, j: int, axis: np.ndarray, centre: np.ndarray, low: str, high: str):
+    """The names of the parallel planes ``i`` and ``j``: ``low`` for the one that the line through ``centre``
+    along their common normal (turned toward ``axis``) crosses first; ValueError if they coincide there."""
+    n = planes[i].normal * (1.0 if planes[i].normal @ axis >= 0 else -1.0)
+    s_i, s_j = (-float(planes[k].distance(centre)) / float(planes[k].normal @ n) for k in (i, j))
+    if abs(s_i - s_j) <= 1e-12 * max(abs(s_i), abs(s_j), float(np.abs(centre).max()), 1.0):
+        raise ValueError(f"planes: planes {i} and {j} coincide ({planes[i]}), so neither is the {low} "
+                         f"nor the {high}")
+    return (low, high) if s_i < s_j else (high, low)

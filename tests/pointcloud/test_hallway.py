@@ -227,6 +227,55 @@ def test_candidate_planes_are_find_planes_first_step():
     assert candidate_planes(scan.points, seed=0)[0].plane.offset == patches[0].plane.offset  # deterministic
 
 
+@pytest.mark.parametrize("shift", [1e3, 1e5])
+def test_names_do_not_change_when_the_cloud_is_moved_far_away(shift):
+    """Issue 21: compared at the origin, walls 0.46 deg apart swapped at 10^4 m (floor and ceiling at 10^5 m):
+    the planes' positions are compared where the points are."""
+    scan = simulate("clean_hallway")
+    t = noise_threshold(scan.points, k=HALLWAY_SIGMAS)
+    moved = scan.points + [0.0, 0.0, shift]
+    results = find_planes(moved, 4, threshold=t)
+    named_right(results, hallway_names(results, points=moved), scan.truth)
+
+
+def test_huge_direction_vectors_are_directions():
+    """Issue 21: up = (0, -1e300, 0) overflowed its length and named everything 'ceiling'."""
+    planes = [Plane([0, -1.0, 0], 1), Plane([0, 1.0, 0], 1), Plane([1.0, 0, 0], 1), Plane([-1.0, 0, 0], 1)]
+    expected = ["floor", "ceiling", "left wall", "right wall"]
+    assert hallway_names(planes, up=(0, -1e300, 0), right=(1e300, 0, 0)) == expected
+    assert hallway_names(planes, up=(0, -1e-300, 0), right=(3e-300, 0, 0)) == expected
+
+
+def test_identical_planes_are_not_named_as_two_walls():
+    """Issue 21: three copies of one plane were 'left wall' and 'right wall'."""
+    p = Plane([1.0, 0, 0], 1.0)
+    with pytest.raises(ValueError, match="planes 0 and 1 coincide"):
+        hallway_names([p, p, p])
+
+
+def test_a_table_scan_is_not_taken_for_a_hallway():
+    """Issue 21: on the table with the cat, two planes 18 deg apart after the refit were named 'near wall';
+    the one plane found was the 'ceiling' named against the points, the 'floor' without them."""
+    scan = simulate("cluttered_table")
+    with pytest.raises(ValueError, match="the scan is not a hallway"):
+        find_planes(scan.points, 2)
+    (table,) = find_planes(scan.points, 1)
+    assert table.plane.angle_to(true_plane(scan.truth, "table")) < 1.0
+    assert hallway_names([table], points=scan.points) == hallway_names([table]) == ["floor"]
+
+
+@pytest.mark.parametrize("far", [1e154, 1e300])
+def test_collinear_points_and_a_far_row_are_named_not_counted(far):
+    """Issue 21: a catch-all `except ValueError` said "found only 0 planar patches" for collinear points and
+    for a cloud with one row at 1e300 (which dwarfs the rest: numerically a line)."""
+    line = np.c_[np.linspace(0, 1, 300), np.linspace(0, 2, 300), np.linspace(1, 3, 300)]
+    with pytest.raises(ValueError, match="collinear"):
+        find_planes(line, 2)
+    pts, _, _ = hallway(np.random.default_rng(1), clutter=False)
+    with pytest.raises(ValueError, match=f"row {len(pts)}"):
+        find_planes(np.vstack([pts, [far, 0.0, far]]), 4)
+
+
 @pytest.mark.parametrize("call, error, match", [
     (lambda p: find_planes(p, 0), ValueError, "count"),
     (lambda p: find_planes(p, 4.0), TypeError, "count"),
