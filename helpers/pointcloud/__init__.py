@@ -10,13 +10,15 @@ Modules, each importing only those above it (no cycles):
 - :mod:`.surface_noise`  the sensor's depth noise on a surface, inlier thresholds, a surface's own roughness
 - :mod:`.ransac`         RANSAC for one dominant plane, with local optimisation
 - :mod:`.hallway`        the floor, ceiling and walls of a hallway, named by where they are
+- :mod:`.scene_plots`    figures of the sensor appendix and the shared 3D view of a cloud (imported on its own:
+                         ``from helpers.pointcloud import scene_plots``; it needs matplotlib)
 
 Everything a notebook needs is importable from here: ``from helpers.pointcloud import ransac_plane``.
 """
 
 from helpers.pointcloud.camera import Camera, Capsule, Ellipsoid, Rectangle, Sensor, Triangle, cast, rotation
-from helpers.pointcloud.files import (DATA_DIR, ScanSource, format_points, load_points, load_truth, locate_scan,
-                                      truth_json, write_scan)
+from helpers.pointcloud.files import (DATA_DIR, ScanSource, data_folder, format_points, load_points, load_truth,
+                                      locate_scan, truth_json, write_atomic, write_scan)
 from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, find_planes, hallway_names
 from helpers.pointcloud.planes import (Plane, fit_graph_plane, fit_plane, fit_plane_weighted,
                                        mean_distance, rms_distance, rotation_between, smoothness)
@@ -30,8 +32,8 @@ from helpers.pointcloud.surface_noise import (CORE_SIGMAS, MAX_INCIDENCE_DEG, Ro
 __all__ = ["BATCH", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ellipsoid", "FIRST_BATCH", "HALLWAY_SIGMAS",
            "MAX_INCIDENCE_DEG", "Part", "Plane", "PlaneResult", "Rectangle", "Roughness", "SCENE_NAMES", "Scan",
            "ScanSource", "Scene", "Sensor", "Surface", "Triangle", "Truth", "box_faces", "candidate_planes", "cast",
-           "cat", "find_planes", "fit_graph_plane", "fit_plane", "fit_plane_weighted",
+           "cat", "data_folder", "find_planes", "fit_graph_plane", "fit_plane", "fit_plane_weighted",
            "flat_wall", "format_points", "hallway_names", "kinect_sigma", "load_points", "load_truth",
            "local_optimisation", "locate_scan", "mean_distance", "noise_threshold", "own_roughness",
            "ransac_plane", "required_iterations", "rms_distance", "rotation", "rotation_between", "scene",
-           "sensor_rms", "simulate", "smoothness", "truth_json", "write_scan"]
+           "sensor_rms", "simulate", "smoothness", "truth_json", "write_atomic", "write_scan"]

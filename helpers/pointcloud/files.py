@@ -17,9 +17,12 @@ metres) and ``labels`` (one surface index per point, -1 = unknown), the labels o
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
+import math
 import os
 import re
+import stat
 import tempfile
 import warnings
 from dataclasses import dataclass
@@ -31,8 +34,29 @@ from helpers import checks
 from helpers.pointcloud.scenes import SCENE_NAMES, Scan, Surface, Truth, simulate
 
 ROOT = Path(__file__).resolve().parent.parent.parent
+#: The bundled scans' folder in a source checkout (and so in an editable install); see :func:`data_folder`.
 DATA_DIR = ROOT / "data"
 _NAME = re.compile(r"^[A-Za-z0-9_\-]+$")
+#: A number as the course's files write it: plain ASCII decimal, optionally with an exponent (nan and inf
+#: are read, then refused as not finite).  ``1_000`` and other scripts' digits are not numbers here.
+_DECIMAL = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[+-]?(?:nan|inf|infinity)",
+                      re.ASCII | re.IGNORECASE)
+_ROW = re.compile(r"at row (\d+)")
+
+
+def data_folder() -> Path:
+    """The folder of the bundled scans: :data:`DATA_DIR` in a source checkout or an editable install, else
+    (a package installed without its data) the first ``data/`` holding ``clear_table.txt`` in the current
+    folder or one of its parents, such as a notebook's run from ``notebooks/``.  FileNotFoundError naming
+    every place looked in."""
+    here = Path.cwd()
+    places = [DATA_DIR, *(folder / "data" for folder in (here, *here.parents))]
+    for place in places:
+        if (place / "clear_table.txt").is_file():
+            return place
+    raise FileNotFoundError(f"the bundled scans (data/clear_table.txt, ...) are not installed with the package: "
+                            f"looked in {DATA_DIR} and in data/ of {here} and of each folder above it; run from "
+                            "the repository or pass the data folder (data_dir=, --out)")
 
 
 def format_points(points) -> str:
@@ -41,34 +65,61 @@ def format_points(points) -> str:
     return "".join("%.5g %.5g %.5g\n" % tuple(row) for row in p.tolist())
 
 
-def _bad_line(path: Path, text: str) -> ValueError:
-    """The error for the first offending line of ``text`` (lines end at '\n' only; a slow pass, run only
-    when numpy's parse failed or found a non-finite value)."""
-    for number, line in enumerate(text.split("\n"), start=1):
-        tokens = line.split("#", 1)[0].split()
-        if not tokens:
-            continue
-        if len(tokens) != 3:
-            return checks.at_line(path, number, f"expected 3 numbers (x y z), found {len(tokens)}")
-        for token in tokens:
-            try:
-                value = float(token)
-            except ValueError:
-                return checks.at_line(path, number, f"{token!r} is not a number")
-            if not np.isfinite(value):
-                return checks.at_line(path, number, f"{token!r} is not finite")
+def _line_problem(line: str) -> str | None:
+    """What is wrong with one line of a point-cloud file (None if nothing: three finite decimal numbers,
+    or nothing but white space and a comment)."""
+    tokens = line.split("#", 1)[0].split()
+    if not tokens:
+        return None
+    if len(tokens) != 3:
+        return f"expected 3 numbers (x y z), found {len(tokens)}"
+    for token in tokens:
+        if not _DECIMAL.fullmatch(token):
+            return f"{token!r} is not a number"
+        if not math.isfinite(float(token)):
+            return f"{token!r} is not finite"
+    return None
+
+
+def _bad_line(path: Path, row: int | None) -> ValueError:
+    """The error for the first offending line of the file (lines end at '\n' only), run only when numpy's
+    parse failed or found a non-finite value.  ``row`` is the 0-based data row numpy names (blank and
+    comment lines not counted): the file is read up to it, line by line; only if that line looks fine is
+    every line checked."""
+    if row is not None:
+        with path.open(encoding="utf-8-sig", newline="\n") as f:
+            data = ((n, line) for n, line in enumerate(f, start=1) if line.split("#", 1)[0].strip())
+            number, line = next(itertools.islice(data, row, None), (0, ""))
+        if _line_problem(line):
+            return checks.at_line(path, number, _line_problem(line))
+    with path.open(encoding="utf-8-sig", newline="\n") as f:
+        for number, line in enumerate(f, start=1):
+            if _line_problem(line):
+                return checks.at_line(path, number, _line_problem(line))
     return ValueError(f"{path}: could not be read as x y z lines")  # pragma: no cover
+
+
+def _point_file(path) -> Path:
+    """``path`` as the Path of something to read points from: an existing file other than a folder (a
+    device such as /dev/null, or a pipe, reads like a file); ValueError for an empty name."""
+    if isinstance(path, str) and not path.strip():
+        raise ValueError(f"path: need a file name, got {path!r}")
+    if isinstance(path, (str, os.PathLike)) and Path(path).exists() and not Path(path).is_dir():
+        return Path(path)
+    return checks.existing_file(path, "path", what="point-cloud file")
 
 
 def load_points(path: str | os.PathLike) -> np.ndarray:
     """Read a point cloud, one ``x y z`` line per point (m), into an (N, 3) float64 array.
 
-    Parsed by ``numpy.loadtxt`` (UTF-8, a byte-order mark allowed; text after '#' ignored).  Raises
-    FileNotFoundError / IsADirectoryError for a missing file or a folder, MemoryError naming the file if it
-    does not fit, and ValueError naming the file and the line (counting '\n' only) for a line without
-    exactly 3 numbers, a token that is not a number, NaN or Inf; or naming the file for fewer than 3 points.
+    Parsed by ``numpy.loadtxt`` (UTF-8, a byte-order mark allowed; text after '#' ignored; numbers in plain
+    decimal notation).  Raises FileNotFoundError / IsADirectoryError for a missing file or a folder,
+    MemoryError naming the file if it does not fit, and ValueError naming the file and the line (counting
+    '\n' only) for a line without exactly 3 numbers, a token that is not a decimal number (``1_000``), NaN
+    or Inf; or naming the file for fewer than 3 points.  A bad line costs one more pass over the file up to
+    it, in constant memory.
     """
-    path = checks.existing_file(path, "path", what="point-cloud file")
+    path = _point_file(path)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # "input contained no data": reported below
@@ -77,10 +128,13 @@ def load_points(path: str | os.PathLike) -> np.ndarray:
         raise MemoryError(f"{path}: too large to load into memory ({path.stat().st_size:,} bytes)") from None
     except UnicodeDecodeError as exc:
         raise ValueError(f"{path}: not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
-    except ValueError:
-        raise _bad_line(path, path.read_text(encoding="utf-8-sig")) from None
-    if points.size and (points.shape[1] != 3 or not np.isfinite(points).all()):
-        raise _bad_line(path, path.read_text(encoding="utf-8-sig"))
+    except ValueError as exc:
+        row = _ROW.search(str(exc))
+        raise _bad_line(path, int(row.group(1)) if row else None) from None
+    if points.size and points.shape[1] != 3:
+        raise _bad_line(path, 0)
+    if not np.isfinite(points).all():
+        raise _bad_line(path, int(np.flatnonzero(~np.isfinite(points).all(axis=1))[0]))
     if len(points) < 3:
         raise ValueError(f"{path}: {'empty file, no points' if not points.size else f'only {len(points)} point(s)'}"
                          f"; a plane needs at least 3")
@@ -105,13 +159,13 @@ class ScanSource:
 
 def locate_scan(name: str, data_dir: str | os.PathLike | None = None) -> ScanSource:
     """Find scan ``name``: ``<data_dir>/course/<name>.txt`` (a student's copy of the course's file)
-    if present, else the bundled ``<data_dir>/<name>.txt``.  ``data_dir`` defaults to the repo's data/;
+    if present, else the bundled ``<data_dir>/<name>.txt``.  ``data_dir`` defaults to :func:`data_folder`;
     it is resolved first (so ``"data/sub/.."`` is shown as ``data/...``)."""
     if not isinstance(name, str):
         raise TypeError(f"name: need a scan name (str), got {type(name).__name__}")
     if not _NAME.match(name):
         raise ValueError(f"name: need a plain scan name such as 'clear_table', got {name!r}")
-    data = (DATA_DIR if data_dir is None else Path(data_dir)).resolve()
+    data = (data_folder() if data_dir is None else Path(data_dir)).resolve()
     if not data.is_dir():
         raise FileNotFoundError(f"data_dir: {data} is not a folder")
     folder = data.name or str(data)
@@ -148,8 +202,9 @@ def truth_json(truth: Truth, scene_name: str, seed: int) -> str:
 
 
 def load_truth(name_or_path: str | os.PathLike) -> Truth:
-    """Ground truth of a bundled scan (a name from SCENE_NAMES, read from data/) or of a ``.truth.json`` file."""
-    path = DATA_DIR / f"{name_or_path}.truth.json" if name_or_path in SCENE_NAMES else name_or_path
+    """Ground truth of a bundled scan (a name from SCENE_NAMES, read from :func:`data_folder`) or of a
+    ``.truth.json`` file."""
+    path = data_folder() / f"{name_or_path}.truth.json" if name_or_path in SCENE_NAMES else name_or_path
     path = checks.existing_file(path, "name_or_path", what="ground-truth file")
     try:
         doc = json.loads(path.read_text(encoding="utf-8"))
@@ -174,32 +229,60 @@ def write_scan(scan: Scan, out_dir: str | os.PathLike) -> ScanFiles:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)  # FileExistsError if out_dir is a file
     files = ScanFiles(out / f"{scan.scene}.txt", out / f"{scan.scene}.truth.json")
-    _write_atomic(files.points, format_points(scan.points))
-    _write_atomic(files.truth, truth_json(scan.truth, scan.scene, scan.seed))
+    write_atomic(files.points, format_points(scan.points))
+    write_atomic(files.truth, truth_json(scan.truth, scan.scene, scan.seed))
     return files
 
 
-def _write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` (UTF-8, '\n' line ends) to ``path`` via a temporary file in the same folder and
-    ``os.replace``, so that a reader never sees half a file."""
+def write_atomic(path: str | os.PathLike, data: str | bytes) -> None:
+    """Write ``data`` (str: UTF-8, its line ends as given; or bytes) to ``path`` through a temporary file in
+    the same folder and ``os.replace``, so that a reader never sees half a file.  The file keeps the mode of
+    the one it replaces, or gets the umask's (``0o666 & ~umask``) if new, rather than the temporary file's
+    owner-only 0600."""
+    path = Path(path)
+    blob = data.encode("utf-8") if isinstance(data, str) else bytes(data)
+    try:
+        mode = stat.S_IMODE(path.stat().st_mode)
+    except FileNotFoundError:
+        umask = os.umask(0o022)  # reading the umask means setting it: put it straight back
+        os.umask(umask)
+        mode = 0o666 & ~umask
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
+        with os.fdopen(fd, "wb") as f:
+            f.write(blob)
+        os.chmod(tmp, mode)
         os.replace(tmp, path)
     except BaseException:
         os.unlink(tmp)
         raise
 
 
+def _out_folder(parser: argparse.ArgumentParser, out: str | None) -> Path:
+    """The ``--out`` folder, checked before anything is simulated: not empty, not a file, writable (or
+    creatable); the bundled data folder if not given."""
+    if out is None:
+        return data_folder()
+    if not out.strip():
+        parser.error("--out: need a folder name, got ''")
+    folder = Path(out)
+    if folder.exists() and not folder.is_dir():
+        parser.error(f"--out: {folder} is a file, not a folder")
+    existing = next(p for p in (folder, *folder.absolute().parents) if p.exists())
+    if not os.access(existing, os.W_OK | os.X_OK):
+        parser.error(f"--out: cannot write in {existing} (permission denied)")
+    return folder
+
+
 def main(argv: list[str] | None = None) -> int:
     """Command line: simulate the scenes (all, or each ``--scene``) and write their files to ``--out``."""
     parser = argparse.ArgumentParser(prog="python -m helpers.pointcloud", description="Write the bundled scans.")
-    parser.add_argument("--out", type=Path, default=DATA_DIR, help="output folder (default: data/)")
+    parser.add_argument("--out", help="output folder (default: the bundled data/ folder)")
     parser.add_argument("--scene", action="append", choices=SCENE_NAMES, help="only this scene (repeatable)")
     args = parser.parse_args(argv)
+    out = _out_folder(parser, args.out)
     for name in args.scene or SCENE_NAMES:
         scan = simulate(name)
-        files = write_scan(scan, args.out)
+        files = write_scan(scan, out)
         print(f"{files.points.name}: {len(scan.points)} points")
     return 0

@@ -2,6 +2,7 @@
 files and ground truth."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -9,8 +10,8 @@ import numpy as np
 import pytest
 
 from helpers.pointcloud import files, scenes
-from helpers.pointcloud.files import (DATA_DIR, ScanFiles, ScanSource, format_points, load_points, load_truth,
-                                      locate_scan, truth_json, write_scan)
+from helpers.pointcloud.files import (DATA_DIR, ScanFiles, ScanSource, data_folder, format_points, load_points,
+                                      load_truth, locate_scan, truth_json, write_atomic, write_scan)
 
 
 def write(tmp_path, text, name="scan.txt", mode="w"):
@@ -116,6 +117,8 @@ def test_a_memory_error_names_the_file(tmp_path, monkeypatch):
     ("1 2 3\n4 nan 6\n7 8 9\n", ValueError, "line 2: 'nan' is not finite"),
     ("1 2 3\r\n4 5 6\r\n7 8 inf\r\n", ValueError, "line 3: 'inf' is not finite"),
     (b"1 2 3\n\xff\xfe 5 6\n", ValueError, "not a UTF-8 text file"),
+    ("1 2 3\n\n# a comment\n4 5 6\n1_000 2 3\n", ValueError, "line 5: '1_000' is not a number"),  # issue 21
+    ("1 2 3\n4 5 6\n\u0663 2 1\n", ValueError, "line 3: '\u0663' is not a number"),  # an Arabic-Indic 3
 ])
 def test_load_points_refuses(tmp_path, content, error, match):
     path = tmp_path if content is None else write(tmp_path, content, mode="wb" if isinstance(content, bytes) else "w")
@@ -197,6 +200,73 @@ def test_load_truth_refuses(tmp_path, scans):
         path.write_text(broken)
         with pytest.raises(ValueError, match=match):
             load_truth(path)
+
+
+def test_a_bad_line_late_in_a_large_file_is_found_by_its_row(tmp_path):
+    """Issue 21: numpy names the bad data row; the file is read up to it (the slow full check once took 8 s
+    for a million lines).  Blank and comment lines are counted as lines, not rows."""
+    text = "# header\n" + "1 2 3\n\n" * 20_000 + "4 5 six\n"
+    with pytest.raises(ValueError, match=r"scan.txt, line 40002: 'six' is not a number"):
+        load_points(write(tmp_path, text))
+    with pytest.raises(ValueError, match=r"line 40002: 'nan' is not finite"):
+        load_points(write(tmp_path, text.replace("six", "nan")))
+
+
+def test_empty_names_and_devices():
+    """Issue 21: '' was "'.': is a directory", /dev/null "no such point-cloud file"."""
+    with pytest.raises(ValueError, match="path: need a file name, got ''"):
+        load_points("")
+    with pytest.raises(ValueError, match="/dev/null: empty file, no points"):
+        load_points("/dev/null")
+
+
+@pytest.mark.parametrize("existing", [0o644, 0o640, None])
+def test_write_atomic_keeps_the_mode(tmp_path, existing):
+    """Issue 21: the temporary file's 0600 replaced a 0644 file; a new file gets the umask's mode."""
+    path = tmp_path / "f.txt"
+    if existing is not None:
+        path.write_text("old")
+        path.chmod(existing)
+    umask = os.umask(0o027)
+    try:
+        write_atomic(path, "new\n")
+        write_atomic(tmp_path / "b.bin", b"\x00\x01")
+    finally:
+        os.umask(umask)
+    assert path.read_text() == "new\n" and (tmp_path / "b.bin").read_bytes() == b"\x00\x01"
+    assert path.stat().st_mode & 0o777 == (0o666 & ~0o027 if existing is None else existing)
+
+
+def test_the_command_line_keeps_modes_and_refuses_bad_folders(tmp_path):
+    """Issue 21: --out naming a file (FileExistsError traceback), a read-only folder (PermissionError naming
+    the temporary file), --out '' (wrote into the current folder)."""
+    (tmp_path / "clear_table.txt").write_text("old")
+    (tmp_path / "clear_table.txt").chmod(0o644)
+    files.main(["--out", str(tmp_path), "--scene", "clear_table"])
+    assert (tmp_path / "clear_table.txt").stat().st_mode & 0o777 == 0o644
+    (tmp_path / "a_file").write_text("")
+    locked = tmp_path / "locked"
+    locked.mkdir(mode=0o555)
+    cases = [(str(tmp_path / "a_file"), "is a file, not a folder"), ("", "need a folder name"),
+             (str(locked / "sub"), "cannot write in")]
+    for out, message in cases if os.geteuid() else cases[:2]:  # root may write anywhere
+        run = subprocess.run([sys.executable, "-m", "helpers.pointcloud", "--out", out, "--scene", "clear_table"],
+                             capture_output=True, text=True, cwd=tmp_path)
+        assert run.returncode == 2 and message in run.stderr and "Traceback" not in run.stderr, out
+
+
+def test_the_data_folder_is_found_beside_the_package_or_named(tmp_path, monkeypatch):
+    """A package installed without data/ (not editable) finds it from a notebook's folder, or says where it
+    looked."""
+    assert data_folder() == DATA_DIR
+    monkeypatch.setattr(files, "DATA_DIR", tmp_path / "site-packages" / "data")
+    (tmp_path / "repo" / "notebooks").mkdir(parents=True)
+    monkeypatch.chdir(tmp_path / "repo" / "notebooks")
+    with pytest.raises(FileNotFoundError, match="looked in .*site-packages/data and in data/ of .*notebooks"):
+        data_folder()
+    (tmp_path / "repo" / "data").mkdir()
+    (tmp_path / "repo" / "data" / "clear_table.txt").write_text("1 2 3\n")
+    assert data_folder() == tmp_path / "repo" / "data"
 
 
 @pytest.mark.parametrize("call, error, match", [
