@@ -229,11 +229,8 @@ def cast(shapes, origin: np.ndarray, d: np.ndarray) -> Hits:
     """Nearest hit of unit rays ``d`` (N, 3) from ``origin`` (3,) among ``shapes``, as :class:`Hits`.
 
     Each shape's ``intersect`` gives its distance along every ray; the smallest wins, so nearer shapes
-    hide farther ones (occlusion)."""
-    origin = checks.vector(origin, "origin")
-    d = _rows(d, "d")
-    if not np.allclose(np.linalg.norm(d, axis=1), 1.0, atol=1e-9):
-        raise ValueError("d: need unit ray directions")
+    hide farther ones (occlusion).  The rays are taken as given (:meth:`Camera.pixel_rays` makes them)."""
+    origin, d = checks.vector(origin, "origin"), np.asarray(d, dtype=float)
     best = np.full(len(d), np.inf)
     index = np.full(len(d), -1)
     normal = np.zeros_like(d)
@@ -276,9 +273,7 @@ class Camera:
     def pixel_rays(self, stride: float = 1) -> np.ndarray:
         """Unit ray directions (camera frame) on a grid of pixel positions ``stride`` pixels apart,
         starting half a stride from the corner, row by row; stride 1 gives every pixel centre."""
-        s = checks.real(stride, "stride")
-        if s < 1:
-            raise ValueError(f"stride: need a number >= 1 (pixels), got {s}")
+        s = checks.real(stride, "stride", positive=True)
         fx, fy = self.focal
         v, u = np.meshgrid(np.arange(s / 2, self.height, s), np.arange(s / 2, self.width, s), indexing="ij")
         d = np.stack([(u.ravel() - self.width / 2) / fx, (v.ravel() - self.height / 2) / fy,
@@ -300,13 +295,6 @@ class Camera:
     def to_camera(self, p_world: np.ndarray) -> np.ndarray:
         """Points (N, 3) from the world frame to the camera frame: R^T (p - position)."""
         return (_rows(p_world, "p_world") - self.position) @ self.rotation
-
-
-def _depths(z) -> np.ndarray:
-    z = checks.real_array(z, "z")
-    if not np.all(z > 0):
-        raise ValueError("z: need depths > 0 (m)")
-    return z
 
 
 @dataclass(frozen=True)
@@ -335,20 +323,20 @@ class Sensor:
     @staticmethod
     def axial_sigma(z, incidence=0.0) -> np.ndarray:
         """Nguyen et al.: sigma_z = 0.0012 + 0.0019 (z-0.4)^2 + 0.0001/sqrt(z) th^2/(pi/2-th)^2 (m), for
-        depths z > 0 (m) and incidence angles 0 <= th < pi/2 (rad; edge-on, th = pi/2, sigma is infinite)."""
-        z, th = _depths(z), np.asarray(incidence, dtype=float)
-        if not np.all(np.isfinite(th) & (th >= 0) & (th < np.pi / 2)):
-            raise ValueError("incidence: need angles in [0, pi/2) radians")
+        depths z > 0 (m) and incidence angles 0 <= th < pi/2 (rad; edge-on, th = pi/2, sigma is infinite).
+        The bare formula, on the simulator's hot path: :func:`helpers.pointcloud.kinect_sigma` is the checked
+        entry point."""
+        z, th = np.asarray(z, dtype=float), np.asarray(incidence, dtype=float)
         return 0.0012 + 0.0019 * (z - 0.4) ** 2 + 0.0001 / np.sqrt(z) * th ** 2 / (np.pi / 2 - th) ** 2
 
     def depth_step(self, z) -> np.ndarray:
         """Spacing of the representable depths near z: step_coefficient * z^2 (m)."""
-        return self.step_coefficient * _depths(z) ** 2
+        return self.step_coefficient * np.asarray(z, dtype=float) ** 2
 
     def quantised(self, z) -> np.ndarray:
         """Nearest representable depth: 1/z rounded to a multiple of step_coefficient (disparity steps)."""
         c = self.step_coefficient
-        return 1.0 / (np.round(1.0 / (_depths(z) * c)) * c)
+        return 1.0 / (np.round(1.0 / (np.asarray(z, dtype=float) * c)) * c)
 
     def measure(self, z, incidence, rng: np.random.Generator) -> np.ndarray:
         """Measured depths for true depths ``z`` seen at ``incidence`` (rad); NaN where there is no return.

@@ -211,33 +211,25 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
                 max_candidates: int = 16) -> list[PlaneResult]:
     """The ``count`` planes that bound a hallway (floor, ceiling, two walls for ``count = 4``), largest first.
 
-    1. Candidates: planar patches of at least ``min_support`` points (default 1 % of the points) found one
-       after another by :func:`ransac_plane` on the points not yet explained (:func:`candidate_planes`, with
-       the same ``seed``), and, for each patch, the
-       planes parallel to it where the points are densest across from it (``_partners``: a small wall seen
-       far away is found from the big wall facing it).
-    2. Choice: a hallway is two pairs of parallel surfaces facing each other (normals turned toward the
-       cloud's centroid are opposite: the data lies between them, wherever the camera stands), the pairs perpendicular, surfaces that
-       meet at their edges (no floor extends behind a wall: that is what the extents say), and everything
-       lies in front of its surfaces.  Among all sets of ``count`` candidates whose planes are pairwise
-       parallel or perpendicular (``ANGLE_TOL``), form ``count // 2`` facing pairs and meet at their edges
-       (see ``_arrangement``), the one with most points on it, less the points behind it, wins; so a box face
-       in front of a wall, or a box top above the floor, loses to the wall or floor.
-    3. The points are split among the chosen planes, each band widened to the surface's own roughness and
-       each plane refit by weighted TLS on its points (see ``_surfaces``); the masks do not overlap.
+    1. Candidates: the patches of :func:`candidate_planes` (same ``seed`` and ``min_support``), and for each
+       the parallel planes where the points are densest across from it (``_partners``: a small wall seen far
+       away is found from the big wall facing it).
+    2. Choice: among the sets of ``count`` candidates, pairwise parallel or perpendicular (``ANGLE_TOL``),
+       forming ``count // 2`` facing pairs (normals turned toward the cloud's median opposite: the data lies
+       between them, wherever the camera stands) and meeting at their edges (no floor behind a wall), the one
+       with most points on it, less the points behind it, wins (``_arrangement``): a box face in front of a
+       wall, or a box top above the floor, loses to the wall or floor.
+    3. The points are split among the chosen planes, each band widened to its surface's roughness and each
+       plane refit by weighted TLS (``_surfaces``); the masks do not overlap.  If the refit planes no longer
+       form facing pairs, parallel or perpendicular, the scan is not a hallway: ValueError.
 
     Each result's ``iterations`` is the number of samples drawn by the RANSAC that found its patch (for a
-    partner plane: the patch across from it).
-
-    ``points`` are in the camera frame (metres; x right, y down, z = depth forward, all z > 0) when
-    ``threshold`` is left to its default, which depends on the depth: for a moved cloud, compute the
-    thresholds before moving it and pass them.  Nothing assumes the camera is inside the hallway's box;
-    :func:`hallway_names` names the results by position given the ``up`` and ``right`` of the cloud's frame.
+    partner plane: the patch across from it).  :func:`hallway_names` names the results by position.
 
     ``threshold`` (metres, a number or one per point) defaults to ``noise_threshold(points, k=2)``, twice the
-    Kinect depth noise at each point's depth, so it grows with range (1.2 cm at 2 m, 8 cm at 5 m): 2 rather
-    than 3 standard deviations because far away a 3-sigma slab is thick enough to let a slightly tilted plane
-    through a wall and a recessed door outscore the wall itself; rough surfaces widen their own band later.
+    Kinect depth noise at each point's depth (1.2 cm at 2 m, 8 cm at 5 m; 3 sigma would let a slightly tilted
+    plane through a wall and a recessed door outscore the wall), for camera-frame points (metres, z > 0):
+    for a moved cloud, compute the thresholds before moving it and pass them.
     """
     p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
     count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)

@@ -204,10 +204,8 @@ def test_a_reflection_is_not_a_camera_rotation():
     (lambda: Camera(width=0), ValueError, "width"),
     (lambda: Camera(fov_deg=(57.0, 190.0)), ValueError, "fov_deg"),
     (lambda: Camera(rotation=2 * np.eye(3)), ValueError, "rotation"),
-    (lambda: cast([], np.zeros(3), np.array([[0, 0, 2.0]])), ValueError, "unit"),
     (lambda: Sensor(min_depth=3.0, max_depth=2.0), ValueError, "min_depth"),
     (lambda: Sensor(dropout=1.0), ValueError, "dropout"),
-    (lambda: Sensor.axial_sigma(2.0, np.pi / 2), ValueError, "incidence"),
 ])
 def test_rejections(call, error, match):
     with pytest.raises(error, match=match):
