@@ -55,11 +55,13 @@ class Plane:
     @classmethod
     def from_surface(cls, surface) -> "Plane":
         """The plane of a ground-truth surface (anything with ``.normal`` and ``.offset``, e.g.
-        :class:`helpers.pointcloud.scenes.Surface`); ValueError for a surface that is not planar (``normal`` is None)."""
-        normal, offset = getattr(surface, "normal", None), getattr(surface, "offset", None)
-        if normal is None or offset is None:
-            raise ValueError(f"surface: need a planar surface with a normal and an offset, got {surface!r}")
-        return cls(normal, offset)
+        :class:`helpers.pointcloud.scenes.Surface`); TypeError for something else, ValueError for a surface
+        that is not planar (``normal`` is None)."""
+        if not (hasattr(surface, "normal") and hasattr(surface, "offset")):
+            raise TypeError(f"surface: need a surface with a normal and an offset, got {type(surface).__name__}")
+        if surface.normal is None or surface.offset is None:
+            raise ValueError(f"surface: {surface.name!r} is not planar, so it has no plane")
+        return cls(surface.normal, surface.offset)
 
     def distance(self, points) -> np.ndarray:
         """Signed distance ``n . p + d`` (metres) of each point; positive on the camera's side."""

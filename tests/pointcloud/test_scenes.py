@@ -208,7 +208,6 @@ def test_the_cluttered_hallway_is_built_as_documented():
     (lambda: scenes.cat([0, 0, 2], size=0), ValueError, "size"),
     (lambda: scenes.Part(Rectangle([0, 0, 3], [1, 0, 0], [0, 1, 0]), "wall", roughness=-0.1), ValueError,
      "roughness"),
-    (lambda: scenes.load_truth_missing(), AttributeError, "load_truth_missing"),  # no facades left
 ])
 def test_rejections(call, error, match):
     with pytest.raises(error, match=match):
