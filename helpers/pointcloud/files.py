@@ -90,12 +90,12 @@ def _bad_line(path: Path, row: int | None) -> ValueError:
         with path.open(encoding="utf-8-sig", newline="\n") as f:
             data = ((n, line) for n, line in enumerate(f, start=1) if line.split("#", 1)[0].strip())
             number, line = next(itertools.islice(data, row, None), (0, ""))
-        if _line_problem(line):
-            return checks.at_line(path, number, _line_problem(line))
+        if problem := _line_problem(line):
+            return checks.at_line(path, number, problem)
     with path.open(encoding="utf-8-sig", newline="\n") as f:
         for number, line in enumerate(f, start=1):
-            if _line_problem(line):
-                return checks.at_line(path, number, _line_problem(line))
+            if problem := _line_problem(line):
+                return checks.at_line(path, number, problem)
     return ValueError(f"{path}: could not be read as x y z lines")  # pragma: no cover
 
 

@@ -60,7 +60,7 @@ class Plane:
         if not (hasattr(surface, "normal") and hasattr(surface, "offset")):
             raise TypeError(f"surface: need a surface with a normal and an offset, got {type(surface).__name__}")
         if surface.normal is None or surface.offset is None:
-            raise ValueError(f"surface: {surface.name!r} is not planar, so it has no plane")
+            raise ValueError(f"surface: {getattr(surface, 'name', surface)!r} is not planar, so it has no plane")
         return cls(surface.normal, surface.offset)
 
     def distance(self, points) -> np.ndarray:

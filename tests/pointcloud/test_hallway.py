@@ -227,13 +227,13 @@ def test_candidate_planes_are_find_planes_first_step():
     assert candidate_planes(scan.points, seed=0)[0].plane.offset == patches[0].plane.offset  # deterministic
 
 
-@pytest.mark.parametrize("shift", [1e3, 1e5])
-def test_names_do_not_change_when_the_cloud_is_moved_far_away(shift):
-    """Issue 21: compared at the origin, walls 0.46 deg apart swapped at 10^4 m (floor and ceiling at 10^5 m):
-    the planes' positions are compared where the points are."""
-    scan = simulate("clean_hallway")
+@pytest.mark.parametrize("name, shift", [("clean_hallway", 1e4), ("clean_hallway", 1e5), ("cluttered_hallway", 1e3)])
+def test_names_do_not_change_when_the_cloud_is_moved_far_away(name, shift):
+    """Issue 21: compared at the origin, the clean hallway's walls, 0.46 deg apart, swapped at 10^4 m (floor and
+    ceiling at 10^5 m), the cluttered one's at 10^3 m: positions are compared where the points are."""
+    scan = simulate(name)
     t = noise_threshold(scan.points, k=HALLWAY_SIGMAS)
-    moved = scan.points + [0.0, 0.0, shift]
+    moved = scan.points + [0.0, 0.0, shift]  # the thresholds taken before the move
     results = find_planes(moved, 4, threshold=t)
     named_right(results, hallway_names(results, points=moved), scan.truth)
 
