@@ -3,8 +3,8 @@
 Writes a file of ``--points`` random points in the course's format (5 significant digits, single spaces) to
 a temporary folder, then reads it ``--repeats`` times with each reader, each run in a fresh Python process
 so that nothing is cached between them.  Reported: the median wall-clock time of a read, and the peak
-memory allocated during a second read, traced by ``tracemalloc`` (numpy reports its array buffers to it).  Target (issue 14):
-``load_points`` within 2x of ``np.loadtxt`` in both.  The same again for the file with its last line made bad
+memory allocated during a second read, traced by ``tracemalloc`` (numpy reports its array buffers to it).
+Target (issue 14): ``load_points`` within 2x of ``np.loadtxt`` in both.  The same again for the file with its last line made bad
 (``x y six``): the time and memory until each reader fails (issue 21: the line was located by a second, slow
 parse of the whole text, 8.1 s and 204 MB against numpy's 0.7 s and 29 MB).  Not part of the test suite.
 """

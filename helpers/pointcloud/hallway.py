@@ -15,8 +15,8 @@ import math
 import numpy as np
 
 from helpers import checks
-from helpers.pointcloud.planes import Plane, _fit, as_points, as_thresholds, check_not_collinear, unit_vector
-from helpers.pointcloud.ransac import PlaneResult, _homogeneous, polish, search
+from helpers.pointcloud.planes import Plane, as_points, as_thresholds, check_not_collinear, tls_plane, unit_vector
+from helpers.pointcloud.ransac import PlaneResult, homogeneous, polish, search
 from helpers.pointcloud.surface_noise import noise_threshold
 
 #: Two planes count as parallel when their normals are within this angle (degrees), perpendicular when
@@ -59,7 +59,7 @@ def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[P
             mine, band = p[own], bands[k][own]
             r = planes[k].distance(mine) / band
             w = (1 - r ** 2) ** 2 / band ** 2
-            planes[k] = _fit(mine[w > 0], w[w > 0] / w.max())
+            planes[k] = tls_plane(mine[w > 0], w[w > 0] / w.max())
             bands[k] = np.maximum(t, 3 * 1.4826 * np.median(np.abs(planes[k].distance(mine))))
     return [(pl, owner == k) for k, pl in enumerate(planes)]
 
@@ -73,7 +73,7 @@ def _candidates(p, t, min_support, max_candidates, rng) -> list[PlaneResult]:
     RANSAC runs with the default ``max_iterations``, and on the small patches at the end that cap stops it
     before its bound, by design and without a warning: the search only proposes, :func:`find_planes`
     checks what it chooses."""
-    qh = _homogeneous(p)
+    qh = homogeneous(p)
     left = np.arange(len(p))
     found = []
     while len(found) < max_candidates and len(left) >= max(min_support, 3):
@@ -110,7 +110,7 @@ def candidate_planes(points, threshold=None, *, seed: int = 0, min_support: int 
 
 
 def _inputs(points, threshold, seed, min_support):
-    """The checked inputs of :func:`candidate_planes` and :func:`find_planes`: points that span a plane, one
+    """The checked inputs of :func:`candidate_planes` and :func:`find_planes`: the (N, 3) points, one
     threshold per point, the support, the random generator."""
     p = as_points(points)
     if threshold is None:
@@ -148,7 +148,7 @@ def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plan
         j = int(np.argmax(counts))
         if counts[j] < min_support:
             break
-        found.append(polish(_homogeneous(p), t, Plane(n, base - us[j])).plane)
+        found.append(polish(homogeneous(p), t, Plane(n, base - us[j])).plane)
         alive &= np.abs(us - us[j]) > 3 * ts[j]
     return found
 

@@ -157,7 +157,7 @@ def is_flat(s: np.ndarray) -> bool:
     return len(s) > 1 and s[1] > COLLINEAR_TOL * max(s[0], np.finfo(float).tiny)
 
 
-def _fit(points: np.ndarray, weights: np.ndarray | None, name: str = "points") -> Plane:
+def tls_plane(points: np.ndarray, weights: np.ndarray | None, name: str = "points") -> Plane:
     """The (weighted) TLS plane of checked points; ValueError if they do not span a plane, naming the row
     farthest from the median point (a glitch row far away makes the rest look like one point)."""
     centroid, s, vt = principal_axes(points, weights)
@@ -171,7 +171,7 @@ def _fit(points: np.ndarray, weights: np.ndarray | None, name: str = "points") -
 
 def check_not_collinear(points, name: str = "points") -> None:
     """Raise ValueError if the checked (N, 3) ``points`` are collinear or coincident (no plane)."""
-    _fit(points, None, name)
+    tls_plane(points, None, name)
 
 
 def fit_plane(points) -> Plane:
@@ -181,7 +181,7 @@ def fit_plane(points) -> Plane:
     points ``P - c`` with the smallest singular value, so ``d = -n . c``.  Unlike ``z = a x + b y + c`` it treats
     the three coordinates alike and so fits planes of any orientation (walls included).
     """
-    return _fit(as_points(points), None)
+    return tls_plane(as_points(points), None)
 
 
 def fit_plane_weighted(points, weights) -> Plane:
@@ -198,7 +198,7 @@ def fit_plane_weighted(points, weights) -> Plane:
     if w.shape != (len(p),) or np.any(w < 0) or not w.max() > 0:
         raise ValueError(f"weights: need {len(p)} non-negative weights, not all zero")
     keep = w > 0
-    return _fit(p[keep], w[keep] / w.max())
+    return tls_plane(p[keep], w[keep] / w.max())
 
 
 def fit_graph_plane(points) -> Plane:

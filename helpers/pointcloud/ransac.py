@@ -160,7 +160,7 @@ def _weights(t) -> np.ndarray | None:
     return None if np.ndim(t) == 0 else (t.min() / t) ** 2
 
 
-def _homogeneous(p: np.ndarray) -> np.ndarray:
+def homogeneous(p: np.ndarray) -> np.ndarray:
     """The checked (N, 3) points as homogeneous columns ``(p, 1)`` (4, N), so that the distances of all of
     them to planes ``(n, d)`` are one matrix product.  Not centred: a plane through three points, a distance
     and a TLS refit (centred on its own inliers) need no common origin, and a glitch row far away cannot
@@ -177,7 +177,7 @@ def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     Per-point thresholds weight the refit by ``1 / t_i^2`` (inverse noise variance when ``t`` is
     proportional to the noise).  The result's inliers are exactly the points within the threshold of its
     plane (``iterations`` = 0: nothing is sampled)."""
-    qh = _homogeneous(as_points(points))
+    qh = homogeneous(as_points(points))
     t = as_thresholds(threshold, qh.shape[1])
     if not isinstance(plane, Plane):
         raise TypeError(f"plane: need a Plane, got {type(plane).__name__}")
@@ -210,7 +210,7 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
     rng = np.random.default_rng(checks.seed(seed))
     probability = _probability(probability)
     max_iterations = checks.integer(max_iterations, "max_iterations", minimum=1)
-    result = search(_homogeneous(p), t, rng, probability, max_iterations)
+    result = search(homogeneous(p), t, rng, probability, max_iterations)
     if result is None:
         check_not_collinear(p)  # collinear data make every sample degenerate: say so
         raise ValueError(f"points: all {max_iterations} samples drawn were degenerate (repeated points); "
