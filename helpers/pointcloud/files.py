@@ -266,9 +266,9 @@ def _out_folder(parser: argparse.ArgumentParser, out: str | None) -> Path:
     if not out.strip():
         parser.error("--out: need a folder name, got ''")
     folder = Path(out)
-    if folder.exists() and not folder.is_dir():
-        parser.error(f"--out: {folder} is a file, not a folder")
-    existing = next(p for p in (folder, *folder.absolute().parents) if p.exists())
+    existing = next(p for p in (folder, *folder.absolute().parents) if p.exists())  # the folder, or its parent
+    if not existing.is_dir():
+        parser.error(f"--out: {existing} is a file, not a folder")
     if not os.access(existing, os.W_OK | os.X_OK):
         parser.error(f"--out: cannot write in {existing} (permission denied)")
     return folder

@@ -248,11 +248,21 @@ def test_the_command_line_keeps_modes_and_refuses_bad_folders(tmp_path):
     locked = tmp_path / "locked"
     locked.mkdir(mode=0o555)
     cases = [(str(tmp_path / "a_file"), "is a file, not a folder"), ("", "need a folder name"),
+             (str(tmp_path / "a_file" / "sub"), "a_file is a file, not a folder"),
              (str(locked / "sub"), "cannot write in")]
-    for out, message in cases if os.geteuid() else cases[:2]:  # root may write anywhere
+    for out, message in cases if os.geteuid() else cases[:3]:  # root may write anywhere
         run = subprocess.run([sys.executable, "-m", "helpers.pointcloud", "--out", out, "--scene", "clear_table"],
                              capture_output=True, text=True, cwd=tmp_path)
         assert run.returncode == 2 and message in run.stderr and "Traceback" not in run.stderr, out
+
+
+def test_a_folder_without_write_permission_is_named_before_anything_is_written(tmp_path, monkeypatch, capsys):
+    """The read-only case in process, so that it runs as root too (root may write anywhere)."""
+    monkeypatch.setattr(files.os, "access", lambda path, mode: False)
+    with pytest.raises(SystemExit) as stop:
+        files.main(["--out", str(tmp_path / "new"), "--scene", "clear_table"])
+    assert stop.value.code == 2 and f"cannot write in {tmp_path} (permission denied)" in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())
 
 
 def test_the_data_folder_is_found_beside_the_package_or_named(tmp_path, monkeypatch):
