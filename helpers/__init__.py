@@ -28,8 +28,9 @@ Problem 4 — planes in point clouds: the subpackage ``helpers.pointcloud`` (its
 - ``helpers.pointcloud.surface_noise``  the sensor's depth noise on a surface, inlier thresholds, own roughness
 - ``helpers.pointcloud.ransac``         RANSAC for one dominant plane, with local optimisation
 - ``helpers.pointcloud.hallway``        candidate patches, the floor, ceiling and walls, named by position
+- ``helpers.pointcloud.surfaces``       sequential RANSAC; obstacles, roughness and the verdict of part (e)
+- ``helpers.pointcloud.plane_plots``    the figures of notebook 04
 - ``helpers.scene_plots``               the figures of the sensor appendix and the shared 3D view of a cloud
-- ``helpers.plane_plots``               the figures of notebook 04
 
 Shared
 - ``helpers.checks``          the input checks every module uses (TypeError for a type, ValueError for a value)

@@ -10,6 +10,8 @@ Modules, each importing only those above it (no cycles):
 - :mod:`.surface_noise`  the sensor's depth noise on a surface, inlier thresholds, a surface's own roughness
 - :mod:`.ransac`         RANSAC for one dominant plane, with local optimisation
 - :mod:`.hallway`        the floor, ceiling and walls of a hallway, named by where they are
+- :mod:`.surfaces`       sequential RANSAC; what stands on each surface, its roughness, the safest surface
+- :mod:`.plane_plots`    the figures of notebook 04 (import it as a module; not re-exported)
 
 Everything a notebook needs is importable from here: ``from helpers.pointcloud import ransac_plane``.
 """
@@ -26,6 +28,9 @@ from helpers.pointcloud.scenes import (SCENE_NAMES, Part, Scan, Scene, Surface, 
                                        scene, simulate)
 from helpers.pointcloud.surface_noise import (CORE_SIGMAS, MAX_INCIDENCE_DEG, Roughness, kinect_sigma,
                                               noise_threshold, own_roughness, sensor_rms)
+from helpers.pointcloud.surfaces import (CELL, MAX_ROUGHNESS, REACH, Footprint, SurfaceReport, Verdict, footprint,
+                                         obstacles, occupied_share, open_sides, sequential_ransac, standing, survey,
+                                         verdict)
 
 __all__ = ["BATCH", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ellipsoid", "FIRST_BATCH", "HALLWAY_SIGMAS",
            "MAX_INCIDENCE_DEG", "Part", "Plane", "PlaneResult", "Rectangle", "Roughness", "SCENE_NAMES", "Scan",
@@ -35,3 +40,5 @@ __all__ = ["BATCH", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ellipsoid",
            "local_optimisation", "locate_scan", "mean_distance", "noise_threshold", "own_roughness",
            "ransac_plane", "required_iterations", "rms_distance", "rotation", "rotation_between", "scene",
            "sensor_rms", "simulate", "smoothness", "truth_json", "write_scan"]
+__all__ += ["CELL", "MAX_ROUGHNESS", "REACH", "Footprint", "SurfaceReport", "Verdict", "footprint", "obstacles",
+            "occupied_share", "open_sides", "sequential_ransac", "standing", "survey", "verdict"]

@@ -1,5 +1,6 @@
 """Figures for notebook 04: point clouds with their planes, 2D projections, an edge-on side view of nearly
-parallel planes, a map of candidate patches, residual histograms.
+parallel planes, a map of candidate patches, residual histograms.  No input checks: matplotlib reports
+what it cannot draw.
 
 Clouds are in a depth camera's frame (x right, y down, z forward); every figure shows them with x to the
 right, z (depth) into the picture and -y up, so floors are at the bottom (the 3D scatter itself is
@@ -14,8 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from helpers.pointcloud.planes import Plane, as_points
-from helpers.plotting import COLORS, SURFACE_COLORS, figure, label, surface_colors
+from helpers.pointcloud.planes import Plane
+from helpers.plotting import COLORS, figure, label, surface_colors
 from helpers.scene_plots import VIEW_LABELS, frame_3d, scatter_3d, view_coordinates
 
 #: Camera-frame column, sign and label of each projection axis name.
@@ -37,16 +38,10 @@ def _marker_sizes(legend, size: float = 25.0):
     return legend
 
 
-def _check(points, masks, names, limit=None):
-    p = as_points(points, minimum=1)
+def _split(points, masks):
+    """The points as an array, the masks as boolean arrays, and the mask of the points in none of them."""
+    p = np.asarray(points, dtype=float)
     masks = [np.asarray(m, dtype=bool) for m in masks]
-    if any(m.shape != (len(p),) for m in masks):
-        raise ValueError(f"masks: need boolean masks of shape ({len(p)},)")
-    if len(names) != len(masks):
-        raise ValueError(f"names: need one name per mask, got {len(names)} for {len(masks)}")
-    limit = len(SURFACE_COLORS) if limit is None else limit
-    if len(masks) > limit:
-        raise ValueError(f"masks: at most {limit} surfaces can be coloured")
     rest = ~np.any(masks, axis=0) if masks else np.ones(len(p), dtype=bool)
     return p, masks, rest
 
@@ -71,9 +66,7 @@ def cloud_3d(points, masks, names, planes=None, *, title: str, others: str = "ot
     """3D scatter: points of ``masks[i]`` named ``names[i]`` in ``surface_colors(names)[i]``, the rest grey
     (with ``emphasise_others`` larger and darker: outliers), and (if given) ``planes[i]`` as a translucent
     patch spanning its own points.  Returns ``(fig, ax)``."""
-    p, masks, rest = _check(points, masks, names)
-    if planes is not None and len(planes) != len(masks):
-        raise ValueError(f"planes: need one plane per mask, got {len(planes)} for {len(masks)}")
+    p, masks, rest = _split(points, masks)
     fig, ax = figure(size=size, projection="3d")
     if rest.any():
         scatter_3d(ax, p[rest], label=others, **_OTHERS[bool(emphasise_others)])
@@ -92,13 +85,8 @@ def projections(points, masks, names, *, title: str, views=(("x", "z"), ("z", "y
     surfaces coloured and the other points grey as in :func:`cloud_3d` (drawn on top: they are what these
     views are for).  ``title`` heads the figure, each panel is titled by its view.  Returns ``(fig, axes)``,
     one axes per view.  ``colors`` (one per mask) replaces the colours by name."""
-    p, masks, rest = _check(points, masks, names, limit=len(PATCH_COLORS) if colors is not None else None)
+    p, masks, rest = _split(points, masks)
     colors = surface_colors(names) if colors is None else list(colors)
-    if len(colors) != len(masks):
-        raise ValueError(f"colors: need one colour per mask, got {len(colors)} for {len(masks)}")
-    for view in views:
-        if len(view) != 2 or any(a not in _AXES for a in view):
-            raise ValueError(f"views: need pairs of axis names from {sorted(_AXES)}, got {view!r}")
     fig, axes = figure(len(views), size=(4.4 * len(views) + 1.4, 4.0))
     axes = axes if isinstance(axes, list) else [axes]
     for ax, (h, v) in zip(axes, views):
@@ -121,12 +109,7 @@ def residual_histogram(residuals, *, title: str, label_text: str = "signed dista
     of ``gaussians``, the zero-mean Gaussian of that standard deviation and the same count.  Returns
     ``(fig, ax)``."""
     r = np.asarray(residuals, dtype=float)
-    if r.ndim != 1 or len(r) < 2 or not np.all(np.isfinite(r)):
-        raise ValueError("residuals: need a 1-D array of at least 2 finite distances (metres)")
     gaussians = {} if gaussians is None else dict(gaussians)
-    if len(gaussians) > 3 or not all(isinstance(s, (int, float)) and not isinstance(s, bool) and s > 0
-                                     for s in gaussians.values()):
-        raise ValueError(f"gaussians: need at most 3 positive standard deviations (metres), got {gaussians!r}")
     fig, ax = figure()
     mm = 1e3 * r
     _, edges, _ = ax.hist(mm, bins=bins, color=COLORS["data"], alpha=0.7, label=label_text)
@@ -167,16 +150,9 @@ def side_view(points, planes, names, *, title: str, reference: int = 0, masks=()
     Plane k is drawn as its section through ``c``: ``n_k . (c + s u + h n_ref) + d_k = 0`` solved for ``h``.  Points of
     ``masks[i]`` (named ``mask_names[i]``) are coloured, the rest grey.  Returns ``(fig, ax)``.
     """
-    p, masks, rest = _check(points, masks, mask_names)
+    p, masks, rest = _split(points, masks)
     planes = list(planes)
-    if not planes or not all(isinstance(pl, Plane) for pl in planes) or len(names) != len(planes):
-        raise ValueError("planes, names: need one or more Planes and one name for each")
-    if isinstance(reference, bool) or not isinstance(reference, (int, np.integer)) \
-            or not 0 <= reference < len(planes):
-        raise ValueError(f"reference: need an index into planes (0 to {len(planes) - 1}), got {reference!r}")
     ref = planes[reference]
-    if any(abs(pl.normal @ ref.normal) < 0.1 for pl in planes):
-        raise ValueError("planes: need planes within about 84 degrees of the reference (none seen face-on)")
     u = _in_plane_axis(ref, planes)
     c = p.mean(axis=0)
     c = c - ref.distance(c) * ref.normal
@@ -202,15 +178,8 @@ def patch_map(points, masks, *, title: str, views=(("x", "z"), ("x", "y")), labe
     """Candidate planar patches in 2D projections (the views of :func:`projections`): patch k's points in
     ``PATCH_COLORS[k]``, labelled ``labels[k]`` (default ``"k+1"``) with its count; a point in several
     masks is drawn in the first, points in none grey.  Returns ``(fig, axes)``."""
-    p = as_points(points, minimum=1)
-    masks = [np.asarray(m, dtype=bool) for m in masks]
-    if any(m.shape != (len(p),) for m in masks):
-        raise ValueError(f"masks: need boolean masks of shape ({len(p)},)")
-    if not 1 <= len(masks) <= len(PATCH_COLORS):
-        raise ValueError(f"masks: need 1 to {len(PATCH_COLORS)} patches, got {len(masks)}")
+    p, masks, _ = _split(points, masks)
     labels = [str(k + 1) for k in range(len(masks))] if labels is None else [str(x) for x in labels]
-    if len(labels) != len(masks):
-        raise ValueError(f"labels: need one label per mask, got {len(labels)} for {len(masks)}")
     owner = np.full(len(p), -1)
     for k in range(len(masks) - 1, -1, -1):  # the first mask wins
         owner[masks[k]] = k

@@ -1,4 +1,4 @@
-"""Tests for helpers.plane_plots: the figures contain what they claim, in the shared colours."""
+"""Tests for helpers.pointcloud.plane_plots: the figures contain what they claim, in the shared colours."""
 
 import matplotlib
 
@@ -8,7 +8,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.colors import to_hex  # noqa: E402
 
-from helpers import plane_plots  # noqa: E402
+from helpers.pointcloud import plane_plots  # noqa: E402
 from helpers.pointcloud import Plane  # noqa: E402
 from helpers.plotting import COLORS, SURFACE_COLORS  # noqa: E402
 
@@ -79,25 +79,6 @@ def test_projections_and_histogram(scene):
     plt.close("all")
 
 
-def test_plots_reject_bad_input(scene):
-    pts, masks, planes = scene
-    with pytest.raises(ValueError, match="masks"):
-        plane_plots.cloud_3d(pts, [np.ones(3, bool)], ["a"], title="T")
-    with pytest.raises(ValueError, match="names"):
-        plane_plots.projections(pts, masks, ["a"], title="T")
-    with pytest.raises(ValueError, match="views"):
-        plane_plots.projections(pts, masks, ["a", "b"], title="T", views=(("x", "w"),))
-    with pytest.raises(ValueError, match="planes"):
-        plane_plots.cloud_3d(pts, masks, ["a", "b"], planes[:1], title="T")
-    with pytest.raises(ValueError, match="residuals"):
-        plane_plots.residual_histogram([np.nan, 1.0], title="H")
-    with pytest.raises(ValueError, match="gaussians"):
-        plane_plots.residual_histogram([0.0, 1.0], title="H", gaussians={"a": 0})
-    with pytest.raises(ValueError, match="masks"):
-        plane_plots.cloud_3d(pts, [masks[0]] * 9, list("abcdefghi"), title="T")
-    plt.close("all")
-
-
 def test_side_view_draws_each_plane_edge_on_at_its_true_tilt():
     rng = np.random.default_rng(2)
     flat = Plane([0.0, -1.0, 0.0], 1.0)  # the floor y = 1
@@ -122,17 +103,6 @@ def test_side_view_draws_each_plane_edge_on_at_its_true_tilt():
     plt.close("all")
 
 
-def test_side_view_rejects_bad_input(scene):
-    pts, masks, planes = scene
-    with pytest.raises(ValueError, match="planes"):
-        plane_plots.side_view(pts, planes, ["floor", "wall"], title="S")  # the wall is seen face-on
-    with pytest.raises(ValueError, match="names"):
-        plane_plots.side_view(pts, planes[:1], ["a", "b"], title="S")
-    with pytest.raises(ValueError, match="reference"):
-        plane_plots.side_view(pts, planes[:1], ["a"], title="S", reference=1)
-    plt.close("all")
-
-
 def test_patch_map_gives_each_point_to_its_first_patch(scene):
     pts, masks, _ = scene
     both = masks[0] | masks[1]  # overlaps the first patch entirely
@@ -143,8 +113,4 @@ def test_patch_map_gives_each_point_to_its_first_patch(scene):
     assert [to_hex(c.get_facecolor()[0], keep_alpha=False) for c in top.collections[:2]] == \
         plane_plots.PATCH_COLORS[:2]
     assert len(top.collections[1].get_offsets()) == 100 and len(top.collections[2].get_offsets()) == 30
-    with pytest.raises(ValueError, match="masks"):
-        plane_plots.patch_map(pts, [masks[0]] * 19, title="P")
-    with pytest.raises(ValueError, match="labels"):
-        plane_plots.patch_map(pts, masks, title="P", labels=["a"])
     plt.close("all")

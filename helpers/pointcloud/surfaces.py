@@ -1,0 +1,281 @@
+"""The surfaces of a hallway as a walking robot meets them: what stands on each, how rough each is, which to take.
+
+Problem 4(e) asks which of the four surfaces (floor, ceiling, two walls) a robot with suction feet should walk
+on.  Three things answer it, each a function here:
+
+- :func:`obstacles`: the points that stand on a surface within the robot's reach ``h`` of it, counted only
+  over the part of the surface the scan shows (its :class:`Footprint`), never behind any chosen surface;
+- :func:`survey`: per surface, the solutions' two smoothness measures (RMS distance and ``sqrt(lambda_min)``),
+  the sensor's share, the roughness of the surface itself beyond the sensor (robust to clutter in its band:
+  :func:`helpers.pointcloud.surface_noise.own_roughness`), and the share of its area obstacles occupy;
+- :func:`verdict`: one rule a reader can apply, with a reason for every surface.
+
+:func:`sequential_ransac` is the official solutions' route for (d), kept for comparison: RANSAC's dominant
+plane, its inliers removed, again, until ``count`` planes are found.
+
+Distances are in metres; points in the cloud's frame (the camera's, for the sensor's share).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import Delaunay, cKDTree
+
+from helpers import checks
+from helpers.pointcloud.planes import Plane, as_points, fit_plane
+from helpers.pointcloud.ransac import PlaneResult, ransac_plane
+from helpers.pointcloud.surface_noise import Roughness, own_roughness
+
+#: The robot's reach (m): its body stands about 0.2 m off the surface it walks on, so whatever stands closer
+#: than that to the surface is in the way of its legs and body, and whatever is farther passes over its back.
+REACH = 0.2
+#: Side of a grid cell in a surface's plane (m), about the size of a suction foot: a cell with an obstacle in
+#: it is a place the robot cannot put a foot.
+CELL = 0.1
+#: Roughness beyond the sensor (m) up to which a suction cup seals: its lip gives a few millimetres.
+MAX_ROUGHNESS = 0.005
+#: Points whose nearest neighbours give a point's local face (:func:`standing`).
+NEIGHBOURS = 16
+
+
+def _in_plane_axes(normal: np.ndarray) -> np.ndarray:
+    """Two unit vectors spanning the plane with ``normal``, fixed by the normal alone (so two nearly equal
+    planes get nearly equal grids): the first is ``normal x e`` for the coordinate axis ``e`` least along it."""
+    e = np.eye(3)[int(np.argmin(np.abs(normal)))]
+    u = np.cross(normal, e)
+    u /= np.linalg.norm(u)
+    return np.array([u, np.cross(normal, u)])
+
+
+@dataclass(frozen=True, eq=False)
+class Footprint:
+    """The part of a plane a scan shows: the convex hull of its points' feet (projections onto the plane),
+    gridded in cells of side ``cell`` (m).  ``cells`` holds the integer grid indices ``(i, j)`` of the cells
+    whose centres lie in the hull: the surface's area is ``len(cells) * cell**2``."""
+
+    plane: Plane
+    axes: np.ndarray
+    hull: Delaunay
+    cell: float
+    cells: np.ndarray
+
+    def feet(self, points) -> np.ndarray:
+        """In-plane coordinates (m) of each point's foot: ``(u . p, v . p)`` for the plane's axes ``u, v``."""
+        return np.asarray(points, dtype=float) @ self.axes.T
+
+    def contains(self, points) -> np.ndarray:
+        """Mask: the points whose feet fall inside the footprint."""
+        return self.hull.find_simplex(self.feet(points)) >= 0
+
+    def cell_of(self, points) -> np.ndarray:
+        """Grid indices ``floor(foot / cell)`` of each point's foot, an (N, 2) integer array."""
+        return np.floor(self.feet(points) / self.cell).astype(np.int64)
+
+    @property
+    def area(self) -> float:
+        """Area shown (m^2): the number of cells in the hull times a cell's area."""
+        return len(self.cells) * self.cell ** 2
+
+
+def footprint(points, plane: Plane, *, cell: float = CELL) -> Footprint:
+    """The :class:`Footprint` of a surface's ``points`` (at least 3, not collinear) in ``plane``.
+
+    The hull is convex because a camera's view of a plane is: the view frustum cut by the plane.  Holes and
+    notches in a surface's points (under a box, behind a cabinet) are where something hides the surface, so
+    they belong to it; what lies beyond the hull does not.
+    """
+    p = as_points(points)
+    cell = checks.real(cell, "cell", positive=True)
+    axes = _in_plane_axes(plane.normal)
+    feet = p @ axes.T
+    hull = Delaunay(feet)
+    low, high = np.floor(feet.min(axis=0) / cell), np.ceil(feet.max(axis=0) / cell)
+    grid = np.stack(np.meshgrid(np.arange(low[0], high[0]), np.arange(low[1], high[1]), indexing="ij"), -1)
+    grid = grid.reshape(-1, 2)
+    inside = hull.find_simplex((grid + 0.5) * cell) >= 0
+    return Footprint(plane, axes, hull, cell, grid[inside].astype(np.int64))
+
+
+def open_sides(points, planes) -> np.ndarray:
+    """Signed distances (m) of every point to every plane, turned so that each plane's *open side*, the side
+    most points lie on (the sign of the median distance), is positive: a (planes, points) array."""
+    u = np.array([pl.distance(points) for pl in planes])
+    return u * np.where(np.median(u, axis=1, keepdims=True) < 0, -1.0, 1.0)
+
+
+def standing(points, planes, *, neighbours: int = NEIGHBOURS) -> np.ndarray:
+    """Mask: the points that belong to something standing across ``planes`` (the side of a box), even
+    inside a surface's band, as the foot of a box side is.
+
+    A point's face is the TLS plane of its ``neighbours`` nearest points (itself included).  The point
+    stands across the planes when its face's normal is more than 60 degrees from every plane's normal and the
+    centroid of its neighbours lies on every plane's open side (:func:`open_sides`): the face rises from the
+    surfaces into the open, not into a recess behind them.  Points along the edge where two of the planes
+    meet have faces between the two and are not taken."""
+    p = as_points(points)
+    k = checks.integer(neighbours, "neighbours", minimum=3)
+    _, near = cKDTree(p).query(p, k=min(k, len(p)))
+    centroids = p[near].mean(axis=1)
+    q = p[near] - centroids[:, None, :]
+    faces = np.linalg.eigh(np.einsum("nki,nkj->nij", q, q))[1][:, :, 0]
+    across = np.abs(faces @ np.array([pl.normal for pl in planes]).T).max(axis=1) < 0.5
+    sides = np.array([np.sign(np.median(pl.distance(p))) or 1.0 for pl in planes])
+    return across & np.all(np.array([pl.distance(centroids) for pl in planes]) * sides[:, None] >= 0, axis=0)
+
+
+def _obstacle_masks(p, results, footprints, reach: float) -> list[np.ndarray]:
+    planes = [r.plane for r in results]
+    u = open_sides(p, planes)
+    on_surface = np.any([r.inliers for r in results], axis=0) & ~standing(p, planes)
+    free = ~on_surface & np.all(u >= 0, axis=0)
+    return [free & (u[k] > 0) & (u[k] <= reach) & f.contains(p) for k, f in enumerate(footprints)]
+
+
+def obstacles(points, results, *, reach: float = REACH, cell: float = CELL) -> list[np.ndarray]:
+    """One mask per surface in ``results`` (PlaneResults over ``points``, e.g. from :func:`find_planes`): the
+    points that stand on it.
+
+    A point is an obstacle on surface S when it lies on none of the surfaces (in no result's inliers, unless
+    it is :func:`standing` across them), on S's open side (see :func:`open_sides`) within ``reach`` (m) of
+    S, behind none of the surfaces (a point on the closed side of any of them, a door's recess say, is seen
+    through an opening and stands on nothing), and its foot falls inside S's :func:`footprint`.  A point
+    may stand on two surfaces (a box in a corner).
+    """
+    p = as_points(points)
+    reach = checks.real(reach, "reach", positive=True)
+    return _obstacle_masks(p, results, [footprint(p[r.inliers], r.plane, cell=cell) for r in results], reach)
+
+
+def occupied_share(points, mask, surface: Footprint) -> float:
+    """Share of ``surface``'s cells that hold the foot of at least one of the points in ``mask``."""
+    if not len(surface.cells):
+        return 0.0
+    key = lambda ij: ij[:, 0] * (1 << 32) + ij[:, 1]  # noqa: E731  (one integer per cell)
+    return float(np.mean(np.isin(key(surface.cells), key(surface.cell_of(np.asarray(points)[mask])))))
+
+
+@dataclass(frozen=True, eq=False)
+class SurfaceReport:
+    """What a walking robot needs to know of one surface (lengths in m, areas in m^2).
+
+    ``rms``: RMS distance of its points to their TLS plane; ``eigen``: ``sqrt(lambda_min)`` of their
+    N-normalised covariance (the solutions' two measures, equal for a TLS plane); ``roughness``: the surface's
+    own roughness beyond the sensor, robust to clutter in its band (its ``sensor`` field is the sensor's
+    share); ``obstacles``: mask of the points standing on it; ``area``: the area the scan shows; ``occupied``:
+    the share of it obstacles occupy."""
+
+    name: str
+    count: int
+    rms: float
+    eigen: float
+    roughness: Roughness
+    obstacles: np.ndarray
+    area: float
+    occupied: float
+
+    @property
+    def free_area(self) -> float:
+        """Obstacle-free area (m^2): ``area * (1 - occupied)``."""
+        return self.area * (1.0 - self.occupied)
+
+    @property
+    def plain(self) -> float:
+        """``sqrt(max(rms^2 - sensor^2, 0))``: the sensor's share removed from the plain RMS, not robust to
+        clutter in the band."""
+        return float(np.sqrt(max(self.rms ** 2 - self.roughness.sensor ** 2, 0.0)))
+
+
+def survey(points, results, names, *, reach: float = REACH, cell: float = CELL) -> tuple[SurfaceReport, ...]:
+    """A :class:`SurfaceReport` per surface: ``results`` (PlaneResults over camera-frame ``points``) named
+    ``names`` (e.g. by :func:`hallway_names`); ``reach`` and ``cell`` as in :func:`obstacles`.
+
+    The roughness is :func:`own_roughness` about the surface's own plane (a robust fit such as
+    :func:`find_planes` gives): a maximum-likelihood estimate that takes each point's sensor noise from its
+    range and viewing angle and uses only the core of the distances, so that strips of clutter inside the
+    band do not count as roughness."""
+    p = as_points(points)
+    reach = checks.real(reach, "reach", positive=True)
+    areas = [footprint(p[r.inliers], r.plane, cell=cell) for r in results]
+    masks = _obstacle_masks(p, results, areas, reach)
+    reports = []
+    for name, r, mask, area in zip(names, results, masks, areas):
+        own = p[r.inliers]
+        rms = float(np.sqrt(np.mean(fit_plane(own).distance(own) ** 2)))
+        eigen = float(np.sqrt(max(np.linalg.eigvalsh(np.cov(own.T, bias=True))[0], 0.0)))
+        reports.append(SurfaceReport(str(name), r.count, rms, eigen, own_roughness(own, r.plane), mask,
+                                     area.area, occupied_share(p, mask, area)))
+    return tuple(reports)
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The safest surface (None when none is safe), the rule applied, and one reason per surface."""
+
+    safest: str | None
+    rule: str
+    reasons: tuple[tuple[str, str], ...]
+
+    def __str__(self) -> str:
+        head = f"safest: the {self.safest}" if self.safest else "safest: none"
+        return "\n".join([f"rule: {self.rule}", head, *(f"  {name}: {why}" for name, why in self.reasons)])
+
+
+def _reason(s: SurfaceReport, best: SurfaceReport | None, max_roughness: float) -> str:
+    rough, free = 1e3 * s.roughness.rms, f"{s.free_area:.1f} m^2 free ({100 * s.occupied:.0f} % occupied)"
+    if s.roughness.rms > max_roughness:
+        return f"too rough: {rough:.1f} mm beyond the sensor (over {1e3 * max_roughness:g} mm); {free}"
+    if best is None:
+        return f"smooth enough ({rough:.1f} mm beyond the sensor), but no free area: {free}"
+    if s is best:
+        return f"smooth enough ({rough:.1f} mm beyond the sensor) and the most obstacle-free area: {free}"
+    return f"smooth enough ({rough:.1f} mm beyond the sensor), but less free area: {free}"
+
+
+def verdict(reports, *, max_roughness: float = MAX_ROUGHNESS) -> Verdict:
+    """The rule: a surface is fit for suction when its roughness beyond the sensor is at most
+    ``max_roughness`` (m); of the fit surfaces, the safest is the one with the most obstacle-free area
+    (:attr:`SurfaceReport.free_area`).  When no surface is fit, or no fit surface has any free area, none is
+    safe, and the reasons say why for each surface."""
+    max_roughness = checks.real(max_roughness, "max_roughness", positive=True)
+    fit = [s for s in reports if s.roughness.rms <= max_roughness and s.free_area > 0]
+    best = max(fit, key=lambda s: s.free_area, default=None)
+    rule = (f"fit for suction: at most {1e3 * max_roughness:g} mm rough beyond the sensor; "
+            "of those, the most obstacle-free area")
+    return Verdict(None if best is None else best.name, rule,
+                   tuple((s.name, _reason(s, best, max_roughness)) for s in reports))
+
+
+def sequential_ransac(points, threshold, count: int, *, seed: int = 0, probability: float = 0.999,
+                      tries: int = 5) -> list[PlaneResult]:
+    """The official solutions' route for (d): RANSAC until a plane with about ``1/count`` of the points is
+    found, its inliers removed, ``count`` times.
+
+    Each round runs :func:`ransac_plane` on the points left (``threshold``: metres, one per point or one for
+    all), with seeds ``seed``, ``seed + 1``, ... until a plane holds at least ``0.8 / count`` of all the
+    points, at most ``tries`` times; a round that never gets there keeps the largest plane it found (in a
+    scene whose surfaces differ in size the rule cannot be met: compare ``r.count`` with
+    ``len(points) / count``).  Each result's ``inliers`` is a mask over all ``points``."""
+    p = as_points(points)
+    t = np.broadcast_to(np.asarray(threshold, dtype=float), (len(p),))
+    count = checks.integer(count, "count", minimum=1)
+    tries = checks.integer(tries, "tries", minimum=1)
+    left, results = np.arange(len(p)), []
+    for _ in range(count):
+        runs = []
+        for attempt in range(tries):
+            runs.append(ransac_plane(p[left], t[left], seed=seed + len(results) * tries + attempt,
+                                     probability=probability))
+            if runs[-1].count >= 0.8 * len(p) / count:
+                break
+        best = max(runs, key=lambda r: r.count)
+        inliers = np.zeros(len(p), dtype=bool)
+        inliers[left[best.inliers]] = True
+        results.append(PlaneResult(best.plane, inliers, sum(r.iterations for r in runs)))
+        left = left[~best.inliers]
+    return results
+
+
+__all__ = ["CELL", "MAX_ROUGHNESS", "NEIGHBOURS", "REACH", "Footprint", "SurfaceReport", "Verdict", "footprint", "obstacles",
+           "occupied_share", "open_sides", "sequential_ransac", "standing", "survey", "verdict"]
