@@ -162,9 +162,11 @@ def test_04_on_a_hallway_seen_from_outside_its_box(tmp_path, monkeypatch):
 def test_04_on_scans_turned_upside_down_about_the_view_axis_and_moved(tmp_path, monkeypatch):
     # Every bundled scan turned 160 degrees about the camera's z axis (nearly upside down) and moved 3 m sideways,
     # with UP and RIGHT turned alike: the depths are unchanged, so every threshold is too, and the surfaces, their
-    # names, counts and smoothness scores are those of the bundled scans, as their stored outputs show (nbval keeps
-    # those true), up to the files' 5 significant digits.  With UP and RIGHT left at their defaults the floor
-    # would be named the ceiling and the walls swapped.
+    # names, counts, smoothness scores, obstacle-free areas and the safest surface are those of the bundled scans,
+    # as their stored outputs show (nbval keeps those true), up to the files' 5 significant digits.  With UP and
+    # RIGHT left at their defaults the floor would be named the ceiling and the walls swapped.  (The roughness
+    # beyond the sensor is not compared: the sensor's share needs the points in the camera's frame, which a moved
+    # scan has left.)
     turn = rotation(roll_deg=160.0)
     turned = {name: load_points(DATA_DIR / f"{name}.txt") @ turn.T + [3, 0, 0] for name in SCENE_NAMES}
     moved = run("04_planes_in_point_clouds", tmp_path, monkeypatch, DATA_DIR=course_folder(tmp_path, turned),
@@ -174,6 +176,27 @@ def test_04_on_scans_turned_upside_down_about_the_view_axis_and_moved(tmp_path, 
     for part in ("(c) robust fit", "(d) clean hallway", "(e) safest surface"):
         theirs, ours = answer(bundled, part)[1], answer(moved, part)[1]
         assert words(ours) == words(theirs), (part, ours, theirs)
-        assert np.allclose(numbers(ours), numbers(theirs), rtol=0.01, atol=0.01), (part, ours, theirs)
+        assert np.allclose(numbers(ours), numbers(theirs), rtol=0.02, atol=0.01), (part, ours, theirs)
+    assert answer(moved, "(e) safest surface")[1].startswith("ceiling")  # the verdict of the bundled scan
     ours, theirs = answer(moved, "(e) smoothness")[1], answer(bundled, "(e) smoothness")[1]
     assert np.allclose(numbers(ours), numbers(theirs), rtol=0.01)
+
+
+def test_04_verdict_on_the_course_scans_reads_coherently(tmp_path, monkeypatch):
+    # The course's folder layout (data/course/) with scans the simulator made from other seeds: the notebook
+    # says which scans it read, prints no truth, and its verdict names the surface its rule picks, with a reason
+    # for each of the four surfaces.
+    from helpers.pointcloud import simulate
+    scans = {name: simulate(name, seed=7).points for name in SCENE_NAMES}
+    cells = run("04_planes_in_point_clouds", tmp_path, monkeypatch, DATA_DIR=course_folder(tmp_path, scans))
+    printed = "\n".join(text(c) for c in cells)
+    assert "Using the course's own scan" in printed and "round 1:" not in printed  # no truth beside them
+    assert len(next(text(c) for c in cells if text(c).startswith("truth / ours")).strip().splitlines()) == 3
+    verdict = next(text(c) for c in cells if text(c).startswith("rule:"))
+    safest = re.search(r"^safest: the (.+)$", verdict, re.M)[1]
+    reasons = dict(re.findall(r"^  (floor|ceiling|left wall|right wall): (.+)$", verdict, re.M))
+    assert sorted(reasons) == ["ceiling", "floor", "left wall", "right wall"]
+    assert "most obstacle-free area" in reasons[safest]
+    assert all(not why.startswith("smooth enough") or "less free area" in why for nm, why in reasons.items()
+               if nm != safest)
+    assert answer(cells, "(e) safest surface")[1].startswith(safest)

@@ -28,8 +28,8 @@ from helpers.pointcloud.scenes import (SCENE_NAMES, Part, Scan, Scene, Surface, 
                                        scene, simulate)
 from helpers.pointcloud.surface_noise import (CORE_SIGMAS, MAX_INCIDENCE_DEG, Roughness, kinect_sigma,
                                               noise_threshold, own_roughness, sensor_rms)
-from helpers.pointcloud.surfaces import (CELL, MAX_ROUGHNESS, REACH, Footprint, SurfaceReport, Verdict, footprint,
-                                         obstacles, occupied_share, open_sides, sequential_ransac, standing, survey,
+from helpers.pointcloud.surfaces import (CELL, MAX_ROUGHNESS, REACH, Footprint, SurfaceReport, TruthRow, Verdict,
+                                         against_truth, footprint, obstacles, occupied_share, open_sides, sequential_ransac, standing, survey,
                                          verdict)
 
 __all__ = ["BATCH", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ellipsoid", "FIRST_BATCH", "HALLWAY_SIGMAS",
@@ -40,5 +40,6 @@ __all__ = ["BATCH", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ellipsoid",
            "local_optimisation", "locate_scan", "mean_distance", "noise_threshold", "own_roughness",
            "ransac_plane", "required_iterations", "rms_distance", "rotation", "rotation_between", "scene",
            "sensor_rms", "simulate", "smoothness", "truth_json", "write_scan"]
-__all__ += ["CELL", "MAX_ROUGHNESS", "REACH", "Footprint", "SurfaceReport", "Verdict", "footprint", "obstacles",
+__all__ += ["CELL", "MAX_ROUGHNESS", "REACH", "Footprint", "SurfaceReport", "TruthRow", "Verdict", "against_truth",
+            "footprint", "obstacles",
             "occupied_share", "open_sides", "sequential_ransac", "standing", "survey", "verdict"]

@@ -40,30 +40,37 @@ MAX_ROUGHNESS = 0.005
 NEIGHBOURS = 16
 
 
-def _in_plane_axes(normal: np.ndarray) -> np.ndarray:
-    """Two unit vectors spanning the plane with ``normal``, fixed by the normal alone (so two nearly equal
-    planes get nearly equal grids): the first is ``normal x e`` for the coordinate axis ``e`` least along it."""
+def _in_plane_frame(points: np.ndarray, normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The principal axes (2, 3) of ``points`` projected into the plane with ``normal``, and their centroid in
+    those axes: a frame fixed by the surface itself, so that its grid moves with it when the cloud is turned
+    or moved (an axis's sign does not matter: the grid is symmetric about the centroid)."""
     e = np.eye(3)[int(np.argmin(np.abs(normal)))]
     u = np.cross(normal, e)
     u /= np.linalg.norm(u)
-    return np.array([u, np.cross(normal, u)])
+    basis = np.array([u, np.cross(normal, u)])
+    feet = points @ basis.T
+    _, _, vt = np.linalg.svd(feet - feet.mean(axis=0), full_matrices=False)
+    axes = vt @ basis
+    return axes, (points @ axes.T).mean(axis=0)
 
 
 @dataclass(frozen=True, eq=False)
 class Footprint:
-    """The part of a plane a scan shows: the convex hull of its points' feet (projections onto the plane),
-    gridded in cells of side ``cell`` (m).  ``cells`` holds the integer grid indices ``(i, j)`` of the cells
-    whose centres lie in the hull: the surface's area is ``len(cells) * cell**2``."""
+    """The part of a plane a scan shows: the convex hull of its points' feet (projections onto the plane, in
+    coordinates along ``axes`` from ``origin``), gridded in cells of side ``cell`` (m).  ``cells`` holds the
+    integer grid indices ``(i, j)`` of the cells whose centres lie in the hull: the surface's area is
+    ``len(cells) * cell**2``."""
 
     plane: Plane
     axes: np.ndarray
+    origin: np.ndarray
     hull: Delaunay
     cell: float
     cells: np.ndarray
 
     def feet(self, points) -> np.ndarray:
-        """In-plane coordinates (m) of each point's foot: ``(u . p, v . p)`` for the plane's axes ``u, v``."""
-        return np.asarray(points, dtype=float) @ self.axes.T
+        """In-plane coordinates (m) of each point's foot: ``(u . p, v . p) - origin`` for the axes ``u, v``."""
+        return np.asarray(points, dtype=float) @ self.axes.T - self.origin
 
     def contains(self, points) -> np.ndarray:
         """Mask: the points whose feet fall inside the footprint."""
@@ -88,14 +95,14 @@ def footprint(points, plane: Plane, *, cell: float = CELL) -> Footprint:
     """
     p = as_points(points)
     cell = checks.real(cell, "cell", positive=True)
-    axes = _in_plane_axes(plane.normal)
-    feet = p @ axes.T
+    axes, origin = _in_plane_frame(p, plane.normal)
+    feet = p @ axes.T - origin
     hull = Delaunay(feet)
     low, high = np.floor(feet.min(axis=0) / cell), np.ceil(feet.max(axis=0) / cell)
     grid = np.stack(np.meshgrid(np.arange(low[0], high[0]), np.arange(low[1], high[1]), indexing="ij"), -1)
     grid = grid.reshape(-1, 2)
     inside = hull.find_simplex((grid + 0.5) * cell) >= 0
-    return Footprint(plane, axes, hull, cell, grid[inside].astype(np.int64))
+    return Footprint(plane, axes, origin, hull, cell, grid[inside].astype(np.int64))
 
 
 def open_sides(points, planes) -> np.ndarray:
@@ -218,12 +225,12 @@ class Verdict:
     reasons: tuple[tuple[str, str], ...]
 
     def __str__(self) -> str:
-        head = f"safest: the {self.safest}" if self.safest else "safest: none"
+        head = f"safest: the {self.safest}" if self.safest else "safest: none (no surface passes the rule)"
         return "\n".join([f"rule: {self.rule}", head, *(f"  {name}: {why}" for name, why in self.reasons)])
 
 
 def _reason(s: SurfaceReport, best: SurfaceReport | None, max_roughness: float) -> str:
-    rough, free = 1e3 * s.roughness.rms, f"{s.free_area:.1f} m^2 free ({100 * s.occupied:.0f} % occupied)"
+    rough, free = 1e3 * s.roughness.rms, f"{s.free_area:.1f} m² free ({100 * s.occupied:.1f} % occupied)"
     if s.roughness.rms > max_roughness:
         return f"too rough: {rough:.1f} mm beyond the sensor (over {1e3 * max_roughness:g} mm); {free}"
     if best is None:
@@ -245,6 +252,44 @@ def verdict(reports, *, max_roughness: float = MAX_ROUGHNESS) -> Verdict:
             "of those, the most obstacle-free area")
     return Verdict(None if best is None else best.name, rule,
                    tuple((s.name, _reason(s, best, max_roughness)) for s in reports))
+
+
+@dataclass(frozen=True)
+class TruthRow:
+    """One surface of a simulated scan, the simulator's truth beside ours (lengths in m): roughness, the
+    number of points standing on it, and the share of its area they occupy."""
+
+    name: str
+    true_roughness: float
+    roughness: float
+    true_obstacles: int
+    obstacles: int
+    true_occupied: float
+    occupied: float
+
+
+def against_truth(points, truth, reports, *, reach: float = REACH, cell: float = CELL) -> tuple[TruthRow, ...]:
+    """The :class:`SurfaceReport` s of :func:`survey` beside the simulator's ``truth`` (a
+    :class:`helpers.pointcloud.scenes.Truth` for ``points``): for each surface, the true obstacles are the
+    points labelled with another surface, within ``reach`` of its true plane on the camera's side, behind none
+    of the true planes of the surfaces reported, whose feet fall in the footprint of the points labelled with
+    it.  A true surface whose points mostly lie behind one of those planes (a door in its recess) is seen
+    through an opening and is never clutter."""
+    p = as_points(points)
+    names = [s.name for s in reports]
+    planes = [Plane.from_surface(truth.surface(nm)) for nm in names]
+    u = np.array([pl.distance(p) for pl in planes])  # true normals point toward the camera
+    labels = truth.labels
+    opening = [k for k in range(len(truth.surfaces))
+               if np.any(labels == k) and np.any(np.median(u[:, labels == k], axis=1) < 0)]
+    clutter = ~np.isin(labels, [truth.index(nm) for nm in names] + opening) & np.all(u >= 0, axis=0)
+    rows = []
+    for s, pl, d in zip(reports, planes, u):
+        area = footprint(p[truth.mask(s.name)], pl, cell=cell)
+        mask = clutter & (d > 0) & (d <= reach) & area.contains(p)
+        rows.append(TruthRow(s.name, truth.surface(s.name).roughness, s.roughness.rms, int(mask.sum()),
+                             int(s.obstacles.sum()), occupied_share(p, mask, area), s.occupied))
+    return tuple(rows)
 
 
 def sequential_ransac(points, threshold, count: int, *, seed: int = 0, probability: float = 0.999,
@@ -277,5 +322,5 @@ def sequential_ransac(points, threshold, count: int, *, seed: int = 0, probabili
     return results
 
 
-__all__ = ["CELL", "MAX_ROUGHNESS", "NEIGHBOURS", "REACH", "Footprint", "SurfaceReport", "Verdict", "footprint", "obstacles",
-           "occupied_share", "open_sides", "sequential_ransac", "standing", "survey", "verdict"]
+__all__ = ["CELL", "MAX_ROUGHNESS", "NEIGHBOURS", "REACH", "Footprint", "SurfaceReport", "TruthRow", "Verdict", "against_truth",
+           "footprint", "obstacles", "occupied_share", "open_sides", "sequential_ransac", "standing", "survey", "verdict"]
