@@ -29,8 +29,8 @@ from helpers.pointcloud.scenes import (SCENE_NAMES, Part, Scan, Scene, Surface, 
 from helpers.pointcloud.surface_noise import (CORE_SIGMAS, MAX_INCIDENCE_DEG, Roughness, kinect_sigma,
                                               noise_threshold, own_roughness, sensor_rms)
 from helpers.pointcloud.surfaces import (CELL, MAX_ROUGHNESS, REACH, Footprint, SurfaceReport, TruthRow, Verdict,
-                                         against_truth, footprint, obstacles, occupied_share, open_sides, sequential_ransac, standing, survey,
-                                         verdict)
+                                         against_truth, footprint, obstacles, occupied_share, open_sides,
+                                         sequential_ransac, standing, survey, verdict)
 
 __all__ = ["BATCH", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ellipsoid", "FIRST_BATCH", "HALLWAY_SIGMAS",
            "MAX_INCIDENCE_DEG", "Part", "Plane", "PlaneResult", "Rectangle", "Roughness", "SCENE_NAMES", "Scan",

@@ -322,5 +322,6 @@ def sequential_ransac(points, threshold, count: int, *, seed: int = 0, probabili
     return results
 
 
-__all__ = ["CELL", "MAX_ROUGHNESS", "NEIGHBOURS", "REACH", "Footprint", "SurfaceReport", "TruthRow", "Verdict", "against_truth",
-           "footprint", "obstacles", "occupied_share", "open_sides", "sequential_ransac", "standing", "survey", "verdict"]
+__all__ = ["CELL", "MAX_ROUGHNESS", "NEIGHBOURS", "REACH", "Footprint", "SurfaceReport", "TruthRow", "Verdict",
+           "against_truth", "footprint", "obstacles", "occupied_share", "open_sides", "sequential_ransac", "standing",
+           "survey", "verdict"]

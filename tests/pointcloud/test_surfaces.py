@@ -5,8 +5,8 @@ the verdict rule on made-up reports, and sequential RANSAC's stopping rule."""
 import numpy as np
 import pytest
 
-from helpers.pointcloud import (DATA_DIR, Plane, PlaneResult, Roughness, find_planes, hallway_names, load_points, load_truth,
-                                noise_threshold, simulate)
+from helpers.pointcloud import (DATA_DIR, Plane, PlaneResult, Roughness, find_planes, hallway_names, load_points,
+                                load_truth, noise_threshold, simulate)
 from helpers.pointcloud.surfaces import (CELL, REACH, SurfaceReport, footprint, obstacles, occupied_share,
                                          open_sides, sequential_ransac, standing, survey, verdict)
 
