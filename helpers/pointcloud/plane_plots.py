@@ -80,11 +80,13 @@ def cloud_3d(points, masks, names, planes=None, *, title: str, others: str = "ot
 
 
 def projections(points, masks, names, *, title: str, views=(("x", "z"), ("z", "y")),
-                others: str = "other points", emphasise_others: bool = False, colors=None):
+                others: str = "other points", emphasise_others: bool = False, colors=None,
+                others_below: bool = False, size: float = 1.0):
     """2D projections (default: from above, x against depth; from the side, height against depth), the
-    surfaces coloured and the other points grey as in :func:`cloud_3d` (drawn on top: they are what these
-    views are for).  ``title`` heads the figure, each panel is titled by its view.  Returns ``(fig, axes)``,
-    one axes per view.  ``colors`` (one per mask) replaces the colours by name."""
+    surfaces coloured and the other points grey as in :func:`cloud_3d` (drawn on top, unless
+    ``others_below``: they are what these views are usually for).  ``title`` heads the figure, each panel is
+    titled by its view.  Returns ``(fig, axes)``, one axes per view.  ``colors`` (one per mask) replaces the
+    colours by name; ``size`` is the coloured points' marker size."""
     p, masks, rest = _split(points, masks)
     colors = surface_colors(names) if colors is None else list(colors)
     fig, axes = figure(len(views), size=(4.4 * len(views) + 1.4, 4.0))
@@ -92,9 +94,10 @@ def projections(points, masks, names, *, title: str, views=(("x", "z"), ("z", "y
     for ax, (h, v) in zip(axes, views):
         (ih, sh, lh), (iv, sv, lv) = _AXES[h], _AXES[v]
         for m, name, colour in zip(masks, names, colors):
-            ax.scatter(sh * p[m, ih], sv * p[m, iv], s=1, color=colour, alpha=0.6, label=name)
+            ax.scatter(sh * p[m, ih], sv * p[m, iv], s=size, color=colour, alpha=0.6, label=name, zorder=2)
         if rest.any():
-            ax.scatter(sh * p[rest, ih], sv * p[rest, iv], label=others, **_OTHERS[bool(emphasise_others)])
+            ax.scatter(sh * p[rest, ih], sv * p[rest, iv], label=others, zorder=1 + 2 * (not others_below),
+                       **_OTHERS[bool(emphasise_others)])
         ax.set_aspect("equal", adjustable="datalim")
         label(ax, _SEEN.get((h, v), f"{v} against {h}"), lh, lv, legend=False)
     fig.suptitle(title)
