@@ -61,6 +61,16 @@ def test_plane_patch_lies_on_the_plane(scene):
     assert minus_y.min() == pytest.approx(-pts[masks[1], 1].max()) and z.max() == pytest.approx(pts[masks[1], 2].max())
 
 
+def test_projections_draw_the_other_points_below_when_asked(scene):
+    pts, masks, _ = scene
+    _, axes = plane_plots.projections(pts, masks, ["floor", "wall"], title="T")
+    assert axes[0].collections[2].get_zorder() > axes[0].collections[0].get_zorder()  # the rest on top
+    _, axes = plane_plots.projections(pts, masks, ["floor", "wall"], title="T", others_below=True, size=4)
+    floor, _, rest = axes[0].collections
+    assert rest.get_zorder() < floor.get_zorder() and np.all(floor.get_sizes() == 4)
+    plt.close("all")
+
+
 def test_projections_and_histogram(scene):
     pts, masks, _ = scene
     fig, axes = plane_plots.projections(pts, masks, ["floor", "wall"], title="T")
