@@ -12,6 +12,8 @@ Modules, each importing only those above it (no cycles):
 - :mod:`.hallway`        the floor, ceiling and walls of a hallway, named by where they are
 - :mod:`.scene_plots`    figures of the sensor appendix and the shared 3D view of a cloud (imported on its own:
                          ``from helpers.pointcloud import scene_plots``; it needs matplotlib)
+- :mod:`.surfaces`       sequential RANSAC; what stands on each surface, its roughness, the safest surface
+- :mod:`.plane_plots`    the figures of notebook 04 (import it as a module; not re-exported)
 
 Everything a notebook needs is importable from here: ``from helpers.pointcloud import ransac_plane``.
 """
@@ -28,12 +30,17 @@ from helpers.pointcloud.scenes import (SCENE_NAMES, Part, Scan, Scene, Surface, 
                                        scene, simulate)
 from helpers.pointcloud.surface_noise import (CORE_SIGMAS, MAX_INCIDENCE_DEG, Roughness, kinect_sigma,
                                               noise_threshold, own_roughness, sensor_rms)
+from helpers.pointcloud.surfaces import (CELL, MAX_ROUGHNESS, REACH, Footprint, SurfaceReport, TruthRow, Verdict,
+                                         against_truth, footprint, obstacles, occupied_share, open_sides,
+                                         sequential_ransac, standing, survey, verdict)
 
-__all__ = ["BATCH", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ellipsoid", "FIRST_BATCH", "HALLWAY_SIGMAS",
-           "MAX_INCIDENCE_DEG", "Part", "Plane", "PlaneResult", "Rectangle", "Roughness", "SCENE_NAMES", "Scan",
-           "ScanSource", "Scene", "Sensor", "Surface", "Triangle", "Truth", "box_faces", "candidate_planes", "cast",
-           "cat", "data_folder", "find_planes", "fit_graph_plane", "fit_plane", "fit_plane_weighted",
-           "flat_wall", "format_points", "hallway_names", "kinect_sigma", "load_points", "load_truth",
-           "local_optimisation", "locate_scan", "mean_distance", "noise_threshold", "own_roughness",
-           "ransac_plane", "required_iterations", "rms_distance", "rotation", "rotation_between", "scene",
-           "sensor_rms", "simulate", "smoothness", "truth_json", "write_atomic", "write_scan"]
+__all__ = ["BATCH", "CELL", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ellipsoid", "FIRST_BATCH", "Footprint",
+           "HALLWAY_SIGMAS", "MAX_INCIDENCE_DEG", "MAX_ROUGHNESS", "Part", "Plane", "PlaneResult", "REACH",
+           "Rectangle", "Roughness", "SCENE_NAMES", "Scan", "ScanSource", "Scene", "Sensor", "Surface",
+           "SurfaceReport", "Triangle", "Truth", "TruthRow", "Verdict", "against_truth", "box_faces",
+           "candidate_planes", "cast", "cat", "data_folder", "find_planes", "fit_graph_plane", "fit_plane",
+           "fit_plane_weighted", "flat_wall", "footprint", "format_points", "hallway_names", "kinect_sigma",
+           "load_points", "load_truth", "local_optimisation", "locate_scan", "mean_distance", "noise_threshold",
+           "obstacles", "occupied_share", "open_sides", "own_roughness", "ransac_plane", "required_iterations",
+           "rms_distance", "rotation", "rotation_between", "scene", "sensor_rms", "sequential_ransac", "simulate",
+           "smoothness", "standing", "survey", "truth_json", "verdict", "write_atomic", "write_scan"]
