@@ -10,10 +10,10 @@ Problem 1 — approximation
 - ``helpers.approx_plots``    the figures of notebook 01
 
 Problem 2 — identifying a function from samples
-- ``helpers.dictionary``      the candidate functions (powers, sines, cosines) on an interval
-- ``helpers.sparse``          SVD least squares and the search for the sparsest exact combination
-- ``helpers.fitting``         breakpoints, the piecewise model, the samples loader
-- ``helpers.fitting_plots``   the figures of notebook 02
+- ``helpers.candidates``      the candidate functions (powers, sines, cosines) on an interval
+- ``helpers.sparse_fit``          SVD least squares and the search for the sparsest exact combination
+- ``helpers.identify``         breakpoints, the piecewise model, the samples loader
+- ``helpers.identify_plots``   the figures of notebook 02
 
 Problem 3 — Chebyshev polynomials
 - ``helpers.chebyshev``       Tₙ derived from cos nθ, the weighted inner product, lengths (sympy)

@@ -6,7 +6,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from helpers import fitting_plots as plots  # noqa: E402
+from helpers import identify_plots as plots  # noqa: E402
 
 x = np.linspace(0, 10, 101)
 y = np.where(x <= 5, 10 * x - x**2, 25 + (x - 5) ** 3 / 2)

@@ -1,6 +1,6 @@
-"""The dictionary of candidate functions for identifying a function from samples, and how sums of them print.
+"""The candidate functions for identifying a function from samples (the "atoms"), and how sums of them print.
 
-For samples spanning [a, b] the dictionary holds the powers ``1, x, x**2, ..., x**D`` and the sinusoids
+For samples spanning [a, b] the candidates are the powers ``1, x, x**2, ..., x**D`` and the sinusoids
 ``cos(k*pi*(x - a)/(b - a))``, ``sin(k*pi*(x - a)/(b - a))`` for ``k = 1..K`` (on [0, 1]: the course's
 hint basis 1, x, x**2, ..., cos(pi x), sin(pi x), cos(2 pi x), ...).  Each function is an :class:`Atom`.
 A :class:`Piece` is such a sum on an interval; it prints as plain text or LaTeX, with coefficients
@@ -25,7 +25,7 @@ KINDS = ("power", "cos", "sin")
 
 @dataclass(frozen=True)
 class Atom:
-    """One dictionary function of x: ``x**k`` (kind "power") or ``cos``/``sin`` of ``k*pi*(x - a)/(b - a)``.
+    """One candidate function of x: ``x**k`` (kind "power") or ``cos``/``sin`` of ``k*pi*(x - a)/(b - a)``.
 
     ``a`` and ``b`` (same units as x) fix the period of the sinusoids: 2(b - a)/k; powers ignore them.
     """
@@ -99,7 +99,7 @@ class Atom:
         return fn(self.k * sympy.pi * (x - a) / (b - a))
 
 
-def dictionary(a: float, b: float, max_degree: int = 8, max_frequency: int = 10) -> tuple[Atom, ...]:
+def candidates(a: float, b: float, max_degree: int = 8, max_frequency: int = 10) -> tuple[Atom, ...]:
     """The atoms for samples spanning [a, b]: x**0..x**max_degree, then cos and sin for k = 1..max_frequency."""
     checks.integer(max_degree, "max_degree", minimum=0)
     checks.integer(max_frequency, "max_frequency", minimum=0)

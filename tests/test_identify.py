@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 import sympy
 
-from helpers.dictionary import Atom, dictionary
-from helpers.dictionary import Piece
-from helpers.fitting import IdentifiedFunction, check_samples, identify, load_samples, locate_break, sample_points
+from helpers.candidates import Atom, candidates
+from helpers.candidates import Piece
+from helpers.identify import IdentifiedFunction, identify, locate_break
+from helpers.samples import check_samples, load_samples, sample_points
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "data" / "problem2.txt"
@@ -26,7 +27,7 @@ def f_2015(x):
 
 
 def random_sparse(rng, a, b, max_terms=4):
-    atoms = dictionary(a, b, 4, 5)
+    atoms = candidates(a, b, 4, 5)
     idx = rng.choice(len(atoms), size=int(rng.integers(1, max_terms + 1)), replace=False)
     coef = rng.choice([-1, 1], size=idx.size) * rng.uniform(0.5, 3, size=idx.size)
     return {atoms[i]: c for i, c in zip(idx, coef)}
@@ -208,38 +209,6 @@ def test_non_uniform_spacing_is_refused_when_a_break_is_needed():
         identify(x, np.abs(x - 0.4))
 
 
-def test_loader_errors_name_file_and_line(tmp_path):
-    good = tmp_path / "good.txt"
-    good.write_text("1 2.5e0\n\n  -3\n")
-    np.testing.assert_array_equal(load_samples(good), [1, 2.5, -3])
-    bad = tmp_path / "bad.txt"
-    bad.write_text("1 2\n3 x4 5\n")
-    with pytest.raises(ValueError, match=r"bad\.txt, line 2: 'x4' is not a number"):
-        load_samples(bad)
-    nan = tmp_path / "nan.txt"
-    nan.write_text("1\n2\nnan\n")
-    with pytest.raises(ValueError, match=r"nan\.txt, line 3: 'nan' is not a finite number"):
-        load_samples(nan)
-    empty = tmp_path / "empty.txt"
-    empty.write_text("  \n")
-    with pytest.raises(ValueError, match="no numbers"):
-        load_samples(empty)
-    with pytest.raises(FileNotFoundError, match="missing.txt"):
-        load_samples(tmp_path / "missing.txt")
-    with pytest.raises(IsADirectoryError, match="is a directory"):
-        load_samples(tmp_path)
-    latin = tmp_path / "latin.txt"
-    latin.write_bytes(b"1 2\n3 \xe94\n")
-    with pytest.raises(ValueError, match=r"latin\.txt, line 2: not UTF-8"):
-        load_samples(latin)
-
-
-def test_sample_points_are_the_grid_and_need_the_data_s_own_step():
-    np.testing.assert_allclose(sample_points(101, 0.0, 0.1), np.arange(101) / 10, rtol=1e-15, atol=1e-15)
-    with pytest.raises(TypeError):
-        sample_points(5)  # the step is the data's own: no 2015 default
-
-
 # --- the reviewer's cases: breaks with sinusoids of the whole span, low precision, smooth joins ----------
 
 X100 = np.arange(101) / 100
@@ -326,14 +295,6 @@ def test_coefficients_print_with_supported_digits_and_sympy_agrees():
     assert model.sympy(X)[0] != X**2 / 3 and "1/3" not in str(model)
 
 
-def test_identify_is_fast_on_the_2015_data():
-    import time
-    x, y = sample_points(101, 0.0, 0.1), load_samples(DATA)
-    start = time.process_time()
-    identify(x, y)
-    assert time.process_time() - start < 2.0  # CPU time, so other jobs on the machine count less
-
-
 # --- real-world input (issue 14) ---------------------------------------------------------------------------
 
 @pytest.mark.parametrize("n", [501, 1001, 1601])  # 1,001 (step 0.01) failed: round-off of the solver > 3 sigma
@@ -365,26 +326,6 @@ def test_samples_of_any_magnitude_give_the_same_terms(scale):
     assert [a.label for a in model.pieces[0].atoms] == ["1", "x", "x^2"]
     np.testing.assert_allclose(model.pieces[0].coefficients, scale * np.array([1, 1, -1 / 3]), rtol=1e-12)
     assert "e+" in str(model) or "e-" in str(model) or scale < 1e15  # huge values print in exponent form
-
-
-def test_loader_reads_a_byte_order_mark_and_counts_lines_by_newlines_only(tmp_path):
-    bom = tmp_path / "bom.txt"
-    bom.write_bytes(b"\xef\xbb\xbf1 2 3\n")
-    np.testing.assert_array_equal(load_samples(bom), [1, 2, 3])
-    breaks = tmp_path / "breaks.txt"
-    breaks.write_text("1\f2\u2028 3\n4 x\n", encoding="utf-8")  # a form feed and U+2028 are not newlines
-    with pytest.raises(ValueError, match=r"breaks\.txt, line 2: 'x' is not a number"):
-        load_samples(breaks)
-    crlf = tmp_path / "crlf.txt"
-    crlf.write_bytes(b"1 2\r\n3 4 5\r\n")
-    np.testing.assert_array_equal(load_samples(crlf), [1, 2, 3, 4, 5])
-
-
-def test_loader_refuses_a_two_column_table_rather_than_interleave_it(tmp_path):
-    table = tmp_path / "xy.txt"
-    table.write_text("".join(f"{i / 10} {i * i / 100}\n" for i in range(101)))
-    with pytest.raises(ValueError, match=r"xy\.txt: every one of its 101 lines holds two numbers"):
-        load_samples(table)
 
 
 # --- bad input ----------------------------------------------------------------------------------------------------

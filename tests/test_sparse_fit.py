@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from helpers.dictionary import Atom, design_matrix, dictionary
-from helpers.sparse import dense_fit, least_squares, rounding_noise, sparse_fit
+from helpers.candidates import Atom, design_matrix, candidates
+from helpers.sparse_fit import dense_fit, least_squares, rounding_noise, sparse_fit
 
 
 def rounded(v, digits=15):
@@ -24,8 +24,8 @@ def test_recovers_random_sparse_combinations(seed):
     rng = np.random.default_rng(seed)
     for a, b, n in INTERVALS:
         x = np.linspace(a, b, n)
-        atoms = dictionary(a, b)  # the full default dictionary: powers to x^8, k up to 10
-        truth = random_sparse(rng, dictionary(a, b, 5, 6))
+        atoms = candidates(a, b)  # the full default dictionary: powers to x^8, k up to 10
+        truth = random_sparse(rng, candidates(a, b, 5, 6))
         y = rounded(sum(c * f(x) for f, c in truth.items()))
         piece = sparse_fit(x, y, atoms, noise=rounding_noise(y))
         assert piece is not None
@@ -38,7 +38,7 @@ def test_pure_polynomial_with_cancelling_coefficients():
     # -37.5 + 37.5x - 7.5x^2 + 0.5x^3 = 25 + (x-5)^3/2 on [5, 10]: no greedy path through single monomials
     x = np.linspace(5, 10, 51)
     y = -37.5 + 37.5 * x - 7.5 * x**2 + 0.5 * x**3
-    piece = sparse_fit(x, y, dictionary(5, 10), noise=rounding_noise(y))
+    piece = sparse_fit(x, y, candidates(5, 10), noise=rounding_noise(y))
     assert [a.label for a in piece.atoms] == ["1", "x", "x^2", "x^3"]
     np.testing.assert_allclose(piece.coefficients, [-37.5, 37.5, -7.5, 0.5], rtol=1e-10)
     assert piece.rms_residual < 1e-12
@@ -46,9 +46,9 @@ def test_pure_polynomial_with_cancelling_coefficients():
 
 def test_no_sparse_combination_gives_none():
     x = np.linspace(0, 1, 101)
-    assert sparse_fit(x, np.exp(x), dictionary(0, 1), noise=rounding_noise(np.exp(x))) is None
+    assert sparse_fit(x, np.exp(x), candidates(0, 1), noise=rounding_noise(np.exp(x))) is None
     # eleven terms are needed but at most ten allowed
-    atoms = dictionary(0, 1)
+    atoms = candidates(0, 1)
     y = sum(atoms[j](x) for j in range(9, 20))
     assert sparse_fit(x, y, atoms, noise=rounding_noise(y), max_terms=10) is None
     assert len(sparse_fit(x, y, atoms, noise=rounding_noise(y), max_terms=11).atoms) == 11
@@ -67,7 +67,7 @@ def test_two_equally_good_descriptions_give_none():
 
 def test_a_small_term_is_kept_when_the_digits_establish_it_and_refused_when_they_do_not():
     x = np.linspace(0.0, 10.0, 101)
-    atoms = dictionary(0.0, 10.0)
+    atoms = candidates(0.0, 10.0)
     f = x**2 + 1e-6 * np.sin(np.pi * x / 5)  # the sine is a millionth of the square: 15 digits resolve it
     piece = sparse_fit(x, rounded(f), atoms, noise=rounding_noise(rounded(f)))
     assert piece is not None and len(piece.atoms) == 2
@@ -80,7 +80,7 @@ def test_a_small_term_is_kept_when_the_digits_establish_it_and_refused_when_they
 
 def test_zero_samples_need_no_terms():
     x = np.linspace(0, 1, 11)
-    piece = sparse_fit(x, np.zeros(11), dictionary(0, 1), noise=1e-12)
+    piece = sparse_fit(x, np.zeros(11), candidates(0, 1), noise=1e-12)
     assert piece.atoms == () and piece(0.3) == 0
 
 
@@ -96,7 +96,7 @@ def test_exact_is_judged_per_sample():
     # y spans 1e-3 .. 1e2 at 6 digits: a fit whose error sits on the small samples must be refused
     x = np.linspace(0, 1, 51)
     y = rounded(0.001 + 100 * x**4, 6)
-    atoms = dictionary(0, 1, 4, 0)
+    atoms = candidates(0, 1, 4, 0)
     assert [a.label for a in sparse_fit(x, y, atoms, noise=rounding_noise(y, 6)).atoms] == ["1", "x^4"]
     y_bad = y + np.where(x < 0.1, 2e-5, 0)  # 2e-5 is tiny next to max|y|, but 40 half units of those samples
     piece = sparse_fit(x, y_bad, atoms, noise=rounding_noise(y, 6))
@@ -107,7 +107,7 @@ def test_coefficient_uncertainties_cover_the_error():
     x = np.linspace(0, 1, 101)
     for digits in (5, 8, 12, 15):
         y = rounded(2 - 3 * x**2 + 4 / 7 * np.cos(2 * np.pi * x), digits)
-        piece = sparse_fit(x, y, dictionary(0, 1), noise=rounding_noise(y, digits))
+        piece = sparse_fit(x, y, candidates(0, 1), noise=rounding_noise(y, digits))
         truth = {"1": 2, "x^2": -3, "cos(2*pi*x)": 4 / 7}
         assert set(piece.terms) == set(truth)
         for (name, c), u in zip(piece.terms.items(), piece.uncertainties):
@@ -116,7 +116,7 @@ def test_coefficient_uncertainties_cover_the_error():
 
 def test_dense_fit_reports_rank_and_evaluates():
     x = np.linspace(0, 10, 101)
-    atoms = dictionary(0, 10, 9, 10)
+    atoms = candidates(0, 10, 9, 10)
     fit = dense_fit(x, np.sin(x), atoms)
     assert fit.fit.rank < len(atoms)  # 30 nearly dependent columns: numerically rank deficient
     assert fit.fit.condition_number > 0.01 / np.finfo(float).eps
@@ -148,7 +148,7 @@ def test_rank_deficient_design_reports_its_rank_and_a_huge_condition_number():
 
 
 X11 = np.linspace(0, 1, 11)
-ATOMS = dictionary(0, 1)
+ATOMS = candidates(0, 1)
 
 #: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
 REJECTED = {

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import sympy
 
-from helpers.dictionary import Atom, Piece, as_fraction, design_matrix, dictionary, format_sum, significant
+from helpers.candidates import Atom, Piece, as_fraction, design_matrix, candidates, format_sum, significant
 
 
 def test_atoms_evaluate_their_closed_forms():
@@ -38,10 +38,10 @@ def test_labels_and_latex():
 
 
 def test_dictionary_holds_powers_then_sinusoids():
-    atoms = dictionary(0, 1, max_degree=3, max_frequency=2)
+    atoms = candidates(0, 1, max_degree=3, max_frequency=2)
     assert [a.label for a in atoms] == ["1", "x", "x^2", "x^3", "cos(pi*x)", "sin(pi*x)", "cos(2*pi*x)",
                                         "sin(2*pi*x)"]
-    assert len(dictionary(5, 10)) == 9 + 20
+    assert len(candidates(5, 10)) == 9 + 20
     A = design_matrix(atoms, np.array([0.0, 0.5]))
     np.testing.assert_allclose(A[1], [1, 0.5, 0.25, 0.125, 0, 1, -1, 0], atol=1e-15)
 
@@ -82,7 +82,7 @@ def test_numbers_print_with_the_digits_they_have():
 
 
 def test_format_sum_writes_the_2015_pieces():
-    right = dictionary(5, 10, 3, 0)
+    right = candidates(5, 10, 3, 0)
     assert format_sum(right, [-37.5, 37.5, -7.5, 0.5]) == "-75/2 + 75/2*x - 15/2*x^2 + 1/2*x^3"
     assert format_sum(right, [-37.5, 37.5, -7.5, 0.5], latex=True) == \
         r"-\frac{75}{2} + \frac{75}{2} x - \frac{15}{2} x^{2} + \frac{1}{2} x^{3}"
@@ -116,17 +116,17 @@ REJECTED = {
     "k a float": (lambda: Atom("power", 1.5), TypeError, "k: need an integer"),
     "atom interval": (lambda: Atom("sin", 1, 1.0, 1.0), ValueError, "a, b: need a < b"),
     "atom b infinite": (lambda: Atom("cos", 1, 0.0, math.inf), ValueError, "b: need a finite number"),
-    "max_degree": (lambda: dictionary(0, 1, max_degree=-1), ValueError, "max_degree: need an integer >= 0"),
-    "max_frequency": (lambda: dictionary(0, 1, max_frequency=2.5), TypeError, "max_frequency: need an integer"),
-    "dictionary interval": (lambda: dictionary(1, 0), ValueError, "a, b: need a < b"),
-    "design on 2-D x": (lambda: design_matrix(dictionary(0, 1), np.zeros((2, 2))), ValueError,
+    "max_degree": (lambda: candidates(0, 1, max_degree=-1), ValueError, "max_degree: need an integer >= 0"),
+    "max_frequency": (lambda: candidates(0, 1, max_frequency=2.5), TypeError, "max_frequency: need an integer"),
+    "dictionary interval": (lambda: candidates(1, 0), ValueError, "a, b: need a < b"),
+    "design on 2-D x": (lambda: design_matrix(candidates(0, 1), np.zeros((2, 2))), ValueError,
                         "x: must be one-dimensional"),
     "order negative": (lambda: Atom("sin", 2).derivative(1.0, -1), ValueError, "order: need an integer >= 0"),
     "max_denominator": (lambda: as_fraction(0.5, max_denominator=0), ValueError, "max_denominator: need"),
     "tol negative": (lambda: as_fraction(0.5, tol=-1.0), ValueError, "tol: need a positive number"),
-    "coefficients per atom": (lambda: format_sum(dictionary(0, 1, 1, 0), [1.0]), ValueError,
+    "coefficients per atom": (lambda: format_sum(candidates(0, 1, 1, 0), [1.0]), ValueError,
                               "coefficients: need one per atom"),
-    "uncertainties per coefficient": (lambda: format_sum(dictionary(0, 1, 1, 0), [1.0, 2.0], uncertainties=[1e-3]),
+    "uncertainties per coefficient": (lambda: format_sum(candidates(0, 1, 1, 0), [1.0, 2.0], uncertainties=[1e-3]),
                                       ValueError, "uncertainties: need one per coefficient"),
 }
 

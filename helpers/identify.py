@@ -1,17 +1,15 @@
-"""Identify the simplest analytic description of samples: breakpoints, then a sparse dictionary fit per piece.
+"""Identify the simplest analytic description of samples: breakpoints, then a sparse fit per piece.
 
 ``identify(x, y)`` finds where a low-order finite difference of the samples jumps (a breakpoint), and on
-each piece picks the fewest functions of :func:`helpers.dictionary.dictionary` (powers and sinusoids)
+each piece picks the fewest functions of :func:`helpers.candidates.candidates` (powers and sinusoids)
 whose least-squares combination reproduces the samples to the data's precision
-(:func:`helpers.sparse.sparse_fit`).  Also here: reading a samples file (one series of values separated by
-white space).
+(:func:`helpers.sparse_fit.sparse_fit`).  Reading the samples: :mod:`helpers.samples`.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
-from pathlib import Path
+from dataclasses import dataclass, field, replace
 from typing import Sequence
 
 import numpy as np
@@ -19,67 +17,11 @@ import sympy
 from scipy.optimize import brentq
 
 from helpers import checks
-from helpers.dictionary import Atom, Piece, dictionary, significant
-from helpers.sparse import MAX_LIMIT, rounding_noise, sparse_fit
+from helpers.candidates import Atom, Piece, candidates, significant
+from helpers.samples import MIN_SAMPLES as MIN_PIECE, check_samples
+from helpers.sparse_fit import MAX_LIMIT, rounding_noise, sparse_fit
 
-MIN_PIECE = 10  # fewest samples a piece (and the data) may have
 MIN_CONTRAST = 10.0  # a break must stand out this much above the differences' background
-
-
-def load_samples(path: str | Path) -> np.ndarray:
-    """The numbers in a text file holding one series of values separated by white space, on any number of
-    lines (UTF-8, a byte-order mark allowed).  Lines are counted by newlines only.
-
-    A file whose every line holds exactly two numbers looks like an ``x y`` table, not one series: it is
-    refused (ValueError) rather than read as x and y interleaved; read it with ``numpy.loadtxt(path,
-    unpack=True)``.  FileNotFoundError / IsADirectoryError when ``path`` is not a file."""
-    path = checks.existing_file(path, "path", what="sample file")
-    raw = path.read_bytes()
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as err:
-        start = err.start + (3 if raw.startswith(b"\xef\xbb\xbf") else 0)
-        line = raw[:start].count(b"\n") + 1
-        raise ValueError(f"{path}, line {line}: not UTF-8 text (byte {raw[start]:#04x})") from None
-    values, per_line = [], []
-    for lineno, line in enumerate(text.split("\n"), start=1):  # str.splitlines would also break at \f, U+2028
-        tokens = line.split()
-        for token in tokens:
-            try:
-                v = float(token)
-            except ValueError:
-                raise checks.at_line(path, lineno, f"{token!r} is not a number") from None
-            if not math.isfinite(v):
-                raise checks.at_line(path, lineno, f"{token!r} is not a finite number")
-            values.append(v)
-        if tokens:
-            per_line.append(len(tokens))
-    if not values:
-        raise ValueError(f"{path}: the file holds no numbers")
-    if len(per_line) >= 3 and set(per_line) == {2}:
-        raise ValueError(f"{path}: every one of its {len(per_line)} lines holds two numbers, like an x y table; "
-                         f"load_samples reads one series of values separated by white space, so it does not "
-                         f"guess: read the columns with numpy.loadtxt(path, unpack=True)")
-    return np.array(values)
-
-
-def sample_points(n: int, x0: float, step: float) -> np.ndarray:
-    """The grid x_i = x0 + i*step, i = 0..n-1 (units of x)."""
-    n = checks.integer(n, "n", minimum=1)
-    return checks.real(x0, "x0") + checks.real(step, "step", positive=True) * np.arange(n)
-
-
-def check_samples(x: Sequence[float], y: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
-    """x and y as float arrays, after checking: 1-D, equal lengths, >= 10 samples, finite, x increasing."""
-    x = checks.real_array(x, "x", ndim=1, min_rows=MIN_PIECE)
-    y = checks.real_array(y, "y", ndim=1)
-    if x.size != y.size:
-        raise ValueError(f"x, y: lengths differ ({x.size} x values, {y.size} y values)")
-    steps = np.diff(x)
-    if np.any(steps <= 0):
-        i = int(np.flatnonzero(steps <= 0)[0])
-        raise ValueError(f"x: must be strictly increasing, but x[{i}] = {x[i]} >= x[{i + 1}] = {x[i + 1]}")
-    return x, y
 
 
 @dataclass(frozen=True)
@@ -101,7 +43,7 @@ def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8, noise: 
     jump of the j-th derivative gives D^m y ~ 2^m h^j at the m stencils that straddle it.  Each |D^m y_i| is
     compared with the largest |D^m y| on its flanks -- the 2(m + 1) values on each side beyond the m + 1
     nearest (the smooth background; other breaks further away do not interfere) -- plus the rounding noise
-    sqrt(C(2m, m)) * max sigma_i (:func:`helpers.sparse.rounding_noise`; or ``noise``, when given, for
+    sqrt(C(2m, m)) * max sigma_i (:func:`helpers.sparse_fit.rounding_noise`; or ``noise``, when given, for
     max sigma_i, units of y).  The largest ratio wins.
     """
     y = checks.real_array(y, "y", ndim=1, min_rows=4)
@@ -124,7 +66,7 @@ def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8, noise: 
 
 @dataclass(frozen=True)
 class IdentifiedFunction:
-    """A piecewise sum of dictionary functions; piece k covers (lo_k, hi_k], the first also its lo.
+    """A piecewise sum of candidate functions; piece k covers (lo_k, hi_k], the first also its lo.
 
     ``resolution[k]`` (units of x) is how well the data pin down breakpoint k: 0 at a shared sample,
     else the half width of the range where the two pieces agree to the data's error level.
@@ -209,11 +151,11 @@ class IdentifiedFunction:
         return [sum((coef(p, j) * a.sympy(x) for j, a in enumerate(p.atoms)), sympy.Integer(0)) for p in self.pieces]
 
 
-def piece_dictionary(x0: float, xn: float, lo: float, hi: float, max_degree: int = 8,
+def piece_candidates(x0: float, xn: float, lo: float, hi: float, max_degree: int = 8,
                      max_frequency: int = 10) -> tuple[Atom, ...]:
     """Candidates for a piece covering [lo, hi] of data spanning [x0, xn]: the powers, the sinusoids of the
     whole span (the course's basis, shared by all pieces), then those of the piece's own span when it differs."""
-    atoms = dictionary(x0, xn, max_degree, max_frequency)
+    atoms = candidates(x0, xn, max_degree, max_frequency)
     if (lo, hi) == (x0, xn):
         return atoms
 
@@ -221,81 +163,140 @@ def piece_dictionary(x0: float, xn: float, lo: float, hi: float, max_degree: int
         return any(a.kind == w.kind and math.isclose(a.omega, w.omega, rel_tol=1e-12)
                    and abs((t := a.omega * (w.a - a.a) / (2 * math.pi)) - round(t)) < 1e-9 for a in atoms)
 
-    return atoms + tuple(w for w in dictionary(lo, hi, 0, max_frequency)[1:] if not known(w))
+    return atoms + tuple(w for w in candidates(lo, hi, 0, max_frequency)[1:] if not known(w))
+
+
+MAX_MATRIX = 4_000_000  # largest design matrix (samples x candidates, 32 MB) the search may build; its beam holds 8
+
+
+@dataclass
+class _Search:
+    """The search of :func:`identify` over the samples y (scaled to magnitude about 1) with error levels sigma:
+    sparse fits of samples i..j and their best splits, each remembered (the recursion meets them many times)."""
+
+    x: np.ndarray
+    y: np.ndarray
+    sigma: np.ndarray
+    max_degree: int
+    max_frequency: int
+    max_terms: int
+    max_pieces: int
+    fits: dict = field(default_factory=dict)
+    found: dict = field(default_factory=dict)
+    contrast: dict = field(default_factory=dict)  # (i, j) -> the clearest jump's contrast, where none was enough
+
+    def fit(self, i: int, j: int) -> Piece | None:
+        """The sparse fit of samples i..j (inclusive) by :func:`piece_candidates`, or None."""
+        if (i, j) not in self.fits:
+            x = self.x
+            atoms = piece_candidates(x[0], x[-1], x[i], x[j], self.max_degree, self.max_frequency)
+            p = sparse_fit(x[i:j + 1], self.y[i:j + 1], atoms, noise=self.sigma[i:j + 1], max_terms=self.max_terms)
+            self.fits[i, j] = None if p is None else replace(p, first=i, last=j)
+        return self.fits[i, j]
+
+    def solve(self, i: int, j: int) -> tuple[Piece, ...] | None:
+        """The best pieces for samples i..j: one fit, else the best split at the break the differences show."""
+        if (i, j) not in self.found:
+            single = self.fit(i, j)
+            self.found[i, j] = (single,) if single is not None else None
+            if single is None and self.max_pieces > 1 and j - i + 1 >= 2 * MIN_PIECE - 1:
+                self.found[i, j] = self.split(i, j)
+        return self.found[i, j]
+
+    def locate(self, i: int, j: int) -> tuple[int, int] | None:
+        """The samples start..stop that may hold the break in i..j, from the differences of every s-th sample
+        (s = 1, 2, 4, ...: a coarser step lifts a derivative's jump above the rounding noise, so that the break
+        is found whatever the number of samples); None when no jump stands out by MIN_CONTRAST."""
+        _require_uniform(self.x[i:j + 1])
+        noise = float(np.max(self.sigma[i:j + 1]))
+        stride = 1
+        while (j - i) // stride + 1 >= 2 * MIN_PIECE - 1:
+            est = locate_break(self.y[i:j + 1:stride], noise=noise)
+            if est.contrast >= MIN_CONTRAST:
+                start = i + stride * est.index
+                return start, start + stride * (est.order + 1)
+            self.contrast[i, j] = max(est.contrast, self.contrast.get((i, j), 0.0))
+            stride *= 2
+        return None
+
+    def split(self, i: int, j: int) -> tuple[Piece, ...] | None:
+        """The best split of samples i..j near the located break: a shared sample p (a continuous f) or a gap
+        p, p + 1 (a jump); fewest pieces, then fewest terms, then shared samples, then smallest residual."""
+        window = self.locate(i, j)
+        if window is None:
+            return None
+        best, best_score = None, None
+        for p in range(window[0] - 1, window[1]):
+            for q in (p, p + 1):
+                if p - i + 1 < MIN_PIECE or j - q + 1 < MIN_PIECE or (q == p and p < window[0]):
+                    continue
+                left = self.solve(i, p)
+                if left is None or (best_score is not None and
+                                    (len(left) + 1, sum(len(t.atoms) for t in left) + 1) > best_score[:2]):
+                    continue  # no right side could make this split the best: do not fit it
+                right = self.solve(q, j)
+                if right is None or len(left) + len(right) > self.max_pieces:
+                    continue
+                score = (len(left) + len(right), sum(len(t.atoms) for t in left + right), q - p,
+                         sum(t.rms_residual for t in left + right))
+                if best_score is None or score < best_score:
+                    best, best_score = left + right, score
+        return best
+
+
+def _scaled_samples(y: np.ndarray, digits: int) -> tuple[np.ndarray, np.ndarray, int]:
+    """(y 2**-E, sigma 2**-E, E) with 2**E about max|y|: exact scaling, so that samples of any size (1e-300,
+    1e300) neither underflow nor overflow in the weights 1/sigma; the result is scaled back at the end."""
+    if np.max(np.abs(y)) < np.finfo(float).tiny:
+        raise ValueError(f"y: every sample is subnormal (|y| < {np.finfo(float).tiny:.3g}), so none holds {digits} "
+                         f"significant digits; multiply y by a power of ten first")
+    E = int(np.frexp(np.max(np.abs(y)))[1])
+    return np.ldexp(y, -E), rounding_noise(y, digits, exponent=E), E
+
+
+def _check_search(x: np.ndarray, max_degree: int, max_frequency: int, max_terms: int, max_pieces: int) -> None:
+    """Refuse at once a search that cannot finish or would overflow (before any candidate is built)."""
+    for value, name in ((max_degree, "max_degree"), (max_frequency, "max_frequency"), (max_pieces, "max_pieces")):
+        checks.integer(value, name, minimum=1 if name == "max_pieces" else 0)
+    checks.integer(max_terms, "max_terms", minimum=1)
+    size = x.size * (max_degree + 1 + 4 * max_frequency)  # powers, then sinusoids of the span and of a piece
+    if size > MAX_MATRIX:
+        raise ValueError(f"max_degree, max_frequency: {max_degree} and {max_frequency} on {x.size} samples need a "
+                         f"design matrix of {size:,} numbers (more than {MAX_MATRIX:,}); a sparse description has "
+                         f"at most {max_terms} terms: lower them")
+    if max_degree * math.log10(max(float(np.max(np.abs(x))), 1.0)) > 300:  # the design matrix would overflow
+        raise ValueError(f"x: |x| up to {np.max(np.abs(x)):.3g} overflows x^{max_degree} in double precision; "
+                         f"rescale x (to [0, 1], say) or lower max_degree")
 
 
 def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_degree: int = 8,
              max_frequency: int = 10, max_terms: int = 10, max_pieces: int = 4) -> IdentifiedFunction:
-    """The simplest piecewise description of samples (x_i, y_i) by dictionary functions.
+    """The simplest piecewise description of samples (x_i, y_i) by candidate functions.
 
     Try one sparse fit on all samples; if no subset of <= max_terms atoms is exact, split where the finite
     differences jump (:func:`locate_break`), trying the break at each sample near the jump (both pieces
     share it: the function is continuous there) and in each gap between samples (a jump in value), and
     recurse on both sides.  The best split has the fewest pieces, then the fewest terms, then shared samples.
-    Each piece uses :func:`piece_dictionary`; "exact" is judged against each sample's rounding to ``digits``
-    significant digits (:func:`helpers.sparse.rounding_noise`).  Raises ValueError when no description exists.
+    Each piece uses :func:`piece_candidates`; "exact" is judged against each sample's rounding to ``digits``
+    significant digits (:func:`helpers.sparse_fit.rounding_noise`).  Raises ValueError when no description
+    exists, saying so when it is the break that could not be located.
     """
     x, y = check_samples(x, y)
     checks.integer(digits, "digits", minimum=1, maximum=17)
+    _check_search(x, max_degree, max_frequency, max_terms, max_pieces)
     if not np.any(y):
         return IdentifiedFunction((Piece(float(x[0]), float(x[-1]), (), (), 0.0, 0, x.size - 1, ()),))  # f = 0
-    # Work on y * 2**-E, of magnitude about 1 (exact: a power of two), so that samples of any size (1e-300,
-    # 1e300) neither underflow nor overflow in the weights 1/sigma; the result is scaled back at the end.
-    if np.max(np.abs(y)) < np.finfo(float).tiny:
-        raise ValueError(f"y: every sample is subnormal (|y| < {np.finfo(float).tiny:.3g}), so none holds {digits} "
-                         f"significant digits; multiply y by a power of ten first")
-    E = int(np.frexp(np.max(np.abs(y)))[1])
-    y_given, y = y, np.ldexp(y, -E)
-    sigma = rounding_noise(y_given, digits, exponent=E)
-    dictionary(x[0], x[-1], max_degree, max_frequency)  # validates max_degree, max_frequency
-    checks.integer(max_terms, "max_terms", minimum=1)
-    checks.integer(max_pieces, "max_pieces", minimum=1)
-    if max_degree * math.log10(max(float(np.max(np.abs(x))), 1.0)) > 300:  # the design matrix would overflow
-        raise ValueError(f"x: |x| up to {np.max(np.abs(x)):.3g} overflows x^{max_degree} in double precision; "
-                         f"rescale x (to [0, 1], say) or lower max_degree")
-    fits: dict[tuple[int, int], Piece | None] = {}
-    found: dict[tuple[int, int], tuple[Piece, ...] | None] = {}
-
-    def fit(i: int, j: int) -> Piece | None:
-        if (i, j) not in fits:
-            atoms = piece_dictionary(x[0], x[-1], x[i], x[j], max_degree, max_frequency)
-            p = sparse_fit(x[i:j + 1], y[i:j + 1], atoms, noise=sigma[i:j + 1], max_terms=max_terms)
-            fits[i, j] = None if p is None else replace(p, first=i, last=j)
-        return fits[i, j]
-
-    def solve(i: int, j: int) -> tuple[Piece, ...] | None:
-        """Best pieces for samples i..j (inclusive), or None."""
-        if (i, j) in found:
-            return found[i, j]
-        found[i, j] = None if (single := fit(i, j)) is None else (single,)
-        if single is None and max_pieces > 1 and j - i + 1 >= 2 * MIN_PIECE - 1:
-            _require_uniform(x[i:j + 1])
-            est = locate_break(y[i:j + 1], digits=digits,
-                               noise=float(np.max(rounding_noise(y_given[i:j + 1], digits, exponent=E))))
-            if est.contrast < MIN_CONTRAST:
-                return None  # the differences show no isolated jump: there is no break to split at
-            start, best_score = i + est.index, None
-            for p in range(start - 1, start + est.order + 1):
-                for q in (p, p + 1):  # q == p: shared sample, q == p + 1: break between samples
-                    if p - i + 1 < MIN_PIECE or j - q + 1 < MIN_PIECE or (q == p and p < start):
-                        continue
-                    left = solve(i, p)
-                    if left is None or (best_score is not None and
-                                        (len(left) + 1, sum(len(t.atoms) for t in left) + 1) > best_score[:2]):
-                        continue  # no right side could make this split the best: do not fit it
-                    right = solve(q, j)
-                    if right is None or len(left) + len(right) > max_pieces:
-                        continue
-                    score = (len(left) + len(right), sum(len(t.atoms) for t in left + right), q - p,
-                             sum(t.rms_residual for t in left + right))
-                    if best_score is None or score < best_score:
-                        found[i, j], best_score = left + right, score
-        return found[i, j]
-
-    pieces = solve(0, x.size - 1)
+    scaled, sigma, E = _scaled_samples(y, digits)
+    search = _Search(x, scaled, sigma, max_degree, max_frequency, max_terms, max_pieces)
+    pieces = search.solve(0, x.size - 1)
+    if pieces is None and (0, x.size - 1) in search.contrast:
+        raise ValueError(f"y: no sparse description found on one piece, and no break could be located to split at "
+                         f"(the differences' largest jump stands {search.contrast[0, x.size - 1]:.2g} times above "
+                         f"its background, below the {MIN_CONTRAST:g} needed, at every step tried): either f is no "
+                         f"sparse combination of the candidates, or its break is too faint for {digits} digits")
     if pieces is None:
         raise ValueError(
-            f"y: no sparse description found: no combination of <= {max_terms} dictionary functions "
+            f"y: no sparse description found: no combination of <= {max_terms} candidate functions "
             f"(powers up to x^{max_degree}, sin/cos up to k = {max_frequency}) on <= {max_pieces} pieces "
             f"reproduces the samples to {digits} significant digits, or several do equally well "
             f"(too few digits to tell them apart, or a term from zero)")

@@ -1,4 +1,4 @@
-"""Sparse least squares: the fewest dictionary functions whose combination reproduces samples exactly.
+"""Sparse least squares: the fewest candidate functions whose combination reproduces samples exactly.
 
 Least squares is solved by the SVD (``numpy.linalg.lstsq``) or Householder QR, never by the normal
 equations, which square the condition number.  "Exact" is judged against each sample's own error level
@@ -24,7 +24,7 @@ from typing import Sequence
 import numpy as np
 
 from helpers import checks
-from helpers.dictionary import Atom, Piece, design_matrix
+from helpers.candidates import Atom, Piece, design_matrix
 
 RMS_LIMIT = 2.0  # RMS of residual/sigma still called exact (rounding alone gives <= 1/sqrt(3))
 MAX_LIMIT = 3.0  # largest |residual|/sigma still called exact (rounding alone gives about 1)
@@ -85,7 +85,7 @@ def least_squares(A: np.ndarray, y: np.ndarray) -> LeastSquares:
 
 @dataclass(frozen=True)
 class DenseFit:
-    """Least squares with every atom of a dictionary at once (columns scaled to unit norm, SVD).
+    """Least squares with every atom of a candidate set at once (columns scaled to unit norm, SVD).
 
     When ``rank`` < len(atoms) the coefficients are not determined by the data: lstsq returns the
     minimum-norm solution among infinitely many that fit equally well.
