@@ -219,6 +219,22 @@ class _Search:
             stride *= 2
         return None
 
+    def shortlist(self, i: int, j: int, window: tuple[int, int]) -> range:
+        """The samples p in the window where the break may sit: when the samples left and right of the window
+        each fit one piece, only those p that the left formula reproduces up to and the right one beyond
+        (|r| <= 10 MAX_LIMIT sigma: a filter; the fits of the split judge).  Else the whole window."""
+        lo, hi = window[0] - 1, window[1]
+        left = self.fit(i, lo - 1) if lo - i >= MIN_PIECE else None
+        right = self.fit(hi + 1, j) if j - hi >= MIN_PIECE else None
+        if left is None or right is None:
+            return range(lo, hi)
+        t = np.arange(lo, hi + 1)
+        fits = lambda piece: np.abs(self.y[t] - piece(self.x[t])) <= 10 * MAX_LIMIT * self.sigma[t]  # noqa: E731
+        left_fails, right_fails = np.flatnonzero(~fits(left)), np.flatnonzero(~fits(right))
+        first = lo + int(right_fails[-1]) if right_fails.size else lo
+        last = lo + int(left_fails[0]) if left_fails.size else hi
+        return range(first, min(last, hi))
+
     def split(self, i: int, j: int) -> tuple[Piece, ...] | None:
         """The best split of samples i..j near the located break: a shared sample p (a continuous f) or a gap
         p, p + 1 (a jump); fewest pieces, then fewest terms, then shared samples, then smallest residual."""
@@ -226,7 +242,7 @@ class _Search:
         if window is None:
             return None
         best, best_score = None, None
-        for p in range(window[0] - 1, window[1]):
+        for p in self.shortlist(i, j, window):
             for q in (p, p + 1):
                 if p - i + 1 < MIN_PIECE or j - q + 1 < MIN_PIECE or (q == p and p < window[0]):
                     continue

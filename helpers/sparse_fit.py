@@ -215,6 +215,98 @@ def _rival(A: np.ndarray, y: np.ndarray, support: tuple[int, ...], candidates: S
     return False
 
 
+@dataclass(frozen=True)
+class _System:
+    """The weighted, column-normalised system of :func:`sparse_fit`: A[:, j] = atom_j(x)/sigma scaled to unit
+    norm (0 for an atom that vanishes at every sample), b = y/sigma; ``limit`` the most atoms a support may use."""
+
+    A: np.ndarray
+    b: np.ndarray
+    wscale: np.ndarray  # the norm of each weighted column, to scale the coefficients back
+    powers: list  # usable powers, by degree
+    others: np.ndarray  # usable sinusoids
+    candidates: list  # every usable atom
+    limit: int
+    screen: float  # the round-off allowed in a projection residual (units of sigma)
+
+
+def _system(x: np.ndarray, sigma: np.ndarray, y: np.ndarray, atoms: Sequence[Atom]) -> _System:
+    """Rows weighted by 1/sigma_i, columns scaled to unit norm; atoms below MIN_DISTANCE at every sample dropped."""
+    raw = design_matrix(atoms, x)
+    scale = np.linalg.norm(raw, axis=0)
+    bound = np.array([1.0 if a.kind != "power" else float(np.max(np.abs(x))) ** a.k for a in atoms])
+    usable = scale > MIN_DISTANCE * math.sqrt(x.size) * bound  # e.g. sin(k*pi*t) vanishing at every sample
+    weighted = raw / sigma[:, None]
+    wscale = np.linalg.norm(weighted, axis=0)
+    A = np.where(usable, weighted / np.where(usable, wscale, 1.0), 0.0)
+    b = y / sigma
+    powers = sorted((j for j in range(len(atoms)) if atoms[j].kind == "power" and usable[j]), key=lambda j: atoms[j].k)
+    others = np.array([j for j in range(len(atoms)) if atoms[j].kind != "power" and usable[j]], dtype=int)
+    return _System(A, b, wscale, powers, others, [j for j in range(len(atoms)) if usable[j]],
+                   (x.size - 1) // 2,  # at least as many samples to spare as terms: an exact fit is then evidence
+                   PROJECTION_ULPS * EPS * float(np.linalg.norm(b)))
+
+
+def _grow(s: _System, beam: list, beam_width: int) -> list:
+    """One beam-search step: every support in ``beam`` (each of k atoms, with its orthonormal basis Q and its
+    residual) plus one more sinusoid; the ``beam_width`` new supports of k + 1 atoms with the smallest residual."""
+    Qs = np.stack([e[1] for e in beam])  # (B, n, k)
+    U, R = _extend(s.A[:, s.others], Qs, np.stack([e[2] for e in beam]))  # (B, n, m) each
+    res = np.sqrt(np.mean(R**2, axis=1))  # (B, m)
+    column = {int(j): i for i, j in enumerate(s.others)}
+    for e, row in zip(beam, res):
+        row[[column[j] for j in e[0] if j in column]] = np.nan  # already in that support
+    grown, seen = [], set()
+    for flat in np.argsort(np.where(np.isfinite(res), res, np.inf), axis=None, kind="stable"):
+        bi, i = divmod(int(flat), s.others.size)
+        if not np.isfinite(res[bi, i]) or len(grown) == beam_width:
+            break
+        key = tuple(sorted(beam[bi][0] + (int(s.others[i]),)))
+        if key not in seen:
+            seen.add(key)
+            grown.append((key, np.concatenate([Qs[bi], U[bi, :, i:i + 1]], axis=1), R[bi, :, i]))
+    return grown
+
+
+def _beam_search(s: _System, base: tuple[int, ...], max_terms: int, beam_width: int) -> tuple[int, ...] | None:
+    """The first exact support found by a beam search: all of ``base`` (powers), plus sinusoids one at a time."""
+    Q = np.linalg.qr(s.A[:, list(base)])[0] if base else np.empty((s.b.size, 0))
+    beam = [(base, Q, s.b - Q @ (Q.T @ s.b))]  # (support, orthonormal basis of its columns, residual)
+    for _ in range(max_terms + 1):
+        res = np.stack([e[2] for e in beam], axis=1)
+        hits = np.flatnonzero(_screen(res, s.screen))
+        for h in hits[np.argsort(np.mean(res[:, hits] ** 2, axis=0), kind="stable")]:
+            if _exact(*_fit(s.A, s.b, beam[int(h)][0])[1:]):  # the screen passed it: judge it by y - A c
+                return beam[int(h)][0]
+        beam = [e for e in beam if len(e[0]) < s.limit]
+        if not beam or s.others.size == 0:
+            return None
+        beam = _grow(s, beam, beam_width)
+        if not beam:
+            return None
+    return None
+
+
+def _smallest_support(s: _System, max_terms: int, beam_width: int) -> tuple[int, ...] | None:
+    """Over degrees d = -1, 0, 1, ...: the beam search from the powers 1..x^d, pruned; the smallest exact
+    support (then the smallest residual), improved by forward-backward steps; None if there is none."""
+    best = None  # (number of terms, residual, support)
+    for d in range(-1, len(s.powers)):
+        base = tuple(s.powers[:d + 1])
+        if len(base) > s.limit or (best is not None and len(base) >= best[0]):
+            break  # more powers alone would not give fewer terms
+        Q = np.linalg.qr(s.A[:, list(base) + list(s.others)])[0]  # Householder: spans every column given
+        if _rms(s.b - Q @ (Q.T @ s.b)) > RMS_LIMIT + s.screen:
+            continue  # not even all atoms together reproduce y at this degree, so no subset does
+        support = _beam_search(s, base, max_terms, beam_width)
+        if support is not None:
+            support = tuple(sorted(_prune(s.A, s.b, support)))
+            _, r, slack = _fit(s.A, s.b, support)
+            if _exact(r, slack) and (best is None or (len(support), _rms(r)) < best[:2]):
+                best = (len(support), _rms(r), support)
+    return None if best is None else _improve(s.A, s.b, best[2], s.candidates, s.limit)
+
+
 def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, noise: float | np.ndarray,
                max_terms: int = 10, beam_width: int = 8) -> Piece | None:
     """The fewest atoms whose least-squares combination reproduces y to its error level, or None (also when
@@ -238,86 +330,19 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, noise: fl
         raise ValueError(f"x, y: need two arrays of one length, got shapes {x.shape} and {y.shape}")
     checks.integer(max_terms, "max_terms", minimum=0)
     checks.integer(beam_width, "beam_width", minimum=1)
-    sigma = np.asarray(noise, dtype=float)
-    sigma = np.full(y.shape, float(sigma)) if sigma.ndim == 0 else sigma
+    sigma = np.broadcast_to(np.asarray(noise, dtype=float), y.shape) if np.ndim(noise) == 0 else np.asarray(noise)
     if sigma.shape != y.shape or not np.all(np.isfinite(sigma) & (sigma > 0)):
         raise ValueError(f"noise: need a positive finite scalar or one value per sample, got {noise!r}")
-    raw = design_matrix(atoms, x)
-    scale = np.linalg.norm(raw, axis=0)
-    bound = np.array([1.0 if a.kind != "power" else float(np.max(np.abs(x))) ** a.k for a in atoms])
-    usable = scale > MIN_DISTANCE * math.sqrt(x.size) * bound  # e.g. sin(k*pi*t) vanishing at every sample
-    weighted = raw / sigma[:, None]
-    wscale = np.linalg.norm(weighted, axis=0)
-    A = np.where(usable, weighted / np.where(usable, wscale, 1.0), 0.0)
-    b = y / sigma
-    limit = (x.size - 1) // 2  # at least as many samples to spare as terms: an exact fit is then evidence
-    powers = sorted((j for j in range(len(atoms)) if atoms[j].kind == "power" and usable[j]), key=lambda j: atoms[j].k)
-    candidates = [j for j in range(len(atoms)) if usable[j]]
-    others = np.array([j for j in range(len(atoms)) if atoms[j].kind != "power" and usable[j]], dtype=int)
-
-    column = {int(j): i for i, j in enumerate(others)}  # atom index -> its position in ``others``
-    screen = PROJECTION_ULPS * EPS * float(np.linalg.norm(b))  # round-off of the projections below
-
-    def exact_support(base: tuple[int, ...]) -> tuple[int, ...] | None:
-        Q = np.linalg.qr(A[:, list(base)])[0] if base else np.empty((x.size, 0))
-        beam = [(base, Q, b - Q @ (Q.T @ b))]  # (support, orthonormal basis of its columns, residual)
-        for _ in range(max_terms + 1):
-            res = np.stack([e[2] for e in beam], axis=1)
-            hits = np.flatnonzero(_screen(res, screen))
-            for h in hits[np.argsort(np.mean(res[:, hits] ** 2, axis=0), kind="stable")]:
-                if _exact(*_fit(A, b, beam[int(h)][0])[1:]):  # the screen passed it: judge it by y - A c
-                    return beam[int(h)][0]
-            live = [e for e in beam if len(e[0]) < limit]
-            if not live or others.size == 0:
-                return None
-            Qs = np.stack([e[1] for e in live])  # (B, n, k): every support in the beam has k atoms
-            rs = np.stack([e[2] for e in live])  # (B, n)
-            U, R = _extend(A[:, others], Qs, rs)  # (B, n, m) each
-            res = np.sqrt(np.mean(R**2, axis=1))  # (B, m)
-            for e, row in zip(live, res):
-                row[[column[j] for j in e[0] if j in column]] = np.nan  # already in that support
-            order = np.argsort(np.where(np.isfinite(res), res, np.inf), axis=None, kind="stable")
-            beam, seen = [], set()
-            for flat in order:
-                bi, i = divmod(int(flat), others.size)
-                if not np.isfinite(res[bi, i]):
-                    break
-                key = tuple(sorted(live[bi][0] + (int(others[i]),)))
-                if key not in seen:
-                    seen.add(key)
-                    beam.append((key, np.concatenate([Qs[bi], U[bi, :, i:i + 1]], axis=1), R[bi, :, i]))
-                    if len(beam) == beam_width:
-                        break
-            if not beam:
-                return None
+    s = _system(x, sigma, y, atoms)
+    support = _smallest_support(s, max_terms, beam_width)
+    if support is None or len(support) > max_terms or _rival(s.A, s.b, support, s.candidates):
         return None
-
-    best = None  # (number of terms, residual, support) over all degrees
-    for d in range(-1, len(powers)):
-        base = tuple(powers[:d + 1])
-        if len(base) > limit or (best is not None and len(base) >= best[0]):
-            break  # more powers alone would not give fewer terms
-        Q = np.linalg.qr(A[:, list(base) + list(others)])[0]  # Householder: spans every column given
-        if _rms(b - Q @ (Q.T @ b)) > RMS_LIMIT + screen:
-            continue  # not even all atoms together reproduce y at this degree, so no subset does
-        support = exact_support(base)
-        if support is not None:
-            support = tuple(sorted(_prune(A, b, support)))
-            _, r, slack = _fit(A, b, support)
-            if _exact(r, slack) and (best is None or (len(support), _rms(r)) < best[:2]):
-                best = (len(support), _rms(r), support)
-    if best is None:
-        return None
-    support = _improve(A, b, best[2], candidates, limit)
-    if len(support) > max_terms or _rival(A, b, support, candidates):
-        return None
-    c = _fit(A, b, support)[0]
-    coef = c / wscale[list(support)]
-    gain = np.sqrt(np.sum(_inverse_r(A, support)[1] ** 2, axis=1)) if support else np.empty(0)
-    spread = UNCERTAINTY_SAFETY * RMS_LIMIT * gain
-    errors = spread / wscale[list(support)]  # sigma includes the float64 floor, so round-off is in
+    c = _fit(s.A, s.b, support)[0]
+    coef = c / s.wscale[list(support)]
+    gain = np.sqrt(np.sum(_inverse_r(s.A, support)[1] ** 2, axis=1)) if support else np.empty(0)
+    errors = UNCERTAINTY_SAFETY * RMS_LIMIT * gain / s.wscale[list(support)]  # sigma has the float64 floor in it
     if np.any(np.abs(coef) < SIGNIFICANCE * errors):
         return None  # a term the samples cannot tell from zero: they do not establish this description
-    residual = y - raw[:, list(support)] @ coef
+    residual = y - design_matrix([atoms[j] for j in support], x) @ coef if support else y
     return Piece(float(x[0]), float(x[-1]), tuple(atoms[j] for j in support), tuple(float(v) for v in coef),
                  _rms(residual), 0, x.size - 1, tuple(float(e) for e in errors))

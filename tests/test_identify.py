@@ -370,3 +370,21 @@ REJECTED = {
 def test_rejects_bad_input(call, error, match):
     with pytest.raises(error, match="^" + match):
         call()
+
+
+def test_a_break_too_faint_at_the_sample_step_is_found_at_a_coarser_one():
+    # Before: at 6 digits the break at x = 5 was found with 101 samples and lost from 301 up (its jump in the
+    # third differences shrinks as h^2 while the rounding noise stays), with a message blaming the candidates.
+    x = np.linspace(0, 10, 301)
+    model = identify(x, rounded(f_2015(x), digits=6), digits=6)
+    t = sympy.Symbol("x")
+    assert model.breakpoints == (5.0,)
+    assert model.sympy(t)[0] == 10 * t - t**2 and sympy.expand(model.sympy(t)[1] - (25 + (t - 5) ** 3 / 2)) == 0
+
+
+def test_a_search_that_cannot_finish_is_refused_at_once():
+    # Before: max_degree=10**6 died of MemoryError after 37 s, max_frequency=10**5 after 14 s.
+    x = sample_points(101, 0.0, 0.1)
+    for size in ({"max_degree": 10**6}, {"max_frequency": 10**5}):
+        with pytest.raises(ValueError, match="^max_degree, max_frequency: .* need a design matrix"):
+            identify(x, f_2015(x), **size)
