@@ -27,12 +27,32 @@ from math import comb
 from dataclasses import dataclass
 from typing import Sequence
 
+import numpy as np
 import sympy as sp
+from numpy.polynomial import chebyshev as numpy_chebyshev
 
 from helpers import checks
 
 #: The default variable of the polynomials.
 X = sp.Symbol("x")
+#: The largest degree expanded symbolically: the work grows as n² big-integer products (T₁₀₀₀ about 1.5 s,
+#: T₂₀₀₀ about 20 s), so larger degrees are refused at once.  Numbers x are evaluated for any degree.
+MAX_SYMBOLIC_DEGREE = 1000
+
+
+def _degree(n: object, minimum: int = 0) -> int:
+    """A degree for a symbolic expansion: an integer from ``minimum`` to MAX_SYMBOLIC_DEGREE."""
+    n = checks.integer(n, "n", minimum=minimum)
+    if n > MAX_SYMBOLIC_DEGREE:
+        raise ValueError(f"n: {n} is beyond the {MAX_SYMBOLIC_DEGREE} expanded symbolically (the time grows as n^2); "
+                         f"evaluate at a number x, or use numpy.polynomial.Chebyshev.basis(n)")
+    return n
+
+
+def _is_float(x: object) -> bool:
+    """Whether x is an inexact number or an array of them (evaluated numerically: expanding in powers of x
+    would add terms of up to 2^n that cancel to |Tₙ(x)| <= 1)."""
+    return isinstance(x, (float, np.floating, np.ndarray, sp.Float)) and not isinstance(x, bool)
 
 
 def _expr(value: object, name: str) -> sp.Expr:
@@ -61,10 +81,16 @@ def _as_expr(poly: sp.Poly, x: object) -> sp.Expr:
 def chebyshev_T(n: int, x: sp.Expr = X) -> sp.Expr:
     """Tₙ(x) = Σⱼ C(n, 2j) (−1)ʲ xⁿ⁻²ʲ (1 − x²)ʲ — cos(nθ) by de Moivre with sin²θ = 1 − cos²θ, x = cos θ.
 
-    ``x`` may be a symbol (default ``x``) or any sympy expression, e.g. ``cos(theta)``.  Integer arithmetic
-    on exact coefficients, so T₀ … T₄₀ take a few tens of milliseconds.
+    ``x`` may be a symbol (default ``x``), any sympy expression (e.g. ``cos(theta)``) or an exact number:
+    integer arithmetic on exact coefficients, n <= MAX_SYMBOLIC_DEGREE.  A float, a numpy array or a sympy
+    Float is evaluated by Clenshaw's recurrence on the Chebyshev series (``numpy.polynomial.chebyshev.chebval``),
+    stable for any n: the expanded power form would lose every digit (T₁₀₀(0.5) = -0.5, not -2248).
     """
-    n = checks.integer(n, "n", minimum=0)
+    if _is_float(x):
+        n = checks.integer(n, "n", minimum=0)
+        value = numpy_chebyshev.chebval(np.asarray(x, dtype=float), np.r_[np.zeros(n), 1.0])
+        return sp.Float(float(value)) if isinstance(x, sp.Float) else value
+    n = _degree(n)
     coefficients: dict[int, int] = {}  # power of x -> integer coefficient
     for j in range(n // 2 + 1):
         outer = comb(n, 2 * j) * (-1) ** j
@@ -76,7 +102,7 @@ def chebyshev_T(n: int, x: sp.Expr = X) -> sp.Expr:
 
 def chebyshev_T_by_recurrence(n: int, x: sp.Expr = X) -> sp.Expr:
     """Tₙ from T₀ = 1, T₁ = x, Tₖ₊₁ = 2x Tₖ − Tₖ₋₁ (from cos((k+1)θ) + cos((k−1)θ) = 2 cos θ cos kθ)."""
-    n = checks.integer(n, "n", minimum=0)
+    n = _degree(n)
     previous, current = sp.Poly(1, X, domain=sp.ZZ), sp.Poly(X, X, domain=sp.ZZ)
     if n == 0:
         return _as_expr(previous, x)
@@ -88,7 +114,7 @@ def chebyshev_T_by_recurrence(n: int, x: sp.Expr = X) -> sp.Expr:
 
 def monic_chebyshev(n: int, x: sp.Expr = X) -> sp.Expr:
     """2¹⁻ⁿ Tₙ(x) for n ≥ 1: the monic degree-n polynomial of least sup norm 2¹⁻ⁿ on [−1, 1]."""
-    n = checks.integer(n, "n", minimum=1)  # 2^(1-n) T_n is monic for n >= 1 (T_0 = 1 already is)
+    n = _degree(n, minimum=1)  # 2^(1-n) T_n is monic for n >= 1 (T_0 = 1 already is)
     return sp.expand(sp.Rational(1, 2 ** (n - 1)) * chebyshev_T(n, x))
 
 
@@ -109,7 +135,7 @@ class DeMoivreDerivation:
 
 def de_moivre_derivation(n: int, c: sp.Symbol, s: sp.Symbol) -> DeMoivreDerivation:
     """cos(nθ) = Σⱼ C(n, 2j)(−1)ʲ cⁿ⁻²ʲ s²ʲ = Σⱼ C(n, 2j)(−1)ʲ cⁿ⁻²ʲ (1 − c²)ʲ = Tₙ(c), step by step."""
-    n = checks.integer(n, "n", minimum=0)
+    n = _degree(n)
     c, s = _symbol(c, "c"), _symbol(s, "s")
     if c == s:
         raise ValueError("s: must be a different symbol from c")
@@ -127,7 +153,7 @@ def _moment(k: int) -> sp.Expr:
 
 
 def inner_product(g: sp.Expr, h: sp.Expr, x: sp.Symbol = X) -> sp.Expr:
-    """⟨g, h⟩ = ∫₋₁¹ g(x) h(x) (1 − x²)^(−1/2) dx, exactly.
+    """⟨g, h⟩ = ∫₋₁¹ g(x) h(x) (1 − x²)^(−1/2) dx, exactly.  Any symbol named like ``x`` is the variable.
 
     Polynomial g·h (coefficients may be symbolic): the sum of its coefficients times the exact moments.
     Algebraic g·h (powers and roots of polynomials in x, |·|): sympy's ∫₀^π g(cos θ) h(cos θ) dθ (the
@@ -138,6 +164,10 @@ def inner_product(g: sp.Expr, h: sp.Expr, x: sp.Symbol = X) -> sp.Expr:
     """
     x = _symbol(x)
     g, h = _expr(g, "g"), _expr(h, "h")
+    # x is recognised by its name: a symbol "x" with other assumptions (parse_function's is real) is the same
+    # variable, not a constant (which would give 16πx⁶ − 24πx⁴ + 9πx² for ⟨T₃, T₃⟩ instead of π/2)
+    namesakes = {v: x for v in (g.free_symbols | h.free_symbols) if v.name == x.name and v != x}
+    g, h = g.xreplace(namesakes), h.xreplace(namesakes)
     if g.is_polynomial(x) and h.is_polynomial(x):
         poly = sp.Poly(g, x) * sp.Poly(h, x)
         return sp.expand(sp.Add(*(coeff * _moment(k) for (k,), coeff in poly.terms())))

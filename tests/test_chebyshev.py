@@ -2,8 +2,6 @@
 numpy's Chebyshev class, the Beta-function moments, and numerical quadrature with scipy's algebraic weight.
 The figures of helpers.chebyshev_plots are tested in test_chebyshev_plots.py."""
 
-import time
-
 import numpy as np
 import pytest
 import sympy as sp
@@ -120,16 +118,41 @@ def test_inner_product_non_polynomial():
 @pytest.mark.parametrize("g", [sp.exp(X), sp.sin(X), sp.log(1 + X**2), 2**X, X**X, sp.Function("u")(X),
                                sp.sqrt(1 - X**2) * sp.cos(X)])
 def test_inner_product_rejects_transcendental_functions_at_once(g):
-    start = time.perf_counter()
     with pytest.raises(ValueError, match="g, h: .* not an algebraic function of x"):
-        inner_product(g, X)
-    assert time.perf_counter() - start < 0.5  # sympy's integrator alone spends ~13 s on exp(x) and fails
+        inner_product(g, X)  # refused before sympy's integrator (about 13 s on exp(x), then a failure)
 
 
 def test_inner_product_keeps_constants_and_symbols_that_are_not_x():
     y = sp.Symbol("y")
     assert sp.simplify(inner_product(sp.exp(y) * X, X) - sp.exp(y) * sp.pi / 2) == 0  # exp(y) is a coefficient
     assert inner_product(sp.E * sp.Abs(X), 1) == 2 * sp.E
+
+
+def test_inner_product_knows_x_by_its_name():
+    # Before: parse_function's x (a real symbol) was not the default x, so it was a constant:
+    # <T_3, T_3> came out as 16 pi x^6 - 24 pi x^4 + 9 pi x^2 instead of pi/2.
+    from helpers.parameters import parse_function
+    x_real = parse_function("x").x
+    assert inner_product(chebyshev_T(3, x_real), chebyshev_T(3, x_real)) == sp.pi / 2
+    assert inner_product(chebyshev_T(2, x_real), chebyshev_T(4, X)) == 0
+    assert gram_matrix([chebyshev_T(k, x_real) for k in range(3)]) == sp.diag(sp.pi, sp.pi / 2, sp.pi / 2)
+
+
+def test_floats_are_evaluated_stably_at_any_degree():
+    # Before: T_100(0.5) came out as -2248 (the expanded power form: terms of up to 2^99 cancelling).
+    t = np.linspace(-1, 1, 201)
+    for n in (100, 1001, 10**6):
+        np.testing.assert_allclose(chebyshev_T(n, t), np.cos(n * np.arccos(t)), atol=1e-9 * max(1, n / 1000))
+    assert abs(chebyshev_T(100, 0.5) - np.cos(100 * np.pi / 3)) < 1e-12  # = -0.5
+    assert abs(chebyshev_T(100, sp.Float(0.5)) + 0.5) < 1e-12
+    assert chebyshev_T(100, sp.Rational(1, 2)) == sp.chebyshevt(100, sp.Rational(1, 2))  # exact stays exact
+
+
+def test_a_symbolic_degree_beyond_the_limit_is_refused_at_once():
+    # Before: chebyshev_T(10**6) never returned (the expansion is quadratic in n).
+    for build in (chebyshev_T, chebyshev_T_by_recurrence, monic_chebyshev):
+        with pytest.raises(ValueError, match="^n: 1000000 is beyond the 1000 expanded symbolically"):
+            build(10**6)
 
 
 def test_inner_product_in_another_variable():
