@@ -1,12 +1,12 @@
 """Figures for notebook 03 (Chebyshev polynomials), in the companion style of :mod:`helpers.plotting`.
 
-Every function returns ``(fig, ax)``; the notebook calls ``plt.show()``.  All quantities here are
+Every function returns ``(fig, ax)``; the notebook calls ``plt.show()``.  Inputs are not checked here
+(the notebook passes what it has just computed; matplotlib and sympy report the rest).  All quantities here are
 dimensionless (x ∈ [−1, 1] and polynomial values).
 """
 
 from __future__ import annotations
 
-import numbers
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
@@ -18,34 +18,13 @@ from helpers.chebyshev import X, chebyshev_T
 from helpers.plotting import COLORS, CURVE_COLORS as _CYCLE, figure, label
 
 
-def _numeric(f: object, x: sp.Symbol, name: str = "curves") -> Callable[[np.ndarray], np.ndarray]:
-    """A vectorised numpy function from a sympy expression in ``x`` or from a callable (e.g. numpy Polynomial).
-
-    ``name`` is the argument named in the ValueError for anything else.
-    """
+def _numeric(f: object, x: sp.Symbol) -> Callable[[np.ndarray], np.ndarray]:
+    """A vectorised numpy function from a sympy expression in ``x`` (any symbol of that name) or a callable."""
     if isinstance(f, sp.Basic):
-        if not isinstance(f, sp.Expr) or f.free_symbols - {x}:
-            raise ValueError(f"{name}: a sympy curve must be an expression in {x} alone, got {f!r}")
-        func = sp.lambdify(x, f, "numpy")
+        namesakes = [v for v in f.free_symbols if v.name == x.name] or [x]
+        func = sp.lambdify(namesakes[0], f, "numpy")
         return lambda t: np.broadcast_to(np.asarray(func(t), dtype=float), np.shape(t))
-    if callable(f):
-        return lambda t: np.asarray(f(t), dtype=float)
-    what = "each curve" if name == "curves" else "must"
-    raise ValueError(f"{name}: {what} be a sympy expression or a callable, got {type(f).__name__}")
-
-
-def _real(value: object) -> bool:
-    return not isinstance(value, bool) and isinstance(value, (numbers.Real, np.floating, np.integer)) \
-        and bool(np.isfinite(value))
-
-
-def _grid(interval: Sequence[float], samples: int) -> np.ndarray:
-    if not isinstance(interval, (Sequence, np.ndarray)) or len(interval) != 2 \
-            or not all(_real(v) for v in interval) or not interval[0] < interval[1]:
-        raise ValueError(f"interval: need (a, b) of finite reals with a < b, got {interval!r}")
-    if isinstance(samples, bool) or not isinstance(samples, (numbers.Integral, np.integer)) or samples < 2:
-        raise ValueError(f"samples: must be an integer >= 2, got {samples!r}")
-    return np.linspace(float(interval[0]), float(interval[1]), int(samples))
+    return lambda t: np.asarray(f(t), dtype=float)
 
 
 def _legend_below(ax: Axes, ncols: int) -> None:
@@ -59,9 +38,7 @@ def plot_polynomials(curves: Mapping[str, object], *, x: sp.Symbol = X, interval
 
     Draws into ``ax`` if given, else into a new figure.
     """
-    if not isinstance(curves, Mapping) or not curves:
-        raise ValueError("curves: need a non-empty mapping label -> curve")
-    t = _grid(interval, samples)
+    t = np.linspace(interval[0], interval[1], samples)
     fig, ax = figure() if ax is None else (ax.figure, ax)
     for i, (name, f) in enumerate(curves.items()):
         ax.plot(t, _numeric(f, x)(t), color=_CYCLE[i % len(_CYCLE)], label=name)
@@ -75,12 +52,6 @@ def plot_polynomials(curves: Mapping[str, object], *, x: sp.Symbol = X, interval
 
 def plot_chebyshev_by_parity(degrees: Sequence[int], *, x: sp.Symbol = X) -> tuple[Figure, list[Axes]]:
     """Tₙ on [−1, 1] for the given degrees: even n (even functions) left, odd n (odd functions) right."""
-    degrees = list(degrees)
-    if not degrees:
-        raise ValueError("degrees: need at least one degree")
-    for n in degrees:
-        if isinstance(n, bool) or not isinstance(n, (numbers.Integral, np.integer)) or n < 0:
-            raise ValueError(f"degrees: each degree must be a non-negative integer, got {n!r}")
     degrees = sorted({int(n) for n in degrees})
     fig, axes = figure(2, size=(10.0, 4.6))
     for ax, parity, name in zip(axes, (0, 1), ("even", "odd")):
@@ -100,23 +71,15 @@ def plot_equioscillation(error: object, reference: object, level: float, points:
                          samples: int = 801) -> tuple[Figure, Axes]:
     """Overlay an ``error`` curve and a ``reference`` curve (dashed) with the band ±``level`` and the ``points``
     where the error attains it."""
-    if not _real(level) or level <= 0:
-        raise ValueError(f"level: need a positive finite number, got {level!r}")
-    t = _grid(interval, samples)
-    err, ref = _numeric(error, x, "error"), _numeric(reference, x, "reference")
-    if points is not None:
-        try:
-            p = np.asarray(points, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"points: must be a sequence of numbers ({exc})") from exc
-        if p.ndim != 1 or not np.all(np.isfinite(p)):
-            raise ValueError(f"points: need a 1-D sequence of finite numbers, got {points!r}")
+    t = np.linspace(interval[0], interval[1], samples)
+    err, ref = _numeric(error, x), _numeric(reference, x)
     fig, ax = figure()
     ax.plot(t, err(t), color=COLORS["fit"], label=error_label)
     ax.plot(t, ref(t), color=COLORS["data"], linestyle="--", label=reference_label)
     ax.axhline(level, color=COLORS["muted"], linewidth=0.8, linestyle=":", label=f"±{level:.6g}")
     ax.axhline(-level, color=COLORS["muted"], linewidth=0.8, linestyle=":")
     if points is not None:
+        p = np.asarray(points, dtype=float)
         ax.plot(p, err(p), "o", color=COLORS["accent"], label="alternation points", clip_on=False, zorder=3)
     ax.set_xlim(t[0], t[-1])
     label(ax, title, "x", "error")

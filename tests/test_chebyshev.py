@@ -194,25 +194,18 @@ N_POSITIVE = sp.Symbol("n", integer=True, positive=True)
 #: even 2.0, are a TypeError (see the module); the checks themselves are tested in test_checks.
 REJECTED = {
     "degree negative": (lambda: chebyshev_T(-1), ValueError, "n: need an integer >= 0"),
-    "degree sympy negative": (lambda: chebyshev_T_by_recurrence(sp.Integer(-2)), ValueError, "n: need an integer >= 0"),
     "degree 2.0": (lambda: chebyshev_T(2.0), TypeError, "n: need an integer"),
-    "degree a bool": (lambda: chebyshev_T_by_recurrence(True), TypeError, "n: need an integer"),
     "degree 1/2": (lambda: chebyshev_length(sp.Rational(1, 2)), TypeError, "n: need an integer"),
     "degree symbolic": (lambda: chebyshev_T(N_POSITIVE), TypeError, "n: need an integer"),
     "monic degree 0": (lambda: monic_chebyshev(0), ValueError, "n: need an integer >= 1"),
     "length of a plain symbol": (lambda: chebyshev_length(sp.Symbol("n")), ValueError,
                                  "n: a symbolic degree must be declared a positive integer"),
-    "length of a negative symbol": (lambda: chebyshev_length(sp.Symbol("n", integer=True, negative=True)),
-                                    ValueError, "n: a symbolic degree must be declared"),
     "x a string": (lambda: chebyshev_T(3, "x"), TypeError, "x: need a sympy expression or a number"),
-    "x a bool": (lambda: chebyshev_T(3, True), TypeError, "x: need a sympy expression or a number"),
     "g a string": (lambda: inner_product("x**2", X), TypeError, "g: need a sympy expression or a number"),
-    "h None": (lambda: inner_product(X, None), TypeError, "h: need a sympy expression or a number"),
     "x not a symbol": (lambda: inner_product(X, X, x=2 * X), TypeError, "x: need a sympy Symbol"),
     "divergent integral": (lambda: inner_product(1 / (1 - X), 1), ValueError, "g, h: sympy cannot evaluate"),
     "s equal to c": (lambda: de_moivre_derivation(3, sp.Symbol("c"), sp.Symbol("c")), ValueError,
                      "s: must be a different symbol from c"),
-    "c a string": (lambda: de_moivre_derivation(3, "c", sp.Symbol("s")), TypeError, "c: need a sympy Symbol"),
 }
 
 

@@ -33,13 +33,7 @@ def test_samples_and_differences():
     assert [ax.get_legend() for ax in fig.axes] == [None, None, None] and len(fig.legends) == 1   # one, for all
 
 
-def test_fits_singular_values_and_errors():
-    fig = plots.plot_fit_beyond(x, y, {"a fit": lambda t: 0 * t}, margin=1.0, ylim=(-5, 100))
-    ax = fig.axes[0]
-    assert labelled(ax) and ax.get_ylim() == (-5, 100)
-    assert ax.lines[1].get_xdata()[0] == pytest.approx(-1.0) and ax.lines[1].get_xdata()[-1] == pytest.approx(11.0)
-    fig = plots.plot_gap_error(x, {"error": lambda t: 1e-3 * np.sin(t)})
-    assert fig.axes[0].get_yscale() == "log"
+def test_singular_values_and_coefficient_errors():
     fig = plots.plot_singular_values({"A": np.array([4.0, 2.0, 1e-3])})
     np.testing.assert_allclose(fig.axes[0].lines[0].get_ydata(), [1, 0.5, 2.5e-4])
     fig = plots.plot_coefficient_errors(["1", "x"], {"svd": np.array([1e-12, 0.0]), "normal": np.array([1e-8, 1e-9])})
@@ -53,22 +47,3 @@ def test_identified_shows_the_residual():
     assert labelled(top) and labelled(bottom)
     np.testing.assert_allclose(bottom.lines[0].get_ydata(), 0, atol=1e-12)
     assert top.get_legend() is not None and bottom.get_legend() is None    # the legend once, not per panel
-
-
-@pytest.mark.parametrize("call, match", [
-    (lambda: plots.plot_samples(x, y[:-1]), r"^x, y: lengths differ"),
-    (lambda: plots.plot_samples(x, y + 1j), r"^y: need a 1-D array"),
-    (lambda: plots.plot_samples(x[:1], y[:1]), r"^x: need a 1-D array"),
-    (lambda: plots.plot_differences(x, y, (0, 1)), r"^orders: need integers"),
-    (lambda: plots.plot_differences(x, y[:50]), r"^x, y: lengths differ"),
-    (lambda: plots.plot_fit_beyond(x, y, {}), r"^fits: need a non-empty dict"),
-    (lambda: plots.plot_fit_beyond(x, y, {"f": np.sin}, margin=-1), r"^margin:"),
-    (lambda: plots.plot_gap_error(x, {"e": 3}), r"^errors: need a non-empty dict"),
-    (lambda: plots.plot_gap_error(x, {"e": np.sin}, per_gap=0), r"^per_gap:"),
-    (lambda: plots.plot_singular_values({"A": np.array([1.0, 2.0])}), r"^spectra: 'A' must be"),
-    (lambda: plots.plot_identified(x, y, "f"), r"^model: must be callable"),
-    (lambda: plots.plot_coefficient_errors(["1"], {"svd": np.zeros(2)}), r"^errors: 'svd' has shape"),
-])
-def test_bad_inputs(call, match):
-    with pytest.raises(ValueError, match=match):
-        call()

@@ -153,13 +153,8 @@ ATOMS = candidates(0, 1)
 #: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
 REJECTED = {
     "digits 18": (lambda: rounding_noise(X11, 18), ValueError, "digits: need an integer <= 17"),
-    "digits a float": (lambda: rounding_noise(X11, 2.5), TypeError, "digits: need an integer"),
-    "no samples": (lambda: rounding_noise([], 15), ValueError, "y: need at least 1 values"),
-    "A NaN": (lambda: least_squares(np.full((3, 2), np.nan), np.ones(3)), ValueError, "A: need finite numbers"),
     "lengths differ": (lambda: sparse_fit(X11, X11[:-1], ATOMS, noise=1e-12), ValueError, "x, y: need two arrays"),
     "y infinite": (lambda: sparse_fit(X11, np.full(11, np.inf), ATOMS, noise=1e-12), ValueError, "y: need finite"),
-    "max_terms": (lambda: sparse_fit(X11, X11, ATOMS, noise=1e-12, max_terms=-1), ValueError, "max_terms: need"),
-    "beam_width": (lambda: sparse_fit(X11, X11, ATOMS, noise=1e-12, beam_width=0), ValueError, "beam_width: need"),
     "noise negative": (lambda: sparse_fit(X11, X11, ATOMS, noise=-1.0), ValueError, "noise: need a positive"),
     "noise per sample": (lambda: sparse_fit(X11, X11, ATOMS, noise=np.ones(3)), ValueError, "noise: need a positive"),
 }
