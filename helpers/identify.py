@@ -64,6 +64,18 @@ def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8, noise: 
     return best
 
 
+def vanishing_order(y: np.ndarray, sigma: np.ndarray, max_order: int = 8) -> int:
+    """The lowest order k whose differences D^k y are all zero to rounding, |D^k y_i| <= 100 * 2^k * max sigma_i
+    (a difference of order k of values rounded to +-sigma is uncertain by up to 2^k sigma): the degree of a
+    polynomial piece plus one.  ValueError when no order up to ``max_order`` vanishes (not a polynomial piece)."""
+    y = checks.real_array(y, "y", ndim=1)
+    for k in range(1, min(max_order, y.size - 2) + 1):
+        if np.max(np.abs(np.diff(y, k))) <= 100 * 2**k * float(np.max(sigma)):
+            return k
+    raise ValueError(f"y: no order of differences up to {min(max_order, y.size - 2)} vanishes to rounding: "
+                     f"not a polynomial piece of degree < {max_order}")
+
+
 @dataclass(frozen=True)
 class IdentifiedFunction:
     """A piecewise sum of candidate functions; piece k covers (lo_k, hi_k], the first also its lo.
@@ -126,6 +138,10 @@ class IdentifiedFunction:
         formulas = [str(p) for p in self.pieces]
         width = max(len(f) for f in formulas)
         return "\n".join(f"{f.ljust(width)}   for {self._interval(i, False)}" for i, f in enumerate(formulas))
+
+    def piece_latex(self, i: int) -> str:
+        """Piece i and its interval in LaTeX: ``10 x - x^{2}, \\quad 0 \\le x \\le 5``."""
+        return rf"{self.pieces[i].latex()}, \quad {self._interval(i, True)}"
 
     def latex(self) -> str:
         """``f(x) = ...`` in LaTeX, a ``cases`` environment when there are several pieces."""

@@ -9,7 +9,8 @@ import sympy
 
 from helpers.candidates import Atom, candidates
 from helpers.candidates import Piece
-from helpers.identify import IdentifiedFunction, identify, locate_break
+from helpers.identify import IdentifiedFunction, identify, locate_break, vanishing_order
+from helpers.sparse_fit import rounding_noise
 from helpers.samples import check_samples, load_samples, sample_points
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -377,3 +378,12 @@ def test_a_search_that_cannot_finish_is_refused_at_once():
     for size in ({"max_degree": 10**6}, {"max_frequency": 10**5}):
         with pytest.raises(ValueError, match="^max_degree, max_frequency: .* need a design matrix"):
             identify(x, f_2015(x), **size)
+
+
+def test_vanishing_order_is_the_degree_plus_one():
+    x = np.linspace(0, 10, 51)
+    sigma = rounding_noise  # the half unit of each value's 15th digit
+    for degree in range(5):
+        assert vanishing_order(rounded(x**degree + 2 * x), sigma(rounded(x**degree + 2 * x))) == max(degree, 1) + 1
+    with pytest.raises(ValueError, match="^y: no order of differences"):
+        vanishing_order(rounded(np.sin(x)), sigma(rounded(np.sin(x))))
