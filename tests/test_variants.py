@@ -1,4 +1,4 @@
-"""Notebooks 01, 02 and 04 on problems they were not written for, run through papermill as a student would
+"""Notebooks 01, 02, 03 and 04 on problems they were not written for, run through papermill as a student would
 (``papermill -p NAME VALUE``), with what they print checked against closed forms, known formulas, the geometry
 a scan was built from, and invariance under moving the scans."""
 
@@ -67,6 +67,13 @@ def exact_samples(f, xs, digits: int = 15) -> str:
     return " ".join(f"{float(f(t)):.{digits - 1}e}" for t in xs) + "\n"
 
 
+def math_answers(cells) -> dict:
+    """The answers of notebooks 02 and 03, a LaTeX array (part & official & ours): {part: (official, ours)}."""
+    body = text(tagged(cells, "answers")[0]).split(r"\hline", 1)[1].rsplit(r"\end{array}", 1)[0]
+    rows = [[c.strip() for c in row.split("&")] for row in body.split(r" \\ ")]
+    return {re.sub(r"^\\text\{(.*)\}$", r"\1", r[0]): (r[1], r[2]) for r in rows}
+
+
 def test_02_on_a_generated_file_with_another_break_and_grid(tmp_path, monkeypatch):
     # Known formula: a quadratic up to x = 5/2, then the same plus (x - 5/2)^3 / 4, which keeps f, f' and f''
     # continuous (C^2; only f''' jumps, by 3/2: Delta^2 has no step, Delta^3 steps, Delta^4 bursts at x = 5/2),
@@ -80,14 +87,21 @@ def test_02_on_a_generated_file_with_another_break_and_grid(tmp_path, monkeypatc
     data = tmp_path / "generated.txt"
     data.write_text(exact_samples(f, xs))
     cells = run("02_identifying_a_function", tmp_path, monkeypatch, DATA=str(data), X0=1.0, STEP=0.05, DIGITS=15)
-    table = text(tagged(cells, "answers")[0])
-    assert re.search(r"breakpoints\s+—\s+2\.5\s", table)
-    found = [re.search(rf"piece {k}\s+—\s+(.*?)\s+for (.*?)\s{{2,}}", table).groups() for k in (1, 2)]
-    assert [where for _, where in found] == ["1 <= x <= 2.5", "2.5 < x <= 4"]
+    answers = math_answers(cells)
+    assert answers["break"] == (r"\text{—}", "x = 2.5")
+    found = [answers[f"piece {k}"][1].split(r", \quad ") for k in (1, 2)]
+    assert [where for _, where in found] == [r"1 \le x \le 2.5", r"2.5 < x \le 4"]
     for (formula, _), truth in zip(found, (left, right)):
-        assert sp.expand(sp.sympify(formula.replace("^", "**"), locals={"x": x}) - truth) == 0, formula
+        assert sp.expand(parse_latex_sum(formula, x) - truth) == 0, formula
     # the assignment's route (differences, then lstsq on 1, x, x^2 and 1, x, x^2, x^3) finds the same fractions
     assert "identify and the route agree exactly: True" in text(tagged(cells, "check")[-1])
+
+
+def parse_latex_sum(formula: str, x: sp.Symbol) -> sp.Expr:
+    """A sum printed by helpers.candidates (``-\\frac{75}{2} + \\frac{75}{2} x - x^{2}``) as sympy."""
+    plain = re.sub(r"\\frac\{(-?\d+)\}\{(\d+)\}", r"(\1/\2)", formula).replace("^{", "**(").replace("}", ")")
+    plain = re.sub(r"(\d|\))\s+x", r"\1*x", plain)
+    return sp.sympify(plain, locals={"x": x})
 
 
 # ---------------------------------------------------------------- notebook 04 on other scans
