@@ -16,7 +16,7 @@ Problem 2 — identifying a function from samples
 - ``helpers.identify_plots``   the figures of notebook 02
 
 Problem 3 — Chebyshev polynomials
-- ``helpers.chebyshev``       Tₙ derived from cos nθ, the weighted inner product, lengths (sympy)
+- ``helpers.chebyshev``       Tₙ derived from cos nθ (numbers by Clenshaw), the weighted inner product, lengths
 - ``helpers.chebyshev_plots`` the figures of notebook 03
 
 Problem 4 — planes in point clouds: the subpackage ``helpers.pointcloud`` (its ``__init__`` exports the API)

@@ -88,15 +88,12 @@ class IdentifiedFunction:
     resolution: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
-        if not isinstance(self.pieces, tuple) or not self.pieces or not all(isinstance(p, Piece) for p in self.pieces):
-            raise ValueError(f"pieces: need a non-empty tuple of Piece, got {self.pieces!r}")
-        for k, p in enumerate(self.pieces):
-            if not p.lo <= p.hi:
-                raise ValueError(f"pieces: piece {k} has lo = {p.lo} > hi = {p.hi}")
-            if k and p.lo != self.pieces[k - 1].hi:
-                raise ValueError(f"pieces: piece {k} starts at {p.lo}, "
-                                 f"not where piece {k - 1} ends ({self.pieces[k - 1].hi})")
-        if self.resolution and (len(self.resolution) != len(self.pieces) - 1 or min(self.resolution) < 0):
+        p = self.pieces
+        if not (isinstance(p, tuple) and p and all(isinstance(t, Piece) and t.lo <= t.hi for t in p)
+                and all(right.lo == left.hi for left, right in zip(p, p[1:]))):
+            raise ValueError(f"pieces: need a non-empty tuple of Piece, each [lo, hi] starting where the one before "
+                             f"ends, got {p!r:.200}")
+        if self.resolution and (len(self.resolution) != len(p) - 1 or min(self.resolution) < 0):
             raise ValueError(f"resolution: need one value >= 0 per breakpoint, got {self.resolution!r}")
 
     @property

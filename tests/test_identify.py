@@ -349,9 +349,9 @@ REJECTED = {
                           r"x: \|x\| up to 1e\+40 overflows x\^8 in double"),
     "no pieces": (lambda: IdentifiedFunction(()), ValueError, "pieces: need a non-empty tuple"),
     "pieces apart": (lambda: IdentifiedFunction((P, Piece(2.0, 3.0, (), (), 0.0, 10, 20))), ValueError,
-                     "pieces: piece 1 starts at 2.0"),
+                     "pieces: need a non-empty tuple of Piece, each"),
     "piece reversed": (lambda: IdentifiedFunction((Piece(1.0, 0.0, (), (), 0.0, 0, 10),)), ValueError,
-                       "pieces: piece 0 has lo"),
+                       "pieces: need a non-empty tuple of Piece, each"),
     "resolution without a break": (lambda: IdentifiedFunction((P,), (0.1,)), ValueError, "resolution:"),
 }
 

@@ -104,6 +104,21 @@ def parse_latex_sum(formula: str, x: sp.Symbol) -> sp.Expr:
     return sp.sympify(plain, locals={"x": x})
 
 
+def test_03_on_other_degrees(tmp_path, monkeypatch):
+    # T_3 = 4x^3 - 3x and T_5 = 16x^5 - 20x^3 + 5x (sympy.chebyshevt); m + n = 8 is even, so parity says nothing,
+    # yet <T_3, T_5> = 0 (orthogonality); the Gram matrix of T_0 .. T_9 stays diag(pi, pi/2, ...).
+    cells = run("03_chebyshev_polynomials", tmp_path, monkeypatch, M=3, N=5, GRAM_MAX=9, MINIMAX_MAX=5, PLOT_DEGREE=4)
+    answers = math_answers(cells)
+    x = sp.Symbol("x")
+    for k in (3, 5):
+        official, ours = answers[rf"(a)\ T_{{{k}}}(x)"]
+        assert official == r"\text{—}" and sp.expand(parse_latex_sum(ours, x) - sp.chebyshevt(k, x)) == 0
+    assert answers[r"(a)\ \langle T_{3}, T_{5} \rangle"][1] == "0"
+    assert answers[r"(b)\ \Vert T_n \Vert,\ n \ge 1"][1] == r"\sqrt{\frac{\pi}{2}}"
+    printed = "\n".join(text(c) for c in cells)
+    assert "the integrand is odd: False" in printed and "for T_0 ... T_9" in printed
+
+
 # ---------------------------------------------------------------- notebook 04 on other scans
 
 def surfaces_of_d(cells) -> dict:
