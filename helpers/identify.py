@@ -136,9 +136,9 @@ class IdentifiedFunction:
         width = max(len(f) for f in formulas)
         return "\n".join(f"{f.ljust(width)}   for {self._interval(i, False)}" for i, f in enumerate(formulas))
 
-    def piece_latex(self, i: int) -> str:
-        """Piece i and its interval in LaTeX: ``10 x - x^{2}, \\quad 0 \\le x \\le 5``."""
-        return rf"{self.pieces[i].latex()}, \quad {self._interval(i, True)}"
+    def interval_latex(self, i: int) -> str:
+        """Piece i's interval in LaTeX: ``0 \\le x \\le 5``, ``5 < x \\le 10``."""
+        return self._interval(i, True)
 
     def latex(self) -> str:
         """``f(x) = ...`` in LaTeX, a ``cases`` environment when there are several pieces."""

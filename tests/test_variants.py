@@ -71,7 +71,7 @@ def math_answers(cells) -> dict:
     """The answers of notebooks 02 and 03, a LaTeX array (part & official & ours): {part: (official, ours)}."""
     body = text(tagged(cells, "answers")[0]).split(r"\hline", 1)[1].rsplit(r"\end{array}", 1)[0]
     rows = [[c.strip() for c in row.split("&")] for row in body.split(r" \\ ")]
-    return {re.sub(r"^\\text\{(.*)\}$", r"\1", r[0]): (r[1], r[2]) for r in rows}
+    return {r[0]: (r[1], r[2]) for r in rows}
 
 
 def test_02_on_a_generated_file_with_another_break_and_grid(tmp_path, monkeypatch):
@@ -88,10 +88,10 @@ def test_02_on_a_generated_file_with_another_break_and_grid(tmp_path, monkeypatc
     data.write_text(exact_samples(f, xs))
     cells = run("02_identifying_a_function", tmp_path, monkeypatch, DATA=str(data), X0=1.0, STEP=0.05, DIGITS=15)
     answers = math_answers(cells)
-    assert answers["break"] == (r"\text{—}", "x = 2.5")
-    found = [answers[f"piece {k}"][1].split(r", \quad ") for k in (1, 2)]
-    assert [where for _, where in found] == [r"1 \le x \le 2.5", r"2.5 < x \le 4"]
-    for (formula, _), truth in zip(found, (left, right)):
+    assert answers[r"\text{break}"] == (r"\text{—}", "x = 2.5")
+    pieces = [r"\text{piece 1: } 1 \le x \le 2.5", r"\text{piece 2: } 2.5 < x \le 4"]
+    assert list(answers)[1:] == pieces
+    for formula, truth in zip((answers[p][1] for p in pieces), (left, right)):
         assert sp.expand(parse_latex_sum(formula, x) - truth) == 0, formula
     # the assignment's route (differences, then lstsq on 1, x, x^2 and 1, x, x^2, x^3) finds the same fractions
     assert "identify and the route agree exactly: True" in text(tagged(cells, "check")[-1])
