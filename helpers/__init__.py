@@ -10,13 +10,13 @@ Problem 1 — approximation
 - ``helpers.approx_plots``    the figures of notebook 01
 
 Problem 2 — identifying a function from samples
-- ``helpers.dictionary``      the candidate functions (powers, sines, cosines) on an interval
-- ``helpers.sparse``          SVD least squares and the search for the sparsest exact combination
-- ``helpers.fitting``         breakpoints, the piecewise model, the samples loader
-- ``helpers.fitting_plots``   the figures of notebook 02
+- ``helpers.candidates``      the candidate functions (powers, sines, cosines) on an interval
+- ``helpers.sparse_fit``          SVD least squares and the search for the sparsest exact combination
+- ``helpers.identify``         breakpoints, the piecewise model, the samples loader
+- ``helpers.identify_plots``   the figures of notebook 02
 
 Problem 3 — Chebyshev polynomials
-- ``helpers.chebyshev``       Tₙ derived from cos nθ, the weighted inner product, lengths (sympy)
+- ``helpers.chebyshev``       Tₙ derived from cos nθ (numbers by Clenshaw), the weighted inner product, lengths
 - ``helpers.chebyshev_plots`` the figures of notebook 03
 
 Problem 4 — planes in point clouds: the subpackage ``helpers.pointcloud`` (its ``__init__`` exports the API)
