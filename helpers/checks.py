@@ -20,7 +20,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["integer", "real", "interval", "real_array", "function", "seed", "existing_file", "at_line"]
+__all__ = ["integer", "real", "interval", "real_array", "function", "seed", "existing_file", "at_line", "vector"]
 
 
 def _is_bool(value: object) -> bool:

@@ -1,77 +1,65 @@
-"""Small, deterministic output objects for notebooks: tables and LaTeX.
+"""Small, deterministic output objects for notebooks: tables (drawn by ``tabulate``) and displayed equations.
 
-Both render as HTML/LaTeX in Jupyter and as plain text elsewhere, and their
-text is a pure function of their content, so nbval can compare it exactly.
+A :class:`Table` shows as a Markdown table in Jupyter and on the site, so a cell may hold math (``"$\\beta x$"``),
+and as aligned plain text elsewhere; a :class:`Math` shows as a displayed equation.  Their text is a pure
+function of their content, so nbval compares it exactly.
 """
 
 from __future__ import annotations
 
-import html
 from dataclasses import dataclass
 from typing import Sequence
+
+import numpy as np
+from tabulate import tabulate
 
 
 @dataclass(frozen=True)
 class Table:
-    """A table of already-formatted cells.  Build it with :func:`table`."""
+    """A table of already-formatted cells (first column left-aligned, the others right).  Build it with
+    :func:`table`."""
 
     headers: tuple[str, ...]
     rows: tuple[tuple[str, ...], ...]
     caption: str = ""
 
+    def _draw(self, fmt: str, headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+        align = ("left",) + ("right",) * (len(self.headers) - 1)
+        return tabulate(rows, headers, tablefmt=fmt, disable_numparse=True, colalign=align)
+
     def __str__(self) -> str:
-        cols = [self.headers, *self.rows]
-        widths = [max(len(r[i]) for r in cols) for i in range(len(self.headers))]
-        line = lambda r: "  ".join(c.rjust(w) for c, w in zip(r, widths))  # noqa: E731
-        out = [self.caption] if self.caption else []
-        out += [line(self.headers), "  ".join("-" * w for w in widths), *(line(r) for r in self.rows)]
-        return "\n".join(out)
+        text = self._draw("simple", self.headers, self.rows)
+        return f"{self.caption}\n{text}" if self.caption else text
 
     __repr__ = __str__
 
-    def _repr_html_(self) -> str:
-        esc = html.escape
-        head = "".join(f"<th>{esc(h)}</th>" for h in self.headers)
-        body = "".join("<tr>" + "".join(f"<td>{esc(c)}</td>" for c in r) + "</tr>" for r in self.rows)
-        cap = f"<caption>{esc(self.caption)}</caption>" if self.caption else ""
-        return f'<table class="companion-table">{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>'
+    def _repr_markdown_(self) -> str:
+        def escape(cells):  # a '|' in a cell would end it
+            return [c.replace("|", r"\|") for c in cells]
+        text = self._draw("pipe", escape(self.headers), [escape(r) for r in self.rows])
+        return f"{self.caption}\n\n{text}" if self.caption else text
 
 
-def _fmt(value: object, floatfmt: str) -> str:
-    if isinstance(value, bool) or value is None:
-        return str(value)
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        return format(value, floatfmt)
-    try:  # numpy scalars
-        import numpy as np
-
-        if isinstance(value, np.integer):
-            return str(int(value))
-        if isinstance(value, np.floating):
-            return format(float(value), floatfmt)
-    except ImportError:  # pragma: no cover
-        pass
-    return str(value)
+def _cell(value: object, floatfmt: str) -> str:
+    return format(float(value), floatfmt) if isinstance(value, (float, np.floating)) else str(value)
 
 
 def table(headers: Sequence[str], rows: Sequence[Sequence[object]], *, floatfmt: str = ".6g",
           caption: str = "") -> Table:
-    """Make a :class:`Table`; floats are formatted with ``floatfmt`` (a ``format`` spec)."""
+    """Make a :class:`Table`; floats (Python's and numpy's) are formatted with ``floatfmt`` (a ``format``
+    spec), everything else with ``str``.  ValueError for a row whose length is not the headers'."""
     headers = tuple(str(h) for h in headers)
     out = []
     for i, row in enumerate(rows):
-        row = tuple(_fmt(v, floatfmt) for v in row)
         if len(row) != len(headers):
             raise ValueError(f"rows[{i}]: has {len(row)} cells, expected {len(headers)} (one per header)")
-        out.append(row)
+        out.append(tuple(_cell(v, floatfmt) for v in row))
     return Table(headers, tuple(out), caption)
 
 
 @dataclass(frozen=True)
 class Math:
-    """A displayed equation; renders with MathJax in Jupyter and as LaTeX source in plain text."""
+    """A displayed equation: typeset in Jupyter and on the site, its LaTeX source in plain text."""
 
     latex: str
 

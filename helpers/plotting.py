@@ -4,47 +4,15 @@ Every figure is made by :func:`figure`, so all notebooks share one size, font,
 colour cycle and grid.  The style is applied through ``matplotlib.rc_context``
 around figure creation and through explicit artist settings, so importing this
 module changes no global style.
-
-One exception, made on purpose: inside a Jupyter (IPython) kernel whose matplotlib
-backend is a non-interactive one such as Agg -- what a kernel gets when the shell
-that started Jupyter set ``MPLBACKEND=Agg``, common on servers and CI machines --
-importing this module switches to the inline backend (``%matplotlib inline``), so
-that figures appear in the notebook.  Elsewhere (scripts, tests) nothing changes.
 """
 
 from __future__ import annotations
 
-import matplotlib
 import matplotlib.pyplot as plt
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from helpers import checks
-
-#: Backends that draw nowhere on screen (``matplotlib.backends.BackendFilter.NON_INTERACTIVE``).
-NON_INTERACTIVE = ("agg", "cairo", "pdf", "pgf", "ps", "svg", "template")
-
-
-def draw_inline_in_kernel() -> bool:
-    """In a Jupyter kernel with a non-interactive backend, switch to the inline backend; True if it did.
-
-    A kernel keeps the ``MPLBACKEND`` of the shell that started it; with ``Agg`` its figures would be drawn
-    off-screen and never shown.  Outside a kernel (no IPython, or a terminal IPython) nothing happens."""
-    try:
-        from IPython import get_ipython
-    except ImportError:  # pragma: no cover - IPython is pinned in environment.txt
-        return False
-    shell = get_ipython()
-    if shell is None or getattr(shell, "kernel", None) is None:
-        return False
-    backend = matplotlib.get_backend(auto_select=False)
-    if backend is None or backend.lower() not in NON_INTERACTIVE:
-        return False
-    shell.run_line_magic("matplotlib", "inline")
-    return True
-
-
-draw_inline_in_kernel()
 
 #: Colours by role, so the same quantity has the same colour in every notebook.
 COLORS = {

@@ -2,10 +2,10 @@
 start with the argument's name, and the values that must pass through unchanged."""
 
 import numpy as np
-import pytest
 import sympy as sp
 
 from helpers import checks
+from rejections import each_rejection, rejects
 
 
 def test_accepted_values_come_back_as_plain_python_or_float_arrays(tmp_path):
@@ -16,6 +16,9 @@ def test_accepted_values_come_back_as_plain_python_or_float_arrays(tmp_path):
     arr = checks.real_array([[1, 2, 3]], "points", ndim=2, columns=3, min_rows=1)
     assert arr.dtype == float and arr.shape == (1, 3)
     assert checks.function(np.sin) is np.sin and checks.seed(0) == 0
+    v = checks.vector((0, -1, 0), "up")
+    assert v.dtype == float and v.tolist() == [0.0, -1.0, 0.0]
+    assert "vector" in checks.__all__
     f = tmp_path / "a.txt"
     f.write_text("1\n")
     assert checks.existing_file(str(f)) == f
@@ -44,26 +47,26 @@ REJECTED = {
     "array of strings": (lambda: checks.real_array(["1"], "w"), TypeError, "w: need real numbers, got strings"),
     "array of objects": (lambda: checks.real_array([1, None], "w"), TypeError, "w: need real numbers, got Python"),
     "array ndim": (lambda: checks.real_array([1, 2], "p", ndim=2, columns=3), ValueError,
-                   r"p: need a \(N, 3\) array, got shape \(2,\)"),
+                   "p: need a (N, 3) array, got shape (2,)"),
     "array columns": (lambda: checks.real_array(np.zeros((4, 2)), "p", columns=3), ValueError, "p: need 3 columns"),
     "array rows": (lambda: checks.real_array(np.zeros((2, 3)), "p", min_rows=3), ValueError, "p: need at least 3 rows"),
     "array NaN located": (lambda: checks.real_array([[0, 1], [np.nan, 2]], "p"), ValueError,
-                          r"p: need finite numbers, got nan at index \(1, 0\) \(0-based\)"),
+                          "p: need finite numbers, got nan at index (1, 0) (0-based)"),
     "not callable": (lambda: checks.function("sin"), TypeError, "f: need a callable, got 'sin'"),
     "seed negative": (lambda: checks.seed(-1), ValueError, "seed: need an integer >= 0"),
     "seed a float": (lambda: checks.seed(1.0), TypeError, "seed: need an integer"),
     "path a number": (lambda: checks.existing_file(3), TypeError, "path: need a file path"),
+    "vector of 2": (lambda: checks.vector([1, 2], "up"), ValueError, "up: need 3 numbers, got shape (2,)"),
+    "vector of strings": (lambda: checks.vector(["1", "2", "3"], "up"), TypeError, "up: need real numbers"),
+    "missing file": (lambda: checks.existing_file("/nonexistent/scan.txt", what="scan file"), FileNotFoundError,
+                     "/nonexistent/scan.txt: no such scan file"),
 }
 
 
-@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
-def test_rejects_bad_input(call, error, match):
-    with pytest.raises(error, match="^" + match):
-        call()
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)
 
 
-def test_files_that_are_missing_or_directories(tmp_path):
-    with pytest.raises(FileNotFoundError, match="missing.txt: no such scan file"):
-        checks.existing_file(tmp_path / "missing.txt", what="scan file")
-    with pytest.raises(IsADirectoryError, match="is a directory, not a file"):
-        checks.existing_file(tmp_path)
+def test_a_directory_given_as_a_file(tmp_path):
+    rejects(lambda: checks.existing_file(tmp_path), IsADirectoryError, f"{tmp_path}: is a directory, not a file")

@@ -1,34 +1,43 @@
+"""helpers.display: tables drawn by tabulate, as plain text and as Markdown (math allowed in cells)."""
+
 import numpy as np
-import pytest
 
 from helpers.display import math, table
+from rejections import each_rejection, rejects
 
 
-def test_table_formats_floats_and_ints_and_aligns():
-    t = table(["n", "error"], [(2, 0.5), (np.int64(3), np.float64(0.25))], floatfmt=".3f")
+def test_table_formats_python_and_numpy_numbers():
+    t = table(["n", "error"], [(2, 0.5), (np.int64(3), np.float32(0.25))], floatfmt=".3f")
     assert t.rows == (("2", "0.500"), ("3", "0.250"))
-    lines = str(t).splitlines()
-    assert len({len(line) for line in lines}) == 1  # every line padded to one width
-    assert "<td>0.250</td>" in t._repr_html_()
 
 
-def test_table_escapes_html():
-    assert "&lt;b&gt;" in table(["x"], [("<b>",)])._repr_html_()
+def test_table_text_has_its_caption_then_aligned_columns():
+    lines = str(table(["part", "ours"], [("a", 1.5), ("bb", 10)], caption="Answers")).splitlines()
+    assert lines[0] == "Answers"
+    assert len({len(line) for line in lines[1:]}) == 1  # every line padded to one width
+    assert lines[1].split() == ["part", "ours"] and lines[-1].split() == ["bb", "10"]
+    assert lines[-1].endswith("10") and lines[-2].endswith("1.5")  # numbers right-aligned
+
+
+def test_markdown_table_keeps_math_and_escapes_bars():
+    md = table(["part", "official"], [("(c)", "$|e(x)| \\le 0.43$")])._repr_markdown_()
+    header, rule, row = md.splitlines()
+    assert [c.strip() for c in header.strip("|").split("|")] == ["part", "official"]
+    assert set(rule) <= set("|-:")
+    assert row.split("|", 2)[2].strip() == "$\\|e(x)\\| \\le 0.43$ |"  # the pipe table has 3 cell borders
 
 
 def test_math_wraps_latex():
     assert math(r" \frac{1}{2} ")._repr_latex_() == r"$$ \frac{1}{2} $$"
 
 
-#: One row per check: (call, exception, start of the message).
 REJECTED = {
-    "ragged rows": (lambda: table(["a", "b"], [(1, 2), (3,)]), ValueError, r"rows\[1\]: has 1 cells, expected 2"),
+    "ragged rows": (lambda: table(["a", "b"], [(1, 2), (3,)]), ValueError, "rows[1]: has 1 cells, expected 2"),
     "latex blank": (lambda: math("  "), ValueError, "latex: need a non-empty LaTeX string"),
     "latex not a str": (lambda: math(0.5), TypeError, "latex: need a str"),
 }
 
 
-@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
-def test_rejects_bad_input(call, error, match):
-    with pytest.raises(error, match="^" + match):
-        call()
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)

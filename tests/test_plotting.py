@@ -2,9 +2,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import pytest  # noqa: E402
 
 from helpers import plotting  # noqa: E402
+from rejections import each_rejection, rejects  # noqa: E402
 
 
 def test_figure_single_and_grid():
@@ -35,7 +35,6 @@ def test_surface_colors_fixed_by_name_and_distinct():
     assert plotting.surface_colors(["ceiling"]) == [colours[1]]  # the same in every figure
 
 
-#: One row per check: (call, exception, start of the message).
 REJECTED = {
     "no columns": (lambda: plotting.figure(0), ValueError, "ncols: need an integer >= 1"),
     "rows a float": (lambda: plotting.figure(1, 2.0), TypeError, "nrows: need an integer"),
@@ -44,10 +43,9 @@ REJECTED = {
 }
 
 
-@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
-def test_rejects_bad_input(call, error, match):
-    with pytest.raises(error, match="^" + match):
-        call()
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)
 
 
 def test_curve_colors_are_the_roles_then_distinct_extras():
@@ -55,27 +53,3 @@ def test_curve_colors_are_the_roles_then_distinct_extras():
     assert colors[:6] == [plotting.COLORS[k] for k in ("data", "fit", "alt", "extra", "accent", "muted")]
     assert len(colors) == 8 and len(set(colors)) == 8
     assert all(matplotlib.colors.is_color_like(c) for c in colors)
-
-
-def _run_in_kernel(source: str, env: dict) -> list[dict]:
-    """Outputs of one code cell executed in a fresh IPython kernel started with the environment ``env``."""
-    import nbformat
-    from nbclient import NotebookClient
-
-    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(source)])
-    NotebookClient(nb, timeout=120, kernel_name="python3").execute(env=env)
-    return nb.cells[0].outputs
-
-
-def test_figures_are_drawn_inline_in_a_kernel_started_with_MPLBACKEND_Agg():
-    import os
-
-    env = {**os.environ, "MPLBACKEND": "Agg"}  # a headless shell's setting, inherited by the kernel
-    outputs = _run_in_kernel("import matplotlib.pyplot as plt\nfrom helpers import plotting\n"
-                             "fig, ax = plotting.figure()\nax.plot([0, 1], [0, 1])\nplt.show()", env)
-    assert any("image/png" in o.get("data", {}) for o in outputs), outputs
-
-
-def test_draw_inline_in_kernel_does_nothing_outside_a_kernel():
-    assert plotting.draw_inline_in_kernel() is False
-    assert matplotlib.get_backend().lower() == "agg"
