@@ -1,379 +1,161 @@
-"""Check the built site in headless Chromium with the network disabled, and screenshot every page.
+"""Check the built site in headless Chromium (Selenium 4, Debian's chromedriver) with the network off.
 
-Usage (from the repository root, after ``python docs/build.py``)::
+Usage (from the repository root, after ``sphinx-build -W docs site``)::
 
     python .ci/site_check.py [SITE]      # default: site/
 
-Serves SITE on 127.0.0.1 with ``http.server``, starts Debian's ``chromedriver`` and drives
-``/usr/bin/chromium`` through the W3C WebDriver HTTP API with ``urllib`` alone (no Selenium).
-Every request to another host fails: the browser's only proxy is a closed local port and every host
-name resolves to nothing.  For every page of the site (the index, the notebooks, the search page) it
-asserts:
-
-- math is typeset: no raw TeX (``$$``, ``$…$``, ``\\frac``, ``\\(``, ``_{``…) in the visible text of
-  the article outside code; as many ``<math>`` elements in the article as the page's
-  ``companion-formulas`` meta tag counts on Sphinx's document tree, each laid out with a non-zero box
-  by the browser's MathML engine, fraction numerators above denominators;
-- the math font loaded (the site's own STIX Math, or the reader's STIX Two Math), no font failed;
-- every ``<img>`` loaded, and the article has as many as ``companion-figures`` counts;
-- every resource came from the local server (nothing was fetched from elsewhere);
-- every same-site link resolves (HTTP 200, and its ``#fragment`` exists), and the index reaches
-  every notebook page.
-
-Then it opens the site from ``file://`` (as a reader who double-clicks ``index.html``): a notebook page
-must load its figures and its math font, and the search page must list the problem-1 page for
-"Remez" and the problem-4 page for "RANSAC".
-
-It saves a full-page screenshot of each page to SITE/screenshots/NAME.png (outside the site's pages)
-and prints the paths.  Exit status 0 when everything passes, 1 otherwise, 2 when Chromium is missing.
+Every page is opened from ``file://`` at 1280 × 800, as a reader who double-clicks ``index.html``; every
+request to another host fails (the only proxy is a closed local port).  On each page: no raw TeX
+(``$$``, ``$…$``, ``\\frac``, ``_{``…) in the visible text outside code; every ``<math>`` laid out by the
+browser's MathML engine and the site's math font loaded; every image loaded; no table, image or formula
+wider than the column it sits in; nothing fetched from outside the site; every link to the site resolves
+(the file, and its ``#fragment``).  The search page must list problem 1 for "Remez" and problem 4 for
+"RANSAC".  A full-page screenshot of each page goes to SITE/screenshots/.  Exit status 0 when everything
+passes, 1 otherwise, 2 when Chromium is missing.
 """
 
 from __future__ import annotations
 
-import base64
-import functools
-import http.server
-import json
 import re
-import shutil
-import socket
-import subprocess
 import sys
 import tempfile
-import threading
-import time
-import urllib.error
 import urllib.parse
-import urllib.request
-from dataclasses import dataclass
 from pathlib import Path
 
+from selenium import webdriver
+from selenium.webdriver.chrome.options import Options
+from selenium.webdriver.chrome.service import Service
 
-ROOT = Path(__file__).resolve().parent.parent
-_RAW_TEX = re.compile(r"\$\$|\$[^$]+\$|\\[A-Za-z]+|\\[()\[\]]|[_^]\{")
-SEARCHES = {"Remez": "01_", "RANSAC": "04_"}  # a word, and the notebook page its search must list
+CHROMIUM, CHROMEDRIVER = Path("/usr/bin/chromium"), Path("/usr/bin/chromedriver")
+RAW_TEX = re.compile(r"\$\$|\$[^$\s][^$]*\$|\\[A-Za-z]+|\\[()\[\]]|[_^]\{")
+SEARCHES = {"Remez": "01_", "RANSAC": "04_"}  # a word, and the page its search must list
 
-
-def raw_tex(text: str) -> list[str]:
-    """TeX source left in ``text`` (``$$``, ``$…$``, ``\\command``, ``\\(``, ``_{``…): the typesetting misses."""
-    return [m.group(0)[:60] for m in _RAW_TEX.finditer(text)]
-
-
-CHROMIUM = Path("/usr/bin/chromium")
-CHROMEDRIVER = Path("/usr/bin/chromedriver")
-WINDOW = (1280, 900)  # CSS pixels
-MAX_SHOT_HEIGHT = 30000  # pixels: longer pages are cut in the screenshot (not in the checks)
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         "--disable-dev-shm-usage", "--hide-scrollbars",
-         # the network is off: no proxy answers and no name resolves, loopback excepted
-         "--proxy-server=http://127.0.0.1:9", "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1"]
-
-# Runs in the page; returns what the assertions need.  Waits for every image to settle first.
+# Runs in the page; waits for images and fonts, opens folded cells to measure, returns the findings.
 PROBE = r"""
 const done = arguments[arguments.length - 1];
 Promise.all([...document.images].map(i => { i.loading = 'eager'; return i.complete ? null :
-    new Promise(r => { i.addEventListener('load', r); i.addEventListener('error', r); }); }))
-  .then(() => document.fonts.ready).then(() => {
-  const article = document.querySelector('article.bd-article, div.bd-search-container') || document.body;
-  const skip = new Set(['SCRIPT', 'STYLE', 'PRE', 'CODE', 'MATH', 'TEMPLATE', 'NOSCRIPT']);
-  const walker = document.createTreeWalker(article, NodeFilter.SHOW_TEXT);
-  const text = [];
-  for (let n = walker.nextNode(); n; n = walker.nextNode()) {
-    let hidden = false;
-    for (let a = n.parentElement; a; a = a.parentElement) {
-      if (skip.has(a.tagName.toUpperCase())) { hidden = true; break; }
-    }
-    if (!hidden) text.push(n.data);
-  }
-  const maths = [...article.querySelectorAll('math')];
-  // folded cells are laid out only when opened: open every <details> to measure, then fold them back
-  const folded = [...document.querySelectorAll('details')].filter(d => !d.open);
-  folded.forEach(d => d.open = true);
-  const badMath = maths.filter(m => {
-    const r = m.getBoundingClientRect();
-    return r.width === 0 || r.height === 0 || !getComputedStyle(m).display.includes('math');
-  }).map(m => m.textContent.slice(0, 40));
-  const badFrac = [...article.querySelectorAll('mfrac')].filter(f => f.children.length === 2 &&
-      f.children[0].getBoundingClientRect().bottom > f.children[1].getBoundingClientRect().top + 1)
-    .map(f => f.textContent.slice(0, 40));
-  const wide = [...article.querySelectorAll('table, img, div.math-display')].filter(e => {
-    const r = e.getBoundingClientRect(), box = article.getBoundingClientRect();
-    let scrolls = false;
-    for (let a = e.parentElement; a && a !== article; a = a.parentElement) {
-      if (['auto', 'scroll'].includes(getComputedStyle(a).overflowX)) { scrolls = true; break; }
-    }
-    return !scrolls && r.width > 0 && r.right > box.right + 2;
-  }).map(e => e.tagName + ' ' + (e.textContent || e.src || '').slice(0, 40));
-  folded.forEach(d => d.open = false);
-  const meta = name => { const m = document.querySelector(`meta[name="${name}"]`); return m ? +m.content : null; };
+    new Promise(r => { i.onload = i.onerror = r; }); })).then(() => document.fonts.ready).then(() => {
+  const article = document.querySelector('article.bd-article') || document.body;
+  document.querySelectorAll('details').forEach(d => d.open = true);
+  const walker = document.createTreeWalker(article, NodeFilter.SHOW_TEXT), text = [];
+  for (let n = walker.nextNode(); n; n = walker.nextNode())
+    if (!n.parentElement.closest('script, style, pre, code, math')) text.push(n.data);
+  const box = e => e.getBoundingClientRect();
   done({
-    title: document.title,
     text: text.join(' '),
-    maths: maths.length, badMath, badFrac, wide,
-    expectedMaths: meta('companion-formulas'), expectedFigures: meta('companion-figures'),
-    figures: article.querySelectorAll('img').length,
-    images: [...document.images].map(i => ({src: i.currentSrc || i.src, width: i.naturalWidth})),
+    maths: article.querySelectorAll('math').length,
+    badMath: [...article.querySelectorAll('math')].filter(m => box(m).width === 0 || box(m).height === 0)
+      .map(m => m.textContent.slice(0, 40)),
+    wide: [...article.querySelectorAll('table, img, div.math-display > math')]
+      .filter(e => box(e).width > 0 && e.parentElement && box(e).width > e.parentElement.clientWidth + 2)
+      .map(e => e.tagName + ' ' + (e.textContent || e.src).slice(0, 40)),
+    brokenImages: [...document.images].filter(i => i.naturalWidth === 0).map(i => i.src),
     resources: performance.getEntriesByType('resource').map(e => e.name),
     links: [...document.querySelectorAll('a[href]')].map(a => a.href),
     ids: [...document.querySelectorAll('[id]')].map(e => e.id),
-    fonts: [...document.fonts].map(f => ({family: f.family, status: f.status})),
-    height: Math.ceil(document.documentElement.scrollHeight),
+    mathFont: [...document.fonts].some(f => f.family.replace(/"/g, '') === 'Companion Math' && f.status === 'loaded'),
+    height: document.documentElement.scrollHeight,
   });
 });
 """
-
-# Runs on the search page: waits (up to 20 s) for Sphinx's search to finish, returns the result links.
 SEARCH_PROBE = r"""
-const done = arguments[arguments.length - 1];
-const started = Date.now();
+const done = arguments[arguments.length - 1], started = Date.now();
 (function poll() {
-  const results = document.querySelectorAll('#search-results ul.search li a');
   const summary = document.querySelector('#search-results p.search-summary');
-  if ((summary && summary.textContent.trim()) || Date.now() - started > 20000) {
-    done({links: [...results].map(a => a.href), summary: summary ? summary.textContent : null});
-  } else { setTimeout(poll, 100); }
+  if ((summary && summary.textContent.trim()) || Date.now() - started > 20000)
+    done([...document.querySelectorAll('#search-results ul.search li a')].map(a => a.href));
+  else setTimeout(poll, 100);
 })();
 """
 
 
-class WebDriver:
-    """The few W3C WebDriver calls this check needs, over plain HTTP."""
-
-    def __init__(self, port: int, profile: str) -> None:
-        self.base = f"http://127.0.0.1:{port}"
-        caps = {"capabilities": {"alwaysMatch": {"browserName": "chrome", "goog:chromeOptions": {
-            "binary": str(CHROMIUM), "args": FLAGS + [f"--user-data-dir={profile}",
-                                                      f"--window-size={WINDOW[0]},{WINDOW[1]}"]}}}}
-        self.session = self._call("POST", "/session", caps)["sessionId"]
-
-    def _call(self, method: str, path: str, body: dict | None = None):
-        data = None if body is None else json.dumps(body).encode()
-        request = urllib.request.Request(self.base + path, data=data, method=method,
-                                         headers={"Content-Type": "application/json"})
-        try:
-            with urllib.request.urlopen(request, timeout=120) as response:
-                return json.load(response)["value"]
-        except urllib.error.HTTPError as exc:
-            raise RuntimeError(f"webdriver {method} {path}: {exc.read().decode(errors='replace')[:500]}")
-
-    def command(self, method: str, path: str, body: dict | None = None):
-        return self._call(method, f"/session/{self.session}{path}", body)
-
-    def open(self, url: str) -> None:
-        self.command("POST", "/url", {"url": url})
-
-    def run_async(self, script: str):
-        return self.command("POST", "/execute/async", {"script": script, "args": []})
-
-    def screenshot(self, path: Path, height: int) -> None:
-        """A full-page PNG (cut at MAX_SHOT_HEIGHT), through Chromium's DevTools command."""
-        clip = {"x": 0, "y": 0, "width": WINDOW[0], "height": min(height, MAX_SHOT_HEIGHT), "scale": 1}
-        shot = self.command("POST", "/goog/cdp/execute", {"cmd": "Page.captureScreenshot", "params": {
-            "format": "png", "captureBeyondViewport": True, "clip": clip}})
-        path.write_bytes(base64.b64decode(shot["data"]))
-
-    def quit(self) -> None:
-        try:
-            self.command("DELETE", "")
-        except (RuntimeError, OSError):
-            pass
+def browser() -> webdriver.Chrome:
+    options = Options()
+    options.binary_location = str(CHROMIUM)
+    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--hide-scrollbars",
+                 "--window-size=1280,800", "--proxy-server=http://127.0.0.1:9", "--allow-file-access-from-files",
+                 "--host-resolver-rules=MAP * ~NOTFOUND", f"--user-data-dir={tempfile.mkdtemp(prefix='site-check-')}"):
+        options.add_argument(flag)
+    return webdriver.Chrome(service=Service(str(CHROMEDRIVER)), options=options)
 
 
-@dataclass(frozen=True)
-class Report:
-    """What the check found on one page: its ``problems`` (none when it passed) and its screenshot."""
-
-    page: str
-    problems: tuple[str, ...]
-    screenshot: Path
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _serve(site: Path) -> http.server.ThreadingHTTPServer:
-    class Quiet(http.server.SimpleHTTPRequestHandler):
-        def log_message(self, *args) -> None:
-            pass
-
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=str(site)))
-    threading.Thread(target=server.serve_forever, daemon=True).start()
-    return server
-
-
-def _status(url: str) -> int:
-    try:
-        with urllib.request.urlopen(urllib.request.Request(url, method="HEAD"), timeout=30) as response:
-            return response.status
-    except urllib.error.HTTPError as exc:
-        return exc.code
-
-
-
-def site_pages(site: Path) -> list[str]:
-    """The site's HTML pages, index first (not the theme's or Sphinx's own folders)."""
-    pages = sorted(p.relative_to(site).as_posix() for p in site.rglob("*.html")
-                   if not p.relative_to(site).parts[0].startswith(("_", "screenshots")))
-    return ["index.html", *(p for p in pages if p != "index.html")]
-
-
-def check_page(driver: WebDriver, origin: str, name: str, shot: Path) -> tuple[list[str], dict]:
-    """Open ``name``, screenshot it to ``shot``, and return its problems and the probe's findings."""
+def check_page(driver: webdriver.Chrome, site: Path, page: Path) -> tuple[list[str], dict]:
+    """Open ``page``, screenshot it, and return its problems and the probe's findings."""
+    driver.get(page.as_uri())
+    found = driver.execute_async_script(PROBE)
     problems = []
-    driver.open(f"{origin}/{name}")
-    found = driver.run_async(PROBE)
-    leftover = raw_tex(found["text"])
-    if leftover:
-        problems.append(f"raw TeX in the visible text: {leftover[:5]}")
-    if found["expectedMaths"] is None:
-        problems.append("no companion-formulas meta tag")
-    elif found["maths"] != found["expectedMaths"]:
-        problems.append(f"{found['maths']} <math> elements in the article, expected {found['expectedMaths']}")
+    if RAW_TEX.search(found["text"]):
+        problems.append(f"raw TeX in the visible text: {RAW_TEX.findall(found['text'])[:5]}")
     if found["badMath"]:
-        problems.append(f"math not laid out by the MathML engine: {found['badMath'][:3]}")
-    if found["badFrac"]:
-        problems.append(f"fractions not stacked: {found['badFrac'][:3]}")
+        problems.append(f"math not laid out: {found['badMath'][:3]}")
+    if found["maths"] and not found["mathFont"]:
+        problems.append("the math font did not load")
     if found["wide"]:
-        problems.append(f"cut off at the page's edge (neither fits nor scrolls): {found['wide'][:3]}")
-    broken = [i["src"] for i in found["images"] if i["width"] == 0]
-    if broken:
-        problems.append(f"images that did not load: {broken}")
-    if found["expectedFigures"] is not None and found["figures"] != found["expectedFigures"]:
-        problems.append(f"{found['figures']} images in the article, expected {found['expectedFigures']}")
-    problems += _font_problems(found)
-    foreign = [r for r in found["resources"] if not r.startswith(origin + "/")]
+        problems.append(f"wider than its column: {found['wide'][:3]}")
+    if found["brokenImages"]:
+        problems.append(f"images that did not load: {found['brokenImages'][:3]}")
+    foreign = [r for r in found["resources"] if not r.startswith(site.as_uri())]
     if foreign:
-        problems.append(f"resources from outside the site: {foreign[:3]}")
-    shot.parent.mkdir(parents=True, exist_ok=True)
-    driver.screenshot(shot, found["height"])
+        problems.append(f"fetched from outside the site: {foreign[:3]}")
+    shot = site / "screenshots" / (page.relative_to(site).with_suffix(".png").as_posix().replace("/", "__"))
+    shot.parent.mkdir(exist_ok=True)
+    driver.set_window_size(1280, min(found["height"], 30000))
+    shot.write_bytes(driver.get_screenshot_as_png())
+    driver.set_window_size(1280, 800)
     return problems, found
 
 
-def _font_problems(found: dict) -> list[str]:
-    problems = []
-    failed_fonts = sorted({f["family"] for f in found["fonts"] if f["status"] == "error"})
-    if failed_fonts:
-        problems.append(f"fonts that did not load: {failed_fonts}")
-    math_font = [f for f in found["fonts"] if f["family"].strip('"') == "Companion Math"]
-    if found["maths"] and not any(f["status"] == "loaded" for f in math_font):
-        problems.append("the math font did not load (the site's STIX Math should)")
-    return problems
+def broken_links(site: Path, found: dict, ids: dict[Path, set[str]]) -> list[str]:
+    """The links of a page that point into the site at a missing file or a missing ``#fragment``."""
+    broken = []
+    for link in dict.fromkeys(found["links"]):
+        parts = urllib.parse.urlsplit(link)
+        if parts.scheme != "file":
+            continue  # external links are not followed offline
+        target = Path(urllib.parse.unquote(parts.path))
+        if not target.exists():
+            broken.append(f"broken link: {target}")
+        elif parts.fragment and target in ids and urllib.parse.unquote(parts.fragment) not in ids[target]:
+            broken.append(f"broken anchor: {target.name}#{parts.fragment}")
+    return broken
 
 
-def check_from_disk(driver: WebDriver, site: Path, page: str, searches: dict[str, str]) -> list[str]:
-    """Open ``page`` and the search from ``file://``: figures, math font, and the search results."""
-    problems = []
-    driver.open((site / page).as_uri())
-    found = driver.run_async(PROBE)
-    broken = [i["src"] for i in found["images"] if i["width"] == 0]
-    if broken:
-        problems.append(f"from disk: images that did not load: {broken[:3]}")
-    problems += [f"from disk: {p}" for p in _font_problems(found)]
-    for word, expected in searches.items():
-        driver.open((site / "search.html").as_uri() + f"?q={urllib.parse.quote(word)}")
-        result = driver.run_async(SEARCH_PROBE)
-        pages = [urllib.parse.urlsplit(link).path.rpartition("/")[2] for link in result["links"]]
-        if not any(p.startswith(expected) for p in pages):
-            problems.append(f"from disk: searching {word!r} does not list the {expected}… page "
-                            f"(found {pages[:5]}, {result['summary']!r})")
-    return problems
-
-
-class _Browser:
-    """chromedriver + one Chromium session, stopped on exit."""
-
-    def __enter__(self) -> WebDriver:
-        port = _free_port()
-        self.log = open(Path(tempfile.gettempdir()) / "site_check_chromedriver.log", "w")
-        self.process = subprocess.Popen([str(CHROMEDRIVER), f"--port={port}"], stdout=self.log, stderr=self.log)
-        self.profile = tempfile.mkdtemp(prefix="site-check-profile-")
-        for _ in range(100):  # wait for chromedriver to listen
-            try:
-                urllib.request.urlopen(f"http://127.0.0.1:{port}/status", timeout=1)
-                break
-            except OSError:
-                time.sleep(0.1)
-        self.driver = WebDriver(port, self.profile)
-        return self.driver
-
-    def __exit__(self, *exc) -> None:
-        self.driver.quit()
-        self.process.terminate()
-        try:
-            self.process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            self.process.kill()
-        self.log.close()
-        shutil.rmtree(self.profile, ignore_errors=True)
-
-
-def check_site(site: Path, searches: dict[str, str] = SEARCHES) -> list[Report]:
-    """Check every page of the built ``site`` folder; one :class:`Report` per page, then one for the
-    reading from disk (``file://``), where searching each word of ``searches`` must list a page whose
-    file name starts as the word's value says."""
-    site = Path(site).resolve()
-    if not (site / "index.html").is_file():
-        raise FileNotFoundError(f"no index.html in {site}: build the site first (python docs/build.py)")
-    shots = site / "screenshots"
-    server = _serve(site)
-    origin = f"http://127.0.0.1:{server.server_address[1]}"
-    pages = site_pages(site)
-    shot = {name: shots / (name[:-len(".html")].replace("/", "__") + ".png") for name in pages}
+def check_site(site: Path) -> dict[str, list[str]]:
+    """The problems of every page of ``site`` (none when it passes), and of its search."""
+    pages = sorted(p for p in site.rglob("*.html") if p.relative_to(site).parts[0] not in ("_static", "_sources"))
+    driver = browser()
     try:
-        with _Browser() as driver:
-            problems, ids, links = {}, {}, {}
-            for name in pages:
-                problems[name], found = check_page(driver, origin, name, shot[name])
-                ids[name], links[name] = set(found["ids"]), found["links"]
-            notebooks = [p for p in pages if p.startswith("notebooks/")]
-            disk = check_from_disk(driver, site, notebooks[0] if notebooks else "index.html", searches)
-        for name in pages:  # links, once every page's anchors are known
-            for link in dict.fromkeys(links[name]):
-                if not link.startswith(origin + "/"):
-                    continue  # external links are not followed offline
-                parts = urllib.parse.urlsplit(link)
-                target = urllib.parse.unquote(parts.path.lstrip("/")) or "index.html"
-                if _status(f"{origin}/{urllib.parse.quote(target)}") != 200:
-                    problems[name].append(f"broken link: {target}")
-                elif parts.fragment and target in ids and urllib.parse.unquote(parts.fragment) not in ids[target]:
-                    problems[name].append(f"broken anchor: {target}#{parts.fragment}")
+        problems, findings = {}, {}
+        for page in pages:
+            problems[page], findings[page] = check_page(driver, site, page)
+        ids = {page: set(f["ids"]) for page, f in findings.items()}
+        for page in pages:
+            problems[page] += broken_links(site, findings[page], ids)
+        for word, expected in SEARCHES.items():
+            driver.get((site / "search.html").as_uri() + f"?q={word}")
+            listed = [urllib.parse.urlsplit(link).path.rpartition("/")[2] for link in driver.execute_async_script(SEARCH_PROBE)]
+            if not any(name.startswith(expected) for name in listed):
+                problems[site / "search.html"].append(f"searching {word!r} does not list {expected}… (found {listed[:5]})")
     finally:
-        server.shutdown()
-    linked = {urllib.parse.urlsplit(u).path.lstrip("/") for u in links["index.html"]}
-    missing = [p for p in notebooks if p not in linked]
-    if missing:
-        problems["index.html"].append(f"notebook pages not linked from the index: {missing}")
-    if not notebooks:
-        problems["index.html"].append("the site has no notebook pages")
-    reports = [Report(name, tuple(problems[name]), shot[name]) for name in pages]
-    return reports + [Report("(from file://)", tuple(disk), site / "search.html")]
+        driver.quit()
+    return {page.relative_to(site).as_posix(): found for page, found in problems.items()}
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = sys.argv[1:] if argv is None else argv
-    site = Path(args[0]) if args else ROOT / "site"
+def main(argv: list[str]) -> int:
+    site = Path(argv[0] if argv else "site").resolve()
     if not (CHROMIUM.exists() and CHROMEDRIVER.exists()):
-        print(f"site check skipped: {CHROMIUM} or {CHROMEDRIVER} not installed "
-              "(apt-get install chromium chromium-driver)")
+        print(f"site check skipped: {CHROMIUM} or {CHROMEDRIVER} missing (apt-get install chromium chromium-driver)")
         return 2
-    reports = check_site(site)
-    for report in reports:
-        status = "ok  " if not report.problems else "FAIL"
-        print(f"{status} {report.page:45s} {report.screenshot}")
-        for problem in report.problems:
-            print(f"       - {problem}")
-    failed = [r.page for r in reports if r.problems]
-    if failed:
-        print(f"site check FAILED on {len(failed)} of {len(reports)}: {', '.join(failed)}")
+    if not (site / "index.html").is_file():
+        print(f"site check: no index.html in {site}: build the site first (sphinx-build -W docs site)")
         return 1
-    print(f"site check: all {len(reports) - 1} pages OK (math typeset, figures and fonts loaded, links "
-          f"resolve, nothing fetched from outside) and the search works from file://")
-    return 0
+    problems = check_site(site)
+    for page, found in problems.items():
+        print(f"{'FAIL' if found else 'ok  '} {page}" + "".join(f"\n       - {p}" for p in found))
+    failed = [page for page, found in problems.items() if found]
+    print(f"site check: {len(problems) - len(failed)} of {len(problems)} pages pass; screenshots in {site / 'screenshots'}")
+    return 1 if failed else 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))

@@ -1,8 +1,10 @@
-"""Sphinx configuration of the companion's site (built by ``python docs/build.py``).
+"""Sphinx configuration of the companion's site: ``sphinx-build -W docs site`` from the repository root.
 
-Sphinx + MyST-NB (the engine of Jupyter Book 1) with ``sphinx-book-theme``.  The notebooks are executed
-by MyST-NB in a fresh kernel; math is converted to MathML at build time by the ``companion_site``
-extension (``docs/_ext/``), so a page needs no network: no MathJax, no CDN fonts or scripts.
+Sphinx + MyST-NB (the engine of Jupyter Book) in ``sphinx-book-theme``, cards by ``sphinx-design``.  The
+pages show the notebooks' stored outputs (``docs/notebooks`` links to ``notebooks/``); those are what strict
+nbval has just compared with a fresh run in CI, so nothing is executed twice.  To execute every notebook
+anew while building: ``sphinx-build -W -D nb_execution_mode=force docs site``.  Math is converted to MathML at
+build time (``_ext/companion_site.py``): no MathJax, nothing fetched from a CDN.
 """
 
 import sys
@@ -15,21 +17,21 @@ author = "the companion's authors (MIT License)"
 copyright = ""
 language = "en"
 
-extensions = ["myst_nb", "companion_site"]
-root_doc = "index"
-exclude_patterns = ["**.ipynb_checkpoints", "jupyter_execute"]
+extensions = ["myst_nb", "sphinx_design", "companion_site"]
+exclude_patterns = ["**.ipynb_checkpoints", "_ext"]
 suppress_warnings = ["myst.header"]  # a notebook may skip a heading level (e.g. # then ###)
 
 # --- markdown and notebooks (MyST-NB) -------------------------------------------------------------
-myst_enable_extensions = ["dollarmath", "amsmath"]
+myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence"]
 myst_dmath_double_inline = True  # $$…$$ inside a paragraph, as Jupyter allows
 myst_heading_anchors = 3
-nb_execution_mode = "force"  # every build runs every notebook top to bottom in a fresh kernel
-nb_execution_timeout = 600  # seconds per cell
-nb_execution_raise_on_error = True  # a cell error fails the build
-nb_execution_show_tb = True
+nb_execution_mode = "off"  # the stored outputs, proved current by strict nbval (-D nb_execution_mode=force re-runs)
+nb_execution_timeout = 600  # seconds per cell, when executing
+nb_execution_raise_on_error = True
 nb_execution_in_temp = False  # the notebook's own folder is the working directory (it reads ../data)
 nb_merge_streams = True
+nb_render_markdown_format = "myst"  # Markdown outputs (helpers.display tables) may hold math and tables
+nb_mime_priority_overrides = [("html", "text/markdown", 15)]  # a table's Markdown, before any HTML copy
 
 # --- HTML -----------------------------------------------------------------------------------------
 html_theme = "sphinx_book_theme"
@@ -41,14 +43,13 @@ html_copy_source = True  # the .ipynb download button serves the committed noteb
 html_sourcelink_suffix = ""
 html_show_sphinx = False
 html_use_index = False  # no index of terms: the notebooks define none
-html_last_updated_fmt = None
+html_sidebars = {"**": ["navbar-logo.html", "sbt-sidebar-nav.html"]}  # one search: the header's button
 html_theme_options = {
+    "secondary_sidebar_items": [],  # the page's contents: the header's "Contents" menu, so the text is wider
     "use_download_button": True,
     "use_fullscreen_button": False,
-    "use_repository_button": False,
     "home_page_in_toc": True,
     "show_toc_level": 2,
-    "navigation_with_keys": False,
     "show_prev_next": True,
     "search_bar_text": "Search the companion…",
 }
