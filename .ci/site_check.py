@@ -120,8 +120,9 @@ def broken_links(site: Path, found: dict, ids: dict[Path, set[str]]) -> list[str
     return broken
 
 
-def check_site(site: Path) -> dict[str, list[str]]:
-    """The problems of every page of ``site`` (none when it passes), and of its search."""
+def check_site(site: Path, searches: dict[str, str] = SEARCHES) -> dict[str, list[str]]:
+    """The problems of every page of ``site`` (none when it passes), and of its search: searching each word
+    of ``searches`` must list a page whose file name starts as the word's value says."""
     pages = sorted(p for p in site.rglob("*.html") if p.relative_to(site).parts[0] not in ("_static", "_sources"))
     driver = browser()
     try:
@@ -131,7 +132,7 @@ def check_site(site: Path) -> dict[str, list[str]]:
         ids = {page: set(f["ids"]) for page, f in findings.items()}
         for page in pages:
             problems[page] += broken_links(site, findings[page], ids)
-        for word, expected in SEARCHES.items():
+        for word, expected in searches.items():
             driver.get((site / "search.html").as_uri() + f"?q={word}")
             listed = [urllib.parse.urlsplit(link).path.rpartition("/")[2] for link in driver.execute_async_script(SEARCH_PROBE)]
             if not any(name.startswith(expected) for name in listed):

@@ -73,10 +73,10 @@ def execute(path: Path) -> bytes:
     try:
         NotebookClient(nb, km=manager, timeout=600, record_timing=False,
                        resources={"metadata": {"path": str(path.parent)}}).execute()
-    except CellExecutionError as exc:
-        number = next(k for k, c in enumerate(nb.cells, 1) if any(o.get("output_type") == "error"
-                                                                  for o in c.get("outputs", [])))
-        raise ValueError(f"{path}: cell {number} failed: {str(exc).strip().splitlines()[-1]}") from None
+    except CellExecutionError:
+        number, error = next((k, o) for k, c in enumerate(nb.cells, 1) for o in c.get("outputs", [])
+                             if o.output_type == "error")
+        raise ValueError(f"{path}: cell {number} failed: {error.ename}: {error.evalue}") from None
     finally:
         if manager.has_kernel:
             manager.shutdown_kernel(now=True)

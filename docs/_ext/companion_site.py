@@ -7,7 +7,8 @@
 - Titles: plain text where markup cannot go (``<title>``).
 - Cell tags, for MyST-NB's own folding: a code cell tagged ``check`` is folded whole (``hide-cell``); every
   other code cell but the ``parameters`` cell has its source folded (``hide-input``), so text and results
-  lead.  A cell that already has a MyST-NB tag (``remove-cell``, ``show-input``, …) keeps it.
+  lead; in a section headed "Beyond the assignment…" (to the next heading of its level) code cells are
+  folded whole.  A cell that already has a MyST-NB tag (``remove-cell``, ``show-input``, …) keeps it.
 """
 
 from __future__ import annotations
@@ -61,10 +62,15 @@ def visit_displaymath(self, node: nodes.math_block) -> None:
 
 def fold_cells(notebook: dict) -> dict:
     """``notebook`` (as JSON) with the folding tags of the module's docstring added."""
+    beyond = 0  # the heading level of the "Beyond the assignment" section we are in (0: none)
     for cell in notebook.get("cells", []):
         tags = cell.setdefault("metadata", {}).setdefault("tags", [])
-        if cell.get("cell_type") == "code" and not LEAVE_OPEN & set(tags):
-            tags.append("hide-cell" if "check" in tags else "hide-input")
+        if cell.get("cell_type") == "markdown":
+            for hashes, heading in re.findall(r"^(#+)\s+(.*)$", "".join(cell.get("source", "")), re.M):
+                beyond = len(hashes) if heading.startswith("Beyond the assignment") else (
+                    0 if len(hashes) <= beyond else beyond)
+        elif cell.get("cell_type") == "code" and not LEAVE_OPEN & set(tags):
+            tags.append("hide-cell" if "check" in tags or beyond else "hide-input")
     return notebook
 
 
