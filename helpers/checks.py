@@ -89,7 +89,7 @@ def real_array(values: object, name: str, *, ndim: int | None = None, columns: i
     if finite:
         bad = ~np.isfinite(arr)
         if bad.any():
-            where = tuple(int(i[0]) for i in np.nonzero(bad))
+            where = tuple(int(i[0]) for i in np.nonzero(bad)) if arr.ndim else ()  # nonzero refuses 0-d arrays
             at = f" at index {where[0] if len(where) == 1 else where} (0-based)" if arr.ndim else ""
             raise ValueError(f"{name}: need finite numbers, got {arr[bad][0]}{at}")
     return arr

@@ -52,6 +52,7 @@ REJECTED = {
     "array rows": (lambda: checks.real_array(np.zeros((2, 3)), "p", min_rows=3), ValueError, "p: need at least 3 rows"),
     "array NaN located": (lambda: checks.real_array([[0, 1], [np.nan, 2]], "p"), ValueError,
                           "p: need finite numbers, got nan at index (1, 0) (0-based)"),
+    "NaN scalar": (lambda: checks.real_array(np.float64("nan"), "z"), ValueError, "z: need finite numbers, got nan"),
     "not callable": (lambda: checks.function("sin"), TypeError, "f: need a callable, got 'sin'"),
     "seed negative": (lambda: checks.seed(-1), ValueError, "seed: need an integer >= 0"),
     "seed a float": (lambda: checks.seed(1.0), TypeError, "seed: need an integer"),

@@ -34,6 +34,17 @@ def test_aligned_becomes_a_table_of_rows_without_stray_ampersands():
     assert "&" not in "".join(root.itertext())
 
 
+def test_spaced_as_tex_does_function_names_unary_signs_and_bars():
+    def parts(tex):
+        return [(e.tag[len(M):], e.text, e.get("form"), e.get("lspace")) for e in ElementTree.fromstring(
+            tex_to_mathml(tex)).iter() if e.tag[len(M):] in ("mi", "mo", "mspace", "mn")]
+    assert parts(r"\sinh x")[:3] == [("mi", "sinh", None, None), ("mspace", None, None, None), ("mi", "x", None, None)]
+    assert ("mspace", None, None, None) not in parts(r"\sinh(x)")
+    assert ("mo", "\u2212", "prefix", None) in parts("[-2, 2]")
+    assert ("mo", "\u2212", None, None) in parts("(a) - b")  # after a closing bracket: binary
+    assert [p for p in parts("|x|") if p[0] == "mo"] == [("mo", "|", None, "0")] * 2
+
+
 @pytest.mark.parametrize("tex, start", [(r"\notacommand{x}", r"\notacommand not supported"),
                                         (r"\frac{1}{", "cannot typeset"), (r"\text{a & b}", "cannot typeset")])
 def test_tex_that_would_show_raw_or_break_the_page_is_refused(tex, start):

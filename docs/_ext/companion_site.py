@@ -28,18 +28,39 @@ LEAVE_OPEN = {"parameters", "hide-cell", "hide-input", "hide-output", "remove-in
               "remove-output", "show-input"}
 
 
+MATHML = "http://www.w3.org/1998/Math/MathML"
+ElementTree.register_namespace("", MATHML)
+
+
 def tex_to_mathml(tex: str, display: bool = False) -> str:
     """MathML for the TeX formula ``tex`` (without ``$``); ValueError if it cannot be converted whole."""
     tex = re.sub(r"\\(begin|end)\{aligned\}", r"\\\1{align*}", tex.strip())  # latex2mathml knows align*
     try:
-        mathml = convert(tex, display="block" if display else "inline")
-        ElementTree.fromstring(mathml)  # well-formed, or the page would break
-    except Exception as exc:  # latex2mathml raises its own exception types
+        root = ElementTree.fromstring(convert(tex, display="block" if display else "inline"))
+    except Exception as exc:  # latex2mathml raises its own exception types; ParseError: not well-formed
         raise ValueError(f"cannot typeset {tex!r}: {exc or type(exc).__name__}") from exc
-    leftover = sorted(set(re.findall(r"\\[A-Za-z]+", html.unescape(re.sub(r"<[^>]*>", " ", mathml)))))
+    leftover = sorted(set(re.findall(r"\\[A-Za-z]+", " ".join(root.itertext()))))
     if leftover:
         raise ValueError(f"{', '.join(leftover)} not supported in {tex!r}")
-    return mathml
+    space_like_tex(root)
+    return ElementTree.tostring(root, encoding="unicode")
+
+
+def space_like_tex(root: ElementTree.Element) -> None:
+    """TeX's spacing where MathML Core leaves it to the author: a thin space after a function name applied
+    without parentheses (sinh x), a sign that opens a group or follows an operator is unary ([−2, 2]), and
+    bars hug what they enclose (|x|)."""
+    mi, mo = f"{{{MATHML}}}mi", f"{{{MATHML}}}mo"
+    for parent in list(root.iter()):
+        kids = list(parent)
+        for i, kid in reversed(list(enumerate(kids))):
+            if kid.tag == mi and len(kid.text or "") > 1 and i + 1 < len(kids) and kids[i + 1].tag != mo:
+                parent.insert(i + 1, ElementTree.Element(f"{{{MATHML}}}mspace", width="0.167em"))
+            elif kid.tag == mo and kid.text in ("\u2212", "+", "\u00b1") and (
+                    i == 0 or kids[i - 1].tag == mo and kids[i - 1].text not in (")", "]", "}", "|", "\u2016", "\u27e9")):
+                kid.set("form", "prefix")
+            elif kid.tag == mo and kid.text in ("|", "\u2016"):
+                kid.attrib.update(lspace="0", rspace="0")
 
 
 def _mathml(translator, node: nodes.Element, display: bool) -> str:
