@@ -31,7 +31,6 @@ nb_execution_raise_on_error = True
 nb_execution_in_temp = False  # the notebook's own folder is the working directory (it reads ../data)
 nb_merge_streams = True
 nb_render_markdown_format = "myst"  # Markdown outputs (helpers.display tables) may hold math and tables
-nb_mime_priority_overrides = [("html", "text/markdown", 15)]  # a table's Markdown, before any HTML copy
 
 # --- HTML -----------------------------------------------------------------------------------------
 html_theme = "sphinx_book_theme"

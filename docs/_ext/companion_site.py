@@ -88,8 +88,10 @@ def fold_cells(notebook: dict) -> dict:
         tags = cell.setdefault("metadata", {}).setdefault("tags", [])
         if cell.get("cell_type") == "markdown":
             for hashes, heading in re.findall(r"^(#+)\s+(.*)$", "".join(cell.get("source", "")), re.M):
-                beyond = len(hashes) if heading.startswith("Beyond the assignment") else (
-                    0 if len(hashes) <= beyond else beyond)
+                if heading.startswith("Beyond the assignment"):
+                    beyond = len(hashes)
+                elif len(hashes) <= beyond:  # the section ended
+                    beyond = 0
         elif cell.get("cell_type") == "code" and not LEAVE_OPEN & set(tags):
             tags.append("hide-cell" if "check" in tags or beyond else "hide-input")
     return notebook
