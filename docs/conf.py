@@ -42,9 +42,11 @@ html_copy_source = True  # the .ipynb download button serves the committed noteb
 html_sourcelink_suffix = ""
 html_show_sphinx = False
 html_use_index = False  # no index of terms: the notebooks define none
-html_sidebars = {"**": ["navbar-logo.html", "sbt-sidebar-nav.html"]}  # one search: the header's button
+# One search (the header's button, not the sidebar's field too); the page's own contents in the left sidebar
+# under the chapters, so that the text takes the width of the theme's right sidebar.
+html_sidebars = {"**": ["navbar-logo.html", "sbt-sidebar-nav.html", "page-toc.html"]}
 html_theme_options = {
-    "secondary_sidebar_items": [],  # the page's contents: the header's "Contents" menu, so the text is wider
+    "secondary_sidebar_items": [],
     "use_download_button": True,
     "use_fullscreen_button": False,
     "home_page_in_toc": True,

@@ -7,6 +7,7 @@ function of their content, so nbval compares it exactly.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -34,10 +35,18 @@ class Table:
     __repr__ = __str__
 
     def _repr_markdown_(self) -> str:
-        def escape(cells):  # a '|' in a cell would end it
-            return [c.replace("|", r"\|") for c in cells]
+        def escape(cells):
+            return [_markdown_cell(c) for c in cells]
         text = self._draw("pipe", escape(self.headers), [escape(r) for r in self.rows])
-        return f"{self.caption}\n\n{text}" if self.caption else text
+        return f"{_markdown_cell(self.caption)}\n\n{text}" if self.caption else text
+
+
+def _markdown_cell(text: str) -> str:
+    """``text`` for a Markdown table cell: shown as written (``x**2``, ``a_b``, ``<T6, T7>``), but for its
+    ``$…$`` math, which is typeset; a ``|`` is escaped everywhere, or it would end the cell."""
+    parts = re.split(r"(\$[^$]+\$)", text)  # odd indices: the math
+    text = "".join(part if k % 2 else re.sub(r"([\\`*_<>\[\]])", r"\\\1", part) for k, part in enumerate(parts))
+    return text.replace("|", r"\|")
 
 
 def _cell(value: object, floatfmt: str) -> str:

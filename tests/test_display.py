@@ -19,12 +19,14 @@ def test_table_text_has_its_caption_then_aligned_columns():
     assert lines[-1].endswith("10") and lines[-2].endswith("1.5")  # numbers right-aligned
 
 
-def test_markdown_table_keeps_math_and_escapes_bars():
-    md = table(["part", "official"], [("(c)", "$|e(x)| \\le 0.43$")])._repr_markdown_()
-    header, rule, row = md.splitlines()
+def test_markdown_table_keeps_math_escapes_bars_and_shows_text_as_written():
+    md = table(["part", "official"], [("(c) <T_6>", "$|e(x)| \\le 0.43$ for x**2")], caption="2*3*4")._repr_markdown_()
+    caption, blank, header, rule, row = md.splitlines()
+    assert caption == "2\\*3\\*4" and blank == ""  # not emphasis
     assert [c.strip() for c in header.strip("|").split("|")] == ["part", "official"]
     assert set(rule) <= set("|-:")
-    assert row.split("|", 2)[2].strip() == "$\\|e(x)\\| \\le 0.43$ |"  # the pipe table has 3 cell borders
+    cells = [c.strip() for c in row.replace("\\|", "\0").strip("|").split("|")]
+    assert cells == ["(c) \\<T\\_6\\>", "$\0e(x)\0 \\le 0.43$ for x\\*\\*2"]  # math untouched but for its bars
 
 
 def test_math_wraps_latex():

@@ -22,6 +22,7 @@ from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_outp
 from PIL import Image
 from sphinx.cmd.build import build_main
 
+from helpers.display import table
 from rejections import rejects
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -52,13 +53,14 @@ def stored_notebook() -> nbformat.NotebookNode:
         cell = new_code_cell(source, metadata={"tags": list(tags)} if tags else {}, execution_count=1)
         cell.outputs = list(outputs)
         return cell
+    answers = table(["part", "ours"], [("(a) <T_6>", "x**(2*j + 1)"), ("(c)", "$|e| \\le \\beta x$")])
     return new_notebook(cells=[
         new_markdown_cell("# Tiny $\\cos n\\theta$\n\nThe ratio $\\frac{a}{b}$ and\n\n$$\n\\begin{aligned} a &= b \\\\ c &= d \\end{aligned}\n$$\n"),
         code("N = 3", tags=["parameters"]),
         code("print(N)", [new_output("stream", name="stdout", text="stored 42\n")]),
         code("plot()", [new_output("display_data", {"image/png": png(), "text/plain": "<Figure size 40x30 with 1 Axes>"})]),
-        code("answers()", [new_output("execute_result", {"text/markdown": "| part | ours |\n|:--|--:|\n| (c) | $\\beta x$ |",
-                                                          "text/plain": "part  ours"}, execution_count=1)]),
+        code("answers()", [new_output("execute_result", {"text/markdown": answers._repr_markdown_(),
+                                                          "text/plain": str(answers)}, execution_count=1)]),
         code("certify()", [new_output("stream", name="stdout", text="certified\n")], tags=["check"]),
         code("plumbing()", [new_output("stream", name="stdout", text="plumbing\n")], tags=["remove-cell"]),
     ], metadata={"kernelspec": {"name": "python3", "display_name": "Python 3", "language": "python"}})
@@ -89,6 +91,7 @@ def test_the_site_shows_the_stored_outputs_math_as_mathml_and_folds_cells(built)
     assert len(re.findall(r"<math\b", article)) == 4 and "<mtable" in article  # title, ratio, aligned, table cell
     assert "$" not in re.sub(r"<[^>]+>", "", article) and "\\frac" not in article
     assert re.search(r"<td[^>]*>\s*(<p>)?<math\b", article)  # the Markdown table's cell holds MathML
+    assert "&lt;T_6&gt;" in article and "x**(2*j + 1)" in article  # its text as written, not emphasis
     assert "plumbing" not in page and len(re.findall(r"<img\b", article)) == 1
     cells = article.split('<div class="cell ')[1:]
     assert [("<details" in c, "hide-output" in c or "above-output" in c) for c in cells[:1]] == [(False, False)]
@@ -163,25 +166,23 @@ def test_figures_come_from_the_stored_outputs_and_a_bad_number_is_refused_before
 
 
 @pytest.mark.skipif(not (site_check.CHROMIUM.exists() and site_check.CHROMEDRIVER.exists()), reason="no Chromium")
-def test_site_check_passes_the_built_site_and_catches_each_fault(built, tmp_path):
+def test_site_check_passes_the_built_page_and_catches_each_fault_in_a_spoiled_copy(built, tmp_path):
     site = tmp_path / "site"
     shutil.copytree(built, site)
-    assert site_check.check_site(site, {"ratio": "01_"}) == {"index.html": [], "notebooks/01_tiny.html": [],
-                                                            "search.html": []}
-    page = site / "notebooks" / "01_tiny.html"
-    text = page.read_text(encoding="utf-8").replace("<p>The ratio", "<p>Raw $y^2$ and \\frac{c}{d}. The ratio", 1)
+    text = (site / "notebooks" / "01_tiny.html").read_text(encoding="utf-8")
+    text = text.replace("<p>The ratio", "<p>Raw $y^2$ and \\frac{c}{d}. The ratio", 1)
     text = re.sub(r'src="(\.\./_images/[^"]+)"', 'src="../_images/missing.png"', text, count=1)
     text = re.sub(r'(<a [^>]*href=")\.\./index\.html"', r'\1../gone.html"', text, count=1)
     text = text.replace("</head>", '<link rel="stylesheet" href="http://cdn.example.org/x.css"></head>')
     text = text.replace("<p>Raw", '<table style="width: 5000px; max-width: none"><tr><td>wide</td></tr></table><p>Raw', 1)
-    page.write_text(text, encoding="utf-8")
+    (site / "notebooks" / "02_spoiled.html").write_text(text, encoding="utf-8")
     (site / "searchindex.js").write_text('Search.setIndex({"docnames": [], "filenames": [], "titles": [], '
                                          '"terms": {}, "titleterms": {}, "alltitles": {}, "indexentries": {}, '
                                          '"objects": {}, "objnames": {}, "objtypes": {}, "envversion": {}})')
-    faults = {name: " | ".join(found) for name, found in site_check.check_site(site, {"ratio": "01_"}).items()}
-    page_faults = faults["notebooks/01_tiny.html"]
+    found = {name: " | ".join(problems) for name, problems in site_check.check_site(site, {"ratio": "01_"}).items()}
+    assert found["index.html"] == found["notebooks/01_tiny.html"] == ""  # the page as built passes
     for fault in ("raw TeX", "\\frac", "images that did not load", "broken link:", "gone.html",
                   "fetched from outside the site", "wider than its column: ['TABLE wide"):
-        assert fault in page_faults, fault
-    assert "searching 'ratio' does not list 01_" in faults["search.html"]
+        assert fault in found["notebooks/02_spoiled.html"], fault
+    assert "searching 'ratio' does not list 01_" in found["search.html"]
     assert (site / "screenshots" / "notebooks__01_tiny.png").read_bytes()[:4] == b"\x89PNG"
