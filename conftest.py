@@ -1,17 +1,21 @@
-"""Test-session settings that must hold whatever shell runs ``python -m pytest``.
+"""Test-session settings.
 
-Matplotlib backends.  The notebook kernels that nbval starts inherit this process's environment, and an
-IPython kernel keeps a ``MPLBACKEND`` it inherits (it picks the inline backend only when none is set).  A
-headless shell (CI, a server) often sets ``MPLBACKEND=Agg``: the kernels would then draw off-screen, every
-plot cell would lose its ``<Figure ...>`` output and strict nbval would fail.  So the kernels are told to
-draw inline, and this process itself (the unit tests) draws off-screen with Agg, never in a window.
+- The unit tests draw off-screen with Agg, never in a window.  The notebooks' kernels choose their own
+  backend: each notebook's imports cell says ``%matplotlib inline``, which holds whatever ``MPLBACKEND`` the
+  shell sets (``.ci/run`` sets ``Agg``, as headless servers do).
+- On pytest-xdist's workers (``--dist loadgroup`` in pyproject.toml) the cells of one notebook stay together,
+  in order, on one worker, as nbval needs (they share its kernel); every other test goes wherever a worker
+  is free.
 """
 
-import os
-
 import matplotlib
+import pytest
 
-INLINE = "module://matplotlib_inline.backend_inline"
+matplotlib.use("Agg")
 
-matplotlib.use("Agg")  # this process: off-screen (set before pyplot is imported anywhere)
-os.environ["MPLBACKEND"] = INLINE  # the kernels started from here (matplotlib reads it only at import)
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(items):
+    for item in items:
+        if item.path.suffix == ".ipynb":
+            item.add_marker(pytest.mark.xdist_group(item.path.name))
