@@ -1,0 +1,247 @@
+"""Tests of helpers.self_checks: right answers (from closed forms, sympy, synthetic planes) pass; the usual wrong
+answers fail with the message that says why, and no failing message gives the right answer away."""
+
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy
+from numpy.polynomial import Polynomial
+from scipy.optimize import brentq
+
+from helpers import self_checks as sc
+
+# Problem 1, independently: the minimax slope b = cosh x2 with (2 + x2) cosh x2 = sinh 2 + sinh x2, the Legendre
+# (continuous least-squares) slope <sinh, x>/<x, x> = 3 (e^2 + 3 e^-2)/16.
+X2 = brentq(lambda t: (2 + t) * np.cosh(t) - np.sinh(2) - np.sinh(t), 0.5, 1.5)
+MINIMAX_SLOPE = np.cosh(X2)
+MINIMAX_ERROR = np.sinh(2) - 2 * MINIMAX_SLOPE
+LEGENDRE_SLOPE = 3 * (np.e**2 + 3 * np.exp(-2)) / 16
+ANSWER_DIGITS = ("1.600", "0.4264", "0.426", "1.4616", "1.461", "0.5953", "0.5019")
+
+
+def line(slope):
+    return Polynomial([0.0, slope])
+
+
+def assert_no_answer(verdict):
+    assert not verdict.passed
+    for digits in ANSWER_DIGITS:
+        assert digits not in verdict.message and digits not in str(verdict) and digits not in verdict._repr_markdown_()
+
+
+def test_closed_forms_are_those_of_the_reference():
+    assert MINIMAX_SLOPE == pytest.approx(1.6002334523125044, rel=1e-14)
+    assert LEGENDRE_SLOPE == pytest.approx(1.4615741154, rel=1e-10)
+
+
+def test_verdict_prints_a_mark_and_the_message():
+    right, wrong = sc.Verdict(True, "fine"), sc.Verdict(False, "not fine")
+    assert str(right) == "✓ fine" and repr(wrong) == "✗ not fine"
+    assert wrong._repr_markdown_().endswith("not fine")
+
+
+# ------------------------------------------------------------------------------------------------ 1(a)
+def test_taylor_terms_of_sinh_pass_and_a_wrong_term_is_named():
+    x = sympy.Symbol("x")
+    right = [sympy.Integer(1) / sympy.factorial(k) if k % 2 else 0 for k in range(8)]
+    assert sc.taylor_terms(sympy.sinh(x), x, 0, right).passed
+    assert sc.taylor_terms(sympy.sinh(x), x, 0, sympy.series(sympy.sinh(x), x, 0, 8).removeO()).passed
+    wrong = sc.taylor_terms(sympy.sinh(x), x, 0, [0, 1, 0, sympy.Rational(1, 3)])
+    assert not wrong.passed and wrong.message == "term x^3: yours 1/3, which is not f'''(0)/3!"
+
+
+def test_taylor_terms_about_another_centre():
+    x = sympy.Symbol("x")
+    assert sc.taylor_terms(sympy.exp(x), x, 1, [sympy.E, np.e, sympy.E / 2]).passed
+    wrong = sc.taylor_terms(sympy.exp(x), x, 1, [sympy.E, sympy.E, sympy.E])
+    assert "term (x - 1)^2" in wrong.message and "f''(1)/2!" in wrong.message
+
+
+# ------------------------------------------------------------------------------------------------ 1(c)
+def test_minimax_slope_equioscillates():
+    verdict = sc.minimax(np.sinh, line(MINIMAX_SLOPE), -2, 2, 2)
+    assert verdict.passed and "4 points" in verdict.message
+
+
+def test_minimax_closed_form_sqrt():
+    # sqrt(x) on [0, 1], degree 1: p = x + 1/8 (error 1/8 at 0, 1/4 and 1)
+    assert sc.minimax(np.sqrt, Polynomial([1 / 8, 1]), 0, 1, 1).passed
+    assert not sc.minimax(np.sqrt, Polynomial([1 / 10, 1]), 0, 1, 1).passed
+
+
+def test_least_squares_slope_as_minimax_fails_and_says_where():
+    verdict = sc.minimax(np.sinh, line(LEGENDRE_SLOPE), -2, 2, 2)
+    assert verdict.message.startswith("your error peaks at x = -2 and x = 2 with 0.70 but alternates at 4 points "
+                                      "only up to 0.29")
+    assert "not equioscillating; lower the error at the ends" in verdict.message
+    assert_no_answer(verdict)
+
+
+def test_taylor_truncation_as_minimax_fails():
+    cubic = Polynomial([0, 1, 0, 1 / 6])
+    verdict = sc.minimax(np.sinh, cubic, -2, 2, 3)
+    assert "alternates in sign at only 2 of its extrema (at least 5 needed)" in verdict.message
+    assert_no_answer(verdict)
+    assert sc.minimax(np.sinh, cubic, -2, 2, 2).message == "your p has degree 3, more than 2"
+
+
+def test_minimax_tolerance_decides_a_rounded_slope():
+    assert sc.minimax(np.sinh, line(1.6002), -2, 2, 2).passed
+    steep = sc.minimax(np.sinh, line(1.61), -2, 2, 2)  # too steep: the error peaks inside, not at the ends
+    assert steep.message.endswith("lower the error near x = -1.1 and x = 1.1")
+    assert sc.minimax(np.sinh, line(1.61), -2, 2, 2, tolerance=0.1).passed
+
+
+# ------------------------------------------------------------------------------------------------ 1(d)
+def test_legendre_slope_is_the_continuous_least_squares():
+    assert sc.least_squares(np.sinh, line(LEGENDRE_SLOPE), -2, 2, 2).passed
+
+
+def test_fit_on_41_samples_is_called_discrete():
+    t = np.linspace(-2, 2, 41)
+    verdict = sc.least_squares(np.sinh, Polynomial.fit(t, np.sinh(t), 2), -2, 2, 2)
+    assert "orthogonal on 41 equispaced samples" in verdict.message and "discrete" in verdict.message
+    assert_no_answer(verdict)
+
+
+def test_minimax_slope_as_least_squares_names_the_moment():
+    verdict = sc.least_squares(np.sinh, line(MINIMAX_SLOPE), -2, 2, 2)
+    assert "not orthogonal" in verdict.message and "x^1" in verdict.message and "x^0" not in verdict.message
+    assert_no_answer(verdict)
+
+
+def test_error_norms_of_the_minimax_line():
+    l2 = np.sqrt(sum(  # integral of (sinh x - b x)^2 over [-2, 2], term by term in closed form
+        [(np.sinh(4) / 2 - 2), -2 * MINIMAX_SLOPE * 2 * (2 * np.cosh(2) - np.sinh(2)), MINIMAX_SLOPE**2 * 16 / 3]))
+    assert l2 == pytest.approx(0.5953475365, rel=1e-9)
+    assert sc.error_norms(np.sinh, line(MINIMAX_SLOPE), -2, 2, MINIMAX_ERROR, l2).passed
+    slips = sc.error_norms(np.sinh, line(MINIMAX_SLOPE), -2, 2, 0.3, l2**2 / 4)
+    assert "below max |f - p| (does it include the ends" in slips.message and "mean-square" in slips.message
+    assert_no_answer(slips)
+
+
+# ------------------------------------------------------------------------------------------------ 2
+X = np.arange(101) / 10
+DATA = Path(__file__).resolve().parents[1] / "data" / "problem2.txt"
+PIECES = [[Fraction(0), Fraction(10), Fraction(-1)], [Fraction(-75, 2), Fraction(75, 2), Fraction(-15, 2), Fraction(1, 2)]]
+
+
+def samples(digits=15):
+    """f(i/10) exactly, rounded to ``digits`` significant digits (as data/problem2.txt holds them)."""
+    exact = [sum(c * Fraction(i, 10) ** k for k, c in enumerate(PIECES[i > 50])) for i in range(101)]
+    return np.array([float(f"{float(v):.{digits - 1}e}") for v in exact])
+
+
+def formula(t):
+    return np.where(t <= 5, 10 * t - t**2, -37.5 + 37.5 * t - 7.5 * t**2 + 0.5 * t**3)
+
+
+def test_the_formula_reproduces_the_samples_and_the_file():
+    assert np.array_equal(samples(), np.loadtxt(DATA))
+    assert sc.reproduces_samples(X, np.loadtxt(DATA), formula, 15).passed
+    assert sc.reproduces_samples(X, samples(), formula, 15).passed
+    assert sc.reproduces_samples(X, samples(6), lambda t: formula(t) + 1e-7, 6).passed
+
+
+def test_normal_equations_do_not_reproduce_the_samples():
+    y, left = samples(), X <= 5
+    coefficients = []
+    for mask, degree in ((left, 2), (~left, 3)):
+        v = np.vander(X[mask], degree + 1, increasing=True)
+        coefficients.append(np.linalg.solve(v.T @ v, v.T @ y[mask]))  # the normal equations
+    fit = lambda t: np.where(t <= 5, Polynomial(coefficients[0])(t), Polynomial(coefficients[1])(t))  # noqa: E731
+    verdict = sc.reproduces_samples(X, y, fit, 15)
+    assert not verdict.passed and "by more than the data's rounding" in verdict.message
+    assert "the largest misfit is" in verdict.message
+
+
+def test_break_where_the_differences_say():
+    y = samples()
+    assert sc.break_location(X, y, 5).passed
+    assert sc.break_location(X, y, 4.95).message.endswith("move it right")
+    assert sc.break_location(X, y, 6).message.endswith("move it left")
+    assert not sc.break_location(X, X**2, 5).passed  # a single quadratic has no break
+
+
+# ------------------------------------------------------------------------------------------------ 3
+def test_chebyshev_polynomials_against_sympy():
+    x = sympy.Symbol("x")
+    for n in (0, 1, 6, 7):
+        assert sc.chebyshev_polynomial(n, sympy.chebyshevt(n, x), x).passed
+    wrong = sc.chebyshev_polynomial(7, sympy.chebyshevt(7, x) + 8 * x**3, x)
+    assert "the coefficient of x^3 is wrong" in wrong.message and "56" not in wrong.message
+
+
+def test_orthogonality_and_length():
+    assert sc.orthogonality(0, 6, 7).passed and sc.orthogonality(sympy.pi / 2, 7, 7).passed
+    assert sc.orthogonality(np.pi, 0, 0).passed
+    odd = sc.orthogonality(0.5, 6, 7)
+    assert "odd function" in odd.message and "= 0 " not in odd.message
+    assert "π/2" not in sc.orthogonality(1.0, 6, 6).message
+    assert sc.length(sympy.sqrt(sympy.pi / 2), 6).passed
+    assert "squared length" in sc.length(np.pi / 2, 6).message
+
+
+# ------------------------------------------------------------------------------------------------ 4
+def table_with_cat(seed=0):
+    """A table plane 2 m ahead seen from above (normal toward the camera), 3 mm noise, and a cat: a box of points
+    standing on it. Returns the points, the true unit normal and offset, and the table's points alone."""
+    rng = np.random.default_rng(seed)
+    normal = np.array([0.0, -0.96, -0.28]) / np.linalg.norm([0.0, -0.96, -0.28])
+    u = np.cross(normal, [1.0, 0.0, 0.0])
+    u /= np.linalg.norm(u)
+    v = np.cross(normal, u)
+    centre = np.array([0.0, 0.5, 2.0])
+    s = rng.uniform(-0.4, 0.4, (3000, 2))
+    table = centre + s[:, :1] * u + s[:, 1:] * v + rng.normal(0, 0.003, (3000, 1)) * normal
+    cat = centre + 0.1 * u + rng.uniform(-0.1, 0.1, (600, 1)) * v + rng.uniform(0.02, 0.3, (600, 1)) * normal
+    return np.vstack([table, cat]), normal, -float(normal @ centre), table
+
+
+def tls(points):
+    centre = points.mean(axis=0)
+    normal = np.linalg.svd(points - centre)[2][-1]
+    return normal, -float(normal @ centre)
+
+
+def test_tls_plane_of_the_table_passes():
+    _, _, _, table = table_with_cat()
+    normal, offset = tls(table)
+    mean = float(np.mean(np.abs(table @ normal + offset)))
+    assert sc.tls_plane(table, normal, offset, mean).passed
+    assert sc.tls_plane(table, -2 * normal, -2 * offset, mean).passed  # any scale or sign of (n, d)
+    rms = float(np.sqrt(np.mean((table @ normal + offset) ** 2)))
+    assert "that is the RMS distance" in sc.tls_plane(table, normal, offset, rms).message
+
+
+def test_graph_fit_is_not_the_tls_plane():
+    points, *_ = table_with_cat()
+    a, b, c = np.linalg.lstsq(np.column_stack([points[:, 0], points[:, 1], np.ones(len(points))]), points[:, 2],
+                              rcond=None)[0]
+    verdict = sc.tls_plane(points, [a, b, -1.0], c)
+    assert not verdict.passed and "eigenvector of the smallest eigenvalue" in verdict.message
+
+
+def test_plain_fit_of_the_cat_scan_as_the_tables_plane():
+    points, normal, offset, _ = table_with_cat()
+    reference = int(np.count_nonzero(np.abs(points @ normal + offset) <= 0.01))  # the true table's inliers
+    cat_pulled = tls(points)
+    verdict = sc.ransac_inliers(points, *cat_pulled, 0.01, reference)
+    assert not verdict.passed and "pulling it" in verdict.message
+    assert sc.tls_plane(points, *cat_pulled).passed  # it is the TLS plane of all points, just not the table's
+    assert sc.ransac_inliers(points, normal, offset, 0.01, reference).passed
+
+
+def test_hallway_planes_named_by_position():
+    normals = [(0, -1, 0), (0, 1, 0), (1, 0, 0), (-1, 0, 0)]
+    offsets = [1.2, 1.3, 1.0, 1.1]  # floor y = 1.2 (below: y points down), ceiling y = -1.3, walls x = -1, 1.1
+    names = ["floor", "ceiling", "left wall", "right wall"]
+    assert sc.hallway_planes(normals, names, offsets).passed
+    assert "swap the names" in sc.hallway_planes(normals, ["ceiling", "floor", "left wall", "right wall"], offsets).message
+    assert "named by where it lies" in sc.hallway_planes(normals, ["left wall", "right wall", "floor", "ceiling"]).message
+    tilted = sc.hallway_planes([(0, -1, 0), (0, 1, 0.3), (1, 0, 0), (-1, 0, 0)], names)
+    assert "neither parallel nor perpendicular" in tilted.message
+    with pytest.raises(ValueError, match="names"):
+        sc.hallway_planes(normals, ["floor", "floor", "left wall", "right wall"])
