@@ -1,0 +1,127 @@
+"""Tests of docs/practice.py on small synthetic notebooks: solution regions blanked, the answers cell and every
+output gone, the rest kept, unbalanced markers refused, atomic writes keeping the mode, and an unfilled practice
+notebook that runs until its first NotImplementedError."""
+
+import importlib.util
+import os
+import stat
+from pathlib import Path
+
+import nbformat
+import pytest
+from nbclient import NotebookClient
+from nbclient.exceptions import CellExecutionError
+from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
+
+ROOT = Path(__file__).resolve().parents[1]
+spec = importlib.util.spec_from_file_location("practice_script", ROOT / "docs" / "practice.py")
+practice = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(practice)
+
+ROUTE = "x = 2\n### BEGIN SOLUTION\nanswer = 6 * 7\nslope = answer / x\n### END SOLUTION\nprint(answer)"
+
+
+def chapter(route=ROUTE) -> nbformat.NotebookNode:
+    """A chapter: statement, parameters, answers table, a route cell with a solution region and output, a check."""
+    cells = [
+        new_markdown_cell("# Problem\nCompute the answer."),
+        new_code_cell("N = 7", metadata={"tags": ["parameters"]}, execution_count=1),
+        new_markdown_cell("| part | official | ours |\n|---|---|---|\n| a | 42 | 42 |", metadata={"tags": ["answers"]}),
+        new_code_cell(route, execution_count=2, outputs=[new_output("stream", name="stdout", text="42\n")]),
+        new_code_cell("def helper():\n    ### BEGIN SOLUTION\n    return 42\n    ### END SOLUTION",
+                      metadata={"tags": ["check"]}, execution_count=3),
+    ]
+    return new_notebook(cells=cells, metadata={"kernelspec": {"name": "python3", "display_name": "Python 3",
+                                                              "language": "python"}})
+
+
+def write(nb, path: Path) -> Path:
+    nbformat.write(nb, path)
+    return path
+
+
+def test_regions_replaced_answers_and_outputs_gone(tmp_path):
+    source = write(chapter(), tmp_path / "01_demo.ipynb")
+    before = source.read_bytes()
+    practice.main(["--out", str(tmp_path / "out"), str(source)])
+    nb = nbformat.read(tmp_path / "out" / "01_demo.ipynb", as_version=4)
+    nbformat.validate(nb)
+    sources = [c.source for c in nb.cells]
+    assert sources[0] == "# Problem\nCompute the answer." and sources[1] == "N = 7"  # statement and parameters kept
+    assert not any("answers" in c.metadata.get("tags", []) for c in nb.cells) and len(nb.cells) == 4
+    assert sources[2] == "x = 2\n# YOUR CODE HERE\nraise NotImplementedError\nprint(answer)"
+    assert sources[3] == "def helper():\n    # YOUR CODE HERE\n    raise NotImplementedError"  # indentation kept
+    assert all(c.outputs == [] and c.execution_count is None for c in nb.cells if c.cell_type == "code")
+    text = (tmp_path / "out" / "01_demo.ipynb").read_text()
+    assert "42" not in text and "6 * 7" not in text and "SOLUTION" not in text
+    assert source.read_bytes() == before  # the chapter itself is untouched
+
+
+@pytest.mark.parametrize("route, problem", [
+    ("### BEGIN SOLUTION\nanswer = 42", "without an '### END SOLUTION'"),
+    ("answer = 42\n### END SOLUTION", "without a BEGIN"),
+    ("### BEGIN SOLUTION\n### BEGIN SOLUTION\nanswer = 42\n### END SOLUTION", "inside a region"),
+])
+def test_unbalanced_markers_are_refused_naming_notebook_and_cell(tmp_path, capsys, route, problem):
+    good = write(chapter(), tmp_path / "01_good.ipynb")
+    bad = write(chapter(route), tmp_path / "02_bad.ipynb")
+    with pytest.raises(SystemExit) as refused:
+        practice.main(["--out", str(tmp_path / "out"), str(good), str(bad)])
+    assert str(refused.value).startswith("practice: 02_bad.ipynb, cell 4: ") and problem in str(refused.value)
+    assert not (tmp_path / "out").exists()  # nothing written, not even the good notebook
+
+
+def test_notebook_without_regions_is_skipped(tmp_path, capsys):
+    plain = write(chapter("print(6 * 7)"), tmp_path / "05_plain.ipynb")
+    nb = nbformat.read(plain, as_version=4)
+    nb.cells[4].source = "pass"
+    write(nb, plain)
+    practice.main(["--out", str(tmp_path / "out"), str(plain)])
+    assert "no solution region, skipped" in capsys.readouterr().out
+    assert not (tmp_path / "out" / "05_plain.ipynb").exists()
+
+
+def test_write_is_atomic_and_keeps_the_mode(tmp_path):
+    source = write(chapter(), tmp_path / "01_demo.ipynb")
+    os.chmod(source, 0o640)
+    out = tmp_path / "out"
+    practice.main(["--out", str(out), str(source)])
+    assert stat.S_IMODE((out / "01_demo.ipynb").stat().st_mode) == 0o640  # a new file: the source's mode
+    os.chmod(out / "01_demo.ipynb", 0o604)
+    practice.main(["--out", str(out), str(source)])
+    assert stat.S_IMODE((out / "01_demo.ipynb").stat().st_mode) == 0o604  # a file replaced keeps its own
+    assert sorted(p.name for p in out.iterdir()) == ["01_demo.ipynb"]  # no temporary file left
+
+
+def test_failed_write_leaves_the_old_file(tmp_path, monkeypatch):
+    source = write(chapter(), tmp_path / "01_demo.ipynb")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "01_demo.ipynb").write_text("old")
+
+    def broken(nb, handle):
+        handle.write("half")
+        raise OSError("disk full")
+
+    monkeypatch.setattr(practice.nbformat, "write", broken)
+    with pytest.raises(OSError, match="disk full"):
+        practice.main(["--out", str(out), str(source)])
+    assert (out / "01_demo.ipynb").read_text() == "old" and len(list(out.iterdir())) == 1
+
+
+def test_unfilled_practice_notebook_runs_until_its_first_not_implemented_error(tmp_path):
+    source = write(chapter(), tmp_path / "01_demo.ipynb")
+    practice.main(["--out", str(tmp_path / "out"), str(source)])
+    nb = nbformat.read(tmp_path / "out" / "01_demo.ipynb", as_version=4)
+    client = NotebookClient(nb, timeout=60, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}})
+    with pytest.raises(CellExecutionError, match="NotImplementedError"):
+        client.execute()
+    ran = [c for c in nb.cells if c.cell_type == "code" and c.execution_count is not None]
+    assert [c.source for c in ran] == ["N = 7", nb.cells[2].source]  # the parameters ran, then the route stopped
+    assert nb.cells[3].execution_count is None  # nothing after it ran
+
+
+def test_default_is_every_notebook_of_the_chapters(tmp_path, capsys):
+    practice.main(["--out", str(tmp_path)])
+    named = [line.split(":")[0] for line in capsys.readouterr().out.splitlines()]
+    assert named == sorted(p.name for p in (ROOT / "notebooks").glob("[0-9]*.ipynb")) and len(named) >= 4
