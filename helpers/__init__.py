@@ -31,6 +31,9 @@ Problem 4 — planes in point clouds: the subpackage ``helpers.pointcloud`` (its
 - ``helpers.scene_plots``               the figures of the sensor appendix and the shared 3D view of a cloud
 - ``helpers.plane_plots``               the figures of notebook 04
 
+Practice — the assignment with its solutions blanked (``python docs/practice.py``)
+- ``helpers.self_checks``     verdicts on a student's answers that say what is wrong without giving the answer
+
 Shared
 - ``helpers.checks``          the input checks every module uses (TypeError for a type, ValueError for a value)
 - ``helpers.parameters``      a notebook's parameters cell read: a sympy-readable function, exact interval ends, paths

@@ -11,6 +11,7 @@ Functions ``f`` and ``p`` are vectorised callables (numpy ufuncs, ``numpy.polyno
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from itertools import combinations
 
@@ -41,7 +42,8 @@ class Verdict:
     __repr__ = __str__
 
     def _repr_markdown_(self) -> str:
-        return ("✅ " if self.passed else "❌ ") + self.message
+        """The verdict for Jupyter, Markdown's special characters escaped so the message shows as written."""
+        return ("✅ " if self.passed else "❌ ") + re.sub(r"([\\`*_|<>\[\]#])", r"\\\1", self.message)
 
 
 def _g(value: float) -> str:
@@ -61,27 +63,29 @@ def _values(f, x: np.ndarray, name: str) -> np.ndarray:
 
 
 # ----------------------------------------------------------------------------------------------- problem 1
-def _power(x, x0) -> str:
-    return f"{x}" if x0 == 0 else f"({x} - {x0})"
+def _term(x, x0, k: int) -> str:
+    """The name of the term of (x - x0)^k: "the constant term", "term x", "term (x - 1)^3"."""
+    base = f"{x}" if x0 == 0 else f"({x} - {x0})"
+    return "the constant term" if k == 0 else f"term {base}" + (f"^{k}" if k > 1 else "")
 
 
 def taylor_terms(f_expr, x, x0, coefficients) -> Verdict:
     """The student's Taylor coefficients c_k of (x - x0)^k against f^(k)(x0)/k!, term by term (exact, sympy).
 
     ``coefficients``: c_0, c_1, ... (numbers or sympy expressions; floats are compared to 1e-12 relative), or
-    the student's polynomial as a sympy expression in ``x``. The verdict names the first wrong term."""
+    the student's polynomial as a sympy expression in ``x``. The verdict names the first wrong term; a term
+    counts as given when it is in the list, so a series of order N needs N + 1 coefficients."""
     f_expr, x0 = sympy.sympify(f_expr), sympy.sympify(x0)
     if isinstance(coefficients, sympy.Expr):
         shifted = sympy.Poly(sympy.expand(coefficients.subs(x, x + x0)), x)
         coefficients = shifted.all_coeffs()[::-1]
-    for k, c in enumerate(coefficients):
-        c, exact = sympy.nsimplify(c) if isinstance(c, float) else sympy.sympify(c), sympy.diff(f_expr, x, k)
-        exact = sympy.simplify(exact.subs(x, x0) / sympy.factorial(k))
-        difference = complex(sympy.N(c - exact, 30))
+    for k, given in enumerate(coefficients):
+        exact = sympy.simplify(sympy.diff(f_expr, x, k).subs(x, x0) / sympy.factorial(k))
+        difference = complex(sympy.N(sympy.sympify(given) - exact, 30))
         if abs(difference) > 1e-12 * max(1.0, abs(complex(sympy.N(exact)))):
             prime = "'" * k if k <= 3 else f"^({k})"
-            term = "the constant term" if k == 0 else f"term {_power(x, x0)}^{k}"
-            return Verdict(False, f"{term}: yours {c}, which is not f{prime}({x0})/{k}!")
+            shown = f"{given:.6g}" if isinstance(given, float) else f"{given}"
+            return Verdict(False, f"{_term(x, x0, k)}: yours {shown}, which is not f{prime}({x0})/{k}!")
     return Verdict(True, f"all {len(coefficients)} terms match f^(k)({x0})/k! for k = 0..{len(coefficients) - 1}")
 
 
@@ -91,7 +95,7 @@ def _extrema(e, a: float, b: float, samples: int = 4001) -> tuple[np.ndarray, np
     grid = np.linspace(a, b, samples)
     v = _values(e, grid, "f - p")
     slope = np.diff(v)
-    inner = np.flatnonzero(slope[:-1] * slope[1:] <= 0) + 1
+    inner = np.flatnonzero(slope[:-1] * slope[1:] < 0) + 1
     xs, es = [a], [v[0]]
     for i in inner:
         sign = 1.0 if v[i] >= 0 else -1.0
@@ -124,6 +128,8 @@ def minimax(f, p, a, b, degree, *, tolerance: float = 1e-3) -> Verdict:
     xs, es = _extrema(lambda t: _values(f, t, "f") - _values(p, t, "p"), a, b)
     peak = float(np.max(np.abs(es)))
     count = _alternations(es, (1 - tol) * peak)
+    if peak == 0:
+        return Verdict(True, "your p equals f on the whole interval: no polynomial does better")
     if count >= n + 2:
         return Verdict(True, f"your error reaches its maximum modulus {_g(peak)} with alternating signs at "
                              f"{count} points (at least {n + 2} needed): equioscillating, so p is the best")
@@ -142,10 +148,12 @@ def minimax(f, p, a, b, degree, *, tolerance: float = 1e-3) -> Verdict:
 
 def _moments(e, a: float, b: float, n: int) -> np.ndarray:
     """<e, x^k> / (||e|| ||x^k||) for k = 0..n on [a, b] (continuous inner product, by quad): 0 when orthogonal."""
-    norm_e = np.sqrt(integrate.quad(lambda t: e(t) ** 2, a, b, limit=200)[0])
-    out = [integrate.quad(lambda t: e(t) * t**k, a, b, limit=200)[0]
-           / (norm_e * np.sqrt((b ** (2 * k + 1) - a ** (2 * k + 1)) / (2 * k + 1))) for k in range(n + 1)]
-    return np.array(out) if norm_e > 0 else np.zeros(n + 1)
+    norm_e = float(np.sqrt(integrate.quad(lambda t: e(t) ** 2, a, b, limit=200, epsabs=0)[0]))
+    out = np.zeros(n + 1)
+    for k in range(n + 1 if norm_e > 0 else 0):
+        scale = norm_e * np.sqrt((b ** (2 * k + 1) - a ** (2 * k + 1)) / (2 * k + 1))  # Cauchy-Schwarz bound
+        out[k] = integrate.quad(lambda t: e(t) * t**k, a, b, limit=200, epsabs=1e-9 * scale)[0] / scale
+    return out
 
 
 def least_squares(f, p, a, b, degree, *, tolerance: float = 1e-3) -> Verdict:
@@ -153,7 +161,8 @@ def least_squares(f, p, a, b, degree, *, tolerance: float = 1e-3) -> Verdict:
 
     True when the residual e = f - p is orthogonal to 1, x, ..., x^n: |<e, x^k>| <= tolerance ||e|| ||x^k||
     with <u, v> = integral_a^b u v dx. If not, the verdict says whether e is orthogonal on N equispaced
-    samples instead (a discrete fit, N from :data:`COMMON_SAMPLE_COUNTS`), or which moments are not 0."""
+    samples instead (a discrete fit: sum_i e(x_i) x_i^k = 0, the N of :data:`COMMON_SAMPLE_COUNTS` that fits
+    best, to the same tolerance), or else how far each moment is from 0."""
     n, (a, b) = checks.integer(degree, "degree", minimum=0), checks.interval(a, b)
     tol = checks.real(tolerance, "tolerance", positive=True)
     e = lambda t: _values(f, np.asarray(t, float), "f") - _values(p, np.asarray(t, float), "p")  # noqa: E731
@@ -161,12 +170,15 @@ def least_squares(f, p, a, b, degree, *, tolerance: float = 1e-3) -> Verdict:
     if np.all(np.abs(moments) <= tol):
         return Verdict(True, f"your residual f - p is orthogonal to 1, ..., x^{n} on [{_x(a)}, {_x(b)}]: "
                              f"p is the continuous least-squares polynomial")
-    for count in COMMON_SAMPLE_COUNTS:
+    discrete = {}
+    for count in (m for m in COMMON_SAMPLE_COUNTS if m > n + 1):
         t = np.linspace(a, b, count)
         r, powers = e(t), np.vander(t, n + 1, increasing=True)
-        if count > n + 1 and np.all(np.abs(r @ powers) <= 1e-6 * np.linalg.norm(r) * np.linalg.norm(powers, axis=0)):
-            return Verdict(False, f"your residual is orthogonal on {count} equispaced samples but not on the "
-                                  f"interval: a discrete fit; the continuous one needs integrals, not sums")
+        discrete[count] = np.max(np.abs(r @ powers) / (np.linalg.norm(r) * np.linalg.norm(powers, axis=0)))
+    best = min(discrete, key=discrete.get, default=None)
+    if best is not None and discrete[best] <= tol:
+        return Verdict(False, f"your residual is orthogonal on {best} equispaced samples but not on the "
+                              f"interval: a discrete fit; the continuous one needs integrals, not sums")
     bad = ", ".join(f"x^{k}: {_g(m)}" for k, m in enumerate(moments) if abs(m) > tol)
     return Verdict(False, f"your residual is not orthogonal to every power up to x^{n}: <f - p, x^k> / "
                           f"(||f - p|| ||x^k||) should be 0 but is, for {bad}")
@@ -182,11 +194,12 @@ def error_norms(f, p, a, b, sup, l2, *, tolerance: float = 1e-3) -> Verdict:
     square = integrate.quad(lambda t: float(e(t)) ** 2, a, b, limit=200)[0]
     slips = {"the square of the L2 norm": square, "the mean-square error (divided by b - a)": square / (b - a),
              "the root-mean-square error": np.sqrt(square / (b - a))}
-    problems = []
-    if abs(checks.real(sup, "sup") - true_sup) > tol * true_sup:
-        hint = " (does it include the ends of the interval?)" if sup < true_sup else ""
+    problems, sup, l2 = [], checks.real(sup, "sup"), checks.real(l2, "l2")
+    if abs(sup - true_sup) > tol * true_sup:
+        ends = max(abs(float(e(a))), abs(float(e(b)))) >= (1 - tol) * true_sup
+        hint = " (it is reached at an end of the interval)" if sup < true_sup and ends else ""
         problems.append(f"your L∞ error {_g(sup)} is {'below' if sup < true_sup else 'above'} max |f - p|{hint}")
-    if abs(checks.real(l2, "l2") - np.sqrt(square)) > tol * np.sqrt(square):
+    if abs(l2 - np.sqrt(square)) > tol * np.sqrt(square):
         slip = [name for name, v in slips.items() if abs(l2 - v) <= tol * v]
         what = f"that is {slip[0]}" if slip else ("too small" if l2 < np.sqrt(square) else "too large")
         problems.append(f"your L2 error {_g(l2)} is not (∫ (f - p)² dx)^(1/2): {what}")
@@ -246,11 +259,12 @@ def break_location(x, y, b, *, digits: int = 15, max_order: int = 8) -> Verdict:
     straddle = np.flatnonzero((x[:-k] < b) & (b < x[k:]))
     if np.array_equal(straddle, nonzero):
         return Verdict(True, f"your break x = {b:g} is where the differences say: the order-{k} differences "
-                             f"vanish to the data's rounding except on the {nonzero.size} stencils around it")
+                             f"vanish to the data's rounding except the {nonzero.size} whose samples lie on "
+                             f"both sides of it")
     centre = float(np.mean((x[nonzero] + x[nonzero + k]) / 2))
     side = "right" if centre > b else "left"
-    return Verdict(False, f"your break x = {b:g} is not where the order-{k} differences say: the spans on which "
-                          f"they do not vanish lie to the {side} of yours; move it {side}")
+    return Verdict(False, f"your break x = {b:g} is not where the order-{k} differences say: the ones that do "
+                          f"not vanish have samples on both sides of a point to the {side} of yours; move it {side}")
 
 
 # ----------------------------------------------------------------------------------------------- problem 3
@@ -268,7 +282,10 @@ def chebyshev_polynomial(n, expr, x) -> Verdict:
     Compared coefficient by coefficient with cos nθ expanded in powers of cos θ; the verdict names the
     lowest power whose coefficient is wrong, without its value."""
     n = checks.integer(n, "n", minimum=0)
-    difference = sympy.Poly(sympy.expand(sympy.sympify(expr) - _cos_polynomial(n, x)), x)
+    difference = sympy.expand(sympy.sympify(expr) - _cos_polynomial(n, x))
+    if not difference.is_polynomial(x):
+        return Verdict(False, f"your T_{n} is not a polynomial in {x}: write cos {n}θ in powers of cos θ")
+    difference = sympy.Poly(difference, x)
     if difference.is_zero:
         return Verdict(True, f"your T_{n} satisfies T_{n}(cos θ) = cos {n}θ")
     wrong = min(m[0] for m in difference.monoms())
@@ -285,6 +302,13 @@ def _number(value, name: str) -> float:
     return checks.real(value, name)
 
 
+def _theta_integral(m: int, n: int) -> str:
+    """The integral <T_m, T_n> becomes under x = cos θ, written out: "∫_0^π cos 6θ cos 7θ dθ"."""
+    if m == n:
+        return "∫_0^π dθ" if n == 0 else f"∫_0^π cos² {n}θ dθ"
+    return f"∫_0^π cos {m}θ cos {n}θ dθ"
+
+
 def orthogonality(value, m, n, *, tolerance: float = 1e-9) -> Verdict:
     """The student's <T_m, T_n> = integral_-1^1 T_m T_n (1 - x²)^(-1/2) dx, against its exact value
     (with x = cos θ it is integral_0^π cos mθ cos nθ dθ). Absolute ``tolerance``; hints, never the value."""
@@ -296,7 +320,7 @@ def orthogonality(value, m, n, *, tolerance: float = 1e-9) -> Verdict:
     if m != n and (m + n) % 2:
         hint = f"T_{m} T_{n} (1 - x²)^(-1/2) is an odd function on [-1, 1]: what does that make its integral?"
     else:
-        hint = f"substitute x = cos θ: the integral becomes ∫_0^π cos {m}θ cos {n}θ dθ"
+        hint = f"substitute x = cos θ: the integral becomes {_theta_integral(m, n)}"
     return Verdict(False, f"your <T_{m}, T_{n}> = {_g(v)} is not right: {hint}")
 
 
@@ -311,7 +335,7 @@ def length(value, n, *, tolerance: float = 1e-9) -> Verdict:
     if abs(v - squared) <= tolerance:
         return Verdict(False, f"your value is <T_{n}, T_{n}>, the squared length: the length is its square root")
     return Verdict(False, f"your length of T_{n} = {_g(v)} is not right: with x = cos θ, <T_{n}, T_{n}> becomes "
-                          f"∫_0^π cos² {n}θ dθ, and the length is its square root")
+                          f"{_theta_integral(n, n)}, and the length is its square root")
 
 
 # ----------------------------------------------------------------------------------------------- problem 4
@@ -371,7 +395,8 @@ def ransac_inliers(points, normal, offset, threshold, reference_count, *, tolera
     reference = checks.integer(reference_count, "reference_count", minimum=1)
     count = int(np.count_nonzero(np.abs(p @ n + d) <= t))
     if count >= (1 - tolerance) * reference:
-        return Verdict(True, f"your plane has {count:,} inliers within {t:g} m, as many as the reference finds")
+        return Verdict(True, f"your plane has {count:,} inliers within {t:g} m, as many as the reference finds "
+                             f"(to {tolerance:.0%}) or more")
     return Verdict(False, f"your plane has {count:,} inliers within {t:g} m, only {count / reference:.0%} of the "
                           f"reference's: something off the surface is pulling it; fit to the consensus set only")
 

@@ -39,7 +39,8 @@ def test_closed_forms_are_those_of_the_reference():
 def test_verdict_prints_a_mark_and_the_message():
     right, wrong = sc.Verdict(True, "fine"), sc.Verdict(False, "not fine")
     assert str(right) == "✓ fine" and repr(wrong) == "✗ not fine"
-    assert wrong._repr_markdown_().endswith("not fine")
+    assert wrong._repr_markdown_() == "❌ not fine"
+    assert sc.Verdict(False, "<T_6, T_7> = |e|*2")._repr_markdown_() == r"❌ \<T\_6, T\_7\> = \|e\|\*2"
 
 
 # ------------------------------------------------------------------------------------------------ 1(a)
@@ -50,6 +51,14 @@ def test_taylor_terms_of_sinh_pass_and_a_wrong_term_is_named():
     assert sc.taylor_terms(sympy.sinh(x), x, 0, sympy.series(sympy.sinh(x), x, 0, 8).removeO()).passed
     wrong = sc.taylor_terms(sympy.sinh(x), x, 0, [0, 1, 0, sympy.Rational(1, 3)])
     assert not wrong.passed and wrong.message == "term x^3: yours 1/3, which is not f'''(0)/3!"
+
+
+def test_taylor_terms_name_the_term_and_show_the_students_float():
+    x = sympy.Symbol("x")
+    wrong = sc.taylor_terms(sympy.sinh(x), x, 0, [0.0, 0.5])
+    assert wrong.message == "term x: yours 0.5, which is not f'(0)/1!"
+    assert sc.taylor_terms(sympy.sinh(x), x, 0, [0.0, 1.0, 0.0, 1 / 6]).passed  # floats to 1e-12
+    assert not sc.taylor_terms(sympy.sinh(x), x, 0, [0.0, 1.0, 0.0, 0.1667]).passed
 
 
 def test_taylor_terms_about_another_centre():
@@ -63,6 +72,11 @@ def test_taylor_terms_about_another_centre():
 def test_minimax_slope_equioscillates():
     verdict = sc.minimax(np.sinh, line(MINIMAX_SLOPE), -2, 2, 2)
     assert verdict.passed and "4 points" in verdict.message
+
+
+def test_minimax_of_a_polynomial_by_itself():
+    cubic = Polynomial([1, -2, 0, 3])
+    assert sc.minimax(cubic, cubic, -1, 1, 3).passed
 
 
 def test_minimax_closed_form_sqrt():
@@ -106,6 +120,14 @@ def test_fit_on_41_samples_is_called_discrete():
     assert_no_answer(verdict)
 
 
+def test_numpy_legendre_fit_is_discrete():
+    # numpy's Legendre.fit on 101 points: slope 1.47208, not the continuous 1.46157 (REFERENCE.md)
+    t = np.linspace(-2, 2, 101)
+    fit = np.polynomial.Legendre.fit(t, np.sinh(t), 2)
+    assert fit.convert().coef[1] == pytest.approx(1.47208, abs=5e-6)
+    assert "orthogonal on 101 equispaced samples" in sc.least_squares(np.sinh, fit, -2, 2, 2).message
+
+
 def test_minimax_slope_as_least_squares_names_the_moment():
     verdict = sc.least_squares(np.sinh, line(MINIMAX_SLOPE), -2, 2, 2)
     assert "not orthogonal" in verdict.message and "x^1" in verdict.message and "x^0" not in verdict.message
@@ -118,7 +140,8 @@ def test_error_norms_of_the_minimax_line():
     assert l2 == pytest.approx(0.5953475365, rel=1e-9)
     assert sc.error_norms(np.sinh, line(MINIMAX_SLOPE), -2, 2, MINIMAX_ERROR, l2).passed
     slips = sc.error_norms(np.sinh, line(MINIMAX_SLOPE), -2, 2, 0.3, l2**2 / 4)
-    assert "below max |f - p| (does it include the ends" in slips.message and "mean-square" in slips.message
+    assert "below max |f - p| (it is reached at an end of the interval)" in slips.message
+    assert "that is the mean-square error" in slips.message
     assert_no_answer(slips)
 
 
@@ -172,6 +195,7 @@ def test_chebyshev_polynomials_against_sympy():
         assert sc.chebyshev_polynomial(n, sympy.chebyshevt(n, x), x).passed
     wrong = sc.chebyshev_polynomial(7, sympy.chebyshevt(7, x) + 8 * x**3, x)
     assert "the coefficient of x^3 is wrong" in wrong.message and "56" not in wrong.message
+    assert "not a polynomial" in sc.chebyshev_polynomial(7, sympy.cos(7 * sympy.acos(x)), x).message
 
 
 def test_orthogonality_and_length():
@@ -180,6 +204,8 @@ def test_orthogonality_and_length():
     odd = sc.orthogonality(0.5, 6, 7)
     assert "odd function" in odd.message and "= 0 " not in odd.message
     assert "π/2" not in sc.orthogonality(1.0, 6, 6).message
+    assert "∫_0^π cos 2θ cos 4θ dθ" in sc.orthogonality(0.1, 2, 4).message  # an even integrand: no parity hint
+    assert "∫_0^π dθ" in sc.length(1.0, 0).message and sc.length(np.sqrt(np.pi), 0).passed
     assert sc.length(sympy.sqrt(sympy.pi / 2), 6).passed
     assert "squared length" in sc.length(np.pi / 2, 6).message
 
