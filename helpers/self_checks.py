@@ -326,16 +326,23 @@ def orthogonality(value, m, n, *, tolerance: float = 1e-9) -> Verdict:
 
 def length(value, n, *, tolerance: float = 1e-9) -> Verdict:
     """The student's length ||T_n|| = <T_n, T_n>^(1/2) under the weight (1 - x²)^(-1/2) on [-1, 1], against
-    the exact one; says so when the value given is the squared length <T_n, T_n> instead."""
-    n = checks.integer(n, "n", minimum=0)
-    squared = np.pi if n == 0 else np.pi / 2
-    v = _number(value, "value")
+    the exact one (dimensionless); says so when the value given is the squared length <T_n, T_n> instead.
+
+    ``n``: an integer >= 0, or a sympy Symbol declared positive (the length for every n >= 1, part (b)).
+    ``value``: a number or a sympy expression (for a symbolic n, one that simplifies to a number)."""
+    general = isinstance(n, sympy.Symbol) and bool(n.is_positive)
+    if general and sympy.simplify(sympy.sympify(value)).has(n):
+        return Verdict(False, f"your length still depends on {n}: simplify it for an integer {n} >= 1 "
+                              f"(sin 2π{n} = 0)")
+    k = 1 if general else checks.integer(n, "n", minimum=0)
+    squared, v = (np.pi if k == 0 else np.pi / 2), _number(value, "value")
     if abs(v - np.sqrt(squared)) <= tolerance:
         return Verdict(True, f"your length of T_{n} is right")
     if abs(v - squared) <= tolerance:
         return Verdict(False, f"your value is <T_{n}, T_{n}>, the squared length: the length is its square root")
+    integral = f"∫_0^π cos² {n}θ dθ" if general else _theta_integral(k, k)
     return Verdict(False, f"your length of T_{n} = {_g(v)} is not right: with x = cos θ, <T_{n}, T_{n}> becomes "
-                          f"{_theta_integral(n, n)}, and the length is its square root")
+                          f"{integral}, and the length is its square root")
 
 
 # ----------------------------------------------------------------------------------------------- problem 4

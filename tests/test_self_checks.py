@@ -206,6 +206,11 @@ def test_orthogonality_and_length():
     assert "π/2" not in sc.orthogonality(1.0, 6, 6).message
     assert "∫_0^π cos 2θ cos 4θ dθ" in sc.orthogonality(0.1, 2, 4).message  # an even integrand: no parity hint
     assert "∫_0^π dθ" in sc.length(1.0, 0).message and sc.length(np.sqrt(np.pi), 0).passed
+    n = sympy.Symbol("n", integer=True, positive=True)
+    assert sc.length(sympy.sqrt(sympy.pi / 2), n).passed
+    assert "still depends on n" in sc.length(sympy.sqrt(sympy.pi / 2 + 1 / n), n).message
+    assert sc.length(sympy.sqrt(sympy.pi / 2 + sympy.sin(2 * sympy.pi * n) / (4 * n)), n).passed  # 0 for integer n
+    assert "squared length" in sc.length(sympy.pi / 2, n).message
     assert sc.length(sympy.sqrt(sympy.pi / 2), 6).passed
     assert "squared length" in sc.length(np.pi / 2, 6).message
 
