@@ -52,7 +52,7 @@ def _g(value: float) -> str:
 
 
 def _x(value: float) -> str:
-    """A position, two significant digits, no trailing point (x = 2, x = -1.0)."""
+    """A position to two significant digits, as short as it goes (2, -1, 1.1)."""
     return f"{value:.2g}"
 
 
@@ -242,7 +242,7 @@ def break_location(x, y, b, *, digits: int = 15, max_order: int = 8) -> Verdict:
     """Is ``b`` the break of a piecewise polynomial where the finite differences say?
 
     The k-th difference of equispaced samples of a polynomial of degree < k vanishes (to the rounding, at
-    most 2^k times half a unit). Take the lowest order k at which the nonzero k-th differences are at most k
+    most 2^k times half a unit; a margin of 4 on that). Take the lowest order k at which the nonzero k-th differences are at most k
     consecutive ones (local to one break): each spans [x_i, x_(i+k)], and a break at b makes nonzero exactly
     the spans with b strictly inside. The verdict says whether b gives that set, else which way to move b."""
     x, y = checks.real_array(x, "x", ndim=1, min_rows=3), checks.real_array(y, "y", ndim=1)
@@ -360,14 +360,15 @@ def _angle(u: np.ndarray, v: np.ndarray) -> float:
     return float(np.degrees(np.arctan2(np.linalg.norm(np.cross(u, v)), abs(float(u @ v)))))
 
 
-def tls_plane(points, normal, offset, mean_distance=None, *, angle_tolerance: float = 0.05,
+def tls_plane(points, normal, offset, mean_distance=None, *, angle_tolerance: float = 0.01,
               tolerance: float = 1e-3) -> Verdict:
     """Is normal . p + offset = 0 the total-least-squares plane of ``points`` (N x 3, metres)?
 
     The TLS plane minimises the sum of squared orthogonal distances; it passes through the centroid c and
     its normal is the eigenvector of the scatter matrix sum (p - c)(p - c)^T of the smallest eigenvalue.
     Checked: |n . c + d| <= tolerance x RMS spread, the normal within ``angle_tolerance`` degrees of that
-    eigenvector, and (if given) ``mean_distance`` = mean |n . p + d| of the student's plane (relative tolerance)."""
+    eigenvector, and (if given) ``mean_distance`` = mean |n . p + d| of the student's plane (relative tolerance).
+    Pass the computed values, not printed roundings: a normal rounded to 3 decimals is off by up to 0.05°."""
     p = checks.real_array(points, "points", ndim=2, columns=3, min_rows=3)
     n, d = _unit_plane(normal, offset)
     c = p.mean(axis=0)
@@ -416,7 +417,8 @@ def hallway_planes(normals, names, offsets=None, *, up=(0.0, -1.0, 0.0), right=(
     and "ceiling" along ``up``, "left wall" and "right wall" along ``right`` (camera frame: y down, x right).
     With ``offsets`` (n . p + offset = 0), the floor must lie lower along ``up`` than the ceiling, and the
     left wall lower along ``right`` than the right wall."""
-    units = [_unit_plane(nv, 0.0 if offsets is None else offsets[k])[0] for k, nv in enumerate(normals)]
+    planes = [_unit_plane(nv, 0.0 if offsets is None else offsets[k]) for k, nv in enumerate(normals)]
+    units = [nv for nv, _ in planes]
     up, right = _unit_plane(up, 0.0)[0], _unit_plane(right, 0.0)[0]
     axes = {"floor": up, "ceiling": up, "left wall": right, "right wall": right}
     if sorted(names) != sorted(axes):
@@ -430,8 +432,8 @@ def hallway_planes(normals, names, offsets=None, *, up=(0.0, -1.0, 0.0), right=(
             return Verdict(False, f"your {name} is not perpendicular to the {'up' if axes[name] is up else 'right'} "
                                   f"direction: is it named by where it lies?")
     if offsets is not None:
-        scale = [float(np.linalg.norm(checks.vector(nv, "normals"))) for nv in normals]
-        position = {nm: -offsets[k] / scale[k] * np.sign(units[k] @ axes[nm]) for k, nm in enumerate(names)}
+        # along an axis a, the plane n . p + d = 0 lies at a . p = -d sign(n . a) (n nearly parallel to a)
+        position = {nm: -d * np.sign(nv @ axes[nm]) for nm, (nv, d) in zip(names, planes)}
         for low, high in (("floor", "ceiling"), ("left wall", "right wall")):
             if position[low] >= position[high]:
                 return Verdict(False, f"your {low} lies {'above' if low == 'floor' else 'right of'} your {high}: swap the names")

@@ -85,6 +85,17 @@ def test_minimax_closed_form_sqrt():
     assert not sc.minimax(np.sqrt, Polynomial([1 / 10, 1]), 0, 1, 1).passed
 
 
+def test_minimax_closed_forms_exp_and_abs():
+    # exp on [0, 1], degree 1: slope m = e - 1, interior point xi = ln m, intercept (1 + m - m xi)/2
+    m = np.e - 1
+    assert sc.minimax(np.exp, Polynomial([(1 + m - m * np.log(m)) / 2, m]), 0, 1, 1).passed
+    near_best = np.polynomial.Chebyshev.interpolate(np.exp, 1, domain=[0, 1])  # close, but not the best
+    assert "not equioscillating" in sc.minimax(np.exp, near_best, 0, 1, 1).message
+    # |x| on [-1, 1], degree 2: x^2 + 1/8, alternating at 5 = n + 3 points (the kink at 0 among them)
+    best = sc.minimax(np.abs, Polynomial([1 / 8, 0, 1]), -1, 1, 2)
+    assert best.passed and "at 5 points" in best.message
+
+
 def test_least_squares_slope_as_minimax_fails_and_says_where():
     verdict = sc.minimax(np.sinh, line(LEGENDRE_SLOPE), -2, 2, 2)
     assert verdict.message.startswith("your error peaks at x = -2 and x = 2 with 0.70 but alternates at 4 points "
@@ -253,6 +264,14 @@ def test_graph_fit_is_not_the_tls_plane():
                               rcond=None)[0]
     verdict = sc.tls_plane(points, [a, b, -1.0], c)
     assert not verdict.passed and "eigenvector of the smallest eigenvalue" in verdict.message
+
+
+def test_graph_fit_of_the_bundled_clear_table_is_told_apart():
+    # on the near-frontal clear table z = ax + by + c is only 0.03 deg from the TLS plane: still not the TLS plane
+    points = np.loadtxt(DATA.parent / "clear_table.txt")
+    assert sc.tls_plane(points, *tls(points)).passed
+    a, b, c = np.linalg.lstsq(np.column_stack([points[:, :2], np.ones(len(points))]), points[:, 2], rcond=None)[0]
+    assert "eigenvector of the smallest eigenvalue" in sc.tls_plane(points, [a, b, -1.0], c).message
 
 
 def test_plain_fit_of_the_cat_scan_as_the_tables_plane():
