@@ -1,49 +1,48 @@
-"""``python docs/practice.py [--out DIR] [notebooks...]`` writes the practice notebooks (default: notebooks/ into
-practice/): in code cells each region from ``### BEGIN SOLUTION`` to ``### END SOLUTION`` (nbgrader's markers)
-becomes ``# YOUR CODE HERE`` and ``raise NotImplementedError``; the ``answers`` cell, outputs and execution
-counts go. Unbalanced markers are refused, naming notebook and cell; writes are atomic and keep the mode."""
+"""``python docs/practice.py [--out DIR] [notebooks...]``: the chapters with their solutions blanked (default:
+those of notebooks/ with solution regions, into practice/); unbalanced markers refused first; writes atomic."""
 
 import argparse
 import os
 import re
-import sys
 import tempfile
 from pathlib import Path
 
 import nbformat
 
 ROOT = Path(__file__).resolve().parent.parent
-MARKER = re.compile(r"^([ \t]*)### (BEGIN|END) SOLUTION[ \t]*$")  # group 1: the indentation kept
+MARKER = re.compile(r"^([ \t]*)### (BEGIN|END) SOLUTION[ \t]*$", re.MULTILINE)  # group 1: the indentation kept
+FILLER = {"code": ["# YOUR CODE HERE", "raise NotImplementedError"], "markdown": ["YOUR ANSWER HERE"]}
 
 
-def blank(source: str, where: str) -> tuple[str, int]:
-    """``source`` with each solution region replaced, and how many there were; ValueError if unbalanced."""
-    out, inside, regions = [], False, 0
+def blank(source: str, where: str, filler: list[str]) -> str:
+    """``source`` with each solution region replaced by ``filler``; ValueError naming ``where`` if unbalanced."""
+    out, inside = [], False
     for line in source.splitlines():
         marker = MARKER.match(line)
         if marker and (marker[2] == "BEGIN") == inside:
             raise ValueError(f"{where}: {line.strip()!r} {'inside a region' if inside else 'without a BEGIN'}")
         if marker:
             inside = marker[2] == "BEGIN"
-            regions += inside
-            out += [marker[1] + "# YOUR CODE HERE", marker[1] + "raise NotImplementedError"] if inside else []
+            out += [marker[1] + text for text in filler] if inside else []
         elif not inside:
             out.append(line)
     if inside:
         raise ValueError(f"{where}: '### BEGIN SOLUTION' without an '### END SOLUTION'")
-    return "\n".join(out), regions
+    return "\n".join(out)
 
 
-def practice(nb: nbformat.NotebookNode, name: str) -> tuple[nbformat.NotebookNode, int]:
-    """The practice edition of ``nb`` (a copy) and its number of solution regions."""
-    nb, total = nbformat.from_dict(nb), 0  # from_dict copies every dict and list
+def practice(nb: nbformat.NotebookNode, name: str) -> nbformat.NotebookNode:
+    """A copy of ``nb``: each region from ``### BEGIN SOLUTION`` to ``### END SOLUTION`` (nbgrader's markers) in code
+    and Markdown replaced by :data:`FILLER`, indented alike; the ``answers`` cell, outputs, execution counts gone."""
+    nb = nbformat.from_dict(nb)  # copies every dict and list
     numbered = [(k, c) for k, c in enumerate(nb.cells, start=1) if "answers" not in c.metadata.get("tags", [])]
     for number, cell in numbered:  # cells numbered as in the chapter, from 1
+        if cell.cell_type in FILLER:
+            cell.source = blank(cell.source, f"{name}, cell {number}", FILLER[cell.cell_type])
         if cell.cell_type == "code":
-            cell.source, regions = blank(cell.source, f"{name}, cell {number}")
-            cell.outputs, cell.execution_count, total = [], None, total + regions
+            cell.outputs, cell.execution_count = [], None
     nb.cells = [cell for _, cell in numbered]
-    return nb, total
+    return nb
 
 
 def write_atomic(nb: nbformat.NotebookNode, path: Path, source: Path) -> None:
@@ -62,18 +61,19 @@ def write_atomic(nb: nbformat.NotebookNode, path: Path, source: Path) -> None:
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python docs/practice.py", description="Write the practice notebooks.")
     parser.add_argument("--out", type=Path, default=ROOT / "practice", help="folder to write (default: practice/)")
-    parser.add_argument("notebooks", nargs="*", type=Path, help="default: every notebook in notebooks/")
+    parser.add_argument("notebooks", nargs="*", type=Path, help="default: those of notebooks/ with solution regions")
     args = parser.parse_args(argv)
     paths = args.notebooks or sorted((ROOT / "notebooks").glob("[0-9]*.ipynb"))
     try:  # every notebook read and checked before anything is written
-        books = [(path, *practice(nbformat.read(path, as_version=4), path.name)) for path in paths]
+        read = {p: nbformat.read(p, as_version=4) for p in paths}
+        books = {p: practice(nb, p.name) for p, nb in read.items()
+                 if args.notebooks or any(MARKER.search(cell.source) for cell in nb.cells)}
     except (OSError, ValueError) as exc:
-        sys.exit(f"practice: {exc}")
-    for path, nb, regions in books:
-        if regions:
-            args.out.mkdir(parents=True, exist_ok=True)
-            write_atomic(nb, args.out / path.name, path)
-        print(f"{path.name}: " + (f"{regions} solution regions blanked" if regions else "no solution region, skipped"))
+        raise SystemExit(f"practice: {exc}") from None
+    for path, nb in books.items():
+        args.out.mkdir(parents=True, exist_ok=True)
+        write_atomic(nb, args.out / path.name, path)
+    print(f"practice notebooks written to {args.out}: {', '.join(p.name for p in books) or 'none'}")
 
 
 if __name__ == "__main__":

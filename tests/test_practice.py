@@ -24,7 +24,7 @@ ROUTE = "x = 2\n### BEGIN SOLUTION\nanswer = 6 * 7\nslope = answer / x\n### END 
 def chapter(route=ROUTE) -> nbformat.NotebookNode:
     """A chapter: statement, parameters, answers table, a route cell with a solution region and output, a check."""
     cells = [
-        new_markdown_cell("# Problem\nCompute the answer."),
+        new_markdown_cell("# Problem\nCompute the answer.\n### BEGIN SOLUTION\nIt is 42.\n### END SOLUTION"),
         new_code_cell("N = 7", metadata={"tags": ["parameters"]}, execution_count=1),
         new_markdown_cell("| part | official | ours |\n|---|---|---|\n| a | 42 | 42 |", metadata={"tags": ["answers"]}),
         new_code_cell(route, execution_count=2, outputs=[new_output("stream", name="stdout", text="42\n")]),
@@ -47,12 +47,12 @@ def test_regions_replaced_answers_and_outputs_gone(tmp_path):
     nb = nbformat.read(tmp_path / "out" / "01_demo.ipynb", as_version=4)
     nbformat.validate(nb)
     sources = [c.source for c in nb.cells]
-    assert sources[0] == "# Problem\nCompute the answer." and sources[1] == "N = 7"  # statement and parameters kept
+    assert sources[0] == "# Problem\nCompute the answer.\nYOUR ANSWER HERE" and sources[1] == "N = 7"  # statement kept
     assert not any("answers" in c.metadata.get("tags", []) for c in nb.cells) and len(nb.cells) == 4
     assert sources[2] == "x = 2\n# YOUR CODE HERE\nraise NotImplementedError\nprint(answer)"
     assert sources[3] == "def helper():\n    # YOUR CODE HERE\n    raise NotImplementedError"  # indentation kept
     assert all(c.outputs == [] and c.execution_count is None for c in nb.cells if c.cell_type == "code")
-    text = (tmp_path / "out" / "01_demo.ipynb").read_text()
+    text = "\n".join(c.source + str(c.get("outputs", "")) for c in nb.cells)  # every source and output
     assert "42" not in text and "6 * 7" not in text and "SOLUTION" not in text
     assert source.read_bytes() == before  # the chapter itself is untouched
 
@@ -71,14 +71,14 @@ def test_unbalanced_markers_are_refused_naming_notebook_and_cell(tmp_path, capsy
     assert not (tmp_path / "out").exists()  # nothing written, not even the good notebook
 
 
-def test_notebook_without_regions_is_skipped(tmp_path, capsys):
-    plain = write(chapter("print(6 * 7)"), tmp_path / "05_plain.ipynb")
-    nb = nbformat.read(plain, as_version=4)
-    nb.cells[4].source = "pass"
-    write(nb, plain)
+def test_a_notebook_named_is_written_even_without_regions(tmp_path, capsys):
+    nb = chapter("print(6 * 7)")
+    nb.cells[0].source, nb.cells[4].source = "# Problem", "pass"
+    plain = write(nb, tmp_path / "05_plain.ipynb")
     practice.main(["--out", str(tmp_path / "out"), str(plain)])
-    assert "no solution region, skipped" in capsys.readouterr().out
-    assert not (tmp_path / "out" / "05_plain.ipynb").exists()
+    assert capsys.readouterr().out.endswith(": 05_plain.ipynb\n")
+    written = nbformat.read(tmp_path / "out" / "05_plain.ipynb", as_version=4)
+    assert [c.source for c in written.cells] == ["# Problem", "N = 7", "print(6 * 7)", "pass"]
 
 
 def test_write_is_atomic_and_keeps_the_mode(tmp_path):
@@ -121,7 +121,14 @@ def test_unfilled_practice_notebook_runs_until_its_first_not_implemented_error(t
     assert nb.cells[3].execution_count is None  # nothing after it ran
 
 
-def test_default_is_every_notebook_of_the_chapters(tmp_path, capsys):
-    practice.main(["--out", str(tmp_path)])
-    named = [line.split(":")[0] for line in capsys.readouterr().out.splitlines()]
-    assert named == sorted(p.name for p in (ROOT / "notebooks").glob("[0-9]*.ipynb")) and len(named) >= 4
+def test_default_is_the_chapters_with_solution_regions(tmp_path, capsys, monkeypatch):
+    chapters = tmp_path / "repo" / "notebooks"
+    chapters.mkdir(parents=True)
+    write(chapter(), chapters / "01_demo.ipynb")
+    plain = chapter("pass")
+    plain.cells[0].source, plain.cells[4].source = "# Appendix", "pass"
+    write(plain, chapters / "05_appendix.ipynb")
+    monkeypatch.setattr(practice, "ROOT", tmp_path / "repo")
+    practice.main(["--out", str(tmp_path / "out")])
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["01_demo.ipynb"]
+    assert capsys.readouterr().out.endswith(": 01_demo.ipynb\n")
