@@ -132,3 +132,30 @@ def test_default_is_the_chapters_with_solution_regions(tmp_path, capsys, monkeyp
     practice.main(["--out", str(tmp_path / "out")])
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["01_demo.ipynb"]
     assert capsys.readouterr().out.endswith(": 01_demo.ipynb\n")
+
+
+# The chapters themselves, once their solution regions are marked: the figures the practice edition must not show
+# (the official answers and ours, as the notebooks write them), and where an unfilled one must stop.
+ANSWERS = {
+    "01_approximating_sinh.ipynb": ["1.6002", "0.4264", "0.5953", "1.4616", "0.5019", "0.7037", "1.0472"],
+    "02_identifying_a_function.ipynb": ["37.5", "7.5x", "7.5 x", "0.5x^3", "0.5 x^3", "10x - x^2", "10 x - x**2"],
+    "03_chebyshev_polynomials.ipynb": ["32x^6", "32 x^{6}", "32*x**6", "112x^5", "112 x^{5}", "112*x**5",
+                                       r"\sqrt{\pi/2}", "sqrt(pi/2)"],
+    "04_planes_in_point_clouds.ipynb": ["0.002737", "0.00271"],
+}
+
+
+@pytest.mark.parametrize("name", sorted(ANSWERS))
+def test_chapter_practice_edition_hides_the_answers_and_stops_at_the_first_region(tmp_path, name):
+    chapter_path = ROOT / "notebooks" / name
+    nb = nbformat.read(chapter_path, as_version=4)
+    if not any(practice.MARKER.search(cell.source) for cell in nb.cells):
+        pytest.skip(f"{name}: no solution region marked yet")
+    edition = practice.practice(nb, name)
+    text = "\n".join(cell.source for cell in edition.cells)
+    assert [a for a in ANSWERS[name] if a in text] == []
+    client = NotebookClient(edition, timeout=600, kernel_name="python3",
+                            resources={"metadata": {"path": str(chapter_path.parent)}})
+    with pytest.raises(CellExecutionError) as stopped:
+        client.execute()
+    assert stopped.value.ename == "NotImplementedError"  # not a NameError for something the answers cell defined

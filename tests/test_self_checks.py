@@ -295,3 +295,16 @@ def test_hallway_planes_named_by_position():
     assert "neither parallel nor perpendicular" in tilted.message
     with pytest.raises(ValueError, match="names"):
         sc.hallway_planes(normals, ["floor", "floor", "left wall", "right wall"])
+
+
+def test_bad_input_is_refused_naming_the_argument():
+    with pytest.raises(ValueError, match="^x, y: need the same number"):
+        sc.reproduces_samples(X, samples()[:-1], formula, 15)
+    with pytest.raises(ValueError, match="^x: need increasing, equally spaced"):
+        sc.break_location(X**2, samples(), 5)
+    with pytest.raises(ValueError, match="^normal: must not be the zero vector"):
+        sc.tls_plane(np.eye(3), [0, 0, 0], 1.0)
+    with pytest.raises(TypeError, match="^value: need a number"):
+        sc.orthogonality(sympy.Symbol("x"), 6, 7)
+    with pytest.raises(ValueError, match="^degree"):
+        sc.minimax(np.sinh, line(1.0), -2, 2, -1)
