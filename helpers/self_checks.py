@@ -142,8 +142,10 @@ def minimax(f, p, a, b, degree, *, tolerance: float = 1e-3) -> Verdict:
     if not levels:
         return Verdict(False, f"{head} but alternates in sign at only {_alternations(es, 0)} of its extrema "
                               f"(at least {n + 2} needed): not equioscillating; lower the error {move}")
-    return Verdict(False, f"{head} but alternates at {n + 2} points only up to {_g(levels[0])} (the peak exceeds "
-                          f"that by {100 * (peak / levels[0] - 1):.2g}%): not equioscillating; lower the error {move}")
+    ratio = peak / levels[0]
+    excess = f"{ratio:.2g} times that" if ratio >= 1.1 else f"{100 * (ratio - 1):.2g}% above it"
+    return Verdict(False, f"{head} but alternates at {n + 2} points only up to {_g(levels[0])} (the peak is "
+                          f"{excess}): not equioscillating; lower the error {move}")
 
 
 def _moments(e, a: float, b: float, n: int) -> np.ndarray:
@@ -393,19 +395,31 @@ def tls_plane(points, normal, offset, mean_distance=None, *, angle_tolerance: fl
                                                                   ", and your mean distance is its own"))
 
 
+def _threshold(threshold, count: int) -> tuple[np.ndarray | float, str]:
+    """An inlier threshold in metres, one for all points or one per point (as a noise model gives), and its text."""
+    if np.ndim(threshold) == 0:
+        t = checks.real(threshold, "threshold", positive=True)
+        return t, f"{t:g} m"
+    t = checks.real_array(threshold, "threshold", ndim=1)
+    if t.size != count or not np.all(t > 0):
+        raise ValueError(f"threshold: need one positive value per point ({count}), got {t.size} values")
+    return t, f"their thresholds ({t.min():.2g} to {t.max():.2g} m)"
+
+
 def ransac_inliers(points, normal, offset, threshold, reference_count, *, tolerance: float = 0.01) -> Verdict:
-    """The student's plane's inliers (points with |n . p + d| <= ``threshold`` metres) against a reference
-    count (RANSAC's, on the same points and threshold): passed when within ``tolerance`` (relative) of it or
-    above. Fewer inliers mean the plane is pulled off the surface (by clutter, or a non-robust fit)."""
+    """The student's plane's inliers (points with |n . p + d| <= ``threshold`` metres, one value or one per
+    point) against a reference count (RANSAC's, on the same points and threshold): passed when within
+    ``tolerance`` (relative) of it or above. Fewer inliers: the plane is pulled off the surface (by clutter, or
+    a non-robust fit)."""
     p = checks.real_array(points, "points", ndim=2, columns=3)
     n, d = _unit_plane(normal, offset)
-    t = checks.real(threshold, "threshold", positive=True)
+    t, within = _threshold(threshold, len(p))
     reference = checks.integer(reference_count, "reference_count", minimum=1)
     count = int(np.count_nonzero(np.abs(p @ n + d) <= t))
     if count >= (1 - tolerance) * reference:
-        return Verdict(True, f"your plane has {count:,} inliers within {t:g} m, as many as the reference finds "
+        return Verdict(True, f"your plane has {count:,} inliers within {within}, as many as the reference finds "
                              f"(to {tolerance:.0%}) or more")
-    return Verdict(False, f"your plane has {count:,} inliers within {t:g} m, only {count / reference:.0%} of the "
+    return Verdict(False, f"your plane has {count:,} inliers within {within}, only {count / reference:.0%} of the "
                           f"reference's: something off the surface is pulling it; fit to the consensus set only")
 
 

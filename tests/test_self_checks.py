@@ -282,6 +282,11 @@ def test_plain_fit_of_the_cat_scan_as_the_tables_plane():
     assert not verdict.passed and "pulling it" in verdict.message
     assert sc.tls_plane(points, *cat_pulled).passed  # it is the TLS plane of all points, just not the table's
     assert sc.ransac_inliers(points, normal, offset, 0.01, reference).passed
+    per_point = np.full(len(points), 0.01)  # a noise model's threshold, one per point
+    assert sc.ransac_inliers(points, normal, offset, per_point, reference).passed
+    assert "pulling it" in sc.ransac_inliers(points, *cat_pulled, per_point, reference).message
+    with pytest.raises(ValueError, match="^threshold: need one positive value per point"):
+        sc.ransac_inliers(points, normal, offset, per_point[1:], reference)
 
 
 def test_hallway_planes_named_by_position():
