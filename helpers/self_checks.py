@@ -244,8 +244,8 @@ def break_location(x, y, b, *, digits: int = 15, max_order: int = 8) -> Verdict:
     """Is ``b`` the break of a piecewise polynomial where the finite differences say?
 
     The k-th difference of equispaced samples of a polynomial of degree < k vanishes (to the rounding, at
-    most 2^k times half a unit; a margin of 4 on that). Take the lowest order k at which the nonzero k-th differences are at most k
-    consecutive ones (local to one break): each spans [x_i, x_(i+k)], and a break at b makes nonzero exactly
+    most 2^k times half a unit; a margin of 4 on that). Take the lowest order k at which the nonzero k-th
+    differences are at most k consecutive ones (local to one break): each spans [x_i, x_(i+k)], and a break at b makes nonzero exactly
     the spans with b strictly inside. The verdict says whether b gives that set, else which way to move b."""
     x, y = checks.real_array(x, "x", ndim=1, min_rows=3), checks.real_array(y, "y", ndim=1)
     h, b = np.diff(x), checks.real(b, "b")
@@ -440,7 +440,8 @@ def hallway_planes(normals, names, offsets=None, *, up=(0.0, -1.0, 0.0), right=(
     for (i, u), (j, v) in combinations(enumerate(units), 2):
         angle = _angle(u, v)
         if min(angle, 90 - angle) > angle_tolerance:
-            return Verdict(False, f"your {names[i]} and {names[j]} meet at {angle:.2g}°: neither parallel nor perpendicular")
+            return Verdict(False, f"your {names[i]} and {names[j]} meet at {angle:.2g}°: "
+                                  f"neither parallel nor perpendicular")
     for name, u in zip(names, units):
         if _angle(u, axes[name]) > angle_tolerance:
             return Verdict(False, f"your {name} is not perpendicular to the {'up' if axes[name] is up else 'right'} "
@@ -450,5 +451,6 @@ def hallway_planes(normals, names, offsets=None, *, up=(0.0, -1.0, 0.0), right=(
         position = {nm: -d * np.sign(nv @ axes[nm]) for nm, (nv, d) in zip(names, planes)}
         for low, high in (("floor", "ceiling"), ("left wall", "right wall")):
             if position[low] >= position[high]:
-                return Verdict(False, f"your {low} lies {'above' if low == 'floor' else 'right of'} your {high}: swap the names")
+                where = "above" if low == "floor" else "right of"
+                return Verdict(False, f"your {low} lies {where} your {high}: swap the names")
     return Verdict(True, "your four planes are pairwise parallel or perpendicular and named by where they lie")

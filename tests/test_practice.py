@@ -159,3 +159,20 @@ def test_chapter_practice_edition_hides_the_answers_and_stops_at_the_first_regio
     with pytest.raises(CellExecutionError) as stopped:
         client.execute()
     assert stopped.value.ename == "NotImplementedError"  # not a NameError for something the answers cell defined
+
+
+@pytest.mark.parametrize("name", sorted(ANSWERS))
+def test_chapter_with_its_solutions_put_back_runs_through_and_passes_every_self_check(tmp_path, name):
+    chapter_path = ROOT / "notebooks" / name
+    nb = nbformat.read(chapter_path, as_version=4)
+    if not any(practice.MARKER.search(cell.source) for cell in nb.cells):
+        pytest.skip(f"{name}: no solution region marked yet")
+    for cell in nb.cells:  # the official solution code put back: the markers dropped, the code kept
+        cell.source = "\n".join(line for line in cell.source.splitlines() if not practice.MARKER.match(line))
+    filled = practice.practice(nb, name)  # without the answers cell, as a student's notebook is
+    NotebookClient(filled, timeout=600, kernel_name="python3",
+                   resources={"metadata": {"path": str(chapter_path.parent)}}).execute()
+    shown = [o.get("text", "") + str(o.get("data", {}).get("text/plain", "")) for c in filled.cells
+             if c.cell_type == "code" for o in c.outputs]
+    assert any(text.startswith("✓ ") for text in shown)  # the self-checks ran
+    assert [text for text in shown if "✗ " in text] == []

@@ -159,7 +159,8 @@ def test_error_norms_of_the_minimax_line():
 # ------------------------------------------------------------------------------------------------ 2
 X = np.arange(101) / 10
 DATA = Path(__file__).resolve().parents[1] / "data" / "problem2.txt"
-PIECES = [[Fraction(0), Fraction(10), Fraction(-1)], [Fraction(-75, 2), Fraction(75, 2), Fraction(-15, 2), Fraction(1, 2)]]
+PIECES = [[Fraction(0), Fraction(10), Fraction(-1)],  # 10x - x^2, then -37.5 + 37.5x - 7.5x^2 + 0.5x^3
+          [Fraction(-75, 2), Fraction(75, 2), Fraction(-15, 2), Fraction(1, 2)]]
 
 
 def samples(digits=15):
@@ -294,8 +295,10 @@ def test_hallway_planes_named_by_position():
     offsets = [1.2, 1.3, 1.0, 1.1]  # floor y = 1.2 (below: y points down), ceiling y = -1.3, walls x = -1, 1.1
     names = ["floor", "ceiling", "left wall", "right wall"]
     assert sc.hallway_planes(normals, names, offsets).passed
-    assert "swap the names" in sc.hallway_planes(normals, ["ceiling", "floor", "left wall", "right wall"], offsets).message
-    assert "named by where it lies" in sc.hallway_planes(normals, ["left wall", "right wall", "floor", "ceiling"]).message
+    swapped = sc.hallway_planes(normals, ["ceiling", "floor", "left wall", "right wall"], offsets)
+    assert swapped.message == "your floor lies above your ceiling: swap the names"
+    turned = sc.hallway_planes(normals, ["left wall", "right wall", "floor", "ceiling"])
+    assert "named by where it lies" in turned.message
     tilted = sc.hallway_planes([(0, -1, 0), (0, 1, 0.3), (1, 0, 0), (-1, 0, 0)], names)
     assert "neither parallel nor perpendicular" in tilted.message
     with pytest.raises(ValueError, match="names"):
