@@ -7,6 +7,11 @@ for an identified formula, the total-least-squares optimality conditions for a p
 :class:`Verdict`. A failed verdict says where the answer goes wrong and which way to move, but never prints
 the right answer: only the student's own numbers, rounded to two significant digits, and ratios.
 Functions ``f`` and ``p`` are vectorised callables (numpy ufuncs, ``numpy.polynomial`` objects).
+
+- Problem 1: :func:`taylor_terms` (a); :func:`minimax` (c); :func:`least_squares` (d); :func:`error_norms` (c), (d)
+- Problem 2: :func:`break_location`, :func:`reproduces_samples`
+- Problem 3: :func:`chebyshev_polynomial`, :func:`orthogonality` (a); :func:`length` (b)
+- Problem 4: :func:`tls_plane` (a); :func:`ransac_inliers` (b), (c); :func:`hallway_planes` (d), (e)
 """
 
 from __future__ import annotations
