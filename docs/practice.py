@@ -1,0 +1,80 @@
+"""``python docs/practice.py [--out DIR] [notebooks...]``: the chapters with their solutions blanked (default:
+those of notebooks/ with solution regions, into practice/); unbalanced markers refused first; writes atomic."""
+
+import argparse
+import os
+import re
+import tempfile
+from pathlib import Path
+
+import nbformat
+
+ROOT = Path(__file__).resolve().parent.parent
+MARKER = re.compile(r"^([ \t]*)### (BEGIN|END) SOLUTION[ \t]*$", re.MULTILINE)  # group 1: the indentation kept
+FILLER = {"code": ["# YOUR CODE HERE", "raise NotImplementedError"], "markdown": ["YOUR ANSWER HERE"]}
+
+
+def blank(source: str, where: str, filler: list[str]) -> str:
+    """``source`` with each solution region replaced by ``filler``; ValueError naming ``where`` if unbalanced."""
+    out, inside = [], False
+    for line in source.splitlines():
+        marker = MARKER.match(line)
+        if marker and (marker[2] == "BEGIN") == inside:
+            raise ValueError(f"{where}: {line.strip()!r} {'inside a region' if inside else 'without a BEGIN'}")
+        if marker:
+            inside = marker[2] == "BEGIN"
+            out += [marker[1] + text for text in filler] if inside else []
+        elif not inside:
+            out.append(line)
+    if inside:
+        raise ValueError(f"{where}: '### BEGIN SOLUTION' without an '### END SOLUTION'")
+    return "\n".join(out)
+
+
+def practice(nb: nbformat.NotebookNode, name: str) -> nbformat.NotebookNode:
+    """A copy of ``nb``: each region from ``### BEGIN SOLUTION`` to ``### END SOLUTION`` (nbgrader's markers) in code
+    and Markdown replaced by :data:`FILLER`, indented alike; the ``answers`` cell, outputs, execution counts gone."""
+    nb = nbformat.from_dict(nb)  # copies every dict and list
+    numbered = [(k, c) for k, c in enumerate(nb.cells, start=1) if "answers" not in c.metadata.get("tags", [])]
+    for number, cell in numbered:  # cells numbered as in the chapter, from 1
+        if cell.cell_type in FILLER:
+            cell.source = blank(cell.source, f"{name}, cell {number}", FILLER[cell.cell_type])
+        if cell.cell_type == "code":
+            cell.outputs, cell.execution_count = [], None
+    nb.cells = [cell for _, cell in numbered]
+    return nb
+
+
+def write_atomic(nb: nbformat.NotebookNode, path: Path, source: Path) -> None:
+    """Write ``nb`` to ``path`` by a temporary file renamed over it, with the mode of ``path`` (or ``source``)."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            nbformat.write(nb, handle)
+        os.chmod(tmp, (path if path.exists() else source).stat().st_mode & 0o7777)
+        os.replace(tmp, path)
+    except BaseException:  # nothing half-written is left behind
+        os.unlink(tmp)
+        raise
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="python docs/practice.py", description="Write the practice notebooks.")
+    parser.add_argument("--out", type=Path, default=ROOT / "practice", help="folder to write (default: practice/)")
+    parser.add_argument("notebooks", nargs="*", type=Path, help="default: those of notebooks/ with solution regions")
+    args = parser.parse_args(argv)
+    paths = args.notebooks or sorted((ROOT / "notebooks").glob("[0-9]*.ipynb"))
+    try:  # every notebook read and checked before anything is written
+        read = {p: nbformat.read(p, as_version=4) for p in paths}
+        books = {p: practice(nb, p.name) for p, nb in read.items()
+                 if args.notebooks or any(MARKER.search(cell.source) for cell in nb.cells)}
+    except (OSError, ValueError) as exc:
+        raise SystemExit(f"practice: {exc}") from None
+    for path, nb in books.items():
+        args.out.mkdir(parents=True, exist_ok=True)
+        write_atomic(nb, args.out / path.name, path)
+    print(f"practice notebooks written to {args.out}: {', '.join(p.name for p in books) or 'none'}")
+
+
+if __name__ == "__main__":
+    main()
