@@ -2,12 +2,12 @@
 those of notebooks/ with solution regions, into practice/); unbalanced markers refused first; writes atomic."""
 
 import argparse
-import os
 import re
-import tempfile
 from pathlib import Path
 
 import nbformat
+
+from helpers.atomic import write_atomic
 
 ROOT = Path(__file__).resolve().parent.parent
 MARKER = re.compile(r"^([ \t]*)### (BEGIN|END) SOLUTION[ \t]*$", re.MULTILINE)  # group 1: the indentation kept
@@ -45,19 +45,6 @@ def practice(nb: nbformat.NotebookNode, name: str) -> nbformat.NotebookNode:
     return nb
 
 
-def write_atomic(nb: nbformat.NotebookNode, path: Path, source: Path) -> None:
-    """Write ``nb`` to ``path`` by a temporary file renamed over it, with the mode of ``path`` (or ``source``)."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            nbformat.write(nb, handle)
-        os.chmod(tmp, (path if path.exists() else source).stat().st_mode & 0o7777)
-        os.replace(tmp, path)
-    except BaseException:  # nothing half-written is left behind
-        os.unlink(tmp)
-        raise
-
-
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python docs/practice.py", description="Write the practice notebooks.")
     parser.add_argument("--out", type=Path, default=ROOT / "practice", help="folder to write (default: practice/)")
@@ -72,7 +59,7 @@ def main(argv: list[str] | None = None) -> None:
         raise SystemExit(f"practice: {exc}") from None
     for path, nb in books.items():
         args.out.mkdir(parents=True, exist_ok=True)
-        write_atomic(nb, args.out / path.name, path)
+        write_atomic(args.out / path.name, nbformat.writes(nb) + "\n")
     print(f"practice notebooks written to {args.out}: {', '.join(p.name for p in books) or 'none'}")
 
 

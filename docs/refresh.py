@@ -22,13 +22,14 @@ import argparse
 import base64
 import os
 import sys
-import tempfile
 from pathlib import Path
 
 import nbformat
 from jupyter_client.manager import KernelManager
 from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
+
+from helpers.atomic import write_atomic
 
 ROOT = Path(__file__).resolve().parent.parent
 FIGURES = ROOT / "docs" / "figures"
@@ -38,23 +39,6 @@ PROG = "python docs/refresh.py"
 def notebook_paths(folder: Path = ROOT / "notebooks") -> list[Path]:
     """The notebooks of ``folder`` in reading order (file-name order)."""
     return sorted(p for p in Path(folder).glob("*.ipynb") if not p.name.startswith(("_", ".")))
-
-
-def write_atomic(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in its folder and a rename, so that a reader never
-    sees half a file; the file keeps its mode (a new one gets the umask's)."""
-    umask = os.umask(0)
-    os.umask(umask)
-    mode = path.stat().st_mode & 0o7777 if path.exists() else 0o666 & ~umask
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as out:
-            out.write(data)
-        os.chmod(tmp, mode)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def read_notebook(path: Path) -> nbformat.NotebookNode:

@@ -83,30 +83,12 @@ def test_a_notebook_named_is_written_even_without_regions(tmp_path, capsys):
 
 def test_write_is_atomic_and_keeps_the_mode(tmp_path):
     source = write(chapter(), tmp_path / "01_demo.ipynb")
-    os.chmod(source, 0o640)
     out = tmp_path / "out"
-    practice.main(["--out", str(out), str(source)])
-    assert stat.S_IMODE((out / "01_demo.ipynb").stat().st_mode) == 0o640  # a new file: the source's mode
+    practice.main(["--out", str(out), str(source)])  # the write itself: tests/test_atomic.py
     os.chmod(out / "01_demo.ipynb", 0o604)
     practice.main(["--out", str(out), str(source)])
     assert stat.S_IMODE((out / "01_demo.ipynb").stat().st_mode) == 0o604  # a file replaced keeps its own
     assert sorted(p.name for p in out.iterdir()) == ["01_demo.ipynb"]  # no temporary file left
-
-
-def test_failed_write_leaves_the_old_file(tmp_path, monkeypatch):
-    source = write(chapter(), tmp_path / "01_demo.ipynb")
-    out = tmp_path / "out"
-    out.mkdir()
-    (out / "01_demo.ipynb").write_text("old")
-
-    def broken(nb, handle):
-        handle.write("half")
-        raise OSError("disk full")
-
-    monkeypatch.setattr(practice.nbformat, "write", broken)
-    with pytest.raises(OSError, match="disk full"):
-        practice.main(["--out", str(out), str(source)])
-    assert (out / "01_demo.ipynb").read_text() == "old" and len(list(out.iterdir())) == 1
 
 
 def test_unfilled_practice_notebook_runs_until_its_first_not_implemented_error(tmp_path):

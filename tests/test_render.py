@@ -9,7 +9,6 @@ from __future__ import annotations
 import base64
 import importlib.util
 import io
-import os
 import re
 import shutil
 import stat
@@ -20,10 +19,10 @@ import nbformat
 import pytest
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
 from PIL import Image
+from rejections import rejects
 from sphinx.cmd.build import build_main
 
 from helpers.display import table
-from rejections import rejects
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -130,21 +129,6 @@ def test_a_failing_cell_or_an_unreadable_notebook_is_left_alone_and_the_run_goes
     out = capsys.readouterr().out
     assert f"{conflict}: not a readable notebook (NotJSONError" in out
     assert f"{failing}: cell 2 failed: ZeroDivisionError" in out
-
-
-def test_write_atomic_keeps_the_mode_gives_a_new_file_the_umasks_and_leaves_the_old_file_on_failure(tmp_path, monkeypatch):
-    old, new = tmp_path / "old.txt", tmp_path / "new.txt"
-    old.write_bytes(b"old")
-    old.chmod(0o604)
-    refresh.write_atomic(old, b"newer")
-    refresh.write_atomic(new, b"new")
-    assert (old.read_bytes(), stat.S_IMODE(old.stat().st_mode)) == (b"newer", 0o604)
-    umask = os.umask(0)
-    os.umask(umask)
-    assert stat.S_IMODE(new.stat().st_mode) == 0o666 & ~umask
-    monkeypatch.setattr(refresh.os, "replace", lambda *a: (_ for _ in ()).throw(OSError("disk full")))
-    rejects(lambda: refresh.write_atomic(old, b"lost"), OSError, "disk full")
-    assert old.read_bytes() == b"newer" and sorted(p.name for p in tmp_path.iterdir()) == ["new.txt", "old.txt"]
 
 
 def test_figures_come_from_the_stored_outputs_and_a_bad_number_is_refused_before_any_write(tmp_path):

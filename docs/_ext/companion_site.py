@@ -87,7 +87,7 @@ def fold_cells(notebook: dict) -> dict:
     for cell in notebook.get("cells", []):
         tags = cell.setdefault("metadata", {}).setdefault("tags", [])
         if cell.get("cell_type") == "markdown":
-            for hashes, heading in re.findall(r"^(#+)\s+(.*)$", "".join(cell.get("source", "")), re.M):
+            for hashes, heading in re.findall(r"^(#+)\s+(.*)$", "".join(cell.get("source", "")), re.MULTILINE):
                 if heading.startswith("Beyond the assignment"):
                     beyond = len(hashes)
                 elif len(hashes) <= beyond:  # the section ended

@@ -22,8 +22,6 @@ import json
 import math
 import os
 import re
-import stat
-import tempfile
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from helpers import checks
+from helpers.atomic import write_atomic
 from helpers.pointcloud.scenes import SCENE_NAMES, Scan, Surface, Truth, simulate
 
 ROOT = Path(__file__).resolve().parent.parent.parent
@@ -196,7 +195,7 @@ def truth_json(truth: Truth, scene_name: str, seed: int) -> str:
                  "normal": None if s.normal is None else [_ten_digits(v) for v in s.normal],
                  "offset": None if s.offset is None else _ten_digits(s.offset), "roughness": _ten_digits(s.roughness)}
                 for s in truth.surfaces]
-    head = json.dumps({"scene": scene_name, "seed": int(seed), "points": int(len(truth.labels)),
+    head = json.dumps({"scene": scene_name, "seed": int(seed), "points": len(truth.labels),
                        "surfaces": surfaces}, indent=1)
     return head[:-2] + ',\n "labels": ' + json.dumps([int(v) for v in truth.labels]) + "\n}\n"
 
@@ -232,30 +231,6 @@ def write_scan(scan: Scan, out_dir: str | os.PathLike) -> ScanFiles:
     write_atomic(files.points, format_points(scan.points))
     write_atomic(files.truth, truth_json(scan.truth, scan.scene, scan.seed))
     return files
-
-
-def write_atomic(path: str | os.PathLike, data: str | bytes) -> None:
-    """Write ``data`` (str: UTF-8, its line ends as given; or bytes) to ``path`` through a temporary file in
-    the same folder and ``os.replace``, so that a reader never sees half a file.  The file keeps the mode of
-    the one it replaces, or gets the umask's (``0o666 & ~umask``) if new, rather than the temporary file's
-    owner-only 0600."""
-    path = Path(path)
-    blob = data.encode("utf-8") if isinstance(data, str) else bytes(data)
-    try:
-        mode = stat.S_IMODE(path.stat().st_mode)
-    except FileNotFoundError:
-        umask = os.umask(0o022)  # reading the umask means setting it: put it straight back
-        os.umask(umask)
-        mode = 0o666 & ~umask
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(blob)
-        os.chmod(tmp, mode)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
 
 
 def _out_folder(parser: argparse.ArgumentParser, out: str | None) -> Path:

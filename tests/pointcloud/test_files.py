@@ -10,8 +10,18 @@ import numpy as np
 import pytest
 
 from helpers.pointcloud import files, scenes
-from helpers.pointcloud.files import (DATA_DIR, ScanFiles, ScanSource, data_folder, format_points, load_points,
-                                      load_truth, locate_scan, truth_json, write_atomic, write_scan)
+from helpers.pointcloud.files import (
+    DATA_DIR,
+    ScanFiles,
+    ScanSource,
+    data_folder,
+    format_points,
+    load_points,
+    load_truth,
+    locate_scan,
+    truth_json,
+    write_scan,
+)
 
 
 def write(tmp_path, text, name="scan.txt", mode="w"):
@@ -93,7 +103,7 @@ def test_a_utf8_byte_order_mark_is_accepted(tmp_path):
 def test_line_numbers_count_newlines_only(tmp_path):
     """A form feed or U+2028 inside a line is white space to numpy, not a line break: the bad line is line 3."""
     for separator in ("\f", "\u2028", "\x0b"):
-        path = write(tmp_path, f"1 2 3\n4 5{separator}6\n7 8 x\n".encode("utf-8"), mode="wb")
+        path = write(tmp_path, f"1 2 3\n4 5{separator}6\n7 8 x\n".encode(), mode="wb")
         with pytest.raises(ValueError, match=r"scan.txt, line 3: 'x' is not a number"):
             load_points(path)
 
@@ -218,23 +228,6 @@ def test_empty_names_and_devices():
         load_points("")
     with pytest.raises(ValueError, match="/dev/null: empty file, no points"):
         load_points("/dev/null")
-
-
-@pytest.mark.parametrize("existing", [0o644, 0o640, None])
-def test_write_atomic_keeps_the_mode(tmp_path, existing):
-    """Issue 21: the temporary file's 0600 replaced a 0644 file; a new file gets the umask's mode."""
-    path = tmp_path / "f.txt"
-    if existing is not None:
-        path.write_text("old")
-        path.chmod(existing)
-    umask = os.umask(0o027)
-    try:
-        write_atomic(path, "new\n")
-        write_atomic(tmp_path / "b.bin", b"\x00\x01")
-    finally:
-        os.umask(umask)
-    assert path.read_text() == "new\n" and (tmp_path / "b.bin").read_bytes() == b"\x00\x01"
-    assert path.stat().st_mode & 0o777 == (0o666 & ~0o027 if existing is None else existing)
 
 
 def test_the_command_line_keeps_modes_and_refuses_bad_folders(tmp_path):

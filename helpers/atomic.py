@@ -1,0 +1,33 @@
+"""Atomic file writes: a reader never sees half a file, and the file keeps its permissions."""
+
+from __future__ import annotations
+
+import os
+import stat
+import tempfile
+from pathlib import Path
+
+__all__ = ["write_atomic"]
+
+
+def write_atomic(path: str | os.PathLike, data: str | bytes) -> None:
+    """Write ``data`` (str: UTF-8, its line ends as given; or bytes) to ``path`` through a temporary file in
+    the same folder and ``os.replace``.  The file keeps the mode of the one it replaces, or gets the umask's
+    (``0o666 & ~umask``) if new, rather than the temporary file's owner-only 0600."""
+    path = Path(path)
+    blob = data.encode("utf-8") if isinstance(data, str) else bytes(data)
+    try:
+        mode = stat.S_IMODE(path.stat().st_mode)
+    except FileNotFoundError:
+        umask = os.umask(0o022)  # reading the umask means setting it: put it straight back
+        os.umask(umask)
+        mode = 0o666 & ~umask
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(blob)
+        os.chmod(tmp, mode)
+        os.replace(tmp, path)
+    except BaseException:  # nothing half-written is left behind
+        os.unlink(tmp)
+        raise
