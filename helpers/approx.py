@@ -14,16 +14,17 @@ Legendre for least squares), so they are evaluated in a well-conditioned basis a
 
 from __future__ import annotations
 
+import heapq
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.polynomial import Chebyshev, Legendre
 from numpy.polynomial import chebyshev as C
 from numpy.polynomial import legendre as L
-from scipy import integrate
+from scipy import integrate, linalg
 
 from helpers import checks
-from helpers.norms import EPS, Function, _chebyshev_points, evaluate, l2_norm, local_extrema
+from helpers.norms import EPS, Function, chebyshev_grid, evaluate, interval, l2_norm, local_extrema, values
 from helpers.norms import sup_norm  # noqa: F401  re-exported: helpers.approx is where the notebooks find the norms
 
 
@@ -104,25 +105,45 @@ def _exchange(x: np.ndarray, e: np.ndarray, m: int, tiny: float) -> tuple[np.nda
     interior point together with its smaller neighbour (dropping two neighbours keeps the signs alternating),
     and, when one point too many is left, the smaller end.  The global maximum is never dropped, and the kept
     points need not be consecutive, so e.g. the global max and min of f can both enter a degree-0 reference.
-    By de la Vallee Poussin's theorem the smallest kept |e| bounds the best error from below.
+    By de la Vallee Poussin's theorem the smallest kept |e| bounds the best error from below.  The points are
+    held in a linked list and a heap, so that tens of thousands of extrema cost O(K log K), not O(K^2).
     """
     x, e = _alternating(x, e, tiny)
-    if len(x) < m:
+    if len(x) <= m:
         return x, e
-    keep = list(range(len(x)))
-    top = int(np.argmax(np.abs(e)))
-    while len(keep) > m:
-        size = np.abs(e[keep])
-        if len(keep) - m == 1:
-            drop = [0] if (keep[-1] == top or (size[0] <= size[-1] and keep[0] != top)) else [len(keep) - 1]
+    size = np.abs(e)
+    top = int(np.argmax(size))
+    guarded = np.where(np.arange(len(x)) == top, np.inf, size)
+    k = len(x)
+    before, after = list(range(-1, k - 1)), list(range(1, k)) + [-1]  # neighbours still kept; -1: none
+    alive, ends, count = np.ones(k, bool), [0, k - 1], k
+    heap = [(float(s), i) for i, s in enumerate(guarded)]
+    heapq.heapify(heap)
+
+    def drop(i: int) -> None:
+        alive[i] = False
+        p, q = before[i], after[i]
+        if p >= 0:
+            after[p] = q
         else:
-            size[keep.index(top)] = np.inf
-            i = int(np.argmin(size))
-            if i in (0, len(keep) - 1):
-                drop = [i]
-            else:
-                drop = [i, i - 1 if size[i - 1] <= size[i + 1] else i + 1]
-        keep = [k for pos, k in enumerate(keep) if pos not in drop]
+            ends[0] = q
+        if q >= 0:
+            before[q] = p
+        else:
+            ends[1] = p
+
+    while count > m:
+        first, last = ends
+        if count - m == 1:
+            drop(first if (last == top or (size[first] <= size[last] and first != top)) else last)
+            break
+        _, i = heapq.heappop(heap)
+        if alive[i]:
+            pair = [i] if i in ends else [i, before[i] if guarded[before[i]] <= guarded[after[i]] else after[i]]
+            for j in pair:
+                drop(j)
+            count -= len(pair)
+    keep = np.flatnonzero(alive)
     return x[keep], e[keep]
 
 
@@ -159,33 +180,46 @@ def _top_alternation(x: np.ndarray, e: np.ndarray, norm: float, tol: float) -> n
     return np.array(picked)
 
 
-def _extrema(err: Function, grid: np.ndarray, floor: float) -> tuple[np.ndarray, np.ndarray]:
-    """All local extrema of ``err`` on the grid (see :func:`local_extrema`), both endpoints always included
-    (they may be zeros of e, see :func:`_alternating`); maxima refined until flat to half the round-off floor."""
-    xs, es = local_extrema(err, grid, floor / 2)
-    if xs[0] > -1:
-        xs, es = np.r_[-1.0, xs], np.r_[err(np.array([-1.0])), es]
-    if xs[-1] < 1:
-        xs, es = np.r_[xs, 1.0], np.r_[es, err(np.array([1.0]))]
-    return xs, es
+def _extrema(err: Function, grid: np.ndarray, ref: np.ndarray, floor: float) -> tuple[np.ndarray, np.ndarray]:
+    """All local extrema of ``err`` on the grid (see :func:`local_extrema`; maxima refined until flat to half the
+    round-off floor), both endpoints always included (they may be zeros of e, see :func:`_alternating`)."""
+    xs, es = local_extrema(err, np.union1d(grid, ref), floor / 2)
+    xs, keep = np.unique(np.r_[xs, -1.0, 1.0], return_index=True)
+    return xs, np.r_[es, values(err, np.r_[-1.0, 1.0])][keep]
 
 
-def _remez(fx: Function, n: int, grid: np.ndarray, ref: np.ndarray, fnorm: float, floor: float,
+def _new_reference(err: Function, grid: np.ndarray, ref: np.ndarray, level: float, m: int,
+                   floor: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The extrema of e (:func:`_extrema`) and the exchange (:func:`_exchange`) over them: (xs, es, new reference).
+
+    When they alternate fewer than m times and max |e| is not yet the level h (converged), they are sought again on grids 4 times finer (an early p can
+    oscillate between grid points), up to 2^17 + 1 points; if still too few (e is flat, or 0, between them, as
+    an early p for a narrow peak leaves it), the old reference joins them: e = +-h alternates on it by
+    construction, so the merged set alternates at least m times.
+    """
+    for size in _grid_sizes(len(grid)):
+        xs, es = _extrema(err, chebyshev_grid(-1, 1, size), ref, floor)
+        new_ref, _ = _exchange(xs, es, m, floor)
+        if len(new_ref) >= m or np.max(np.abs(es)) - level <= 1e-12 * np.max(np.abs(es)) + floor:
+            return xs, es, new_ref
+    merged, keep = np.unique(np.r_[xs, ref], return_index=True)
+    return xs, es, _exchange(merged, np.r_[es, values(err, ref)][keep], m, floor)[0]
+
+
+def _remez(fx: Function, n: int, grid: np.ndarray, ref: np.ndarray, floor: float,
            max_iterations: int) -> tuple[np.ndarray, float, list[np.ndarray], int]:
     """Remez steps on one sampling grid of [-1, 1] from the reference ``ref``, until converged.
 
     p = 0 is tried first: when f itself equioscillates at n + 2 points or more (sin(100x) has 64 extrema of
     modulus 1, so for every degree up to 62), 0 is the best approximation and any reference of n + 2 of those
     extrema would be ill-conditioned (p would fit their round-off and grow between them: the exchange cycles).
-    After each step, p is accepted as soon as its error equioscillates at n + 2 points to round-off.  When the
-    grid shows fewer than n + 2 alternating extrema (an early p that oscillates between grid points), the
-    extrema are sought again on grids 4 times finer, up to 2^17 + 1 points.
+    After each step, p is accepted as soon as its error equioscillates at n + 2 points to round-off.
 
     Returns (Chebyshev coefficients, max |e| over the local extrema, candidate alternation sets, iterations).
     """
     m = n + 2
     signs = (-1.0) ** np.arange(m)
-    xs, es = _extrema(fx, grid, floor)
+    xs, es = _extrema(fx, grid, ref, floor)
     norm = float(np.max(np.abs(es)))
     top = _top_alternation(xs, es, norm, 1e-12 * norm + floor)
     if len(top) >= m and norm > floor:
@@ -194,34 +228,40 @@ def _remez(fx: Function, n: int, grid: np.ndarray, ref: np.ndarray, fnorm: float
         solution = np.linalg.solve(np.column_stack([C.chebvander(ref, n), signs]), fx(ref))
         coef, level = solution[:-1], abs(solution[-1])
         err = lambda t: fx(t) - C.chebval(t, coef)  # noqa: E731
-        search = np.union1d(grid, ref)
-        xs, es = _extrema(err, search, floor)
-        while True:
-            new_ref, _ = _exchange(xs, es, m, floor)
-            norm = float(np.max(np.abs(es)))
-            converged = norm <= floor or norm - level <= 1e-12 * norm + floor  # (or f is of degree n)
-            if len(new_ref) >= m or converged or len(search) >= _MAX_GRID:
-                break
-            search = np.union1d(_chebyshev_points(4 * (len(search) - 1) + 1), ref)  # too few extrema: finer
-            xs, es = _extrema(err, search, floor)
-        if converged:
+        xs, es, new_ref = _new_reference(err, grid, ref, level, m, floor)
+        norm = float(np.max(np.abs(es)))
+        if norm <= floor or norm - level <= 1e-12 * norm + floor:  # converged (or f is of degree n)
             return coef, norm, [new_ref, ref], iteration
         top = _top_alternation(xs, es, norm, 1e-12 * norm + floor)
         if len(top) >= m:  # e already equioscillates at n + 2 points or more: p is best (Chebyshev)
             return coef, norm, [top[:m], new_ref], iteration
-        if len(new_ref) < m:
+        if len(new_ref) < m:  # only when p is wild (a singular reference): no exchange can continue
             raise RuntimeError(f"minimax: found only {len(new_ref)} alternating extrema of the error, need {m} "
-                               f"(degree {n}), even on a grid of {len(search)} points")
+                               f"(degree {n}), even on a grid of {_MAX_GRID} points")
         ref = new_ref
     raise RuntimeError(f"minimax: no convergence in {max_iterations} iterations (degree {n}): levelled error "
                        f"{level:.6g} vs max error {norm:.6g}")
+
+
+def _grid_sizes(samples: int) -> list[int]:
+    """The sampling grids minimax tries: ``samples`` points, then 4 times finer (each contains the last), up to
+    :data:`_MAX_GRID` points."""
+    return [4 ** k * (samples - 1) + 1 for k in range(10) if 4 ** k * (samples - 1) + 1 <= _MAX_GRID]
+
+
+def _resolved(fx: Function, coef: np.ndarray, size: int, norm: float, floor: float) -> bool:
+    """True when max |e| on the grid of ``size`` points (4 times finer than the last) is no larger than ``norm``
+    (to 1e-10 norm + floor): the last grid found every extremum of e that the finer one sees."""
+    err = lambda t: fx(t) - C.chebval(t, coef)  # noqa: E731
+    _, es = local_extrema(err, chebyshev_grid(-1, 1, size), max(floor / (2 * len(coef) + 2), 1e-12 * norm))
+    return norm <= floor or float(np.max(np.abs(es))) <= norm * (1 + 1e-10) + floor
 
 
 def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int = 100,
             samples: int | None = None) -> Minimax:
     """Best uniform polynomial approximation of degree <= ``degree`` to ``f`` on [a, b] (Remez exchange).
 
-    Start from the n + 2 Chebyshev extreme points; at each step solve the levelled system
+    Start from the *reference* of n + 2 Chebyshev extreme points; at each step solve the levelled system
     p(x_k) + (-1)^k h = f(x_k), k = 0..n+1, for the Chebyshev coefficients of p and the level h; locate all local
     extrema of e = f - p (endpoints and kinks included, see :func:`local_extrema`) on a grid of ``samples``
     Chebyshev points (default max(16 (n + 2), 1025)) and take as new reference n + 2 alternating extrema
@@ -239,38 +279,31 @@ def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int
     and the best error equioscillates at n + 3 points: zeros of e count with either sign in the exchange, and
     the surplus extremum is dropped, which breaks the symmetry.
 
-    Raises ValueError for bad input, RuntimeError if no alternating reference exists or it does not converge.
+    Raises ValueError for bad input, RuntimeError if the exchange does not converge or the grids cannot resolve f.
     """
     checks.function(f)
-    a, b = checks.interval(a, b)
+    a, b = interval(a, b)
     n = _degree(degree, "minimax")
     checks.integer(max_iterations, "max_iterations", minimum=1)
     m = n + 2
     samples = max(16 * m, 1025) if samples is None else \
         checks.integer(samples, "samples", minimum=2 * m, maximum=_MAX_GRID)  # 2 (degree + 2)
     to_x = lambda t: (a + b) / 2 + (b - a) / 2 * t  # noqa: E731  window [-1, 1] -> domain [a, b]
-    fx = lambda t: evaluate(f, to_x(t))  # noqa: E731
-    grid = _chebyshev_points(int(samples))
-    fnorm = float(np.max(np.abs(fx(grid))))
-    floor = 2 * (n + 2) * EPS * fnorm  # round-off level of e = f - p (measured: 1-10 eps max|f|)
-    ref, total = _chebyshev_points(m), 0
-    while True:
-        coef, norm, candidates, steps = _remez(fx, n, grid, ref, fnorm, floor, max_iterations)
+    fx = lambda t: values(f, to_x(t))  # noqa: E731
+    sizes = _grid_sizes(samples)
+    ref, total = chebyshev_grid(-1, 1, m), 0
+    for size, finer in zip(sizes, sizes[1:] + [4 * (sizes[-1] - 1) + 1]):
+        fnorm = float(np.max(np.abs(evaluate(f, to_x(chebyshev_grid(-1, 1, finer))))))  # checked once per grid
+        floor = 2 * m * EPS * fnorm  # round-off level of e = f - p (measured: 1-10 eps max|f|)
+        coef, norm, candidates, steps = _remez(fx, n, chebyshev_grid(-1, 1, size), ref, floor, max_iterations)
         total += steps
-        err = lambda t: fx(t) - C.chebval(t, coef)  # noqa: E731
-        if norm <= floor:
+        if _resolved(fx, coef, finer, norm, floor):
             break
-        finer = _chebyshev_points(4 * (len(grid) - 1) + 1)  # contains the current grid
-        fnorm = max(fnorm, float(np.max(np.abs(fx(finer)))))
-        floor = 2 * (n + 2) * EPS * fnorm
-        _, es = local_extrema(err, finer, max(EPS * fnorm, 1e-12 * norm))  # to well within the test below
-        if float(np.max(np.abs(es))) <= norm * (1 + 1e-10) + floor:
-            break
-        if len(finer) > _MAX_GRID:
-            raise RuntimeError(f"minimax: max |f - p| still grows on a grid of {len(finer)} points (degree {n}): "
-                               f"f oscillates too fast to resolve (pass a larger samples= up to {_MAX_GRID})")
-        grid, ref = finer, next((c for c in candidates if len(c) == m), _chebyshev_points(m))
-    points = _certificate(err, candidates, m, norm, floor)
+        ref = next((c for c in candidates if len(c) == m), ref)
+    else:
+        raise RuntimeError(f"minimax: max |f - p| on the finest grid ({sizes[-1]} points) is exceeded on one 4 "
+                           f"times finer (degree {n}): f oscillates too fast for any grid minimax uses to resolve")
+    points = _certificate(lambda t: fx(t) - C.chebval(t, coef), candidates, m, norm, floor)
     return Minimax(Chebyshev(coef, domain=[a, b]), norm, to_x(points), total)
 
 
@@ -288,12 +321,35 @@ class LeastSquares:
     error: float
 
 
+def _gauss_moments(ft: Function, n: int, scale: float) -> tuple[np.ndarray | None, list]:
+    """The Legendre moments integral_{-1}^{1} f(x(t)) P_k(t) dt, k = 0..n, by Gauss-Legendre rules of m and 2m
+    points, m = max(64, 2n + 8), doubled until two agree to 1e-14 ``scale`` (None if they never do); and the
+    last two rules as (nodes, weights, values of f)."""
+    previous, rules = None, []
+    for m in max(64, 2 * n + 8) * 2 ** np.arange(4):
+        t, w = L.leggauss(int(m))
+        rules.append((t, w, ft(t)))
+        current = (L.legvander(t, n) * (w * rules[-1][2])[:, None]).sum(axis=0)
+        if previous is not None and np.max(np.abs(current - previous)) <= 1e-14 * scale:
+            return current, rules[-2:]
+        previous = current
+    return None, rules[-2:]
+
+
+def _peaks(ft: Function) -> np.ndarray:
+    """The interior local extrema of f(x(t)) on 2049 Chebyshev points of [-1, 1], where a narrow feature is."""
+    t = local_extrema(ft, chebyshev_grid(-1, 1, 2049))[0]
+    return t[(t > -1) & (t < 1)]
+
+
 def least_squares(f: Function, a: float, b: float, degree: int) -> LeastSquares:
     """Continuous L2-best polynomial of degree <= ``degree`` to ``f`` on [a, b], by Legendre projection.
 
     With x = (a + b)/2 + (b - a)/2 t, c_k = (2k + 1)/2 integral_{-1}^{1} f(x(t)) P_k(t) dt for all k at once:
-    by Gauss-Legendre quadrature once rules of N and 2N points agree to 1e-14 (smooth f), else by adaptive
-    vector quadrature (``scipy.integrate.quad_vec``), which resolves kinks in f.
+    by Gauss-Legendre quadrature once rules of N and 2N points agree to 1e-14 and the larger one also gives
+    integral f^2 to 1e-10 of what adaptive quadrature gets when told where f peaks (smooth f, no feature
+    narrower than the rule's spacing); else by adaptive vector quadrature (``scipy.integrate.quad_vec``), told
+    the same peaks as break points, which resolves kinks and narrow features that 2049 samples see.
 
     The error ||f - p||_2 of a smooth f comes from the same two Gauss rules, ((b - a)/2 sum_i w_i e(t_i)^2)^(1/2),
     when they agree to the round-off of e (else, and for rough f, from :func:`l2_norm` told that round-off,
@@ -301,33 +357,29 @@ def least_squares(f: Function, a: float, b: float, degree: int) -> LeastSquares:
     size of that round-off, not the true, smaller error.
     """
     checks.function(f)
-    a, b = checks.interval(a, b)
+    a, b = interval(a, b)
     n = _degree(degree, "least_squares")
     half, mid = (b - a) / 2, (a + b) / 2
-    ft = lambda t: evaluate(f, mid + half * np.asarray(t, dtype=float))  # noqa: E731
-    scale = max(1.0, float(np.max(np.abs(ft(_chebyshev_points(33))))))
-    previous, moments, rules = None, None, []
-    for m in max(64, 2 * n + 8) * 2 ** np.arange(4):  # Gauss-Legendre rules of m and 2m points until they agree
-        t, w = L.leggauss(int(m))
-        values = ft(t)
-        rules.append((t, w, values))
-        current = (L.legvander(t, n) * (w * values)[:, None]).sum(axis=0)
-        if previous is not None and np.max(np.abs(current - previous)) <= 1e-14 * scale:
-            moments = current
-            break
-        previous = current
-    if moments is None:  # not smooth enough for Gauss rules: adaptive quadrature
+    ft = lambda t: values(f, mid + half * np.asarray(t, dtype=float))  # noqa: E731
+    scale = max(1.0, float(np.max(np.abs(evaluate(f, mid + half * chebyshev_grid(-1, 1, 2049))))))
+    moments, rules = _gauss_moments(ft, n, scale)
+    peaks = _peaks(ft)
+    square = integrate.quad(lambda t: ft(t) ** 2, -1, 1, points=peaks if len(peaks) else None, epsrel=1e-12,
+                            limit=1000 + 2 * len(peaks))[0]
+    if moments is not None and abs(np.sum(rules[-1][1] * rules[-1][2] ** 2) - square) > 1e-10 * square:
+        moments = None  # the rules agree, but miss a feature (a peak between their nodes)
+    if moments is None:
         moments, _ = integrate.quad_vec(lambda t: ft(np.array([t]))[0] * L.legvander(np.array([t]), n)[0],
-                                        -1.0, 1.0, epsabs=1e-14 * scale, epsrel=1e-13, norm="max", limit=2000)
+                                        -1.0, 1.0, epsabs=1e-14 * scale, epsrel=1e-13, norm="max", limit=2000,
+                                        points=peaks if len(peaks) else None)
     coef = (2 * np.arange(n + 1) + 1.0) / 2 * moments
     poly = Legendre(coef, domain=[a, b])
     noise = 4 * (n + 2) * EPS * max(scale, float(np.max(np.abs(rules[-1][2]))))  # round-off of e = f - p
-    if moments is not None and len(rules) >= 2:
-        squares = [half * float(np.sum(w * (values - L.legval(t, coef)) ** 2)) for t, w, values in rules[-2:]]
-        top = max(float(np.max(np.abs(values - L.legval(t, coef)))) for t, _, values in rules[-2:])
-        if abs(squares[0] - squares[1]) <= 1e-10 * squares[1] + (b - a) * 2 * top * noise:
-            return LeastSquares(poly, float(np.sqrt(squares[1])))
-    return LeastSquares(poly, l2_norm(lambda x: evaluate(f, x) - poly(x), a, b, noise=noise))
+    squares = [half * float(np.sum(w * (v - L.legval(t, coef)) ** 2)) for t, w, v in rules]
+    top = max(float(np.max(np.abs(v - L.legval(t, coef)))) for t, _, v in rules)
+    if abs(squares[0] - squares[1]) <= 1e-10 * squares[1] + (b - a) * 2 * top * noise:
+        return LeastSquares(poly, float(np.sqrt(squares[1])))
+    return LeastSquares(poly, l2_norm(lambda x: values(f, x) - poly(x), a, b, noise=noise))
 
 
 # ------------------------------------------------------------------------------------- discrete least squares
@@ -347,33 +399,35 @@ class DiscreteLeastSquares:
     weights: np.ndarray
 
 
+#: The most samples discrete_least_squares takes (its design matrix has samples x (degree + 1) floats).
+MAX_SAMPLES = 10 ** 7
+
+
 def discrete_least_squares(f: Function, a: float, b: float, degree: int, samples: int, *,
                            weights: str | np.ndarray = "equal") -> DiscreteLeastSquares:
     """Minimise sum_i w_i (f(x_i) - p(x_i))^2 over p of degree <= ``degree``, x_i equispaced on [a, b].
 
-    ``samples`` points N >= degree + 1, x_i = a + i (b - a)/(N - 1).  ``weights``: ``"equal"`` (w_i = 1: the
-    sum is (b - a)/step times a rectangle rule for the integral of (f - p)^2, with full weight on both ends),
-    ``"trapezoid"`` (w_i = 1, ends 1/2: the trapezoid rule), or an array of N non-negative weights.  The system
-    sqrt(w_i) p(x_i) = sqrt(w_i) f(x_i) is solved by the SVD (``numpy.linalg.lstsq``) in the Legendre basis of
-    [a, b], which stays well-conditioned at any degree (the power basis does not).
+    ``samples`` points N (degree + 1 to MAX_SAMPLES), x_i = a + i (b - a)/(N - 1).  ``weights``: ``"equal"``
+    (w_i = 1: the sum is (b - a)/step times a rectangle rule for the integral of (f - p)^2, with full weight on
+    both ends; this is ``numpy.polynomial.Legendre.fit``), ``"trapezoid"`` (w_i = 1, ends 1/2: the trapezoid
+    rule), or an array of N non-negative weights, at least degree + 1 of them positive.  The system
+    sqrt(w_i) p(x_i) = sqrt(w_i) f(x_i) in the Legendre basis of [a, b] (well-conditioned at any degree) is
+    solved by Householder QR with its rows in decreasing order of weight, which stays accurate when the weights
+    span many orders of magnitude (an SVD with a cut-off would drop the light rows: Cox and Higham, 1999).
     """
     checks.function(f)
-    a, b = checks.interval(a, b)
+    a, b = interval(a, b)
     n = checks.integer(degree, "degree", minimum=0)
-    samples = checks.integer(samples, "samples", minimum=max(n + 1, 2))  # degree + 1
+    samples = checks.integer(samples, "samples", minimum=max(n + 1, 2), maximum=MAX_SAMPLES)  # degree + 1
     x = np.linspace(a, b, samples)
-    if isinstance(weights, str):
-        if weights not in ("equal", "trapezoid"):
-            raise ValueError(f"weights: must be 'equal', 'trapezoid' or an array, got {weights!r}")
-        w = np.ones(samples)
-        if weights == "trapezoid":
-            w[[0, -1]] = 0.5
-    else:
-        w = checks.real_array(weights, "weights", ndim=1)
-        if w.shape != (samples,) or np.any(w < 0) or np.count_nonzero(w) < n + 1:
-            raise ValueError(f"weights: need {samples} weights >= 0, at least {n + 1} of them positive, "
-                             f"got shape {w.shape}")
-    root = np.sqrt(w)
-    design = root[:, None] * L.legvander((2 * x - a - b) / (b - a), n)
-    coef, *_ = np.linalg.lstsq(design, root * evaluate(f, x), rcond=None)
+    named = {"equal": np.ones(samples), "trapezoid": np.r_[0.5, np.ones(samples - 2), 0.5]}
+    w = named[weights] if isinstance(weights, str) and weights in named else \
+        checks.real_array(weights, "weights", ndim=1)  # another string: TypeError, "need real numbers"
+    if w.shape != (samples,) or np.any(w < 0) or np.count_nonzero(w) < n + 1:
+        raise ValueError(f"weights: need 'equal', 'trapezoid' or {samples} weights >= 0, at least {n + 1} of "
+                         f"them positive, got {weights if isinstance(weights, str) else w.shape}")
+    order = np.argsort(-w, kind="stable")
+    root = np.sqrt(w[order])
+    q, r = np.linalg.qr(root[:, None] * L.legvander((2 * x[order] - a - b) / (b - a), n))
+    coef = linalg.solve_triangular(r, q.T @ (root * evaluate(f, x)[order]))
     return DiscreteLeastSquares(Legendre(coef, domain=[a, b]), x, (b - a) / (samples - 1), w)

@@ -1,13 +1,14 @@
-"""Norms of a function on an interval [a, b], and the checked evaluation every approximation helper shares.
+"""Norms of a function on an interval [a, b], and the evaluation every approximation helper shares.
 
 - :func:`sup_norm` -- max |g| on [a, b], sampled and refined at every local extremum;
-- :func:`l2_norm` -- sqrt(integral_a^b g^2 dx), by adaptive quadrature;
+- :func:`l2_norm` -- sqrt(integral_a^b g^2 dx), by adaptive quadrature told where g peaks;
 - :func:`local_extrema` -- all local extrema of g over a grid, endpoints and kinks included;
-- :func:`evaluate` -- the checked evaluation of a function on a grid.
+- :func:`evaluate` -- the checked evaluation of a function on a grid (at entry points), :func:`values` the
+  unchecked one (on hot paths, once the function has passed :func:`evaluate`).
 
 Functions are *vectorised* callables: ``f(x)`` for a float ndarray ``x`` returns a real array of the same shape.
 A 0-d (scalar) result is broadcast, so constants such as ``lambda x: 1.0`` are accepted; any other shape, a
-non-real or a non-finite value is rejected with a ``ValueError`` naming the argument.
+non-real or a non-finite value is rejected by :func:`evaluate` with a ``ValueError`` naming the argument.
 """
 
 from __future__ import annotations
@@ -26,35 +27,53 @@ Function = Callable[[np.ndarray], np.ndarray]
 
 
 # --------------------------------------------------------------------------------------------- input checks
+def interval(a: object, b: object) -> tuple[float, float]:
+    """:func:`helpers.checks.interval`, and ValueError for an end or a width b - a beyond the float range."""
+    try:
+        a, b = checks.interval(a, b)
+    except OverflowError:  # float(10**400)
+        raise ValueError("a, b: need finite numbers, got an end beyond the float range") from None
+    if not np.isfinite(b - a):
+        raise ValueError(f"a, b: the width b - a of [{a}, {b}] overflows a float; rescale the problem")
+    return a, b
+
+
 def evaluate(f: Function, x: np.ndarray, name: str = "f") -> np.ndarray:
     """``f(x)`` as a float array of ``x``'s shape, checked: real, finite, same shape (0-d results broadcast)."""
     checks.function(f, name)
     x = np.asarray(x, dtype=float)
     try:
-        y = f(x)
+        y = np.asarray(f(x))
     except (TypeError, ValueError) as exc:  # math.sin(array), "truth value of an array is ambiguous", ...
         raise ValueError(f"{name}: must accept a numpy array (be vectorised); calling it failed: {exc}") from exc
-    y = np.asarray(y)
     if y.dtype.kind not in "biuf":
         raise ValueError(f"{name}: must return real numbers, got dtype {y.dtype}")
-    if y.shape == ():
-        y = np.broadcast_to(y, x.shape)
-    elif y.shape != x.shape:
+    if y.shape not in ((), x.shape):
         raise ValueError(f"{name}: returned shape {y.shape} for input of shape {x.shape}; a vectorised "
                          f"function must return one value per input point")
-    y = y.astype(float)
+    y = values(f, x, y)
     bad = ~np.isfinite(y)
     if bad.any():
         raise ValueError(f"{name}: returned a non-finite value {y[bad][0]} at x = {float(x[bad][0])!r}")
     return y
 
 
+def values(f: Function, x: np.ndarray, y: object = None) -> np.ndarray:
+    """``f(x)`` (or the given ``y``) as a float array of ``x``'s shape, unchecked: for hot paths."""
+    x = np.asarray(x, dtype=float)
+    return np.broadcast_to(np.asarray(f(x) if y is None else y, dtype=float), x.shape)
+
+
 # ------------------------------------------------------------------------------------- extrema of a function
-def _chebyshev_points(m: int) -> np.ndarray:
-    """The ``m`` Chebyshev extreme points cos(pi k/(m-1)) on [-1, 1], in increasing order."""
-    if m == 1:
-        return np.zeros(1)
-    return np.sin(np.pi * np.arange(-(m - 1), m, 2) / (2 * (m - 1)))  # = -cos(pi k/(m-1)), exactly symmetric
+def chebyshev_grid(a: float, b: float, m: int) -> np.ndarray:
+    """The ``m`` >= 2 Chebyshev extreme points (a + b)/2 - (b - a)/2 cos(pi k/(m - 1)) of [a, b], increasing.
+
+    Computed as sines of symmetric angles, so exactly symmetric about the centre and accurate near the ends.
+    Not numpy's ``chebpts2`` (cosines): its points are off by ulps, which on an ill-conditioned exchange (floor(4x)
+    at degree 10) sends the Remez iteration to a singular reference instead of the answer.
+    """
+    t = np.sin(np.pi * np.arange(-(m - 1), m, 2) / (2 * (m - 1)))
+    return (a + b) / 2 + (b - a) / 2 * t
 
 
 def _golden_maximise(h: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.ndarray, hi: np.ndarray,
@@ -76,8 +95,7 @@ def _golden_maximise(h: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.n
         k = active
         spread = np.maximum(np.maximum(hlo[k], hhi[k]), np.maximum(fc[k], fd[k])) - \
             np.minimum(np.minimum(hlo[k], hhi[k]), np.minimum(fc[k], fd[k]))
-        done = (hi[k] - lo[k] <= xtol) | (spread <= ytol)
-        active = k = k[~done]
+        active = k = k[(hi[k] - lo[k] > xtol) & (spread > ytol)]
         if not len(k):
             break
         left = fc[k] >= fd[k]  # the maximum lies in [lo, d]
@@ -101,15 +119,10 @@ def local_extrema(g: Function, grid: np.ndarray, ytol: float = 0.0) -> tuple[np.
     or until the bracket is flat to ``ytol``, the round-off level of g), keeping the better of the grid point
     and the refined point.  Returns the points (increasing) and the values of g there (signed).
 
-    ``grid`` must be a 1-D array of at least 3 finite, strictly increasing points; ``g`` a vectorised callable
-    (it is called as given: wrap it with :func:`evaluate` for checked values); ``ytol`` >= 0 (units of g).
+    Unchecked (it runs inside the Remez loop): ``grid`` is a 1-D float array of at least 3 strictly increasing
+    points, ``g`` a vectorised callable returning finite floats (see :func:`evaluate`), ``ytol`` >= 0 (units of g).
     """
-    checks.function(g, "g")
-    grid = checks.real_array(grid, "grid", ndim=1, min_rows=3)
-    if not np.all(np.diff(grid) > 0):
-        raise ValueError("grid: points must be strictly increasing (sort them, drop duplicates)")
-    ytol = checks.real(ytol, "ytol", nonnegative=True)
-    y = g(grid)
+    y = values(g, grid)
     s = np.where(y < 0, -1.0, 1.0)
     sy = s * y
     up = np.r_[True, sy[1:] >= s[1:] * y[:-1]]  # not beaten by the left neighbour
@@ -118,32 +131,25 @@ def local_extrema(g: Function, grid: np.ndarray, ytol: float = 0.0) -> tuple[np.
     inner = idx[(idx > 0) & (idx < len(grid) - 1)]  # an end candidate is its own maximum: no search
     sc = s[inner]
     xtol = 4 * EPS * max(abs(grid[0]), abs(grid[-1]), grid[-1] - grid[0])
-    xr, vr = _golden_maximise(lambda t, i: sc[i] * g(t), grid[inner - 1], grid[inner + 1], sc * y[inner - 1],
-                              sc * y[inner + 1], xtol, ytol)
+    xr, vr = _golden_maximise(lambda t, i: sc[i] * values(g, t), grid[inner - 1], grid[inner + 1],
+                              sc * y[inner - 1], sc * y[inner + 1], xtol, ytol)
     x = grid[idx].copy()
     better = vr > sy[inner]
     x[np.searchsorted(idx, inner)[better]] = xr[better]
-    order = np.argsort(x, kind="stable")
-    x = x[order]
-    return x, g(x)
+    x = np.sort(x, kind="stable")
+    return x, values(g, x)
 
 
 # ------------------------------------------------------------------------------------------------- norms
-def _resolution_grid(a: float, b: float, m: int) -> np.ndarray:
-    return a + (b - a) * (_chebyshev_points(m) + 1) / 2
-
-
 def sup_norm(g: Function, a: float, b: float, *, samples: int = 2049) -> float:
     """The sup norm max_{a<=x<=b} |g(x)| of a vectorised callable g.
 
     |g| is sampled on ``samples`` Chebyshev points of [a, b] and every local maximum is refined by golden-section
     search, so the result is accurate to round-off provided no two extrema of g fall between neighbouring samples.
     """
-    checks.function(g, "g")
-    a, b = checks.interval(a, b)
-    grid = _resolution_grid(a, b, checks.integer(samples, "samples", minimum=3))
-    gg = lambda t: evaluate(g, t, "g")  # noqa: E731
-    _, vals = local_extrema(gg, grid, EPS * float(np.max(np.abs(gg(grid)))))
+    a, b = interval(a, b)
+    grid = chebyshev_grid(a, b, checks.integer(samples, "samples", minimum=3))
+    _, vals = local_extrema(g, grid, EPS * float(np.max(np.abs(evaluate(g, grid, "g")))))
     return float(np.max(np.abs(vals)))
 
 
@@ -151,18 +157,21 @@ def l2_norm(g: Function, a: float, b: float, *, noise: float = 0.0) -> float:
     """The L2 norm sqrt(integral_a^b g(x)^2 dx) of a vectorised callable g (units: those of g times sqrt(x)).
 
     Adaptive Gauss-Kronrod quadrature (``scipy.integrate.quad``) to a relative accuracy of about 1e-13 on the
-    squared norm; kinks are handled by its adaptive bisection.  ``noise`` is the absolute round-off level of the
-    values of g (units of g; e.g. c eps max|f| when g = f - p is a small difference).  The quadrature's error
-    estimate is accepted when below 1e-10 of the integral or below the floor that this noise and the round-off
-    of g^2 impose on any quadrature, (b - a) (2 max|g| + noise) (noise + 8 eps max|g|).
-    RuntimeError only when the estimate exceeds both (quadrature genuinely failed).
+    squared norm, told as break points the local extrema of g on 2049 Chebyshev points of [a, b] (so that it
+    does not step over a peak narrower than its first panels, as exp(-1e6 x^2) would be); kinks are handled by
+    its adaptive bisection.  ``noise`` is the absolute round-off level of the values of g (units of g; e.g.
+    c eps max|f| when g = f - p is a small difference).  The quadrature's error estimate is accepted when below
+    1e-10 of the integral or below the floor that this noise and the round-off of g^2 impose on any quadrature,
+    (b - a) (2 max|g| + noise) (noise + 8 eps max|g|).  RuntimeError only when the estimate exceeds both.
     """
-    checks.function(g, "g")
-    a, b = checks.interval(a, b)
+    a, b = interval(a, b)
     noise = checks.real(noise, "noise", nonnegative=True)
-    probe = evaluate(g, _resolution_grid(a, b, 33), "g")  # g must be vectorised (quad calls it point by point)
-    square = lambda t: float(evaluate(g, np.array([t]), "g")[0] ** 2)  # noqa: E731
-    out = integrate.quad(square, a, b, epsabs=1e-300, epsrel=1e-13, limit=1000, full_output=1)
+    grid = chebyshev_grid(a, b, 2049)
+    probe = evaluate(g, grid, "g")  # g must be vectorised (quad calls it point by point)
+    peaks = local_extrema(g, grid)[0]
+    peaks = peaks[(peaks > a) & (peaks < b)]
+    out = integrate.quad(lambda t: float(values(g, np.array([t]))[0] ** 2), a, b, points=peaks if len(peaks) else None,
+                         epsabs=1e-300, epsrel=1e-13, limit=1000 + 2 * len(peaks), full_output=1)
     value, abserr = out[0], out[1]
     top = max(float(np.max(np.abs(probe))), np.sqrt(max(value, 0.0) / (b - a)))  # a lower bound of max|g|
     floor = (b - a) * (2 * top + noise) * (noise + 8 * EPS * top)
