@@ -18,7 +18,7 @@ import heapq
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.polynomial import Chebyshev, Legendre
+from numpy.polynomial import Chebyshev, Legendre, Polynomial
 from numpy.polynomial import chebyshev as C
 from numpy.polynomial import legendre as L
 from scipy import integrate, linalg
@@ -431,3 +431,28 @@ def discrete_least_squares(f: Function, a: float, b: float, degree: int, samples
     q, r = np.linalg.qr(root[:, None] * L.legvander((2 * x[order] - a - b) / (b - a), n))
     coef = linalg.solve_triangular(r, q.T @ (root * evaluate(f, x)[order]))
     return DiscreteLeastSquares(Legendre(coef, domain=[a, b]), x, (b - a) / (samples - 1), w)
+
+
+# ------------------------------------------------------------------------------------ polynomials as text
+def power_coefficients(poly, degree: int) -> np.ndarray:
+    """The coefficients c_0..c_degree of ``poly`` (any numpy.polynomial series) in the power basis of x,
+    zero-padded; ValueError when ``poly`` has a nonzero coefficient above ``degree``."""
+    coef = np.asarray(poly.convert(kind=Polynomial).coef, dtype=float)
+    if np.any(coef[checks.integer(degree, "degree", minimum=0) + 1:] != 0):
+        raise ValueError(f"degree: the polynomial has degree {len(coef) - 1} > {degree}")
+    return np.r_[coef, np.zeros(max(0, degree + 1 - len(coef)))][:degree + 1]
+
+
+def polynomial_text(poly, digits: int = 4, var: str = "x", *, latex: bool = False) -> str:
+    """The polynomial in the power basis as text, e.g. ``1.6002 x`` (``1.6002\\,x`` with ``latex``).
+
+    Coefficients smaller than 1e-12 times the largest, or that round to 0, are dropped, so tiny round-off of
+    either sign never changes the text (stable notebook output).
+    """
+    coef = np.asarray(poly.convert(kind=Polynomial).coef, dtype=float)
+    scale = float(np.max(np.abs(coef))) if coef.size else 0.0
+    space, power = (r"\,", "^{%d}") if latex else (" ", "^%d")
+    terms = [(c, ("" if k == 0 else space + var + ("" if k == 1 else power % k))) for k, c in enumerate(coef)
+             if abs(c) > 1e-12 * scale and round(c, digits) != 0]
+    text = " ".join(f"{'-' if c < 0 else '+'} {abs(c):.{digits}f}{v}" for c, v in terms) or "0"
+    return text[2:] if text.startswith("+ ") else "-" + text[2:] if text.startswith("- ") else text

@@ -15,6 +15,7 @@ from typing import Callable
 
 import numpy as np
 import sympy as sp
+from sympy.parsing.sympy_parser import parse_expr
 
 from helpers import checks
 
@@ -30,39 +31,65 @@ class ParsedFunction:
     numeric: Callable[[np.ndarray], np.ndarray]
 
 
+#: The most decimal digits a number in FUNCTION may have (sympy would compute 9**9**9, 369 million digits, for ever).
+MAX_DIGITS = 10_000
+
+
+def _too_large(expr: sp.Expr) -> bool:
+    """True when an unevaluated power of numbers in ``expr`` has more than MAX_DIGITS digits (by logarithms)."""
+    for p in sp.preorder_traversal(expr):
+        if isinstance(p, sp.Pow) and p.base.is_number and p.exp.is_number:
+            base, exp = abs(complex(sp.N(p.base, 5))), abs(complex(sp.N(p.exp, 5)))
+            if base > 0 and exp * abs(np.log10(base)) > MAX_DIGITS:
+                return True
+    return False
+
+
 def parse_function(text: object, name: str = "FUNCTION", variable: str = "x") -> ParsedFunction:
     """``text`` (e.g. ``"sinh(x)"``) as a sympy expression in the real symbol ``variable``, and vectorised.
 
-    TypeError unless ``text`` is a string; ValueError if sympy cannot read it or it contains another symbol.
-    A constant is allowed (its numeric version broadcasts).
+    The numeric version is sympy's ``lambdify`` with scipy before numpy (so ``gamma``, ``besselj``, ``erf``
+    work on arrays).  TypeError unless ``text`` is a string; ValueError if sympy cannot read it, it contains
+    another symbol, a number of more than MAX_DIGITS digits, an infinity (``"1/0"``), or something numpy and
+    scipy cannot evaluate (``"Integral(x, x)"``; tried on one point at parse time).  A constant is allowed
+    (its numeric version broadcasts).
     """
     if not isinstance(text, str):
         raise TypeError(f"{name}: need a sympy-readable string such as \"sinh(x)\", got {type(text).__name__}")
     x = sp.Symbol(variable, real=True)
     try:
+        if _too_large(parse_expr(text, local_dict={variable: x}, evaluate=False)):
+            raise ValueError(f"a number of more than {MAX_DIGITS} digits")
         expr = sp.sympify(text, locals={variable: x})
-    except (sp.SympifyError, SyntaxError, TypeError) as exc:
-        raise ValueError(f"{name}: sympy cannot read {text!r} ({exc})") from exc
-    if not isinstance(expr, sp.Expr):
-        raise ValueError(f"{name}: {text!r} is not an expression in {variable}")
-    other = expr.free_symbols - {x}
-    if other:
-        raise ValueError(f"{name}: {text!r} contains {', '.join(sorted(map(str, other)))} besides {variable}")
-    return ParsedFunction(expr, x, sp.lambdify(x, expr, "numpy"))
+        if not isinstance(expr, sp.Expr) or expr.free_symbols - {x} or expr.has(sp.zoo, sp.oo, -sp.oo, sp.nan):
+            raise ValueError(f"not a finite expression in {variable} alone; its symbols: "
+                             f"{', '.join(sorted(map(str, getattr(expr, 'free_symbols', ())))) or 'none'}")
+        numeric = sp.lambdify(x, expr, ["scipy", "numpy"])
+        with np.errstate(all="ignore"):
+            numeric(np.array([0.5]))  # an unknown function fails here, not in the first use
+    except Exception as exc:  # sympy's and the printer's many exception types: all mean "cannot use this"
+        raise ValueError(f"{name}: cannot use {text!r} as a function of {variable} ({exc})") from None
+    return ParsedFunction(expr, x, numeric)
+
 
 
 def exact_number(value: object, name: str) -> sp.Expr:
-    """A finite real number as an exact sympy number: ``2`` -> 2, ``0.5`` -> 1/2, ``"-pi/2"`` -> -pi/2.
+    """A finite real number as an exact sympy number: ``2`` -> 2, ``0.5`` -> 1/2, ``"-pi/2"`` -> -pi/2,
+    ``Fraction(1, 3)`` -> 1/3, ``sympy.Float(0.5)`` -> 1/2.
 
     Floats become the rational they print as (0.1 -> 1/10). TypeError for a bool or a non-number non-string,
     ValueError for a string sympy cannot read or a value that is not a finite real number.
     """
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (str, numbers.Real, np.integer, np.floating)):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (str, numbers.Real, sp.Expr)):
         raise TypeError(f"{name}: need a number or a string such as \"-pi/2\", got {type(value).__name__}")
     try:
-        v = sp.sympify(value if isinstance(value, str) else repr(float(value)) if isinstance(
-            value, (float, np.floating)) else int(value))
-    except (sp.SympifyError, SyntaxError, TypeError) as exc:
+        if isinstance(value, (str, sp.Basic)):
+            v = sp.sympify(value)
+        elif isinstance(value, numbers.Rational):  # int, numpy integers, Fraction
+            v = sp.Rational(int(value.numerator), int(value.denominator))
+        else:
+            v = sp.sympify(repr(float(value)))
+    except (sp.SympifyError, SyntaxError, TypeError, OverflowError) as exc:
         raise ValueError(f"{name}: sympy cannot read {value!r} ({exc})") from exc
     if not (isinstance(v, sp.Expr) and v.is_number and v.is_real and v.is_finite):
         raise ValueError(f"{name}: need a finite real number, got {value!r}")

@@ -51,13 +51,8 @@ class TaylorSeries:
         return self.coefficients(checks.integer(k, "k", minimum=0))[-1]
 
     def coefficients(self, order: int) -> list[sp.Expr]:
-        """The exact coefficients [a_0, ..., a_order], by repeated differentiation."""
-        order = checks.integer(order, "order", minimum=0)
-        out, derivative = [], self.expr
-        for k in range(order + 1):
-            out.append(derivative.subs(self.variable, self.center) / sp.factorial(k))
-            derivative = sp.diff(derivative, self.variable)
-        return out
+        """The exact coefficients [a_0, ..., a_order] (see :func:`taylor_coefficients`)."""
+        return taylor_coefficients(self.expr, self.variable, self.center, checks.integer(order, "order", minimum=0))
 
     def partial_sum(self, order: int) -> sp.Expr:
         """The Taylor polynomial sum_{k=0}^{order} a_k (x - x0)^k (a sympy expression, exact coefficients)."""
@@ -81,6 +76,47 @@ class TaylorSeries:
         x = self.variable
         coef = sp.Poly(sp.expand(self.partial_sum(order)), x).all_coeffs()[::-1]
         return Polynomial(np.array([float(c) for c in coef] + [0.0] * (order + 1 - len(coef))))
+
+    def latex(self, terms: int = 5) -> str:
+        """The series as LaTeX: the sum of the general term over the one parity that survives (sinh: odd powers,
+        summed over j), or over k; without a formula, the first ``terms`` + 1 terms followed by dots."""
+        x, c = self.variable, self.center
+        if self.coefficient is None:
+            return sp.latex(self.partial_sum(terms)) + r" + \cdots"
+        sums = [(self.subseries_coefficient(2, r) * (x - c) ** (2 * J + r), J, 0) for r in (0, 1)]
+        single = [s for s, other in zip(sums, sums[::-1]) if other[0] == 0 and self.start == 0]
+        term, index, start = (single or [(self.general_term, self.index, self.start)])[0]
+        return rf"\sum_{{{index}={start}}}^{{\infty}} {sp.latex(term)}"
+
+
+def _finite_number(c: sp.Expr, x: sp.Symbol) -> bool:
+    """True for a coefficient that is a finite value (possibly in symbolic parameters) free of x."""
+    return not (c.has(sp.nan, sp.zoo, sp.oo, -sp.oo, sp.Subs, sp.Derivative, sp.DiracDelta) or x in c.free_symbols
+                or c.is_finite is False)
+
+
+def taylor_coefficients(expr: sp.Expr, x: sp.Symbol, x0: sp.Expr, order: int) -> list[sp.Expr]:
+    """The exact coefficients a_k = f^(k)(x0)/k!, k = 0..order, of expr in x about x0.
+
+    By differentiation and substitution; where that gives no finite value (0/0 at a removable singularity, as
+    sin(x)/x or LambertW(x) at 0; an unevaluated derivative, as sign(x) at 0), from sympy's series about x0
+    from the right and from the left, which must agree and be a power series in x - x0.  ValueError (not
+    analytic at x0) otherwise: a pole, a branch point, a kink or a jump.
+    """
+    out, derivative = [], expr
+    for k in range(order + 1):
+        out.append(derivative.subs(x, x0) / sp.factorial(k))
+        derivative = sp.diff(derivative, x)
+    if all(_finite_number(c, x) for c in out):
+        return out
+    s = sp.Dummy("s")
+    sides = [sp.expand(sp.series(expr, x, x0, order + 1, dir=d).removeO().subs(x, x0 + s)) for d in "+-"]
+    if sp.expand(sides[0] - sides[1]) != 0 or not sides[0].is_polynomial(s) or sides[0].has(x):
+        raise ValueError(f"expr: {expr} is not analytic at x0 = {x0} (no power series in {x} - {x0} there)")
+    out = [sides[0].coeff(s, k) for k in range(order + 1)]
+    if not all(_finite_number(c, x) for c in out):
+        raise ValueError(f"expr: {expr} is not analytic at x0 = {x0} (a Taylor coefficient is not finite)")
+    return out
 
 
 def _is_zero(value: sp.Expr) -> bool:
@@ -106,29 +142,24 @@ def taylor_series(expr: sp.Expr, x: sp.Symbol, x0: sp.Expr = 0, *, check_terms: 
     Symbolic parameters are allowed (``sinh(a*x)``): the coefficients and partial sums are exact expressions
     in them; the general term is None when sympy's fps finds no formula (it finds none for sinh(a*x)).
     TypeError unless ``x`` is a sympy Symbol and ``expr`` a sympy expression (or a number); ValueError when
-    ``expr`` does not contain x, x0 is not a finite number, or a coefficient is infinite (not analytic at x0).
+    ``expr`` does not contain x, x0 is not a finite number, or expr has no power series at x0 (see
+    :func:`taylor_coefficients`).
     """
     if not isinstance(x, sp.Symbol):
         raise TypeError(f"x: need a sympy Symbol, got {x!r} of type {type(x).__name__}")
+    if isinstance(x0, (bool, np.bool_)):
+        raise TypeError(f"x0: need a number, got {x0!r}")
     expr, x0 = sp.sympify(expr), sp.sympify(x0)
-    if not isinstance(expr, sp.Expr):
-        raise TypeError(f"expr: need a sympy expression, got {expr!r} of type {type(expr).__name__}")
-    if x not in expr.free_symbols:
-        raise ValueError(f"expr: need an expression in {x}, got {expr!r}")
+    if not isinstance(expr, sp.Expr) or x not in expr.free_symbols:
+        raise (ValueError if isinstance(expr, sp.Expr) else TypeError)(
+            f"expr: need a sympy expression in {x}, got {expr!r} of type {type(expr).__name__}")
     if not x0.is_number or not x0.is_finite:
         raise ValueError(f"x0: need a finite number, got {x0!r}")
-    checks.integer(check_terms, "check_terms", minimum=0)
-    draft = TaylorSeries(expr, x, x0, None)
-    exact = draft.coefficients(check_terms)
-    # is_finite is None (unknown) for a coefficient in a symbolic parameter, a**k/k!: only a known infinity
-    # (or zoo/nan after substituting x0) means f is not analytic there
-    if any(c.is_finite is False or c.has(sp.zoo, sp.oo, -sp.oo, sp.nan) for c in exact):
-        raise ValueError(f"expr: {expr} is not analytic at x0 = {x0} (a Taylor coefficient is not finite)")
+    exact = taylor_coefficients(expr, x, x0, checks.integer(check_terms, "check_terms", minimum=0))
     try:
         series = sp.fps(expr, x, x0)
     except (ValueError, NotImplementedError, TypeError):
         series = None
-    formula = None
     if isinstance(series, FormalPowerSeries):
         k_fps = series.ak.variables[0]
         candidate = _expand_coeff(series.ak.formula, k_fps).xreplace({k_fps: K})
@@ -136,4 +167,14 @@ def taylor_series(expr: sp.Expr, x: sp.Symbol, x0: sp.Expr = 0, *, check_terms: 
         start = next((s for s in range(check_terms + 1) if all(agrees[s:])), None)
         if start is not None and start < check_terms // 2:
             return TaylorSeries(expr, x, x0, candidate, start)
-    return TaylorSeries(expr, x, x0, formula)
+    return TaylorSeries(expr, x, x0, None)
+
+
+def analytic_series(expr: sp.Expr, x: sp.Symbol, x0: sp.Expr = 0) -> TaylorSeries | None:
+    """:func:`taylor_series`, or None where expr has no Taylor series at x0 (|x| at 0, sqrt(x) at 0)."""
+    try:
+        return taylor_series(expr, x, x0)
+    except ValueError as exc:
+        if "is not analytic" not in str(exc):
+            raise
+        return None

@@ -15,6 +15,25 @@ def test_parse_function_reads_sympy_text_and_vectorises():
     np.testing.assert_allclose(g.numeric(t), np.abs(t))
 
 
+def test_special_functions_work_on_arrays():
+    # issue 21: besselj failed only when called (NameError), gamma said "must accept a numpy array"
+    from scipy import special
+
+    t = np.linspace(0.5, 3, 6)
+    np.testing.assert_allclose(parse_function("besselj(0,x)").numeric(t), special.j0(t), rtol=1e-14)
+    np.testing.assert_allclose(parse_function("gamma(x)").numeric(t), special.gamma(t), rtol=1e-14)
+
+
+def test_rationals_and_sympy_floats_are_exact():
+    # issue 21: Fraction(1, 3) became 0, Fraction(-7, 2) became -3, sympy.Float(0.5) became 0
+    from fractions import Fraction
+
+    assert exact_number(Fraction(1, 3), "LOWER") == sp.Rational(1, 3)
+    assert exact_number(Fraction(-7, 2), "LOWER") == sp.Rational(-7, 2)
+    assert exact_number(sp.Float(0.5), "LOWER") == sp.Rational(1, 2)
+    assert exact_interval(Fraction(1, 2), Fraction(2, 3)) == (sp.Rational(1, 2), sp.Rational(2, 3))
+
+
 def test_exact_numbers_and_intervals():
     assert exact_number(-2, "LOWER") == -2 and exact_number("-pi/2", "LOWER") == -sp.pi / 2
     assert exact_number(0.1, "STEP") == sp.Rational(1, 10) and exact_number(np.int64(3), "N") == 3
@@ -23,8 +42,12 @@ def test_exact_numbers_and_intervals():
 
 @pytest.mark.parametrize("call, error, match", [
     (lambda: parse_function(3), TypeError, r"^FUNCTION: need a sympy-readable string"),
-    (lambda: parse_function("sin(x"), ValueError, r"^FUNCTION: sympy cannot read"),
-    (lambda: parse_function("a*x"), ValueError, r"^FUNCTION: 'a\*x' contains a besides x"),
+    (lambda: parse_function("sin(x"), ValueError, r"^FUNCTION: cannot use 'sin\(x'"),
+    (lambda: parse_function("a*x"), ValueError, r"^FUNCTION: cannot use 'a\*x' .*its symbols: a, x"),
+    # issue 21: never returned; KeyError 'ComplexInfinity'; PrintMethodNotImplementedError
+    (lambda: parse_function("9**9**9"), ValueError, r"^FUNCTION: cannot use .* more than 10000 digits"),
+    (lambda: parse_function("1/0"), ValueError, r"^FUNCTION: cannot use '1/0' .*not a finite expression"),
+    (lambda: parse_function("Integral(x,x)"), ValueError, r"^FUNCTION: cannot use 'Integral\(x,x\)'"),
     (lambda: exact_number(True, "LOWER"), TypeError, r"^LOWER: need a number"),
     (lambda: exact_number("oo", "UPPER"), ValueError, r"^UPPER: need a finite real number"),
     (lambda: exact_number("I", "UPPER"), ValueError, r"^UPPER: need a finite real number"),

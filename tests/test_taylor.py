@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from helpers.taylor import J, K, taylor_series
+from helpers.taylor import J, K, analytic_series, taylor_series
 
 x = sp.Symbol("x")
 
@@ -69,14 +69,13 @@ SIN = taylor_series(sp.sin(x), x)
 REJECTED = {
     "x a string": (lambda: taylor_series(sp.sin(x), "x"), TypeError, "x: need a sympy Symbol"),
     "expr a string": (lambda: taylor_series([x], x), TypeError, "expr: need a sympy expression"),
-    "expr without x": (lambda: taylor_series(sp.Integer(3), x), ValueError, "expr: need an expression in x"),
+    "expr without x": (lambda: taylor_series(sp.Integer(3), x), ValueError, "expr: need a sympy expression in x"),
+    "x0 a bool": (lambda: taylor_series(sp.sin(x), x, True), TypeError, "x0: need a number"),  # issue 21
+    "sign at its jump": (lambda: taylor_series(sp.sign(x), x), ValueError, "expr: sign"),  # issue 21
     "x0 infinite": (lambda: taylor_series(sp.sin(x), x, sp.oo), ValueError, "x0: need a finite number"),
     "x0 symbolic": (lambda: taylor_series(sp.sin(x), x, sp.Symbol("c")), ValueError, "x0: need a finite number"),
     "not analytic": (lambda: taylor_series(1 / x, x), ValueError, "expr: 1/x is not analytic at x0 = 0"),
-    "order negative": (lambda: SIN.partial_sum(-1), ValueError, "order: need an integer >= 0"),
-    "order a float": (lambda: SIN.partial_sum(2.5), TypeError, "order: need an integer"),
     "residue >= modulus": (lambda: SIN.subseries_coefficient(2, 2), ValueError, "residue: need an integer <= 1"),
-    "check_terms negative": (lambda: taylor_series(sp.sin(x), x, check_terms=-1), ValueError, "check_terms: need"),
 }
 
 
@@ -93,3 +92,16 @@ def test_a_symbolic_parameter_is_not_taken_for_a_singularity():
     assert [t.coefficient_at(k) for k in (6, 7)] == [0, a**7 / 5040]
     with pytest.raises(ValueError, match="not analytic"):
         taylor_series(sp.sqrt(a + x) / x, x)  # a genuine pole, with a parameter
+
+
+@pytest.mark.parametrize("expr", [sp.sin(x) / x, sp.LambertW(x)])
+def test_removable_singularities_are_analytic(expr):
+    # issue 21: both were called "not analytic at 0" (0/0 when the derivatives are substituted)
+    t = taylor_series(expr, x)
+    assert sp.expand(t.partial_sum(6) - sp.series(expr, x, 0, 7).removeO()) == 0
+
+
+def test_the_latex_and_the_missing_series():
+    assert taylor_series(sp.sinh(x), x).latex() == r"\sum_{j=0}^{\infty} \frac{x^{2 j + 1}}{\left(2 j + 1\right)!}"
+    assert taylor_series(sp.exp(sp.sin(x)), x).latex(2).endswith(r"+ \cdots")
+    assert analytic_series(sp.Abs(x), x) is None and analytic_series(sp.sqrt(x), x) is None
