@@ -456,3 +456,14 @@ def polynomial_text(poly, digits: int = 4, var: str = "x", *, latex: bool = Fals
              if abs(c) > 1e-12 * scale and round(c, digits) != 0]
     text = " ".join(f"{'-' if c < 0 else '+'} {abs(c):.{digits}f}{v}" for c, v in terms) or "0"
     return text[2:] if text.startswith("+ ") else "-" + text[2:] if text.startswith("- ") else text
+
+
+def l2_inner_product(u: object, v: object, x: object, a: object, b: object) -> object:
+    """<u, v> = integral_a^b u v dx of two sympy expressions in x: exact by sympy where it can integrate, else a
+    sympy Float by ``scipy.integrate.quad`` (limit 200) on float(a), float(b)."""
+    import sympy as sp
+
+    value = sp.integrate(u * v, (x, a, b))
+    if value.has(sp.Integral):
+        value = sp.Float(integrate.quad(sp.lambdify(x, u * v), float(a), float(b), limit=200)[0])
+    return value

@@ -17,11 +17,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import sympy as sp
 
 from helpers import checks
 from helpers.norms import Function, evaluate, sup_norm
 
-__all__ = ["ErrorBounds", "vallee_poussin"]
+__all__ = ["ErrorBounds", "vallee_poussin", "RouteConditions", "route_conditions"]
 
 
 @dataclass(frozen=True)
@@ -55,3 +56,41 @@ def vallee_poussin(error: Function, points: object, a: float, b: float, degree: 
     if np.any(e == 0) or np.any(np.sign(e[1:]) == np.sign(e[:-1])):
         raise ValueError(f"points: the error does not alternate in sign on them (values {e.tolist()})")
     return ErrorBounds(float(np.min(np.abs(e))), sup_norm(error, a, b))
+
+
+@dataclass(frozen=True)
+class RouteConditions:
+    """When the best uniform p of degree 1 or 2 is f(c) + beta (x - c), with alternation points a, 2c - x2, x2, b.
+
+    odd: f - f(c) is odd about the centre c (then so is the best p - f(c), by uniqueness).
+    third_keeps_sign: the third derivative of f is an ordinary function of one sign inside (a, b) (sampled at
+        1999 points), so e' has at most two zeros and both ends are alternation points.
+    """
+
+    centre: sp.Expr
+    third: sp.Expr
+    odd: bool
+    third_keeps_sign: bool
+    degree: int
+
+    @property
+    def applies(self) -> bool:
+        return self.odd and self.third_keeps_sign and self.degree in (1, 2)
+
+    def __str__(self) -> str:
+        return (f"f - f(c) odd about c = {self.centre}: {self.odd};  third derivative {self.third} keeps its sign "
+                f"inside: {self.third_keeps_sign};  degree 1 or 2: {self.degree in (1, 2)}\n"
+                f"-> the route p = f(c) + beta (x - c) applies: {self.applies}")
+
+
+def route_conditions(expr: sp.Expr, x: sp.Symbol, a: sp.Expr, b: sp.Expr, degree: int) -> RouteConditions:
+    """The conditions of the symmetric route for f = ``expr`` on [a, b] (see :class:`RouteConditions`)."""
+    c, s = (a + b) / 2, sp.Dummy("s", real=True)
+    g = expr.subs(x, c + s) - expr.subs(x, c)
+    third = sp.diff(expr, x, 3)
+    inside = np.linspace(float(a), float(b), 2001)[1:-1]
+    ordinary = not third.has(sp.DiracDelta, sp.Derivative, sp.Subs)
+    with np.errstate(all="ignore"):
+        v = np.broadcast_to(sp.lambdify(x, third, "numpy")(inside), inside.shape) if ordinary else np.zeros(1)
+    return RouteConditions(c, third, bool(sp.simplify(g.subs(s, -s) + g) == 0),
+                           bool(np.all(v > 0) or np.all(v < 0)), checks.integer(degree, "degree", minimum=0))

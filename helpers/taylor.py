@@ -77,6 +77,14 @@ class TaylorSeries:
         coef = sp.Poly(sp.expand(self.partial_sum(order)), x).all_coeffs()[::-1]
         return Polynomial(np.array([float(c) for c in coef] + [0.0] * (order + 1 - len(coef))))
 
+    def agreement(self, order: int) -> list[bool]:
+        """For k = ``start`` .. ``order``: does the general term give a_k = f^(k)(x0)/k! (by differentiation)?
+        Empty without a formula.  A check on finitely many k, not a proof for all k."""
+        if self.coefficient is None:
+            return []
+        exact = self.coefficients(order)
+        return [_is_zero(self.coefficient.subs(self.index, k) - exact[k]) for k in range(self.start, order + 1)]
+
     def latex(self, terms: int = 5) -> str:
         """The series as LaTeX: the sum of the general term over the one parity that survives (sinh: odd powers,
         summed over j), or over k; without a formula, the first ``terms`` + 1 terms followed by dots."""
@@ -178,3 +186,13 @@ def analytic_series(expr: sp.Expr, x: sp.Symbol, x0: sp.Expr = 0) -> TaylorSerie
         if "is not analytic" not in str(exc):
             raise
         return None
+
+
+def series_latex(series: TaylorSeries | None) -> str:
+    """:meth:`TaylorSeries.latex`, or a note in LaTeX when there is no series (``series`` None)."""
+    return r"\text{none: not analytic at the centre}" if series is None else series.latex()
+
+
+def partial_sum_curves(series: TaylorSeries | None, orders: object) -> dict:
+    """``{"$S_N(x)$": numpy Polynomial}`` for each order N (nothing when ``series`` is None), for plotting."""
+    return {} if series is None else {f"$S_{{{int(N)}}}(x)$": series.polynomial(int(N)) for N in orders}
