@@ -2,8 +2,10 @@
 
 - :func:`minimax` -- the best uniform (L-infinity) polynomial of a given degree, by the Remez exchange algorithm;
 - :func:`least_squares` -- the best continuous L2 polynomial, by Legendre projection;
-- :func:`discrete_least_squares` -- the weighted least-squares polynomial through equispaced samples (SVD);
-- :func:`sup_norm`, :func:`l2_norm` -- the two norms of a callable on [a, b] (from :mod:`helpers.norms`).
+- :func:`discrete_least_squares` -- the weighted least-squares polynomial through equispaced samples (QR);
+- :func:`sup_norm`, :func:`l2_norm` -- the two norms of a callable on [a, b] (from :mod:`helpers.norms`);
+- :func:`l2_inner_product` -- the exact (sympy) inner product of two expressions on [a, b], quad where needed;
+- :func:`polynomial_text`, :func:`power_coefficients` -- a result's polynomial in the power basis, as text.
 
 Functions are *vectorised* callables, checked by :func:`helpers.norms.evaluate`: ``f(x)`` for a float ndarray
 ``x`` returns a real array of the same shape (a 0-d result is broadcast); anything else is a ``ValueError``.

@@ -119,11 +119,10 @@ def taylor_coefficients(expr: sp.Expr, x: sp.Symbol, x0: sp.Expr, order: int) ->
         return out
     s = sp.Dummy("s")
     sides = [sp.expand(sp.series(expr, x, x0, order + 1, dir=d).removeO().subs(x, x0 + s)) for d in "+-"]
-    if sp.expand(sides[0] - sides[1]) != 0 or not sides[0].is_polynomial(s) or sides[0].has(x):
-        raise ValueError(f"expr: {expr} is not analytic at x0 = {x0} (no power series in {x} - {x0} there)")
     out = [sides[0].coeff(s, k) for k in range(order + 1)]
-    if not all(_finite_number(c, x) for c in out):
-        raise ValueError(f"expr: {expr} is not analytic at x0 = {x0} (a Taylor coefficient is not finite)")
+    if sp.expand(sides[0] - sides[1]) != 0 or not sides[0].is_polynomial(s) or \
+            not all(_finite_number(c, x) for c in out):
+        raise ValueError(f"expr: {expr} is not analytic at x0 = {x0} (no power series in {x} - {x0} there)")
     return out
 
 

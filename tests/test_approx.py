@@ -507,3 +507,14 @@ def test_power_coefficients_pad_and_check_degree():
     assert np.allclose(helpers_power_coefficients(Legendre([0, 0, 1]), 2), [-0.5, 0, 1.5])  # P2 = (3x^2 - 1)/2
     with pytest.raises(ValueError, match="degree: the polynomial has degree 2"):
         helpers_power_coefficients(p, 1)
+
+
+def test_l2_inner_product_exact_and_by_quadrature():
+    from helpers.approx import l2_inner_product
+
+    x = sp.Symbol("x", real=True)
+    exact = l2_inner_product(sp.sinh(x), x, x, -2, 2)
+    assert sp.simplify(exact - (sp.exp(2) + 3 * sp.exp(-2))) == 0  # REFERENCE.md: <sinh, x> = e^2 + 3 e^-2
+    numeric = l2_inner_product(sp.exp(sp.sin(x) ** 3), x, x, 0, 1)  # sympy cannot integrate this
+    assert isinstance(numeric, sp.Float)
+    assert float(numeric) == pytest.approx(integrate.quad(lambda t: np.exp(np.sin(t) ** 3) * t, 0, 1)[0], rel=1e-12)

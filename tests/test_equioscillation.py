@@ -32,3 +32,19 @@ def test_a_worse_candidate_gets_a_true_but_loose_bracket():
 def test_bad_points(points, match):
     with pytest.raises(ValueError, match=match):
         vallee_poussin(lambda t: np.sqrt(t) - t - 0.125, points, 0, 1, 1)
+
+
+def test_route_conditions_for_the_assignment_and_its_variants():
+    import sympy as sp
+
+    from helpers.equioscillation import route_conditions
+
+    x = sp.Symbol("x", real=True)
+    sinh = route_conditions(sp.sinh(x), x, -2, 2, 2)
+    assert sinh.odd and sinh.third_keeps_sign and sinh.applies and "applies: True" in str(sinh)
+    assert not route_conditions(sp.sinh(x), x, -2, 2, 3).applies                 # degree 3: no collapse to beta x
+    assert not route_conditions(sp.exp(x), x, -2, 2, 2).odd                       # exp - 1 is not odd
+    assert not route_conditions(sp.sin(x), x, -2, 2, 2).third_keeps_sign          # -cos changes sign on [-2, 2]
+    kink = route_conditions(sp.Abs(x), x, -1, 1, 2)                               # f''' = 2 delta'(x)
+    assert not kink.third_keeps_sign and not kink.odd
+    assert route_conditions(sp.sinh(x - 1) + 3, x, 0, 2, 1).applies               # odd about c = 1, not 0
