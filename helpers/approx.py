@@ -194,10 +194,10 @@ def _new_reference(err: Function, grid: np.ndarray, ref: np.ndarray, level: floa
                    floor: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The extrema of e (:func:`_extrema`) and the exchange (:func:`_exchange`) over them: (xs, es, new reference).
 
-    When they alternate fewer than m times and max |e| is not yet the level h (converged), they are sought again on grids 4 times finer (an early p can
-    oscillate between grid points), up to 2^17 + 1 points; if still too few (e is flat, or 0, between them, as
-    an early p for a narrow peak leaves it), the old reference joins them: e = +-h alternates on it by
-    construction, so the merged set alternates at least m times.
+    When they alternate fewer than m times and max |e| is not yet the level h (converged), they are sought
+    again on grids 4 times finer (an early p can oscillate between grid points), up to 2^17 + 1 points; if
+    still too few (e is flat, or 0, between them, as an early p for a narrow peak leaves it), the old reference
+    joins them: e = +-h alternates on it by construction, so the merged set alternates at least m times.
     """
     for size in _grid_sizes(len(grid)):
         xs, es = _extrema(err, chebyshev_grid(-1, 1, size), ref, floor)

@@ -96,7 +96,8 @@ def exact_number(value: object, name: str) -> sp.Expr:
     return sp.nsimplify(v, rational=True) if v.has(sp.Float) else v
 
 
-def exact_interval(lower: object, upper: object, names: tuple[str, str] = ("LOWER", "UPPER")) -> tuple[sp.Expr, sp.Expr]:
+def exact_interval(lower: object, upper: object,
+                   names: tuple[str, str] = ("LOWER", "UPPER")) -> tuple[sp.Expr, sp.Expr]:
     """The interval ends as exact sympy numbers, checked: ``lower < upper`` (ValueError otherwise)."""
     a, b = exact_number(lower, names[0]), exact_number(upper, names[1])
     if not bool(a < b):
