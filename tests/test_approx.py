@@ -515,6 +515,6 @@ def test_l2_inner_product_exact_and_by_quadrature():
     x = sp.Symbol("x", real=True)
     exact = l2_inner_product(sp.sinh(x), x, x, -2, 2)
     assert sp.simplify(exact - (sp.exp(2) + 3 * sp.exp(-2))) == 0  # REFERENCE.md: <sinh, x> = e^2 + 3 e^-2
-    numeric = l2_inner_product(sp.exp(sp.sin(x) ** 3), x, x, 0, 1)  # sympy cannot integrate this
+    numeric = l2_inner_product(sp.sin(sp.sin(x)), x, x, 0, 1)  # sympy cannot integrate this
     assert isinstance(numeric, sp.Float)
-    assert float(numeric) == pytest.approx(integrate.quad(lambda t: np.exp(np.sin(t) ** 3) * t, 0, 1)[0], rel=1e-12)
+    assert float(numeric) == pytest.approx(integrate.quad(lambda t: np.sin(np.sin(t)) * t, 0, 1)[0], rel=1e-12)
