@@ -72,7 +72,6 @@ def parse_function(text: object, name: str = "FUNCTION", variable: str = "x") ->
     return ParsedFunction(expr, x, numeric)
 
 
-
 def exact_number(value: object, name: str) -> sp.Expr:
     """A finite real number as an exact sympy number: ``2`` -> 2, ``0.5`` -> 1/2, ``"-pi/2"`` -> -pi/2,
     ``Fraction(1, 3)`` -> 1/3, ``sympy.Float(0.5)`` -> 1/2.
