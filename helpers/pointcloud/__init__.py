@@ -21,7 +21,7 @@ Everything a notebook needs is importable from here: ``from helpers.pointcloud i
 from helpers.pointcloud.camera import Camera, Capsule, Ellipsoid, Rectangle, Sensor, Triangle, cast, rotation
 from helpers.pointcloud.files import (DATA_DIR, ScanSource, data_folder, format_points, load_points, load_truth,
                                       locate_scan, truth_json, write_atomic, write_scan)
-from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, find_planes, hallway_names
+from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, chosen_planes, find_planes, hallway_names
 from helpers.pointcloud.planes import (Plane, fit_graph_plane, fit_plane, fit_plane_weighted,
                                        mean_distance, rms_distance, rotation_between, smoothness)
 from helpers.pointcloud.ransac import (BATCH, FIRST_BATCH, PlaneResult, local_optimisation, ransac_plane,
@@ -38,7 +38,7 @@ __all__ = ["BATCH", "CELL", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ell
            "HALLWAY_SIGMAS", "MAX_INCIDENCE_DEG", "MAX_ROUGHNESS", "Part", "Plane", "PlaneResult", "REACH",
            "Rectangle", "Roughness", "SCENE_NAMES", "Scan", "ScanSource", "Scene", "Sensor", "Surface",
            "SurfaceReport", "Triangle", "Truth", "TruthRow", "Verdict", "against_truth", "box_faces",
-           "candidate_planes", "cast", "cat", "data_folder", "find_planes", "fit_graph_plane", "fit_plane",
+           "candidate_planes", "cast", "cat", "chosen_planes", "data_folder", "find_planes", "fit_graph_plane", "fit_plane",
            "fit_plane_weighted", "flat_wall", "footprint", "format_points", "hallway_names", "kinect_sigma",
            "load_points", "load_truth", "local_optimisation", "locate_scan", "mean_distance", "noise_threshold",
            "obstacles", "occupied_share", "open_sides", "own_roughness", "ransac_plane", "required_iterations",

@@ -207,6 +207,37 @@ def _arrangement(planes: list[Plane], inward: np.ndarray, support, beyond, cross
     return best
 
 
+def chosen_planes(points, count: int, *, threshold=None, seed: int = 0, min_support: int | None = None,
+                  max_candidates: int = 16) -> list[PlaneResult]:
+    """Steps 1 and 2 of :func:`find_planes` (same arguments): the ``count`` candidate planes chosen, before the
+    split and refit of step 3, each with the points within its band (masks may overlap where surfaces meet)."""
+    p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
+    count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
+    return [PlaneResult(plane, np.abs(plane.distance(p)) <= t, samples)
+            for plane, samples in _choice(p, t, count, min_support, max_candidates, rng)]
+
+
+def _choice(p, t, count: int, min_support: int, max_candidates, rng) -> list[tuple[Plane, int]]:
+    """Steps 1 and 2 of :func:`find_planes` on checked inputs: the chosen candidates as (plane, samples drawn)."""
+    max_candidates = checks.integer(max_candidates, "max_candidates", minimum=count)
+    if len(p) < count * min_support:
+        raise ValueError(f"count: {count} planes of {min_support} points each need more than {len(p)} points")
+    found = _candidates(p, t, min_support, max_candidates, rng)
+    if not found:
+        check_not_collinear(p)  # collinear points: say so
+    if len(found) < count:
+        raise ValueError(f"count: found only {len(found)} planar patches of >= {min_support} points, "
+                         f"fewer than count = {count}")
+    candidates = _with_partners(p, t, found, min_support)
+    planes = [pl for pl, _ in candidates]
+    inward = _inward(p, planes)
+    chosen = _arrangement(planes, inward, *_tallies(p, t, planes, inward), count)
+    if chosen is None:
+        raise ValueError(f"count: no {count} of the {len(planes)} planar patches form {count // 2} facing "
+                         "parallel pairs with all planes parallel or perpendicular")
+    return [candidates[k] for k in chosen]
+
+
 def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_support: int | None = None,
                 max_candidates: int = 16) -> list[PlaneResult]:
     """The ``count`` planes that bound a hallway (floor, ceiling, two walls for ``count = 4``), largest first.
@@ -224,7 +255,8 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
        form facing pairs, parallel or perpendicular, the scan is not a hallway: ValueError.
 
     Each result's ``iterations`` is the number of samples drawn by the RANSAC that found its patch (for a
-    partner plane: the patch across from it).  :func:`hallway_names` names the results by position.
+    partner plane: the patch across from it).  :func:`hallway_names` names the results by position;
+    :func:`chosen_planes` gives the planes of step 2, before the refit.
 
     ``threshold`` (metres, a number or one per point) defaults to ``noise_threshold(points, k=2)``, twice the
     Kinect depth noise at each point's depth (1.2 cm at 2 m, 8 cm at 5 m; 3 sigma would let a slightly tilted
@@ -233,29 +265,14 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
     """
     p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
     count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
-    max_candidates = checks.integer(max_candidates, "max_candidates", minimum=count)
-    if len(p) < count * min_support:
-        raise ValueError(f"count: {count} planes of {min_support} points each need more than {len(p)} points")
-    found = _candidates(p, t, min_support, max_candidates, rng)
-    if not found:
-        check_not_collinear(p)  # collinear points: say so
-    if len(found) < count:
-        raise ValueError(f"count: found only {len(found)} planar patches of >= {min_support} points, "
-                         f"fewer than count = {count}")
-    candidates = _with_partners(p, t, found, min_support)
-    planes = [pl for pl, _ in candidates]
-    inward = _inward(p, planes)
-    chosen = _arrangement(planes, inward, *_tallies(p, t, planes, inward), count)
-    if chosen is None:
-        raise ValueError(f"count: no {count} of the {len(planes)} planar patches form {count // 2} facing "
-                         "parallel pairs with all planes parallel or perpendicular")
-    fits = _surfaces(p, t, [planes[k] for k in chosen])
+    chosen = _choice(p, t, count, min_support, max_candidates, rng)
+    fits = _surfaces(p, t, [plane for plane, _ in chosen])
     refit = [pl for pl, _ in fits]
     if not _square(refit, _inward(p, refit), count):
         raise ValueError(f"points: refit on their surfaces, the {count} planes chosen are no longer "
                          f"{count // 2} facing pair(s), all parallel or perpendicular (within {ANGLE_TOL:g} deg): "
                          "the scan is not a hallway")
-    results = [PlaneResult(pl, mask, candidates[k][1]) for (pl, mask), k in zip(fits, chosen)]
+    results = [PlaneResult(pl, mask, samples) for (pl, mask), (_, samples) in zip(fits, chosen)]
     return sorted(results, key=lambda r: -r.count)
 
 

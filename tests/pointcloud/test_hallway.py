@@ -8,7 +8,7 @@ import pytest
 from _clouds import random_rotation, true_plane
 from helpers.pointcloud import hallway as hallway_module
 from helpers.pointcloud.camera import Camera, Rectangle, Sensor, rotation
-from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, find_planes, hallway_names
+from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, chosen_planes, find_planes, hallway_names
 from helpers.pointcloud.planes import Plane
 from helpers.pointcloud.scenes import Part, Scene, simulate
 from helpers.pointcloud.surface_noise import kinect_sigma, noise_threshold
@@ -225,6 +225,23 @@ def test_candidate_planes_are_find_planes_first_step():
     labels = [scan.truth.surfaces[np.bincount(scan.truth.labels[p.inliers]).argmax()].name for p in patches]
     assert {"floor", "ceiling"} <= set(labels) and any(" " in s and "wall" not in s for s in labels)  # clutter
     assert candidate_planes(scan.points, seed=0)[0].plane.offset == patches[0].plane.offset  # deterministic
+
+
+def test_chosen_planes_are_find_planes_second_step_on_the_true_surfaces():
+    """Step 2 on the cluttered hallway: the four chosen candidates lie on the simulator's floor, ceiling and
+    walls (within 2 degrees, most of each band's points measured on that surface), and the refit of step 3
+    brings each closer to the true plane (on this scan: from 0.2-1.3 degrees to under 0.35)."""
+    scan = simulate("cluttered_hallway")
+    chosen, found = chosen_planes(scan.points, 4), find_planes(scan.points, 4)
+    names = hallway_names([c.plane for c in chosen])
+    assert sorted(names) == ["ceiling", "floor", "left wall", "right wall"]
+    for name, c in zip(names, chosen):
+        assert c.plane.angle_to(true_plane(scan.truth, name)) < 2.0, name
+        assert np.mean(scan.truth.labels[c.inliers] == scan.truth.index(name)) > 0.5, name
+    refit = dict(zip(hallway_names([r.plane for r in found]), found))
+    for name, c in zip(names, chosen):
+        truth = true_plane(scan.truth, name)
+        assert refit[name].plane.angle_to(truth) < c.plane.angle_to(truth), name
 
 
 @pytest.mark.parametrize("name, shift", [("clean_hallway", 1e4), ("clean_hallway", 1e5), ("cluttered_hallway", 1e3)])
