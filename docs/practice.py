@@ -10,7 +10,9 @@ import nbformat
 from helpers.atomic import write_atomic
 
 ROOT = Path(__file__).resolve().parent.parent
-MARKER = re.compile(r"^([ \t]*)### (BEGIN|END) SOLUTION[ \t]*$", re.MULTILINE)  # group 1: the indentation kept
+# nbgrader's markers, group 1 the indentation kept, group 3 BEGIN or END; in Markdown also inside an HTML comment
+# (<!-- ### BEGIN SOLUTION -->), which Jupyter and the site do not show
+MARKER = re.compile(r"^([ \t]*)(<!-- )?### (BEGIN|END) SOLUTION(?(2) -->)[ \t]*$", re.MULTILINE)
 FILLER = {"code": ["# YOUR CODE HERE", "raise NotImplementedError"], "markdown": ["YOUR ANSWER HERE"]}
 
 
@@ -19,10 +21,10 @@ def blank(source: str, where: str, filler: list[str]) -> str:
     out, inside = [], False
     for line in source.splitlines():
         marker = MARKER.match(line)
-        if marker and (marker[2] == "BEGIN") == inside:
+        if marker and (marker[3] == "BEGIN") == inside:
             raise ValueError(f"{where}: {line.strip()!r} {'inside a region' if inside else 'without a BEGIN'}")
         if marker:
-            inside = marker[2] == "BEGIN"
+            inside = marker[3] == "BEGIN"
             out += [marker[1] + text for text in filler] if inside else []
         elif not inside:
             out.append(line)

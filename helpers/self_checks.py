@@ -263,7 +263,8 @@ def break_location(x, y, b, *, digits: int = 15, max_order: int = 8) -> Verdict:
             break
     else:
         return Verdict(False, f"the differences of order up to {max_order} show no single local break")
-    straddle = np.flatnonzero((x[:-k] < b) & (b < x[k:]))
+    near = 1e-9 * h[0]  # a b within round-off of a sample is that sample (e.g. a mean of stencil centres)
+    straddle = np.flatnonzero((x[:-k] < b - near) & (b + near < x[k:]))
     if np.array_equal(straddle, nonzero):
         return Verdict(True, f"your break x = {b:g} is where the differences say: the order-{k} differences "
                              f"vanish to the data's rounding except the {nonzero.size} whose samples lie on "

@@ -200,6 +200,12 @@ def test_break_where_the_differences_say():
     assert not sc.break_location(X, X**2, 5).passed  # a single quadratic has no break
 
 
+def test_break_at_a_sample_within_round_off_is_that_sample():
+    y = samples()  # the break x = 5 is a sample; a computed b (a mean of stencil centres) is off by an ulp
+    assert sc.break_location(X, y, 5 - 1e-15).passed and sc.break_location(X, y, 5 + 1e-15).passed
+    assert sc.break_location(X, y, 5.001).message.endswith("move it left")
+
+
 # ------------------------------------------------------------------------------------------------ 3
 def test_chebyshev_polynomials_against_sympy():
     x = sympy.Symbol("x")

@@ -9,13 +9,17 @@
   other code cell but the ``parameters`` cell has its source folded (``hide-input``), so text and results
   lead; in a section headed "Beyond the assignment…" (to the next heading of its level) code cells are
   folded whole.  A cell that already has a MyST-NB tag (``remove-cell``, ``show-input``, …) keeps it.
+- The practice edition: ``docs/practice.py`` writes the chapters with solution regions, blanked, into the site's
+  ``practice/``, and each such chapter's page links to its own under its title (nothing of this is in the notebook).
 """
 
 from __future__ import annotations
 
 import html
+import importlib.util
 import json
 import re
+from pathlib import Path
 from xml.etree import ElementTree
 
 from docutils import nodes
@@ -27,6 +31,12 @@ logger = logging.getLogger(__name__)
 LEAVE_OPEN = {"parameters", "hide-cell", "hide-input", "hide-output", "remove-input", "remove-cell",
               "remove-output", "show-input"}
 
+
+_spec = importlib.util.spec_from_file_location("practice", Path(__file__).resolve().parents[1] / "practice.py")
+practice = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(practice)
+PRACTICE_LINK = ('<p class="practice-link"><a href="{href}" download>Practice edition</a>: this chapter with its '
+                 'solutions blanked, for working the problem first; its check cells say what holds.</p>')
 
 MATHML = "http://www.w3.org/1998/Math/MathML"
 ElementTree.register_namespace("", MATHML)
@@ -97,10 +107,26 @@ def fold_cells(notebook: dict) -> dict:
     return notebook
 
 
+def link_practice(notebook: dict, href: str) -> dict:
+    """``notebook`` (as JSON) with a link to ``href`` under its title, if it has solution regions."""
+    cells = notebook.get("cells", [])
+    if cells and any(practice.MARKER.search("".join(cell.get("source", ""))) for cell in cells):
+        title, _, rest = "".join(cells[0]["source"]).partition("\n")
+        cells[0]["source"] = f"{title}\n\n{PRACTICE_LINK.format(href=html.escape(href))}\n\n{rest}"
+    return notebook
+
+
 def read_notebook(app, docname: str, source: list[str]) -> None:
-    """``source-read``: fold a notebook's cells before MyST-NB reads it."""
-    if str(app.env.doc2path(docname)).endswith(".ipynb"):
-        source[0] = json.dumps(fold_cells(json.loads(source[0])))
+    """``source-read``: fold a notebook's cells, and link its practice edition, before MyST-NB reads it."""
+    path = Path(app.env.doc2path(docname))
+    if path.suffix == ".ipynb":
+        href = "../" * docname.count("/") + f"practice/{path.name}"
+        source[0] = json.dumps(link_practice(fold_cells(json.loads(source[0])), href))
+
+
+def write_practice(app) -> None:
+    """``builder-inited``: the practice notebooks (``python docs/practice.py``) into the site's ``practice/``."""
+    practice.main(["--out", str(Path(app.outdir) / "practice")])
 
 
 def plain_titles(app, pagename, templatename, context, doctree) -> None:
@@ -113,6 +139,7 @@ def plain_titles(app, pagename, templatename, context, doctree) -> None:
 
 def setup(app):
     app.add_html_math_renderer("mathml", (visit_math, None), (visit_displaymath, None))
+    app.connect("builder-inited", write_practice)
     app.connect("source-read", read_notebook)
     app.connect("html-page-context", plain_titles, priority=900)  # after the theme sets pagetitle
     return {"version": "2", "parallel_read_safe": True, "parallel_write_safe": True}
