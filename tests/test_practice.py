@@ -71,6 +71,14 @@ def test_unbalanced_markers_are_refused_naming_notebook_and_cell(tmp_path, capsy
     assert not (tmp_path / "out").exists()  # nothing written, not even the good notebook
 
 
+def test_markdown_regions_may_hide_in_html_comments(tmp_path):
+    nb = chapter()  # Jupyter and the site show neither marker; a comment left open is no marker
+    nb.cells[0].source = "# Problem\n<!-- ### BEGIN SOLUTION -->\nIt is 42.\n<!-- ### END SOLUTION -->\nShow it."
+    edition = practice.practice(nb, "01_demo.ipynb")
+    assert edition.cells[0].source == "# Problem\nYOUR ANSWER HERE\nShow it."
+    assert not practice.MARKER.search("<!-- ### BEGIN SOLUTION\n### END SOLUTION -->")
+
+
 def test_a_notebook_named_is_written_even_without_regions(tmp_path, capsys):
     nb = chapter("print(6 * 7)")
     nb.cells[0].source, nb.cells[4].source = "# Problem", "pass"
