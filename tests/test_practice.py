@@ -5,6 +5,7 @@ notebook that runs until its first NotImplementedError."""
 import importlib.util
 import os
 import stat
+import sys
 from pathlib import Path
 
 import nbformat
@@ -77,6 +78,18 @@ def test_markdown_regions_may_hide_in_html_comments(tmp_path):
     edition = practice.practice(nb, "01_demo.ipynb")
     assert edition.cells[0].source == "# Problem\nYOUR ANSWER HERE\nShow it."
     assert not practice.MARKER.search("<!-- ### BEGIN SOLUTION\n### END SOLUTION -->")
+
+
+def test_the_site_links_a_chapter_to_its_practice_edition_only_if_it_has_regions():
+    sys.path.insert(0, str(ROOT / "docs" / "_ext"))
+    from companion_site import link_practice  # the site's extension (docs/_ext/companion_site.py)
+
+    linked = link_practice(nbformat.from_dict(chapter()), "../practice/01_demo.ipynb")
+    title, blank, link, *_ = linked.cells[0].source.split("\n")
+    assert (title, blank) == ("# Problem", "") and 'href="../practice/01_demo.ipynb" download' in link
+    plain = chapter("pass")
+    plain.cells[0].source, plain.cells[4].source = "# Appendix", "pass"
+    assert link_practice(nbformat.from_dict(plain), "x")["cells"][0]["source"] == "# Appendix"
 
 
 def test_a_notebook_named_is_written_even_without_regions(tmp_path, capsys):
