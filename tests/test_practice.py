@@ -5,6 +5,7 @@ notebook that runs until its first NotImplementedError."""
 import importlib.util
 import os
 import stat
+import sys
 from pathlib import Path
 
 import nbformat
@@ -69,6 +70,26 @@ def test_unbalanced_markers_are_refused_naming_notebook_and_cell(tmp_path, capsy
         practice.main(["--out", str(tmp_path / "out"), str(good), str(bad)])
     assert str(refused.value).startswith("practice: 02_bad.ipynb, cell 4: ") and problem in str(refused.value)
     assert not (tmp_path / "out").exists()  # nothing written, not even the good notebook
+
+
+def test_markdown_regions_may_hide_in_html_comments(tmp_path):
+    nb = chapter()  # Jupyter and the site show neither marker; a comment left open is no marker
+    nb.cells[0].source = "# Problem\n<!-- ### BEGIN SOLUTION -->\nIt is 42.\n<!-- ### END SOLUTION -->\nShow it."
+    edition = practice.practice(nb, "01_demo.ipynb")
+    assert edition.cells[0].source == "# Problem\nYOUR ANSWER HERE\nShow it."
+    assert not practice.MARKER.search("<!-- ### BEGIN SOLUTION\n### END SOLUTION -->")
+
+
+def test_the_site_links_a_chapter_to_its_practice_edition_only_if_it_has_regions():
+    sys.path.insert(0, str(ROOT / "docs" / "_ext"))
+    from companion_site import link_practice  # the site's extension (docs/_ext/companion_site.py)
+
+    linked = link_practice(nbformat.from_dict(chapter()), "../practice/01_demo.ipynb")
+    title, blank, link, *_ = linked.cells[0].source.split("\n")
+    assert (title, blank) == ("# Problem", "") and 'href="../practice/01_demo.ipynb" download' in link
+    plain = chapter("pass")
+    plain.cells[0].source, plain.cells[4].source = "# Appendix", "pass"
+    assert link_practice(nbformat.from_dict(plain), "x")["cells"][0]["source"] == "# Appendix"
 
 
 def test_a_notebook_named_is_written_even_without_regions(tmp_path, capsys):
