@@ -10,7 +10,7 @@ The sensor (:class:`Sensor`) follows Nguyen, Izadi & Lovell (2012): axial noise
 sigma_z(z, theta) = 0.0012 + 0.0019 (z - 0.4)^2 + 0.0001/sqrt(z) * theta^2 / (pi/2 - theta)^2  (m),
 depth from disparity in steps of 1/8 px, i.e. steps in 1/z of constant size, a depth step of
 about 2.85e-3 z^2 m (Khoshelham and Elberink, Sensors 12(2), 2012); no return outside the working range or
-beyond a grazing angle.
+beyond a grazing angle, and valid returns lost at random with probability ``dropout`` (0 by default).
 """
 
 from __future__ import annotations
