@@ -25,6 +25,7 @@ import sympy
 from scipy import integrate, optimize
 
 from helpers import checks
+from helpers.taylor import taylor_coefficients
 
 __all__ = ["Verdict", "taylor_terms", "minimax", "least_squares", "error_norms", "reproduces_samples",
            "break_location", "chebyshev_polynomial", "orthogonality", "length", "tls_plane", "ransac_inliers",
@@ -32,6 +33,9 @@ __all__ = ["Verdict", "taylor_terms", "minimax", "least_squares", "error_norms",
 
 #: Sample counts tried when a residual is not orthogonal on the interval: is it a fit on that many equispaced points?
 COMMON_SAMPLE_COUNTS = (5, 10, 11, 20, 21, 40, 41, 50, 51, 100, 101, 200, 201, 500, 501, 1000, 1001)
+
+#: Derivatives computed at least up to this order to tell whether f has a Taylor series at all.
+ANALYTIC_ORDER = 8
 
 
 @dataclass(frozen=True)
@@ -79,15 +83,31 @@ def taylor_terms(f_expr, x, x0, coefficients) -> Verdict:
 
     ``coefficients``: c_0, c_1, ... (numbers or sympy expressions; floats are compared to 1e-12 relative), or
     the student's polynomial as a sympy expression in ``x``. The verdict names the first wrong term; a term
-    counts as given when it is in the list, so a series of order N needs N + 1 coefficients."""
+    counts as given when it is in the list, so a series of order N needs N + 1 coefficients. The exact
+    coefficients are :func:`helpers.taylor.taylor_coefficients` (limits where f^(k)(x0) is 0/0, as sin(x)/x at 0);
+    where f has no Taylor series at x0 (a kink, a jump, a pole or a branch point, seen in the derivatives up to
+    order :data:`ANALYTIC_ORDER` at least) only an empty list is right.
+    A coefficient that is not a finite number (nan, zoo, DiracDelta(0) from differentiating a kink) never matches."""
     f_expr, x0 = sympy.sympify(f_expr), sympy.sympify(x0)
     if isinstance(coefficients, sympy.Expr):
         shifted = sympy.Poly(sympy.expand(coefficients.subs(x, x + x0)), x)
         coefficients = shifted.all_coeffs()[::-1]
+    coefficients = list(coefficients)
+    try:
+        exact = taylor_coefficients(f_expr, x, x0, max(len(coefficients) - 1, ANALYTIC_ORDER))
+    except ValueError:  # not analytic at x0
+        if not coefficients:
+            return Verdict(True, f"f has no Taylor series about {x0}, and you give no terms")
+        return Verdict(False, f"f has no Taylor series about {x0}: it is not analytic there (a kink, a jump, a pole "
+                              f"or a branch point), so no coefficients are right; differentiating there misleads")
+    if not coefficients:
+        return Verdict(False, f"you give no terms, but f has a Taylor series about {x0}")
     for k, given in enumerate(coefficients):
-        exact = sympy.simplify(sympy.diff(f_expr, x, k).subs(x, x0) / sympy.factorial(k))
-        difference = complex(sympy.N(sympy.sympify(given) - exact, 30))
-        if abs(difference) > 1e-12 * max(1.0, abs(complex(sympy.N(exact)))):
+        try:
+            difference = abs(complex(sympy.N(sympy.sympify(given) - exact[k], 30)))
+        except TypeError:  # not a number: an unevaluated derivative, DiracDelta(0), a free symbol
+            difference = float("nan")
+        if not difference <= 1e-12 * max(1.0, abs(complex(sympy.N(exact[k])))):  # nan never matches
             prime = "'" * k if k <= 3 else f"^({k})"
             shown = f"{given:.6g}" if isinstance(given, float) else f"{given}"
             return Verdict(False, f"{_term(x, x0, k)}: yours {shown}, which is not f{prime}({x0})/{k}!")

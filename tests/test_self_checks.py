@@ -68,6 +68,25 @@ def test_taylor_terms_about_another_centre():
     assert "term (x - 1)^2" in wrong.message and "f''(1)/2!" in wrong.message
 
 
+
+def test_taylor_terms_never_match_what_is_not_a_number():
+    # differentiating sin(x)/x at 0 gives nan (0/0), though its series is 1 - x^2/6 + ...; sqrt(x) at 0 gives zoo
+    x = sympy.Symbol("x", real=True)
+    naive = [sympy.diff(sympy.sin(x) / x, x, k).subs(x, 0) / sympy.factorial(k) for k in range(4)]
+    assert naive[0] is sympy.nan and not sc.taylor_terms(sympy.sin(x) / x, x, 0, naive).passed
+    assert sc.taylor_terms(sympy.sin(x) / x, x, 0, [1, 0, sympy.Rational(-1, 6)]).passed  # the limits
+    assert not sc.taylor_terms(sympy.sqrt(x), x, 0, [0, sympy.zoo]).passed
+
+
+def test_taylor_terms_where_f_has_no_series():
+    # |x| has a kink at 0: differentiating gives 0, 0, 2 DiracDelta(0), ..., which is no series at all
+    x = sympy.Symbol("x", real=True)
+    naive = [sympy.diff(sympy.Abs(x), x, k).subs(x, 0) / sympy.factorial(k) for k in range(4)]
+    wrong = sc.taylor_terms(sympy.Abs(x), x, 0, naive)
+    assert not wrong.passed and wrong.message.startswith("f has no Taylor series about 0: it is not analytic")
+    assert sc.taylor_terms(sympy.Abs(x), x, 0, []).passed
+    assert not sc.taylor_terms(sympy.Abs(x), x, 1, []).passed  # analytic at 1: terms are expected
+
 # ------------------------------------------------------------------------------------------------ 1(c)
 def test_minimax_slope_equioscillates():
     verdict = sc.minimax(np.sinh, line(MINIMAX_SLOPE), -2, 2, 2)
