@@ -175,6 +175,17 @@ def test_error_norms_of_the_minimax_line():
     assert_no_answer(slips)
 
 
+
+def test_problem_1_checks_take_lambdified_sympy_as_notebook_01_passes_them():
+    # f = x on [0, 1], degree 0: the best constant and the least-squares constant are both 1/2 (closed forms),
+    # with L_inf error 1/2 and L2 error (integral of (x - 1/2)^2)^(1/2) = 1/sqrt(12); lambdify of a constant
+    # returns a scalar for an array, as notebook 01's sp.lambdify(x, p) does for a constant p
+    x = sympy.Symbol("x")
+    f, half = sympy.lambdify(x, x), sympy.lambdify(x, sympy.Rational(1, 2))
+    assert sc.minimax(f, half, 0, 1, 0).passed and sc.least_squares(f, half, 0, 1, 0).passed
+    assert sc.error_norms(f, half, 0, 1, 0.5, 1 / np.sqrt(12)).passed
+    assert not sc.minimax(f, sympy.lambdify(x, sympy.Rational(1, 3)), 0, 1, 0).passed
+
 # ------------------------------------------------------------------------------------------------ 2
 X = np.arange(101) / 10
 DATA = Path(__file__).resolve().parents[1] / "data" / "problem2.txt"
