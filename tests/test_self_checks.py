@@ -68,6 +68,25 @@ def test_taylor_terms_about_another_centre():
     assert "term (x - 1)^2" in wrong.message and "f''(1)/2!" in wrong.message
 
 
+
+def test_taylor_terms_never_match_what_is_not_a_number():
+    # differentiating sin(x)/x at 0 gives nan (0/0), though its series is 1 - x^2/6 + ...; sqrt(x) at 0 gives zoo
+    x = sympy.Symbol("x", real=True)
+    naive = [sympy.diff(sympy.sin(x) / x, x, k).subs(x, 0) / sympy.factorial(k) for k in range(4)]
+    assert naive[0] is sympy.nan and not sc.taylor_terms(sympy.sin(x) / x, x, 0, naive).passed
+    assert sc.taylor_terms(sympy.sin(x) / x, x, 0, [1, 0, sympy.Rational(-1, 6)]).passed  # the limits
+    assert not sc.taylor_terms(sympy.sqrt(x), x, 0, [0, sympy.zoo]).passed
+
+
+def test_taylor_terms_where_f_has_no_series():
+    # |x| has a kink at 0: differentiating gives 0, 0, 2 DiracDelta(0), ..., which is no series at all
+    x = sympy.Symbol("x", real=True)
+    naive = [sympy.diff(sympy.Abs(x), x, k).subs(x, 0) / sympy.factorial(k) for k in range(4)]
+    wrong = sc.taylor_terms(sympy.Abs(x), x, 0, naive)
+    assert not wrong.passed and wrong.message.startswith("f has no Taylor series about 0: it is not analytic")
+    assert sc.taylor_terms(sympy.Abs(x), x, 0, []).passed
+    assert not sc.taylor_terms(sympy.Abs(x), x, 1, []).passed  # analytic at 1: terms are expected
+
 # ------------------------------------------------------------------------------------------------ 1(c)
 def test_minimax_slope_equioscillates():
     verdict = sc.minimax(np.sinh, line(MINIMAX_SLOPE), -2, 2, 2)
@@ -155,6 +174,17 @@ def test_error_norms_of_the_minimax_line():
     assert "that is the mean-square error" in slips.message
     assert_no_answer(slips)
 
+
+
+def test_problem_1_checks_take_lambdified_sympy_as_notebook_01_passes_them():
+    # f = x on [0, 1], degree 0: the best constant and the least-squares constant are both 1/2 (closed forms),
+    # with L_inf error 1/2 and L2 error (integral of (x - 1/2)^2)^(1/2) = 1/sqrt(12); lambdify of a constant
+    # returns a scalar for an array, as notebook 01's sp.lambdify(x, p) does for a constant p
+    x = sympy.Symbol("x")
+    f, half = sympy.lambdify(x, x), sympy.lambdify(x, sympy.Rational(1, 2))
+    assert sc.minimax(f, half, 0, 1, 0).passed and sc.least_squares(f, half, 0, 1, 0).passed
+    assert sc.error_norms(f, half, 0, 1, 0.5, 1 / np.sqrt(12)).passed
+    assert not sc.minimax(f, sympy.lambdify(x, sympy.Rational(1, 3)), 0, 1, 0).passed
 
 # ------------------------------------------------------------------------------------------------ 2
 X = np.arange(101) / 10
