@@ -1,4 +1,4 @@
-"""``python docs/practice.py [--out DIR] [notebooks...]``: the chapters with their solutions blanked (default:
+"""``python docs/practice.py [--out DIR] [--chapters DIR] [notebooks...]``: the chapters with their solutions blanked (default:
 those of notebooks/ with solution regions, into practice/); unbalanced markers refused first; writes atomic."""
 
 import argparse
@@ -50,9 +50,11 @@ def practice(nb: nbformat.NotebookNode, name: str) -> nbformat.NotebookNode:
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python docs/practice.py", description="Write the practice notebooks.")
     parser.add_argument("--out", type=Path, default=ROOT / "practice", help="folder to write (default: practice/)")
-    parser.add_argument("notebooks", nargs="*", type=Path, help="default: those of notebooks/ with solution regions")
+    parser.add_argument("--chapters", type=Path, default=ROOT / "notebooks",
+                        help="folder of chapters (default: notebooks/)")
+    parser.add_argument("notebooks", nargs="*", type=Path, help="default: those of --chapters with solution regions")
     args = parser.parse_args(argv)
-    paths = args.notebooks or sorted((ROOT / "notebooks").glob("[0-9]*.ipynb"))
+    paths = args.notebooks or sorted(args.chapters.glob("[0-9]*.ipynb"))
     try:  # every notebook read and checked before anything is written
         read = {p: nbformat.read(p, as_version=4) for p in paths}
         books = {p: practice(nb, p.name) for p, nb in read.items()

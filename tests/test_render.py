@@ -66,8 +66,9 @@ def stored_notebook() -> nbformat.NotebookNode:
 
 
 def site_source(folder: Path, notebook: nbformat.NotebookNode) -> Path:
-    """The site's configuration (docs/conf.py, _ext, _static) with ``notebook`` as its one page."""
-    for name in ("conf.py", "_ext", "_static"):
+    """The site's configuration (docs/conf.py, _ext, _static, and practice.py, which the extension runs) with
+    ``notebook`` as its one page."""
+    for name in ("conf.py", "_ext", "_static", "practice.py"):
         (shutil.copytree if (ROOT / "docs" / name).is_dir() else shutil.copy)(ROOT / "docs" / name, folder / name)
     (folder / "index.md").write_text("# Tiny site\n\n```{toctree}\n:glob:\n\nnotebooks/*\n```\n", encoding="utf-8")
     (folder / "notebooks").mkdir()

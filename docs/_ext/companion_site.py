@@ -125,8 +125,9 @@ def read_notebook(app, docname: str, source: list[str]) -> None:
 
 
 def write_practice(app) -> None:
-    """``builder-inited``: the practice notebooks (``python docs/practice.py``) into the site's ``practice/``."""
-    practice.main(["--out", str(Path(app.outdir) / "practice")])
+    """``builder-inited``: the practice editions (``python docs/practice.py``) of the site's own chapters (its
+    ``notebooks/``) into the site's ``practice/``."""
+    practice.main(["--out", str(Path(app.outdir) / "practice"), "--chapters", str(Path(app.srcdir) / "notebooks")])
 
 
 def plain_titles(app, pagename, templatename, context, doctree) -> None:
