@@ -1,5 +1,6 @@
-"""``python docs/practice.py [--out DIR] [--chapters DIR] [notebooks...]``: the chapters with their solutions blanked (default:
-those of notebooks/ with solution regions, into practice/); unbalanced markers refused first; writes atomic."""
+"""``python docs/practice.py [--out DIR] [--chapters DIR] [notebooks...]``: the chapters with their solutions
+blanked (default: those of notebooks/ with solution regions, into practice/); unbalanced markers refused first;
+writes atomic."""
 
 import argparse
 import re
