@@ -36,8 +36,7 @@ class Atom:
     b: float = 1.0
 
     def __post_init__(self) -> None:
-        if self.kind not in KINDS:
-            raise ValueError(f"kind: must be one of {KINDS}, got {self.kind!r}")
+        checks.one_of(self.kind, KINDS, "kind")
         checks.integer(self.k, "k", minimum=0 if self.kind == "power" else 1)
         checks.interval(self.a, self.b)
         if self.kind == "power":  # powers do not depend on the interval: one x**k whatever a, b
@@ -111,9 +110,7 @@ def candidates(a: float, b: float, max_degree: int = 8, max_frequency: int = 10)
 
 def design_matrix(atoms: Sequence[Atom], x: np.ndarray) -> np.ndarray:
     """The n-by-N matrix A with A[i, j] = atoms[j](x[i])."""
-    x = np.asarray(x, dtype=float)
-    if x.ndim != 1:
-        raise ValueError(f"x: must be one-dimensional, got shape {x.shape}")
+    x = checks.real_array(x, "x", ndim=1, finite=False)
     if not atoms:
         return np.empty((x.size, 0))
     return np.column_stack([atom(x) for atom in atoms])
@@ -197,10 +194,9 @@ def format_sum(atoms: Sequence[Atom], coefficients: Sequence[float], *, latex: b
 
     ``uncertainties`` (one per coefficient) decide which fractions are recognised and how many digits show.
     """
-    if len(atoms) != len(coefficients):
-        raise ValueError(f"coefficients: need one per atom, got {len(coefficients)} for {len(atoms)} atoms")
-    if uncertainties is not None and len(uncertainties) != len(coefficients):
-        raise ValueError(f"uncertainties: need one per coefficient, got {len(uncertainties)} for {len(atoms)}")
+    checks.length(coefficients, "coefficients", len(atoms), "coefficients (one per atom)")
+    if uncertainties is not None:
+        checks.length(uncertainties, "uncertainties", len(atoms), "uncertainties (one per coefficient)")
     tols = [None] * len(atoms) if uncertainties is None else [max(float(u), 1e-15 * abs(c))
                                                                for u, c in zip(uncertainties, coefficients)]
     parts = []
@@ -237,11 +233,11 @@ class Piece:
     uncertainties: tuple[float, ...] = ()  # of the coefficients (units of each), from the data's error level
 
     def __post_init__(self) -> None:
-        if len(self.atoms) != len(self.coefficients) or not all(isinstance(a, Atom) for a in self.atoms):
-            raise ValueError(f"atoms, coefficients: need one Atom per coefficient, got {len(self.atoms)} "
-                             f"and {len(self.coefficients)}")
-        if self.uncertainties and len(self.uncertainties) != len(self.coefficients):
-            raise ValueError(f"uncertainties: need none or one per coefficient, got {len(self.uncertainties)}")
+        for a in self.atoms:
+            checks.instance(a, Atom, "atoms", "a tuple of Atom")
+        checks.length(self.coefficients, "coefficients", len(self.atoms), "coefficients (one per atom)")
+        if self.uncertainties:
+            checks.length(self.uncertainties, "uncertainties", len(self.atoms), "uncertainties (one per coefficient)")
 
     @property
     def terms(self) -> Mapping[str, float]:

@@ -20,7 +20,8 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["integer", "real", "interval", "real_array", "function", "seed", "existing_file", "at_line", "vector"]
+__all__ = ["integer", "real", "interval", "real_array", "function", "seed", "existing_file", "at_line", "vector",
+           "instance", "one_of", "in_range", "length"]
 
 
 def _is_bool(value: object) -> bool:
@@ -131,6 +132,38 @@ def vector(value: object, name: str, size: int = 3) -> np.ndarray:
     """``value`` as a float vector of ``size`` finite reals (a point, a direction): :func:`real_array`'s
     TypeError / ValueError, and ValueError naming ``name`` for another length."""
     v = real_array(value, name, ndim=1)
-    if v.shape != (size,):
-        raise ValueError(f"{name}: need {size} numbers, got shape {v.shape}")
+    length(v, name, size, "numbers")
     return v
+
+
+def instance(value: object, types: type | tuple[type, ...], name: str, what: str):
+    """``value`` itself if it is an instance of ``types`` (a class or a tuple of classes); TypeError
+    ``"<name>: need <what>, got <its type>"`` otherwise."""
+    if not isinstance(value, types):
+        raise TypeError(f"{name}: need {what}, got {value!r:.60} of type {type(value).__name__}")
+    return value
+
+
+def one_of(value: object, choices, name: str):
+    """``value`` itself if it is one of ``choices``; ValueError naming the choices otherwise."""
+    if not any(value is c or (type(value) is type(c) and value == c) for c in choices):
+        raise ValueError(f"{name}: must be one of {tuple(choices)}, got {value!r:.60}")
+    return value
+
+
+def in_range(value: object, name: str, low: float, high: float, *, low_open: bool = False,
+             high_open: bool = False) -> float:
+    """``value`` as a float from ``low`` to ``high``, each end included unless ``low_open`` / ``high_open``:
+    :func:`real`'s TypeError, and ValueError naming the interval for a number outside it."""
+    v = real(value, name, finite=False)
+    if not (low < v if low_open else low <= v) or not (v < high if high_open else v <= high):
+        raise ValueError(f"{name}: need a number in {'(' if low_open else '['}{low:g}, {high:g}"
+                         f"{')' if high_open else ']'}, got {v}")
+    return v
+
+
+def length(values, name: str, expected: int, what: str) -> None:
+    """ValueError ``"<name>: need <expected> <what>, got <len(values)>"`` unless ``len(values) == expected``
+    (one coefficient per atom, one y per x: a shorter list would otherwise be cut short by ``zip``)."""
+    if len(values) != expected:
+        raise ValueError(f"{name}: need {expected} {what}, got {len(values)}")

@@ -3,6 +3,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from rejections import each_rejection, rejects
 import sympy
 
 from helpers.candidates import Atom, Piece, as_fraction, design_matrix, candidates, format_sum, significant
@@ -107,24 +108,23 @@ X1 = (Atom("power", 1),)
 #: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
 REJECTED = {
     "coefficients for atoms": (lambda: Piece(0.0, 1.0, X1, (1.0, 2.0), 0.0, 0, 10), ValueError,
-                               "atoms, coefficients: need one Atom per coefficient"),
+                               "coefficients: need 1 coefficients (one per atom), got 2"),
     "uncertainties of a piece": (lambda: Piece(0.0, 1.0, X1, (1.0,), 0.0, 0, 10, (1e-3, 1e-3)), ValueError,
-                                 "uncertainties: need none or one per coefficient"),
+                                 "uncertainties: need 1 uncertainties (one per coefficient), got 2"),
     "kind": (lambda: Atom("tan", 1), ValueError, "kind: must be one of"),
     "power k negative": (lambda: Atom("power", -1), ValueError, "k: need an integer >= 0"),
     "sinusoid k 0": (lambda: Atom("sin", 0), ValueError, "k: need an integer >= 1"),
     "max_degree": (lambda: candidates(0, 1, max_degree=-1), ValueError, "max_degree: need an integer >= 0"),
     "design on 2-D x": (lambda: design_matrix(candidates(0, 1), np.zeros((2, 2))), ValueError,
-                        "x: must be one-dimensional"),
+                        "x: need a 1-d array"),
     "order negative": (lambda: Atom("sin", 2).derivative(1.0, -1), ValueError, "order: need an integer >= 0"),
     "coefficients per atom": (lambda: format_sum(candidates(0, 1, 1, 0), [1.0]), ValueError,
-                              "coefficients: need one per atom"),
+                              "coefficients: need 2 coefficients (one per atom), got 1"),
     "uncertainties per coefficient": (lambda: format_sum(candidates(0, 1, 1, 0), [1.0, 2.0], uncertainties=[1e-3]),
-                                      ValueError, "uncertainties: need one per coefficient"),
+                                      ValueError, "uncertainties: need 2 uncertainties (one per coefficient), got 1"),
 }
 
 
-@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
-def test_rejects_bad_input(call, error, match):
-    with pytest.raises(error, match="^" + match):
-        call()
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)

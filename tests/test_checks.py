@@ -18,6 +18,9 @@ def test_accepted_values_come_back_as_plain_python_or_float_arrays(tmp_path):
     assert checks.function(np.sin) is np.sin and checks.seed(0) == 0
     v = checks.vector((0, -1, 0), "up")
     assert v.dtype == float and v.tolist() == [0.0, -1.0, 0.0]
+    assert checks.instance("s", str, "x", "a str") == "s" and checks.one_of("sin", ("cos", "sin"), "kind") == "sin"
+    assert checks.in_range(0, "p", 0, 1) == 0.0 and checks.in_range(np.inf, "s", 1, np.inf) == np.inf
+    checks.length([1, 2], "y", 2, "values")
     assert "vector" in checks.__all__
     f = tmp_path / "a.txt"
     f.write_text("1\n")
@@ -57,7 +60,15 @@ REJECTED = {
     "seed negative": (lambda: checks.seed(-1), ValueError, "seed: need an integer >= 0"),
     "seed a float": (lambda: checks.seed(1.0), TypeError, "seed: need an integer"),
     "path a number": (lambda: checks.existing_file(3), TypeError, "path: need a file path"),
-    "vector of 2": (lambda: checks.vector([1, 2], "up"), ValueError, "up: need 3 numbers, got shape (2,)"),
+    "vector of 2": (lambda: checks.vector([1, 2], "up"), ValueError, "up: need 3 numbers, got 2"),
+    "instance": (lambda: checks.instance(2.0, str, "latex", "a str"), TypeError, "latex: need a str, got 2.0 of type float"),
+    "one of": (lambda: checks.one_of("tan", ("cos", "sin"), "kind"), ValueError, "kind: must be one of ('cos', 'sin')"),
+    "one of, not equal": (lambda: checks.one_of(True, (1, 2), "k"), ValueError, "k: must be one of (1, 2), got True"),
+    "in range, closed": (lambda: checks.in_range(1.5, "w", 0, 1), ValueError, "w: need a number in [0, 1], got 1.5"),
+    "in range, open": (lambda: checks.in_range(1, "p", 0, 1, high_open=True), ValueError, "p: need a number in [0, 1)"),
+    "in range, NaN": (lambda: checks.in_range(np.nan, "p", 0, 1), ValueError, "p: need a number in [0, 1], got nan"),
+    "in range, a string": (lambda: checks.in_range("1", "p", 0, 1), TypeError, "p: need a real number"),
+    "length": (lambda: checks.length([1.0], "y", 2, "values (one per x)"), ValueError, "y: need 2 values (one per x), got 1"),
     "vector of strings": (lambda: checks.vector(["1", "2", "3"], "up"), TypeError, "up: need real numbers"),
     "missing file": (lambda: checks.existing_file("/nonexistent/scan.txt", what="scan file"), FileNotFoundError,
                      "/nonexistent/scan.txt: no such scan file"),
