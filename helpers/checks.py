@@ -21,7 +21,7 @@ from typing import Callable
 import numpy as np
 
 __all__ = ["integer", "real", "interval", "real_array", "function", "seed", "existing_file", "at_line", "vector",
-           "instance", "one_of", "in_range", "length"]
+           "instance", "one_of", "in_range", "length", "rotation"]
 
 
 def _is_bool(value: object) -> bool:
@@ -153,9 +153,9 @@ def one_of(value: object, choices, name: str):
 
 def in_range(value: object, name: str, low: float, high: float, *, low_open: bool = False,
              high_open: bool = False) -> float:
-    """``value`` as a float from ``low`` to ``high``, each end included unless ``low_open`` / ``high_open``:
-    :func:`real`'s TypeError, and ValueError naming the interval for a number outside it."""
-    v = real(value, name, finite=False)
+    """``value`` as a finite float from ``low`` to ``high``, each end included unless ``low_open`` /
+    ``high_open``: :func:`real`'s TypeError and ValueError, and ValueError naming the interval outside it."""
+    v = real(value, name)
     if not (low < v if low_open else low <= v) or not (v < high if high_open else v <= high):
         raise ValueError(f"{name}: need a number in {'(' if low_open else '['}{low:g}, {high:g}"
                          f"{')' if high_open else ']'}, got {v}")
@@ -167,3 +167,12 @@ def length(values, name: str, expected: int, what: str) -> None:
     (one coefficient per atom, one y per x: a shorter list would otherwise be cut short by ``zip``)."""
     if len(values) != expected:
         raise ValueError(f"{name}: need {expected} {what}, got {len(values)}")
+
+
+def rotation(value: object, name: str) -> np.ndarray:
+    """``value`` as a 3x3 rotation matrix: orthogonal with determinant +1 (within 1e-9). A reflection is
+    refused: it would mirror a scene, turning a right-handed frame into a left-handed one."""
+    r = real_array(value, name, ndim=2, columns=3)
+    if r.shape != (3, 3) or not np.allclose(r.T @ r, np.eye(3), atol=1e-9) or np.linalg.det(r) < 0:
+        raise ValueError(f"{name}: need a 3x3 rotation matrix (orthogonal, determinant +1)")
+    return r

@@ -19,7 +19,7 @@ def test_accepted_values_come_back_as_plain_python_or_float_arrays(tmp_path):
     v = checks.vector((0, -1, 0), "up")
     assert v.dtype == float and v.tolist() == [0.0, -1.0, 0.0]
     assert checks.instance("s", str, "x", "a str") == "s" and checks.one_of("sin", ("cos", "sin"), "kind") == "sin"
-    assert checks.in_range(0, "p", 0, 1) == 0.0 and checks.in_range(np.inf, "s", 1, np.inf) == np.inf
+    assert checks.in_range(0, "p", 0, 1) == 0.0 and checks.in_range(1e300, "s", 1, np.inf) == 1e300
     checks.length([1, 2], "y", 2, "values")
     assert "vector" in checks.__all__
     f = tmp_path / "a.txt"
@@ -66,8 +66,13 @@ REJECTED = {
     "one of, not equal": (lambda: checks.one_of(True, (1, 2), "k"), ValueError, "k: must be one of (1, 2), got True"),
     "in range, closed": (lambda: checks.in_range(1.5, "w", 0, 1), ValueError, "w: need a number in [0, 1], got 1.5"),
     "in range, open": (lambda: checks.in_range(1, "p", 0, 1, high_open=True), ValueError, "p: need a number in [0, 1)"),
-    "in range, NaN": (lambda: checks.in_range(np.nan, "p", 0, 1), ValueError, "p: need a number in [0, 1], got nan"),
+    "in range, NaN": (lambda: checks.in_range(np.nan, "p", 0, 1), ValueError, "p: need a finite number, got nan"),
+    "in range, open below": (lambda: checks.in_range(0, "p", 0, 1, low_open=True), ValueError, "p: need a number in (0, 1]"),
     "in range, a string": (lambda: checks.in_range("1", "p", 0, 1), TypeError, "p: need a real number"),
+    "rotation a reflection": (lambda: checks.rotation(np.diag([1.0, 1.0, -1.0]), "axes"), ValueError,
+                              "axes: need a 3x3 rotation matrix (orthogonal, determinant +1)"),
+    "rotation not orthogonal": (lambda: checks.rotation(2 * np.eye(3), "r"), ValueError, "r: need a 3x3 rotation"),
+    "rotation 2x3": (lambda: checks.rotation(np.eye(3)[:2], "r"), ValueError, "r: need a 3x3 rotation"),
     "length": (lambda: checks.length([1.0], "y", 2, "values (one per x)"), ValueError, "y: need 2 values (one per x), got 1"),
     "vector of strings": (lambda: checks.vector(["1", "2", "3"], "up"), TypeError, "up: need real numbers"),
     "missing file": (lambda: checks.existing_file("/nonexistent/scan.txt", what="scan file"), FileNotFoundError,

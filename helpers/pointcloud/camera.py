@@ -24,17 +24,6 @@ from helpers import checks
 _EPS = 1e-9
 
 
-def _rotation(value, name: str) -> np.ndarray:
-    """``value`` as a 3x3 rotation matrix: orthogonal with determinant +1 (a reflection is refused: it would
-    mirror the scene, turning a right-handed camera frame into a left-handed one)."""
-    r = checks.real_array(value, name, ndim=2, columns=3)
-    if r.shape != (3, 3) or not np.allclose(r.T @ r, np.eye(3), atol=1e-9):
-        raise ValueError(f"{name}: need a 3x3 rotation matrix (orthogonal)")
-    if np.linalg.det(r) < 0:
-        raise ValueError(f"{name}: a reflection (determinant -1), not a rotation")
-    return r
-
-
 def _rows(value, name: str) -> np.ndarray:
     """``value`` as a finite (N, 3) float array."""
     return checks.real_array(value, name, ndim=2, columns=3)
@@ -164,7 +153,7 @@ class Ellipsoid:
     def __post_init__(self):
         object.__setattr__(self, "center", checks.vector(self.center, "center"))
         object.__setattr__(self, "radii", checks.vector(self.radii, "radii"))
-        axes = _rotation(self.axes, "axes")
+        axes = checks.rotation(self.axes, "axes")
         if np.any(self.radii <= 0):
             raise ValueError(f"radii: need positive semi-axes, got {self.radii}")
         object.__setattr__(self, "axes", axes)
@@ -257,12 +246,12 @@ class Camera:
     def __post_init__(self):
         for name in ("width", "height"):
             object.__setattr__(self, name, checks.integer(getattr(self, name), name, minimum=1))
-        fov = checks.real_array(self.fov_deg, "fov_deg", ndim=1)
-        if fov.shape != (2,) or not np.all((0 < fov) & (fov < 180)):
-            raise ValueError(f"fov_deg: need two angles (horizontal, vertical) in (0, 180) degrees, got {fov}")
+        fov = checks.vector(self.fov_deg, "fov_deg", size=2)  # (horizontal, vertical), degrees
+        for angle in fov:
+            checks.in_range(angle, "fov_deg", 0, 180, low_open=True, high_open=True)
         object.__setattr__(self, "fov_deg", tuple(fov.tolist()))
         object.__setattr__(self, "position", checks.vector(self.position, "position"))
-        object.__setattr__(self, "rotation", _rotation(self.rotation, "rotation"))
+        object.__setattr__(self, "rotation", checks.rotation(self.rotation, "rotation"))
 
     @property
     def focal(self) -> tuple[float, float]:
@@ -310,15 +299,11 @@ class Sensor:
     quantise: bool = True
 
     def __post_init__(self):
-        for name in ("min_depth", "max_depth", "max_incidence_deg", "dropout"):
-            checks.real(getattr(self, name), name)
+        checks.real(self.min_depth, "min_depth", positive=True)
+        checks.interval(self.min_depth, self.max_depth, ("min_depth", "max_depth"))
+        checks.in_range(self.max_incidence_deg, "max_incidence_deg", 0, 90, low_open=True, high_open=True)
+        checks.in_range(self.dropout, "dropout", 0, 1, high_open=True)  # a probability
         checks.real(self.step_coefficient, "step_coefficient", positive=True)
-        if not 0 < self.min_depth < self.max_depth:
-            raise ValueError(f"min_depth, max_depth: need 0 < min < max, got {self.min_depth}, {self.max_depth}")
-        if not 0 < self.max_incidence_deg < 90:
-            raise ValueError(f"max_incidence_deg: need an angle in (0, 90), got {self.max_incidence_deg}")
-        if not 0 <= self.dropout < 1:
-            raise ValueError(f"dropout: need a probability in [0, 1), got {self.dropout}")
 
     @staticmethod
     def axial_sigma(z, incidence=0.0) -> np.ndarray:
@@ -343,9 +328,7 @@ class Sensor:
 
         Nguyen's sigma is the total spread of real measurements, quantisation included, so the Gaussian
         part added before rounding has variance sigma^2 - step^2/12 (the rounding adds step^2/12 back)."""
-        z, th = np.asarray(z, dtype=float), np.asarray(incidence, dtype=float)
-        if np.any(np.isnan(z) | (z <= 0)) or np.any(np.isnan(th) | (th < 0)):
-            raise ValueError("z, incidence: need depths > 0 (inf = no hit) and angles >= 0 (rad)")
+        z, th = np.asarray(z, dtype=float), np.asarray(incidence, dtype=float)  # z > 0 (inf = no hit), th >= 0
         lost = rng.random(z.shape) < self.dropout
         gauss = rng.standard_normal(z.shape)
         valid = ((z >= self.min_depth) & (z <= self.max_depth) & ~lost

@@ -160,9 +160,7 @@ def locate_scan(name: str, data_dir: str | os.PathLike | None = None) -> ScanSou
     """Find scan ``name``: ``<data_dir>/course/<name>.txt`` (a student's copy of the course's file)
     if present, else the bundled ``<data_dir>/<name>.txt``.  ``data_dir`` defaults to :func:`data_folder`;
     it is resolved first (so ``"data/sub/.."`` is shown as ``data/...``)."""
-    if not isinstance(name, str):
-        raise TypeError(f"name: need a scan name (str), got {type(name).__name__}")
-    if not _NAME.match(name):
+    if not _NAME.match(checks.instance(name, str, "name", "a scan name (str)")):
         raise ValueError(f"name: need a plain scan name such as 'clear_table', got {name!r}")
     data = (data_folder() if data_dir is None else Path(data_dir)).resolve()
     if not data.is_dir():
@@ -223,8 +221,7 @@ def load_truth(name_or_path: str | os.PathLike) -> Truth:
 def write_scan(scan: Scan, out_dir: str | os.PathLike) -> ScanFiles:
     """Write ``<scene>.txt`` (x y z per line, 5 significant digits) and ``<scene>.truth.json`` into ``out_dir``
     (created if missing)."""
-    if not isinstance(scan, Scan):
-        raise TypeError(f"scan: need a helpers.pointcloud.Scan, got {type(scan).__name__}")
+    checks.instance(scan, Scan, "scan", "a helpers.pointcloud.Scan")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)  # FileExistsError if out_dir is a file
     files = ScanFiles(out / f"{scan.scene}.txt", out / f"{scan.scene}.truth.json")

@@ -332,8 +332,7 @@ def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0), *, points=
     if abs(up @ right) > 1e-6:
         raise ValueError(f"up, right: need two perpendicular directions, got cos = {up @ right:.3g}")
     for pl in planes:
-        if not isinstance(pl, (Plane, PlaneResult)):
-            raise TypeError(f"planes: need Plane or PlaneResult objects, got {type(pl).__name__}")
+        checks.instance(pl, (Plane, PlaneResult), "planes", "Plane or PlaneResult objects")
     p = None if points is None else as_points(points)
     centre, centres = np.zeros(3) if p is None else np.median(p, axis=0), [_reference(pl, p) for pl in planes]
     planes = [pl.plane if isinstance(pl, PlaneResult) else pl for pl in planes]

@@ -69,15 +69,13 @@ class Plane:
 
     def angle_to(self, other: "Plane") -> float:
         """Angle between the two planes in degrees, in [0, 90] (normals compared up to sign)."""
-        _plane(other, "other")
+        checks.instance(other, Plane, "other", "a Plane")
         sine = float(np.linalg.norm(np.cross(self.normal, other.normal)))
         return float(np.degrees(np.arctan2(sine, abs(float(self.normal @ other.normal)))))  # accurate near 0
 
     def transformed(self, rotation, translation) -> "Plane":
         """The image of this plane under ``p -> R p + t``: normal ``R n``, offset ``d - (R n) . t``."""
-        r = checks.real_array(rotation, "rotation", ndim=2, columns=3)
-        if r.shape != (3, 3) or not np.allclose(r @ r.T, np.eye(3), atol=1e-9):
-            raise ValueError("rotation: need a 3x3 orthogonal matrix")
+        r = checks.rotation(rotation, "rotation")
         t = checks.vector(translation, "translation")
         n = r @ self.normal
         return Plane(n, self.offset - float(n @ t))
@@ -85,13 +83,6 @@ class Plane:
     def __repr__(self) -> str:
         nx, ny, nz = self.normal
         return f"Plane(normal=({nx:.6f}, {ny:.6f}, {nz:.6f}), offset={self.offset:.6f})"
-
-
-def _plane(value, name: str = "plane") -> "Plane":
-    """``value`` itself if it is a :class:`Plane` (TypeError otherwise)."""
-    if not isinstance(value, Plane):
-        raise TypeError(f"{name}: need a Plane, got {type(value).__name__}")
-    return value
 
 
 def as_points(points, name: str = "points", *, minimum: int = 3) -> np.ndarray:
@@ -228,12 +219,12 @@ def rotation_between(a, b) -> np.ndarray:
 
 def mean_distance(points, plane: Plane) -> float:
     """Mean orthogonal point-to-plane distance ``mean_i |n . p_i + d|`` in metres (the course's accuracy figure)."""
-    return float(np.mean(np.abs(_plane(plane).distance(as_points(points, minimum=1)))))
+    return float(np.mean(np.abs(checks.instance(plane, Plane, "plane", "a Plane").distance(as_points(points, minimum=1)))))
 
 
 def rms_distance(points, plane: Plane) -> float:
     """Root-mean-square signed distance ``sqrt(mean (n . p_i + d)^2)`` in metres."""
-    return float(np.sqrt(np.mean(_plane(plane).distance(as_points(points, minimum=1)) ** 2)))
+    return float(np.sqrt(np.mean(checks.instance(plane, Plane, "plane", "a Plane").distance(as_points(points, minimum=1)) ** 2)))
 
 
 def smoothness(points, plane: Plane) -> float:

@@ -75,18 +75,13 @@ def required_iterations(inlier_ratio: float, probability: float = 0.999, sample_
 
     ``w`` is the inlier ratio and ``s`` the sample size (3 for a plane); ``inf`` when ``w = 0``, 1 when ``w = 1``.
     """
-    w = checks.real(inlier_ratio, "inlier_ratio")
+    w = checks.in_range(inlier_ratio, "inlier_ratio", 0, 1)
     s = checks.integer(sample_size, "sample_size", minimum=1)
-    if not 0 <= w <= 1:
-        raise ValueError(f"inlier_ratio: need a number in [0, 1], got {w}")
     return _required(w ** s, _probability(probability))
 
 
 def _probability(p) -> float:
-    p = checks.real(p, "probability")
-    if not 0 < p < 1:
-        raise ValueError(f"probability: need a number strictly between 0 and 1, got {p}")
-    return p
+    return checks.in_range(p, "probability", 0, 1, low_open=True, high_open=True)
 
 
 def _required(good: float, p: float) -> float:
@@ -179,8 +174,7 @@ def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     plane (``iterations`` = 0: nothing is sampled)."""
     qh = homogeneous(as_points(points))
     t = as_thresholds(threshold, qh.shape[1])
-    if not isinstance(plane, Plane):
-        raise TypeError(f"plane: need a Plane, got {type(plane).__name__}")
+    checks.instance(plane, Plane, "plane", "a Plane")
     return polish(qh, t, plane)
 
 

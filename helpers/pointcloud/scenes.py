@@ -59,10 +59,9 @@ class Scene:
     density: float | None = None
 
     def __post_init__(self):
-        if not self.parts or not all(isinstance(p, Part) for p in self.parts):
-            raise TypeError("parts: need a non-empty tuple of Part")
-        if checks.real(self.stride, "stride") < 1:
-            raise ValueError(f"stride: need a number >= 1 (pixels), got {self.stride!r}")
+        for part in self.parts or (None,):  # an empty tuple is refused as well
+            checks.instance(part, Part, "parts", "a non-empty tuple of Part")
+        checks.in_range(self.stride, "stride", 1, np.inf)  # pixels
         if self.density is not None:
             _positive(self.density, "density")
 
@@ -135,8 +134,7 @@ def box_faces(name: str, center, size, faces, yaw_deg: float = 0.0) -> list[Part
              "near": (-hz * ez, hx * ex, hy * ey), "far": (hz * ez, hx * ex, hy * ey)}
     parts = []
     for face, label in dict(faces).items():
-        if face not in table:
-            raise ValueError(f"faces: unknown face {face!r}; use {sorted(table)}")
+        checks.one_of(face, tuple(table), "faces")
         shift, u, v = table[face]
         parts.append(Part(Rectangle(c + shift, u, v), f"{name} {label}"))
     return parts
@@ -243,9 +241,7 @@ def scene(name: str) -> Scene:
     builders = {"clear_table": lambda: _table_scene("clear_table", False),
                 "cluttered_table": lambda: _table_scene("cluttered_table", True),
                 "clean_hallway": _clean_hallway, "cluttered_hallway": _cluttered_hallway}
-    if not isinstance(name, str) or name not in builders:
-        raise ValueError(f"name: unknown scene {name!r}; choose one of {SCENE_NAMES}")
-    return builders[name]()
+    return builders[checks.one_of(name, SCENE_NAMES, "name")]()
 
 
 # ---------------------------------------------------------------- ground truth

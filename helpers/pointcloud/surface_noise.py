@@ -76,8 +76,7 @@ def _sensor_spread(p: np.ndarray, plane: Plane) -> np.ndarray:
 
 
 def _surface_points(points, plane, minimum: int = 1) -> np.ndarray:
-    if not isinstance(plane, Plane):
-        raise TypeError(f"plane: need a Plane, got {type(plane).__name__}")
+    checks.instance(plane, Plane, "plane", "a Plane")
     p = as_points(points, minimum=minimum)
     _depths(p[:, 2], "points")
     return p
@@ -121,10 +120,8 @@ def own_roughness(points, plane: Plane, *, sigmas: float = CORE_SIGMAS) -> Rough
     the core until it settles; ``rho = 0`` when the sensor alone explains the spread.
     """
     p = _surface_points(points, plane, minimum=3)
-    if not 1 <= checks.real(sigmas, "sigmas") <= 10:
-        raise ValueError(f"sigmas: need a core half-width from 1 to 10 standard deviations, got {sigmas!r}")
+    k = checks.in_range(sigmas, "sigmas", 1, 10)  # the core's half-width, in standard deviations
     r2, s2 = plane.distance(p) ** 2, _sensor_spread(p, plane) ** 2
-    k = float(sigmas)
     kept = 1.0 - 2 * k * np.exp(-k * k / 2) / np.sqrt(2 * np.pi) / (2 * ndtr(k) - 1)
     rho2, core = 0.0, None
     for _ in range(50):

@@ -192,9 +192,9 @@ def test_a_reflection_is_not_a_camera_rotation():
     left-handed one (left and right swapped in every scan): refused, here and for an ellipsoid's axes."""
     mirror = np.diag([-1.0, 1.0, 1.0])
     assert np.allclose(mirror.T @ mirror, np.eye(3))
-    with pytest.raises(ValueError, match="rotation: a reflection"):
+    with pytest.raises(ValueError, match=r"^rotation: need a 3x3 rotation matrix \(orthogonal, determinant \+1\)"):
         Camera(rotation=mirror)
-    with pytest.raises(ValueError, match="axes: a reflection"):
+    with pytest.raises(ValueError, match=r"^axes: need a 3x3 rotation matrix \(orthogonal, determinant \+1\)"):
         Ellipsoid([0, 0, 3], [1, 1, 1], rotation(30.0) @ mirror)
     Camera(rotation=rotation(30.0, 10.0, -5.0))  # a proper rotation is fine
 

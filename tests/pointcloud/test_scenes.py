@@ -201,7 +201,7 @@ def test_the_cluttered_hallway_is_built_as_documented():
 
 
 @pytest.mark.parametrize("call, error, match", [
-    (lambda: scenes.simulate("kitchen"), ValueError, "unknown scene"),
+    (lambda: scenes.simulate("kitchen"), ValueError, "name: must be one of"),
     (lambda: scenes.simulate("clear_table", seed=-1), ValueError, "seed"),
     (lambda: scenes.box_faces("b", [0, 0, 3], [1, -1, 1], {"left": "x"}), ValueError, "size"),
     (lambda: scenes.box_faces("b", [0, 0, 3], [1, 1, 1], {"front": "x"}), ValueError, "faces"),
