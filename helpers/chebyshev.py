@@ -36,17 +36,14 @@ from helpers import checks
 #: The default variable of the polynomials.
 X = sp.Symbol("x")
 #: The largest degree expanded symbolically: the work grows as n² big-integer products (T₁₀₀₀ about 1.5 s,
-#: T₂₀₀₀ about 20 s), so larger degrees are refused at once.  Numbers x are evaluated for any degree.
+#: T₂₀₀₀ about 20 s), so larger degrees are refused at once: evaluate at a number x (any degree), or use
+#: numpy.polynomial.Chebyshev.basis(n).
 MAX_SYMBOLIC_DEGREE = 1000
 
 
 def _degree(n: object, minimum: int = 0) -> int:
     """A degree for a symbolic expansion: an integer from ``minimum`` to MAX_SYMBOLIC_DEGREE."""
-    n = checks.integer(n, "n", minimum=minimum)
-    if n > MAX_SYMBOLIC_DEGREE:
-        raise ValueError(f"n: {n} is beyond the {MAX_SYMBOLIC_DEGREE} expanded symbolically (the time grows as n^2); "
-                         f"evaluate at a number x, or use numpy.polynomial.Chebyshev.basis(n)")
-    return n
+    return checks.integer(n, "n", minimum=minimum, maximum=MAX_SYMBOLIC_DEGREE)
 
 
 def _is_float(x: object) -> bool:
@@ -65,9 +62,7 @@ def _expr(value: object, name: str) -> sp.Expr:
 
 
 def _symbol(x: object, name: str = "x") -> sp.Symbol:
-    if not isinstance(x, sp.Symbol):
-        raise TypeError(f"{name}: need a sympy Symbol, got {x!r} of type {type(x).__name__}")
-    return x
+    return checks.instance(x, sp.Symbol, name, "a sympy Symbol")
 
 
 def _as_expr(poly: sp.Poly, x: object) -> sp.Expr:
@@ -210,8 +205,6 @@ def chebyshev_length(n: int | sp.Expr) -> sp.Expr:
             raise ValueError(f"n: a symbolic degree must be declared a positive integer, got {n!r}")
         theta = sp.Dummy("theta", real=True)
         square = sp.simplify(sp.integrate(sp.cos(n * theta) ** 2, (theta, 0, sp.pi)))
-        if square.has(sp.Integral, sp.Piecewise):  # pragma: no cover - sympy 1.14 evaluates it
-            raise ValueError(f"n: sympy cannot evaluate the length for the symbolic degree {n!r}")
         return sp.sqrt(square)
     tn = chebyshev_T(n)
     return sp.sqrt(inner_product(tn, tn))

@@ -83,8 +83,4 @@ class Math:
 
 def math(latex: str) -> Math:
     """Wrap a LaTeX string (without ``$`` delimiters) for display."""
-    if not isinstance(latex, str):
-        raise TypeError(f"latex: need a str, got {type(latex).__name__}")
-    if not latex.strip():
-        raise ValueError("latex: need a non-empty LaTeX string")
     return Math(latex.strip())

@@ -54,8 +54,7 @@ def parse_function(text: object, name: str = "FUNCTION", variable: str = "x") ->
     scipy cannot evaluate (``"Integral(x, x)"``; tried on one point at parse time).  A constant is allowed
     (its numeric version broadcasts).
     """
-    if not isinstance(text, str):
-        raise TypeError(f"{name}: need a sympy-readable string such as \"sinh(x)\", got {type(text).__name__}")
+    checks.instance(text, str, name, 'a sympy-readable string such as "sinh(x)"')
     x = sp.Symbol(variable, real=True)
     try:
         if _too_large(parse_expr(text, local_dict={variable: x}, evaluate=False)):
@@ -106,7 +105,5 @@ def exact_interval(lower: object, upper: object,
 
 def data_path(path: object, name: str = "DATA", *, base: str | Path = ".") -> Path:
     """``path`` as an existing file: absolute as given, relative to ``base`` (the notebook's folder) otherwise."""
-    if not isinstance(path, (str, Path)):
-        raise TypeError(f"{name}: need a file path (str or Path), got {type(path).__name__}")
-    p = Path(path)
+    p = Path(checks.instance(path, (str, Path), name, "a file path (str or Path)"))
     return checks.existing_file(p if p.is_absolute() else Path(base) / p, name, what="data file")

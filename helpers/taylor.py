@@ -152,8 +152,7 @@ def taylor_series(expr: sp.Expr, x: sp.Symbol, x0: sp.Expr = 0, *, check_terms: 
     ``expr`` does not contain x, x0 is not a finite number, or expr has no power series at x0 (see
     :func:`taylor_coefficients`).
     """
-    if not isinstance(x, sp.Symbol):
-        raise TypeError(f"x: need a sympy Symbol, got {x!r} of type {type(x).__name__}")
+    checks.instance(x, sp.Symbol, "x", "a sympy Symbol")
     if isinstance(x0, (bool, np.bool_)):
         raise TypeError(f"x0: need a number, got {x0!r}")
     expr, x0 = sp.sympify(expr), sp.sympify(x0)

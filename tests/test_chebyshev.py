@@ -151,7 +151,7 @@ def test_floats_are_evaluated_stably_at_any_degree():
 def test_a_symbolic_degree_beyond_the_limit_is_refused_at_once():
     # Before: chebyshev_T(10**6) never returned (the expansion is quadratic in n).
     for build in (chebyshev_T, chebyshev_T_by_recurrence, monic_chebyshev):
-        with pytest.raises(ValueError, match="^n: 1000000 is beyond the 1000 expanded symbolically"):
+        with pytest.raises(ValueError, match="^n: need an integer <= 1000, got 1000000"):
             build(10**6)
 
 

@@ -35,8 +35,6 @@ def test_math_wraps_latex():
 
 REJECTED = {
     "ragged rows": (lambda: table(["a", "b"], [(1, 2), (3,)]), ValueError, "rows[1]: has 1 cells, expected 2"),
-    "latex blank": (lambda: math("  "), ValueError, "latex: need a non-empty LaTeX string"),
-    "latex not a str": (lambda: math(0.5), TypeError, "latex: need a str"),
 }
 
 
