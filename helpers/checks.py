@@ -68,13 +68,13 @@ def interval(a: object, b: object, names: tuple[str, str] = ("a", "b")) -> tuple
 
 
 def real_array(values: object, name: str, *, ndim: int | None = None, columns: int | None = None,
-               min_rows: int = 0, finite: bool = True) -> np.ndarray:
+               min_rows: int = 0, finite: bool = True, positive: bool = False) -> np.ndarray:
     """``values`` as a float ndarray, checked.
 
     TypeError if the data are not real numbers: booleans, complex numbers, strings and objects are refused
     rather than silently read as 0/1 or truncated. ValueError for the wrong number of dimensions, of columns
     (``columns``: the length of the last axis), fewer than ``min_rows`` rows, or a non-finite entry (its
-    0-based index is named)."""
+    0-based index is named), or with ``positive`` an entry that is not > 0 (named the same way)."""
     arr = np.asarray(values)
     if arr.dtype.kind not in "iuf":
         what = {"b": "booleans", "c": "complex numbers", "U": "strings", "S": "bytes", "O": "Python objects"}
@@ -87,12 +87,11 @@ def real_array(values: object, name: str, *, ndim: int | None = None, columns: i
         raise ValueError(f"{name}: need {columns} columns, got shape {arr.shape}")
     if arr.ndim and len(arr) < min_rows:
         raise ValueError(f"{name}: need at least {min_rows} {'rows' if arr.ndim > 1 else 'values'}, got {len(arr)}")
-    if finite:
-        bad = ~np.isfinite(arr)
-        if bad.any():
+    for wanted, bad in (("finite", ~np.isfinite(arr) if finite else None), ("positive", ~(arr > 0) if positive else None)):
+        if bad is not None and bad.any():
             where = tuple(int(i[0]) for i in np.nonzero(bad)) if arr.ndim else ()  # nonzero refuses 0-d arrays
             at = f" at index {where[0] if len(where) == 1 else where} (0-based)" if arr.ndim else ""
-            raise ValueError(f"{name}: need finite numbers, got {arr[bad][0]}{at}")
+            raise ValueError(f"{name}: need {wanted} numbers, got {arr[bad][0]}{at}")
     return arr
 
 
@@ -128,10 +127,10 @@ def at_line(path: object, line: int, message: str) -> ValueError:
     return ValueError(f"{path}, line {line}: {message}")
 
 
-def vector(value: object, name: str, size: int = 3) -> np.ndarray:
+def vector(value: object, name: str, size: int = 3, *, positive: bool = False) -> np.ndarray:
     """``value`` as a float vector of ``size`` finite reals (a point, a direction): :func:`real_array`'s
-    TypeError / ValueError, and ValueError naming ``name`` for another length."""
-    v = real_array(value, name, ndim=1)
+    TypeError / ValueError (``positive``: each > 0), and ValueError naming ``name`` for another length."""
+    v = real_array(value, name, ndim=1, positive=positive)
     length(v, name, size, "numbers")
     return v
 

@@ -48,8 +48,7 @@ def vallee_poussin(error: Function, points: object, a: float, b: float, degree: 
     n = checks.integer(degree, "degree", minimum=0)
     a, b = checks.interval(a, b)
     x = checks.real_array(points, "points", ndim=1)
-    if x.size != n + 2:
-        raise ValueError(f"points: need degree + 2 = {n + 2} points, got {x.size}")
+    checks.length(x, "points", n + 2, "points (degree + 2)")
     if np.any(np.diff(x) <= 0) or x[0] < a or x[-1] > b:
         raise ValueError(f"points: need increasing points of [{a}, {b}], got {x.tolist()}")
     e = evaluate(error, x, "error")

@@ -87,15 +87,6 @@ class IdentifiedFunction:
     pieces: tuple[Piece, ...]
     resolution: tuple[float, ...] = ()
 
-    def __post_init__(self) -> None:
-        p = self.pieces
-        if not (isinstance(p, tuple) and p and all(isinstance(t, Piece) and t.lo <= t.hi for t in p)
-                and all(right.lo == left.hi for left, right in zip(p, p[1:]))):
-            raise ValueError(f"pieces: need a non-empty tuple of Piece, each [lo, hi] starting where the one before "
-                             f"ends, got {p!r:.200}")
-        if self.resolution and (len(self.resolution) != len(p) - 1 or min(self.resolution) < 0):
-            raise ValueError(f"resolution: need one value >= 0 per breakpoint, got {self.resolution!r}")
-
     @property
     def breakpoints(self) -> tuple[float, ...]:
         """The x where one piece hands over to the next (units of x)."""
@@ -318,13 +309,13 @@ def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_de
     scaled, sigma, E = _scaled_samples(y, digits)
     search = _Search(x, scaled, sigma, max_degree, max_frequency, max_terms, max_pieces)
     pieces = search.solve(0, x.size - 1)
-    if pieces is None and (0, x.size - 1) in search.contrast:
-        raise ValueError(f"y: no sparse description found on one piece, and no break could be located to split at "
-                         f"(the differences' largest jump stands {search.contrast[0, x.size - 1]:.2g} times above "
-                         f"its background, below the {MIN_CONTRAST:g} needed, at every step tried): either f is no "
-                         f"sparse combination of the candidates, or its break is too faint for {digits} digits")
     if pieces is None:
+        faint = (0, x.size - 1) in search.contrast  # the break, not the candidates, is what failed
         raise ValueError(
+            f"y: no sparse description found on one piece, and no break could be located to split at (the "
+            f"differences' largest jump stands {search.contrast[0, x.size - 1]:.2g} times above its background, "
+            f"below the {MIN_CONTRAST:g} needed, at every step tried): either f is no sparse combination of the "
+            f"candidates, or its break is too faint for {digits} digits" if faint else
             f"y: no sparse description found: no combination of <= {max_terms} candidate functions "
             f"(powers up to x^{max_degree}, sin/cos up to k = {max_frequency}) on <= {max_pieces} pieces "
             f"reproduces the samples to {digits} significant digits, or several do equally well "

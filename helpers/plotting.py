@@ -38,8 +38,6 @@ def surface_colors(names) -> list[str]:
     """Colours of the surfaces ``names`` of one figure: a name in NAMED has its fixed colour; the others take,
     in order, the colours of SURFACE_COLORS that no named surface of the figure uses."""
     names = list(names)
-    if len(names) > len(SURFACE_COLORS):
-        raise ValueError(f"names: at most {len(SURFACE_COLORS)} surfaces can be coloured, got {len(names)}")
     fixed = {NAMED[n] for n in names if n in NAMED}
     free = iter([k for k in range(len(SURFACE_COLORS)) if k not in fixed])
     return [SURFACE_COLORS[NAMED[n]] if n in NAMED else SURFACE_COLORS[next(free)] for n in names]

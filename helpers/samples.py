@@ -99,8 +99,7 @@ def check_samples(x: Sequence[float], y: Sequence[float]) -> tuple[np.ndarray, n
     """x and y as float arrays, after checking: 1-D, equal lengths, >= MIN_SAMPLES, finite, x increasing."""
     x = checks.real_array(x, "x", ndim=1, min_rows=MIN_SAMPLES)
     y = checks.real_array(y, "y", ndim=1)
-    if x.size != y.size:
-        raise ValueError(f"x, y: lengths differ ({x.size} x values, {y.size} y values)")
+    checks.length(y, "y", x.size, "values (one per x)")
     steps = np.diff(x)
     if np.any(steps <= 0):
         i = int(np.flatnonzero(steps <= 0)[0])

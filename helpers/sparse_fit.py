@@ -326,13 +326,12 @@ def sparse_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom], *, noise: fl
     UNCERTAINTY_SAFETY * RMS_LIMIT * ||row of R^-1|| (weighted QR, no normal equations) go into the Piece.
     """
     x, y = checks.real_array(x, "x", ndim=1, min_rows=4), checks.real_array(y, "y", ndim=1)
-    if y.shape != x.shape:
-        raise ValueError(f"x, y: need two arrays of one length, got shapes {x.shape} and {y.shape}")
+    checks.length(y, "y", x.size, "values (one per x)")
     checks.integer(max_terms, "max_terms", minimum=0)
     checks.integer(beam_width, "beam_width", minimum=1)
-    sigma = np.broadcast_to(np.asarray(noise, dtype=float), y.shape) if np.ndim(noise) == 0 else np.asarray(noise)
-    if sigma.shape != y.shape or not np.all(np.isfinite(sigma) & (sigma > 0)):
-        raise ValueError(f"noise: need a positive finite scalar or one value per sample, got {noise!r}")
+    sigma = checks.real_array(np.broadcast_to(noise, y.shape) if np.ndim(noise) == 0 else noise, "noise",
+                              ndim=1, positive=True)
+    checks.length(sigma, "noise", y.size, "values (a number, or one per sample)")
     s = _system(x, sigma, y, atoms)
     support = _smallest_support(s, max_terms, beam_width)
     if support is None or len(support) > max_terms or _rival(s.A, s.b, support, s.candidates):

@@ -24,7 +24,7 @@ def test_a_worse_candidate_gets_a_true_but_loose_bracket():
 
 
 @pytest.mark.parametrize("points, match", [
-    ([0, 0.25], r"^points: need degree \+ 2 = 3 points"),
+    ([0, 0.25], r"^points: need 3 points \(degree \+ 2\), got 2"),
     ([0, 0.5, 0.25], r"^points: need increasing points"),
     ([0, 0.5, 2.0], r"^points: need increasing points"),
     ([0.04, 0.25, 1], r"^points: the error does not alternate"),

@@ -8,8 +8,7 @@ import pytest
 import sympy
 
 from helpers.candidates import Atom, candidates
-from helpers.candidates import Piece
-from helpers.identify import IdentifiedFunction, identify, locate_break, vanishing_order
+from helpers.identify import identify, locate_break, vanishing_order
 from helpers.sparse_fit import rounding_noise
 from helpers.samples import check_samples, load_samples, sample_points
 
@@ -331,12 +330,11 @@ def test_samples_of_any_magnitude_give_the_same_terms(scale):
 
 # --- bad input ----------------------------------------------------------------------------------------------------
 X20 = np.linspace(0, 1, 20)
-P = Piece(0.0, 1.0, (Atom("power", 1),), (1.0,), 0.0, 0, 10)
 
 #: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
 #: Loader errors (file and line) are tested above, with real files.
 REJECTED = {
-    "lengths differ": (lambda: identify(X20, np.zeros(19)), ValueError, r"x, y: lengths differ"),
+    "lengths differ": (lambda: identify(X20, np.zeros(19)), ValueError, r"y: need 20 values \(one per x\), got 19"),
     "too few samples": (lambda: check_samples(X20[:9], np.zeros(9)), ValueError, "x: need at least 10 values"),
     "y NaN": (lambda: identify(X20, np.r_[np.zeros(19), np.nan]), ValueError,
               r"y: need finite numbers, got nan at index 19"),
@@ -347,12 +345,6 @@ REJECTED = {
     "max_degree negative": (lambda: identify(X20, X20 + 1, max_degree=-1), ValueError, "max_degree: need"),
     "x overflowing x^8": (lambda: identify(1e40 * X20, X20), ValueError,
                           r"x: \|x\| up to 1e\+40 overflows x\^8 in double"),
-    "no pieces": (lambda: IdentifiedFunction(()), ValueError, "pieces: need a non-empty tuple"),
-    "pieces apart": (lambda: IdentifiedFunction((P, Piece(2.0, 3.0, (), (), 0.0, 10, 20))), ValueError,
-                     "pieces: need a non-empty tuple of Piece, each"),
-    "piece reversed": (lambda: IdentifiedFunction((Piece(1.0, 0.0, (), (), 0.0, 0, 10),)), ValueError,
-                       "pieces: need a non-empty tuple of Piece, each"),
-    "resolution without a break": (lambda: IdentifiedFunction((P,), (0.1,)), ValueError, "resolution:"),
 }
 
 

@@ -38,8 +38,6 @@ def test_surface_colors_fixed_by_name_and_distinct():
 REJECTED = {
     "no columns": (lambda: plotting.figure(0), ValueError, "ncols: need an integer >= 1"),
     "rows a float": (lambda: plotting.figure(1, 2.0), TypeError, "nrows: need an integer"),
-    "too many surfaces": (lambda: plotting.surface_colors([f"s{i}" for i in range(len(plotting.SURFACE_COLORS) + 1)]),
-                          ValueError, "names: at most 8 surfaces"),
 }
 
 

@@ -153,10 +153,10 @@ ATOMS = candidates(0, 1)
 #: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
 REJECTED = {
     "digits 18": (lambda: rounding_noise(X11, 18), ValueError, "digits: need an integer <= 17"),
-    "lengths differ": (lambda: sparse_fit(X11, X11[:-1], ATOMS, noise=1e-12), ValueError, "x, y: need two arrays"),
+    "lengths differ": (lambda: sparse_fit(X11, X11[:-1], ATOMS, noise=1e-12), ValueError, r"y: need 11 values \(one per x\), got 10"),
     "y infinite": (lambda: sparse_fit(X11, np.full(11, np.inf), ATOMS, noise=1e-12), ValueError, "y: need finite"),
-    "noise negative": (lambda: sparse_fit(X11, X11, ATOMS, noise=-1.0), ValueError, "noise: need a positive"),
-    "noise per sample": (lambda: sparse_fit(X11, X11, ATOMS, noise=np.ones(3)), ValueError, "noise: need a positive"),
+    "noise negative": (lambda: sparse_fit(X11, X11, ATOMS, noise=-1.0), ValueError, "noise: need positive numbers, got -1.0"),
+    "noise per sample": (lambda: sparse_fit(X11, X11, ATOMS, noise=np.ones(3)), ValueError, "noise: need 11 values"),
 }
 
 

@@ -152,11 +152,8 @@ class Ellipsoid:
 
     def __post_init__(self):
         object.__setattr__(self, "center", checks.vector(self.center, "center"))
-        object.__setattr__(self, "radii", checks.vector(self.radii, "radii"))
-        axes = checks.rotation(self.axes, "axes")
-        if np.any(self.radii <= 0):
-            raise ValueError(f"radii: need positive semi-axes, got {self.radii}")
-        object.__setattr__(self, "axes", axes)
+        object.__setattr__(self, "radii", checks.vector(self.radii, "radii", positive=True))  # semi-axes (m)
+        object.__setattr__(self, "axes", checks.rotation(self.axes, "axes"))
 
     def intersect(self, origin, d):
         o = ((origin - self.center) @ self.axes) / self.radii  # unit-sphere frame

@@ -98,12 +98,8 @@ def as_thresholds(threshold, n: int) -> np.ndarray | float:
     if np.ndim(threshold) == 0:  # a number, or a 0-d array
         return checks.real(threshold.item() if isinstance(threshold, np.ndarray) else threshold, "threshold",
                            positive=True)
-    t = checks.real_array(threshold, "threshold", ndim=1)
-    if t.shape != (n,):
-        raise ValueError(f"threshold: need one distance (m) per point, {n}, got shape {t.shape}")
-    if not np.all(t > 0):
-        bad = int(np.flatnonzero(~(t > 0))[0])
-        raise ValueError(f"threshold: need positive distances, got {t[bad]} at index {bad} (0-based)")
+    t = checks.real_array(threshold, "threshold", ndim=1, positive=True)
+    checks.length(t, "threshold", n, "distances (m), one per point")
     if t.max() > MAX_THRESHOLD_RATIO * t.min():
         raise ValueError(f"threshold: need distances at most {MAX_THRESHOLD_RATIO:g} times apart, got {t.min():g} m "
                          f"(index {int(t.argmin())}) to {t.max():g} m (index {int(t.argmax())})")

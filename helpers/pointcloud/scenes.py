@@ -90,10 +90,8 @@ class Truth:
 
     def index(self, name: str) -> int:
         """Index of the surface called ``name``."""
-        for k, s in enumerate(self.surfaces):
-            if s.name == name:
-                return k
-        raise ValueError(f"name: no surface {name!r}; surfaces are {[s.name for s in self.surfaces]}")
+        names = [s.name for s in self.surfaces]
+        return names.index(checks.one_of(name, names, "name"))
 
     def surface(self, name: str) -> Surface:
         """The surface called ``name`` (its plane, planarity and roughness)."""
@@ -123,9 +121,7 @@ def box_faces(name: str, center, size, faces, yaw_deg: float = 0.0) -> list[Part
     after ``name`` (e.g. {"left": "front"} names the -x face "<name> front").  Faces left out are not
     built: a face against a wall or the floor is never seen."""
     c = checks.vector(center, "center")
-    size = checks.vector(size, "size")
-    if not np.all(size > 0):
-        raise ValueError(f"size: need three positive edge lengths (m), got {size}")
+    size = checks.vector(size, "size", positive=True)  # edge lengths (m)
     hx, hy, hz = size / 2
     R = rotation(yaw_deg)
     ex, ey, ez = R[:, 0], R[:, 1], R[:, 2]

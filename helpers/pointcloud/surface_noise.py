@@ -29,10 +29,7 @@ CORE_SIGMAS = 2.5
 
 def _depths(depth, name: str) -> np.ndarray:
     """Check ``depth`` holds finite positive depths z (metres); return them as a float array."""
-    z = checks.real_array(depth, name)
-    if not np.all(z > 0):
-        raise ValueError(f"{name}: need positive depths z (metres, points in front of the camera)")
-    return z
+    return checks.real_array(depth, name, positive=True)  # in front of the camera
 
 
 def kinect_sigma(depth, incidence=0.0) -> np.ndarray:

@@ -289,7 +289,7 @@ def test_a_0d_array_threshold_is_the_number():
     (lambda p: ransac_plane(p, 0.01, probability=0.0), ValueError, "probability"),
     (lambda p: ransac_plane(p, 0.01, max_iterations=0), ValueError, "max_iterations"),
     (lambda p: ransac_plane(p, 0.0), ValueError, "threshold"),
-    (lambda p: ransac_plane(p, np.full(3, 0.01)), ValueError, "threshold: need one distance"),
+    (lambda p: ransac_plane(p, np.full(3, 0.01)), ValueError, "threshold: need 50 distances"),
     (lambda p: ransac_plane(p, np.r_[np.full(49, 0.01), 0.0]), ValueError, "threshold: .* at index 49"),
     (lambda p: ransac_plane(p > 0, 0.01), TypeError, "points: need real numbers, got booleans"),
     (lambda p: ransac_plane(np.r_[p, [[np.nan, 0, 0]]], 0.01), ValueError, "points: need finite"),
