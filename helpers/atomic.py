@@ -28,6 +28,6 @@ def write_atomic(path: str | os.PathLike, data: str | bytes) -> None:
             f.write(blob)
         os.chmod(tmp, mode)
         os.replace(tmp, path)
-    except BaseException:  # nothing half-written is left behind
-        os.unlink(tmp)
-        raise
+    finally:  # nothing half-written is left behind (after os.replace, tmp is gone)
+        if os.path.lexists(tmp):
+            os.unlink(tmp)

@@ -54,11 +54,9 @@ def _is_float(x: object) -> bool:
 
 def _expr(value: object, name: str) -> sp.Expr:
     """A sympy expression from a sympy expression or a Python/numpy number; TypeError otherwise."""
-    if isinstance(value, sp.Expr):
-        return value
     if isinstance(value, numbers.Number) and not isinstance(value, bool):
         return sp.sympify(value)
-    raise TypeError(f"{name}: need a sympy expression or a number, got {value!r} of type {type(value).__name__}")
+    return checks.instance(value, sp.Expr, name, "a sympy expression or a number")
 
 
 def _symbol(x: object, name: str = "x") -> sp.Symbol:

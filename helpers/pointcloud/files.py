@@ -113,7 +113,7 @@ def load_points(path: str | os.PathLike) -> np.ndarray:
 
     Parsed by ``numpy.loadtxt`` (UTF-8, a byte-order mark allowed; text after '#' ignored; numbers in plain
     decimal notation).  Raises FileNotFoundError / IsADirectoryError for a missing file or a folder,
-    MemoryError naming the file if it does not fit, and ValueError naming the file and the line (counting
+    numpy's MemoryError if it does not fit, and ValueError naming the file and the line (counting
     '\n' only) for a line without exactly 3 numbers, a token that is not a decimal number (``1_000``), NaN
     or Inf; or naming the file for fewer than 3 points.  A bad line costs one more pass over the file up to
     it, in constant memory.
@@ -123,8 +123,6 @@ def load_points(path: str | os.PathLike) -> np.ndarray:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # "input contained no data": reported below
             points = np.loadtxt(path, dtype=np.float64, ndmin=2, encoding="utf-8-sig")
-    except MemoryError:
-        raise MemoryError(f"{path}: too large to load into memory ({path.stat().st_size:,} bytes)") from None
     except UnicodeDecodeError as exc:
         raise ValueError(f"{path}: not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
     except ValueError as exc:

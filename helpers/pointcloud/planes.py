@@ -55,10 +55,8 @@ class Plane:
     @classmethod
     def from_surface(cls, surface) -> "Plane":
         """The plane of a ground-truth surface (anything with ``.normal`` and ``.offset``, e.g.
-        :class:`helpers.pointcloud.scenes.Surface`); TypeError for something else, ValueError for a surface
+        :class:`helpers.pointcloud.scenes.Surface`); AttributeError for something else, ValueError for a surface
         that is not planar (``normal`` is None)."""
-        if not (hasattr(surface, "normal") and hasattr(surface, "offset")):
-            raise TypeError(f"surface: need a surface with a normal and an offset, got {type(surface).__name__}")
         if surface.normal is None or surface.offset is None:
             raise ValueError(f"surface: {getattr(surface, 'name', surface)!r} is not planar, so it has no plane")
         return cls(surface.normal, surface.offset)

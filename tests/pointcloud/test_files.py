@@ -108,17 +108,6 @@ def test_line_numbers_count_newlines_only(tmp_path):
             load_points(path)
 
 
-def test_a_memory_error_names_the_file(tmp_path, monkeypatch):
-    path = write(tmp_path, "1 2 3\n4 5 6\n7 8 9\n")
-
-    def out_of_memory(*args, **kwargs):
-        raise MemoryError
-
-    monkeypatch.setattr(np, "loadtxt", out_of_memory)  # the parser is numpy's: what a huge file would do
-    with pytest.raises(MemoryError, match="scan.txt"):
-        load_points(path)
-
-
 @pytest.mark.parametrize("content, error, match", [
     (None, IsADirectoryError, "is a directory"),
     ("", ValueError, "empty file"),

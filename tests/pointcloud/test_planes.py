@@ -65,8 +65,6 @@ def test_plane_from_a_simulated_surface():
     assert np.allclose(pl.normal, s.normal) and pl.offset == pytest.approx(s.offset)
     with pytest.raises(ValueError, match="surface"):
         Plane.from_surface(load_truth("cluttered_table").surfaces[1])  # the cat is not planar
-    with pytest.raises(TypeError, match="surface"):
-        Plane.from_surface("floor")
 
 
 def test_repr_is_stable():
