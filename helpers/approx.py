@@ -31,7 +31,7 @@ from helpers.norms import sup_norm  # noqa: F401  re-exported: helpers.approx is
 
 
 # --------------------------------------------------------------------------------------------- input checks
-#: The highest degrees the methods support.  minimax: each Remez step solves a dense system of degree + 2
+#: The highest degrees the methods support (a higher degree is refused at once).  minimax: each Remez step solves a dense system of degree + 2
 #: unknowns (O(n^3) work) and searches 16 (n + 2) grid points, so a step at degree 1000 already takes seconds
 #: (degree 10**6 would need terabytes); least_squares: its Gauss-Legendre rules of up to 8 (2n + 8) points
 #: cost O(points^3) each (about 40 s at degree 300), and the L2 error of a smooth f reaches its round-off
@@ -40,15 +40,8 @@ MAX_DEGREE = {"minimax": 1000, "least_squares": 200}
 
 
 def _degree(degree: object, method: str) -> int:
-    """``degree`` checked: an integer (TypeError) from 0 to MAX_DEGREE[method] (ValueError saying why)."""
-    n = checks.integer(degree, "degree", minimum=0)
-    if n > MAX_DEGREE[method]:
-        why = ("each Remez step solves a dense system of degree + 2 unknowns (O(degree^3) work) on a grid of "
-               "16 (degree + 2) points" if method == "minimax" else
-               "the Gauss-Legendre rules cost O(degree^3) and the L2 error of a smooth f reaches round-off "
-               "long before")
-        raise ValueError(f"degree: {method} supports degrees up to {MAX_DEGREE[method]} ({why}), got {n}")
-    return n
+    """``degree`` checked: an integer (TypeError) from 0 to MAX_DEGREE[method] (ValueError)."""
+    return checks.integer(degree, "degree", minimum=0, maximum=MAX_DEGREE[method])
 
 
 # ------------------------------------------------------------------------------------------------ minimax

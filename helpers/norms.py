@@ -46,11 +46,9 @@ def evaluate(f: Function, x: np.ndarray, name: str = "f") -> np.ndarray:
         y = np.asarray(f(x))
     except (TypeError, ValueError) as exc:  # math.sin(array), "truth value of an array is ambiguous", ...
         raise ValueError(f"{name}: must accept a numpy array (be vectorised); calling it failed: {exc}") from exc
-    if y.dtype.kind not in "biuf":
-        raise ValueError(f"{name}: must return real numbers, got dtype {y.dtype}")
-    if y.shape not in ((), x.shape):
-        raise ValueError(f"{name}: returned shape {y.shape} for input of shape {x.shape}; a vectorised "
-                         f"function must return one value per input point")
+    if y.dtype.kind not in "biuf" or y.shape not in ((), x.shape):
+        raise ValueError(f"{name}: must return one real number per input point (be vectorised), got dtype "
+                         f"{y.dtype} and shape {y.shape} for input of shape {x.shape}")
     y = values(f, x, y)
     bad = ~np.isfinite(y)
     if bad.any():

@@ -128,10 +128,8 @@ def load_points(path: str | os.PathLike) -> np.ndarray:
     except ValueError as exc:
         row = _ROW.search(str(exc))
         raise _bad_line(path, int(row.group(1)) if row else None) from None
-    if points.size and points.shape[1] != 3:
-        raise _bad_line(path, 0)
-    if not np.isfinite(points).all():
-        raise _bad_line(path, int(np.flatnonzero(~np.isfinite(points).all(axis=1))[0]))
+    if points.size and points.shape[1] != 3 or not np.isfinite(points).all():  # the first such row, else row 0
+        raise _bad_line(path, int(np.argmin(np.isfinite(points).all(axis=1))) if points.shape[1] == 3 else 0)
     if len(points) < 3:
         raise ValueError(f"{path}: {'empty file, no points' if not points.size else f'only {len(points)} point(s)'}"
                          f"; a plane needs at least 3")
@@ -160,9 +158,7 @@ def locate_scan(name: str, data_dir: str | os.PathLike | None = None) -> ScanSou
     it is resolved first (so ``"data/sub/.."`` is shown as ``data/...``)."""
     if not _NAME.match(checks.instance(name, str, "name", "a scan name (str)")):
         raise ValueError(f"name: need a plain scan name such as 'clear_table', got {name!r}")
-    data = (data_folder() if data_dir is None else Path(data_dir)).resolve()
-    if not data.is_dir():
-        raise FileNotFoundError(f"data_dir: {data} is not a folder")
+    data = (data_folder() if data_dir is None else Path(data_dir)).resolve()  # not a folder: found in none
     folder = data.name or str(data)
     for origin, rel in (("course", f"course/{name}.txt"), ("bundled", f"{name}.txt")):
         if (data / rel).is_file():

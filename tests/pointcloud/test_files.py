@@ -263,7 +263,7 @@ def test_the_data_folder_is_found_beside_the_package_or_named(tmp_path, monkeypa
 
 @pytest.mark.parametrize("call, error, match", [
     (lambda tmp: locate_scan("../etc/passwd"), ValueError, "name: need a plain scan name"),
-    (lambda tmp: locate_scan("clear_table", tmp / "missing"), FileNotFoundError, "data_dir"),
+    (lambda tmp: locate_scan("clear_table", tmp / "missing"), FileNotFoundError, "exists in .*missing$"),
     (lambda tmp: locate_scan("no_such_scan", tmp), FileNotFoundError, "no scan 'no_such_scan'"),
     (lambda tmp: load_points(3), TypeError, "path"),
     (lambda tmp: write_scan(np.zeros((3, 3)), tmp), TypeError, "scan"),
