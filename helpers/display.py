@@ -14,6 +14,8 @@ from typing import Sequence
 import numpy as np
 from tabulate import tabulate
 
+from helpers import checks
+
 
 @dataclass(frozen=True)
 class Table:
@@ -60,8 +62,7 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[object]], *, floatfmt:
     headers = tuple(str(h) for h in headers)
     out = []
     for i, row in enumerate(rows):
-        if len(row) != len(headers):
-            raise ValueError(f"rows[{i}]: has {len(row)} cells, expected {len(headers)} (one per header)")
+        checks.length(row, f"rows[{i}]", len(headers), "cells (one per header)")
         out.append(tuple(_cell(v, floatfmt) for v in row))
     return Table(headers, tuple(out), caption)
 

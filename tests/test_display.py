@@ -34,7 +34,7 @@ def test_math_wraps_latex():
 
 
 REJECTED = {
-    "ragged rows": (lambda: table(["a", "b"], [(1, 2), (3,)]), ValueError, "rows[1]: has 1 cells, expected 2"),
+    "ragged rows": (lambda: table(["a", "b"], [(1, 2), (3,)]), ValueError, "rows[1]: need 2 cells (one per header), got 1"),
 }
 
 
