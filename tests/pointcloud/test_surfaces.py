@@ -10,6 +10,9 @@ from helpers.pointcloud import (DATA_DIR, Plane, PlaneResult, Roughness, find_pl
 from helpers.pointcloud.surfaces import (CELL, REACH, SurfaceReport, footprint, obstacles, occupied_share,
                                          open_sides, sequential_ransac, standing, survey, verdict)
 
+#: One worker runs this module, so that the bundled hallway's fixtures below are computed once, not once per worker.
+pytestmark = pytest.mark.xdist_group("test_surfaces.py")
+
 FOUR = ("floor", "ceiling", "left wall", "right wall")
 OPENINGS = ("door", "door recess")  # seen through an opening in the left wall
 
@@ -41,13 +44,20 @@ def true_obstacles(points, truth, name):
     return mask, area
 
 
-def test_obstacle_counts_match_the_truth_labelled_clutter_within_reach(bundled):
-    points, truth, found, names, reports = bundled
+@pytest.fixture(scope="module")
+def truth_obstacles(bundled):
+    """:func:`true_obstacles` of each of the four surfaces of the bundled hallway: {name: (mask, area)}."""
+    points, truth, *_ = bundled
+    return {name: true_obstacles(points, truth, name) for name in FOUR}
+
+
+def test_obstacle_counts_match_the_truth_labelled_clutter_within_reach(bundled, truth_obstacles):
+    *_, reports = bundled
     for report in reports:
-        mask, _ = true_obstacles(points, truth, report.name)
+        mask, _ = truth_obstacles[report.name]
         assert abs(report.obstacles.sum() - mask.sum()) <= 0.1 * mask.sum(), (report.name, report.obstacles.sum(),
                                                                                 mask.sum())
-    assert sum(mask.sum() for mask in (true_obstacles(points, truth, nm)[0] for nm in FOUR)) > 500  # not vacuous
+    assert sum(mask.sum() for mask, _ in truth_obstacles.values()) > 500  # not vacuous
 
 
 def test_the_door_and_its_recess_stand_on_no_surface(bundled):
@@ -59,10 +69,10 @@ def test_the_door_and_its_recess_stand_on_no_surface(bundled):
         assert not np.any(report.obstacles & opening), report.name
 
 
-def test_occupied_shares_match_the_truth(bundled):
-    points, truth, found, names, reports = bundled
+def test_occupied_shares_match_the_truth(bundled, truth_obstacles):
+    points, *_, reports = bundled
     for report in reports:
-        mask, area = true_obstacles(points, truth, report.name)
+        mask, area = truth_obstacles[report.name]
         assert report.area == pytest.approx(area.area, rel=0.1), report.name
         assert report.occupied == pytest.approx(occupied_share(points, mask, area), rel=0.2, abs=0.002), report.name
 
