@@ -168,12 +168,13 @@ def l2_norm(g: Function, a: float, b: float, *, noise: float = 0.0) -> float:
     probe = evaluate(g, grid, "g")  # g must be vectorised (quad calls it point by point)
     peaks = local_extrema(g, grid)[0]
     peaks = peaks[(peaks > a) & (peaks < b)]
+    floor = lambda top: (b - a) * (2 * top + noise) * (noise + 8 * EPS * top)  # noqa: E731  (units of g^2 x)
     out = integrate.quad(lambda t: float(values(g, np.array([t]))[0] ** 2), a, b, points=peaks if len(peaks) else None,
-                         epsabs=1e-300, epsrel=1e-13, limit=1000 + 2 * len(peaks), full_output=1)
+                         epsabs=floor(float(np.max(np.abs(probe)))), epsrel=1e-13, limit=1000 + 2 * len(peaks),
+                         full_output=1)  # no refining below the floor: there it would chase round-off
     value, abserr = out[0], out[1]
     top = max(float(np.max(np.abs(probe))), np.sqrt(max(value, 0.0) / (b - a)))  # a lower bound of max|g|
-    floor = (b - a) * (2 * top + noise) * (noise + 8 * EPS * top)
-    if len(out) == 4 and abserr > max(1e-10 * value, floor):
+    if len(out) == 4 and abserr > max(1e-10 * value, floor(top)):
         raise RuntimeError(f"l2_norm: quadrature did not converge ({out[3].splitlines()[0]}), "
                            f"integral {value:.6g} +- {abserr:.2g}")
     return float(np.sqrt(value))

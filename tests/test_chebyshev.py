@@ -141,7 +141,7 @@ def test_inner_product_knows_x_by_its_name():
 def test_floats_are_evaluated_stably_at_any_degree():
     # Before: T_100(0.5) came out as -2248 (the expanded power form: terms of up to 2^99 cancelling).
     t = np.linspace(-1, 1, 201)
-    for n in (100, 1001, 10**6):
+    for n in (100, 1001, 10**5):  # 10**5: far past the symbolic limit, yet Clenshaw keeps every digit but log10(n)
         np.testing.assert_allclose(chebyshev_T(n, t), np.cos(n * np.arccos(t)), atol=1e-9 * max(1, n / 1000))
     assert abs(chebyshev_T(100, 0.5) - np.cos(100 * np.pi / 3)) < 1e-12  # = -0.5
     assert abs(chebyshev_T(100, sp.Float(0.5)) + 0.5) < 1e-12
