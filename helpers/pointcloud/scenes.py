@@ -28,11 +28,6 @@ SEEDS = {"clear_table": 3537, "cluttered_table": 3888, "clean_hallway": 16524, "
 _WAVES = 24  # plane waves per rough surface
 
 
-def _positive(value, name: str) -> float:
-    """``value`` as a positive finite float (TypeError / ValueError naming ``name``)."""
-    return checks.real(value, name, positive=True)
-
-
 @dataclass(frozen=True)
 class Part:
     """One shape of a scene, the surface it belongs to, and that surface's roughness (RMS, m)."""
@@ -63,7 +58,7 @@ class Scene:
             checks.instance(part, Part, "parts", "a non-empty tuple of Part")
         checks.in_range(self.stride, "stride", 1, np.inf)  # pixels
         if self.density is not None:
-            _positive(self.density, "density")
+            checks.real(self.density, "density", positive=True)
 
 
 @dataclass(frozen=True)
@@ -141,7 +136,7 @@ def cat(paw_center, heading_deg: float = 0.0, size: float = 1.0) -> list[Part]:
     ``heading_deg`` about the vertical (0 = toward +x, 90 = toward +z, i.e. away from a forward-looking
     camera): ellipsoid body, head and muzzle, triangle ears, capsule legs and an S-shaped capsule tail.
     ``size`` 1 is a cat with a 0.42 m long body whose ear tips are 0.37 m above its paws."""
-    _positive(size, "size")
+    checks.real(size, "size", positive=True)
     R = rotation(-heading_deg)  # cat frame: x forward along the spine, z to its left, up = -y
     base = checks.vector(paw_center, "paw_center")
 
@@ -227,7 +222,7 @@ def _cluttered_hallway() -> Scene:
 
 def flat_wall(distance: float, sensor: Sensor | None = None, stride: float = 2) -> Scene:
     """A large smooth wall facing the camera at ``distance`` m (every pixel's true depth is ``distance``)."""
-    _positive(distance, "distance")
+    checks.real(distance, "distance", positive=True)
     wall = Part(Rectangle([0, 0, distance], [50, 0, 0], [0, 50, 0]), "wall")
     return Scene(f"wall at {distance:g} m", (wall,), Camera(), Sensor() if sensor is None else sensor, stride=stride)
 
