@@ -20,7 +20,8 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["integer", "real", "interval", "real_array", "function", "seed", "existing_file", "at_line", "vector"]
+__all__ = ["integer", "real", "interval", "real_array", "function", "seed", "existing_file", "at_line", "vector",
+           "instance", "one_of", "in_range", "length", "rotation"]
 
 
 def _is_bool(value: object) -> bool:
@@ -67,13 +68,13 @@ def interval(a: object, b: object, names: tuple[str, str] = ("a", "b")) -> tuple
 
 
 def real_array(values: object, name: str, *, ndim: int | None = None, columns: int | None = None,
-               min_rows: int = 0, finite: bool = True) -> np.ndarray:
+               min_rows: int = 0, finite: bool = True, positive: bool = False) -> np.ndarray:
     """``values`` as a float ndarray, checked.
 
     TypeError if the data are not real numbers: booleans, complex numbers, strings and objects are refused
     rather than silently read as 0/1 or truncated. ValueError for the wrong number of dimensions, of columns
     (``columns``: the length of the last axis), fewer than ``min_rows`` rows, or a non-finite entry (its
-    0-based index is named)."""
+    0-based index is named), or with ``positive`` an entry that is not > 0 (named the same way)."""
     arr = np.asarray(values)
     if arr.dtype.kind not in "iuf":
         what = {"b": "booleans", "c": "complex numbers", "U": "strings", "S": "bytes", "O": "Python objects"}
@@ -86,12 +87,11 @@ def real_array(values: object, name: str, *, ndim: int | None = None, columns: i
         raise ValueError(f"{name}: need {columns} columns, got shape {arr.shape}")
     if arr.ndim and len(arr) < min_rows:
         raise ValueError(f"{name}: need at least {min_rows} {'rows' if arr.ndim > 1 else 'values'}, got {len(arr)}")
-    if finite:
-        bad = ~np.isfinite(arr)
-        if bad.any():
+    for wanted, bad in (("finite", ~np.isfinite(arr) if finite else None), ("positive", ~(arr > 0) if positive else None)):
+        if bad is not None and bad.any():
             where = tuple(int(i[0]) for i in np.nonzero(bad)) if arr.ndim else ()  # nonzero refuses 0-d arrays
             at = f" at index {where[0] if len(where) == 1 else where} (0-based)" if arr.ndim else ""
-            raise ValueError(f"{name}: need finite numbers, got {arr[bad][0]}{at}")
+            raise ValueError(f"{name}: need {wanted} numbers, got {arr[bad][0]}{at}")
     return arr
 
 
@@ -127,10 +127,51 @@ def at_line(path: object, line: int, message: str) -> ValueError:
     return ValueError(f"{path}, line {line}: {message}")
 
 
-def vector(value: object, name: str, size: int = 3) -> np.ndarray:
+def vector(value: object, name: str, size: int = 3, *, positive: bool = False) -> np.ndarray:
     """``value`` as a float vector of ``size`` finite reals (a point, a direction): :func:`real_array`'s
-    TypeError / ValueError, and ValueError naming ``name`` for another length."""
-    v = real_array(value, name, ndim=1)
-    if v.shape != (size,):
-        raise ValueError(f"{name}: need {size} numbers, got shape {v.shape}")
+    TypeError / ValueError (``positive``: each > 0), and ValueError naming ``name`` for another length."""
+    v = real_array(value, name, ndim=1, positive=positive)
+    length(v, name, size, "numbers")
     return v
+
+
+def instance(value: object, types: type | tuple[type, ...], name: str, what: str):
+    """``value`` itself if it is an instance of ``types`` (a class or a tuple of classes); TypeError
+    ``"<name>: need <what>, got <its type>"`` otherwise."""
+    if not isinstance(value, types):
+        raise TypeError(f"{name}: need {what}, got {value!r:.60} of type {type(value).__name__}")
+    return value
+
+
+def one_of(value: object, choices, name: str):
+    """``value`` itself if it is one of ``choices``; ValueError naming the choices otherwise."""
+    if not any(value is c or (type(value) is type(c) and value == c) for c in choices):
+        raise ValueError(f"{name}: must be one of {tuple(choices)}, got {value!r:.60}")
+    return value
+
+
+def in_range(value: object, name: str, low: float, high: float, *, low_open: bool = False,
+             high_open: bool = False) -> float:
+    """``value`` as a finite float from ``low`` to ``high``, each end included unless ``low_open`` /
+    ``high_open``: :func:`real`'s TypeError and ValueError, and ValueError naming the interval outside it."""
+    v = real(value, name)
+    if not (low < v if low_open else low <= v) or not (v < high if high_open else v <= high):
+        raise ValueError(f"{name}: need a number in {'(' if low_open else '['}{low:g}, {high:g}"
+                         f"{')' if high_open else ']'}, got {v}")
+    return v
+
+
+def length(values, name: str, expected: int, what: str) -> None:
+    """ValueError ``"<name>: need <expected> <what>, got <len(values)>"`` unless ``len(values) == expected``
+    (one coefficient per atom, one y per x: a shorter list would otherwise be cut short by ``zip``)."""
+    if len(values) != expected:
+        raise ValueError(f"{name}: need {expected} {what}, got {len(values)}")
+
+
+def rotation(value: object, name: str) -> np.ndarray:
+    """``value`` as a 3x3 rotation matrix: orthogonal with determinant +1 (within 1e-9). A reflection is
+    refused: it would mirror a scene, turning a right-handed frame into a left-handed one."""
+    r = real_array(value, name, ndim=2, columns=3)
+    if r.shape != (3, 3) or not np.allclose(r.T @ r, np.eye(3), atol=1e-9) or np.linalg.det(r) < 0:
+        raise ValueError(f"{name}: need a 3x3 rotation matrix (orthogonal, determinant +1)")
+    return r

@@ -46,11 +46,9 @@ def evaluate(f: Function, x: np.ndarray, name: str = "f") -> np.ndarray:
         y = np.asarray(f(x))
     except (TypeError, ValueError) as exc:  # math.sin(array), "truth value of an array is ambiguous", ...
         raise ValueError(f"{name}: must accept a numpy array (be vectorised); calling it failed: {exc}") from exc
-    if y.dtype.kind not in "biuf":
-        raise ValueError(f"{name}: must return real numbers, got dtype {y.dtype}")
-    if y.shape not in ((), x.shape):
-        raise ValueError(f"{name}: returned shape {y.shape} for input of shape {x.shape}; a vectorised "
-                         f"function must return one value per input point")
+    if y.dtype.kind not in "biuf" or y.shape not in ((), x.shape):
+        raise ValueError(f"{name}: must return one real number per input point (be vectorised), got dtype "
+                         f"{y.dtype} and shape {y.shape} for input of shape {x.shape}")
     y = values(f, x, y)
     bad = ~np.isfinite(y)
     if bad.any():
@@ -170,12 +168,13 @@ def l2_norm(g: Function, a: float, b: float, *, noise: float = 0.0) -> float:
     probe = evaluate(g, grid, "g")  # g must be vectorised (quad calls it point by point)
     peaks = local_extrema(g, grid)[0]
     peaks = peaks[(peaks > a) & (peaks < b)]
+    floor = lambda top: (b - a) * (2 * top + noise) * (noise + 8 * EPS * top)  # noqa: E731  (units of g^2 x)
     out = integrate.quad(lambda t: float(values(g, np.array([t]))[0] ** 2), a, b, points=peaks if len(peaks) else None,
-                         epsabs=1e-300, epsrel=1e-13, limit=1000 + 2 * len(peaks), full_output=1)
+                         epsabs=floor(float(np.max(np.abs(probe)))), epsrel=1e-13, limit=1000 + 2 * len(peaks),
+                         full_output=1)  # no refining below the floor: there it would chase round-off
     value, abserr = out[0], out[1]
     top = max(float(np.max(np.abs(probe))), np.sqrt(max(value, 0.0) / (b - a)))  # a lower bound of max|g|
-    floor = (b - a) * (2 * top + noise) * (noise + 8 * EPS * top)
-    if len(out) == 4 and abserr > max(1e-10 * value, floor):
+    if len(out) == 4 and abserr > max(1e-10 * value, floor(top)):
         raise RuntimeError(f"l2_norm: quadrature did not converge ({out[3].splitlines()[0]}), "
                            f"integral {value:.6g} +- {abserr:.2g}")
     return float(np.sqrt(value))

@@ -18,6 +18,9 @@ def test_accepted_values_come_back_as_plain_python_or_float_arrays(tmp_path):
     assert checks.function(np.sin) is np.sin and checks.seed(0) == 0
     v = checks.vector((0, -1, 0), "up")
     assert v.dtype == float and v.tolist() == [0.0, -1.0, 0.0]
+    assert checks.instance("s", str, "x", "a str") == "s" and checks.one_of("sin", ("cos", "sin"), "kind") == "sin"
+    assert checks.in_range(0, "p", 0, 1) == 0.0 and checks.in_range(1e300, "s", 1, np.inf) == 1e300
+    checks.length([1, 2], "y", 2, "values")
     assert "vector" in checks.__all__
     f = tmp_path / "a.txt"
     f.write_text("1\n")
@@ -52,12 +55,29 @@ REJECTED = {
     "array rows": (lambda: checks.real_array(np.zeros((2, 3)), "p", min_rows=3), ValueError, "p: need at least 3 rows"),
     "array NaN located": (lambda: checks.real_array([[0, 1], [np.nan, 2]], "p"), ValueError,
                           "p: need finite numbers, got nan at index (1, 0) (0-based)"),
+    "array not positive": (lambda: checks.real_array([1.0, 0.0], "size", positive=True), ValueError,
+                           "size: need positive numbers, got 0.0 at index 1 (0-based)"),
+    "NaN not positive": (lambda: checks.real_array([np.nan], "t", finite=False, positive=True), ValueError,
+                         "t: need positive numbers, got nan at index 0"),
     "NaN scalar": (lambda: checks.real_array(np.float64("nan"), "z"), ValueError, "z: need finite numbers, got nan"),
     "not callable": (lambda: checks.function("sin"), TypeError, "f: need a callable, got 'sin'"),
     "seed negative": (lambda: checks.seed(-1), ValueError, "seed: need an integer >= 0"),
     "seed a float": (lambda: checks.seed(1.0), TypeError, "seed: need an integer"),
     "path a number": (lambda: checks.existing_file(3), TypeError, "path: need a file path"),
-    "vector of 2": (lambda: checks.vector([1, 2], "up"), ValueError, "up: need 3 numbers, got shape (2,)"),
+    "vector of 2": (lambda: checks.vector([1, 2], "up"), ValueError, "up: need 3 numbers, got 2"),
+    "instance": (lambda: checks.instance(2.0, str, "latex", "a str"), TypeError, "latex: need a str, got 2.0 of type float"),
+    "one of": (lambda: checks.one_of("tan", ("cos", "sin"), "kind"), ValueError, "kind: must be one of ('cos', 'sin')"),
+    "one of, not equal": (lambda: checks.one_of(True, (1, 2), "k"), ValueError, "k: must be one of (1, 2), got True"),
+    "in range, closed": (lambda: checks.in_range(1.5, "w", 0, 1), ValueError, "w: need a number in [0, 1], got 1.5"),
+    "in range, open": (lambda: checks.in_range(1, "p", 0, 1, high_open=True), ValueError, "p: need a number in [0, 1)"),
+    "in range, NaN": (lambda: checks.in_range(np.nan, "p", 0, 1), ValueError, "p: need a finite number, got nan"),
+    "in range, open below": (lambda: checks.in_range(0, "p", 0, 1, low_open=True), ValueError, "p: need a number in (0, 1]"),
+    "in range, a string": (lambda: checks.in_range("1", "p", 0, 1), TypeError, "p: need a real number"),
+    "rotation a reflection": (lambda: checks.rotation(np.diag([1.0, 1.0, -1.0]), "axes"), ValueError,
+                              "axes: need a 3x3 rotation matrix (orthogonal, determinant +1)"),
+    "rotation not orthogonal": (lambda: checks.rotation(2 * np.eye(3), "r"), ValueError, "r: need a 3x3 rotation"),
+    "rotation 2x3": (lambda: checks.rotation(np.eye(3)[:2], "r"), ValueError, "r: need a 3x3 rotation"),
+    "length": (lambda: checks.length([1.0], "y", 2, "values (one per x)"), ValueError, "y: need 2 values (one per x), got 1"),
     "vector of strings": (lambda: checks.vector(["1", "2", "3"], "up"), TypeError, "up: need real numbers"),
     "missing file": (lambda: checks.existing_file("/nonexistent/scan.txt", what="scan file"), FileNotFoundError,
                      "/nonexistent/scan.txt: no such scan file"),

@@ -113,7 +113,7 @@ def load_points(path: str | os.PathLike) -> np.ndarray:
 
     Parsed by ``numpy.loadtxt`` (UTF-8, a byte-order mark allowed; text after '#' ignored; numbers in plain
     decimal notation).  Raises FileNotFoundError / IsADirectoryError for a missing file or a folder,
-    MemoryError naming the file if it does not fit, and ValueError naming the file and the line (counting
+    numpy's MemoryError if it does not fit, and ValueError naming the file and the line (counting
     '\n' only) for a line without exactly 3 numbers, a token that is not a decimal number (``1_000``), NaN
     or Inf; or naming the file for fewer than 3 points.  A bad line costs one more pass over the file up to
     it, in constant memory.
@@ -123,17 +123,13 @@ def load_points(path: str | os.PathLike) -> np.ndarray:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # "input contained no data": reported below
             points = np.loadtxt(path, dtype=np.float64, ndmin=2, encoding="utf-8-sig")
-    except MemoryError:
-        raise MemoryError(f"{path}: too large to load into memory ({path.stat().st_size:,} bytes)") from None
     except UnicodeDecodeError as exc:
         raise ValueError(f"{path}: not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
     except ValueError as exc:
         row = _ROW.search(str(exc))
         raise _bad_line(path, int(row.group(1)) if row else None) from None
-    if points.size and points.shape[1] != 3:
-        raise _bad_line(path, 0)
-    if not np.isfinite(points).all():
-        raise _bad_line(path, int(np.flatnonzero(~np.isfinite(points).all(axis=1))[0]))
+    if points.size and points.shape[1] != 3 or not np.isfinite(points).all():  # the first such row, else row 0
+        raise _bad_line(path, int(np.argmin(np.isfinite(points).all(axis=1))) if points.shape[1] == 3 else 0)
     if len(points) < 3:
         raise ValueError(f"{path}: {'empty file, no points' if not points.size else f'only {len(points)} point(s)'}"
                          f"; a plane needs at least 3")
@@ -160,13 +156,9 @@ def locate_scan(name: str, data_dir: str | os.PathLike | None = None) -> ScanSou
     """Find scan ``name``: ``<data_dir>/course/<name>.txt`` (a student's copy of the course's file)
     if present, else the bundled ``<data_dir>/<name>.txt``.  ``data_dir`` defaults to :func:`data_folder`;
     it is resolved first (so ``"data/sub/.."`` is shown as ``data/...``)."""
-    if not isinstance(name, str):
-        raise TypeError(f"name: need a scan name (str), got {type(name).__name__}")
-    if not _NAME.match(name):
+    if not _NAME.match(checks.instance(name, str, "name", "a scan name (str)")):
         raise ValueError(f"name: need a plain scan name such as 'clear_table', got {name!r}")
-    data = (data_folder() if data_dir is None else Path(data_dir)).resolve()
-    if not data.is_dir():
-        raise FileNotFoundError(f"data_dir: {data} is not a folder")
+    data = (data_folder() if data_dir is None else Path(data_dir)).resolve()  # not a folder: found in none
     folder = data.name or str(data)
     for origin, rel in (("course", f"course/{name}.txt"), ("bundled", f"{name}.txt")):
         if (data / rel).is_file():
@@ -223,8 +215,7 @@ def load_truth(name_or_path: str | os.PathLike) -> Truth:
 def write_scan(scan: Scan, out_dir: str | os.PathLike) -> ScanFiles:
     """Write ``<scene>.txt`` (x y z per line, 5 significant digits) and ``<scene>.truth.json`` into ``out_dir``
     (created if missing)."""
-    if not isinstance(scan, Scan):
-        raise TypeError(f"scan: need a helpers.pointcloud.Scan, got {type(scan).__name__}")
+    checks.instance(scan, Scan, "scan", "a helpers.pointcloud.Scan")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)  # FileExistsError if out_dir is a file
     files = ScanFiles(out / f"{scan.scene}.txt", out / f"{scan.scene}.truth.json")

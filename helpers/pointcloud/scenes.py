@@ -28,11 +28,6 @@ SEEDS = {"clear_table": 3537, "cluttered_table": 3888, "clean_hallway": 16524, "
 _WAVES = 24  # plane waves per rough surface
 
 
-def _positive(value, name: str) -> float:
-    """``value`` as a positive finite float (TypeError / ValueError naming ``name``)."""
-    return checks.real(value, name, positive=True)
-
-
 @dataclass(frozen=True)
 class Part:
     """One shape of a scene, the surface it belongs to, and that surface's roughness (RMS, m)."""
@@ -59,12 +54,11 @@ class Scene:
     density: float | None = None
 
     def __post_init__(self):
-        if not self.parts or not all(isinstance(p, Part) for p in self.parts):
-            raise TypeError("parts: need a non-empty tuple of Part")
-        if checks.real(self.stride, "stride") < 1:
-            raise ValueError(f"stride: need a number >= 1 (pixels), got {self.stride!r}")
+        for part in self.parts or (None,):  # an empty tuple is refused as well
+            checks.instance(part, Part, "parts", "a non-empty tuple of Part")
+        checks.in_range(self.stride, "stride", 1, np.inf)  # pixels
         if self.density is not None:
-            _positive(self.density, "density")
+            checks.real(self.density, "density", positive=True)
 
 
 @dataclass(frozen=True)
@@ -91,10 +85,8 @@ class Truth:
 
     def index(self, name: str) -> int:
         """Index of the surface called ``name``."""
-        for k, s in enumerate(self.surfaces):
-            if s.name == name:
-                return k
-        raise ValueError(f"name: no surface {name!r}; surfaces are {[s.name for s in self.surfaces]}")
+        names = [s.name for s in self.surfaces]
+        return names.index(checks.one_of(name, names, "name"))
 
     def surface(self, name: str) -> Surface:
         """The surface called ``name`` (its plane, planarity and roughness)."""
@@ -124,9 +116,7 @@ def box_faces(name: str, center, size, faces, yaw_deg: float = 0.0) -> list[Part
     after ``name`` (e.g. {"left": "front"} names the -x face "<name> front").  Faces left out are not
     built: a face against a wall or the floor is never seen."""
     c = checks.vector(center, "center")
-    size = checks.vector(size, "size")
-    if not np.all(size > 0):
-        raise ValueError(f"size: need three positive edge lengths (m), got {size}")
+    size = checks.vector(size, "size", positive=True)  # edge lengths (m)
     hx, hy, hz = size / 2
     R = rotation(yaw_deg)
     ex, ey, ez = R[:, 0], R[:, 1], R[:, 2]
@@ -135,8 +125,7 @@ def box_faces(name: str, center, size, faces, yaw_deg: float = 0.0) -> list[Part
              "near": (-hz * ez, hx * ex, hy * ey), "far": (hz * ez, hx * ex, hy * ey)}
     parts = []
     for face, label in dict(faces).items():
-        if face not in table:
-            raise ValueError(f"faces: unknown face {face!r}; use {sorted(table)}")
+        checks.one_of(face, tuple(table), "faces")
         shift, u, v = table[face]
         parts.append(Part(Rectangle(c + shift, u, v), f"{name} {label}"))
     return parts
@@ -147,7 +136,7 @@ def cat(paw_center, heading_deg: float = 0.0, size: float = 1.0) -> list[Part]:
     ``heading_deg`` about the vertical (0 = toward +x, 90 = toward +z, i.e. away from a forward-looking
     camera): ellipsoid body, head and muzzle, triangle ears, capsule legs and an S-shaped capsule tail.
     ``size`` 1 is a cat with a 0.42 m long body whose ear tips are 0.37 m above its paws."""
-    _positive(size, "size")
+    checks.real(size, "size", positive=True)
     R = rotation(-heading_deg)  # cat frame: x forward along the spine, z to its left, up = -y
     base = checks.vector(paw_center, "paw_center")
 
@@ -233,7 +222,7 @@ def _cluttered_hallway() -> Scene:
 
 def flat_wall(distance: float, sensor: Sensor | None = None, stride: float = 2) -> Scene:
     """A large smooth wall facing the camera at ``distance`` m (every pixel's true depth is ``distance``)."""
-    _positive(distance, "distance")
+    checks.real(distance, "distance", positive=True)
     wall = Part(Rectangle([0, 0, distance], [50, 0, 0], [0, 50, 0]), "wall")
     return Scene(f"wall at {distance:g} m", (wall,), Camera(), Sensor() if sensor is None else sensor, stride=stride)
 
@@ -243,9 +232,7 @@ def scene(name: str) -> Scene:
     builders = {"clear_table": lambda: _table_scene("clear_table", False),
                 "cluttered_table": lambda: _table_scene("cluttered_table", True),
                 "clean_hallway": _clean_hallway, "cluttered_hallway": _cluttered_hallway}
-    if not isinstance(name, str) or name not in builders:
-        raise ValueError(f"name: unknown scene {name!r}; choose one of {SCENE_NAMES}")
-    return builders[name]()
+    return builders[checks.one_of(name, SCENE_NAMES, "name")]()
 
 
 # ---------------------------------------------------------------- ground truth

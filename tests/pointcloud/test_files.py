@@ -108,17 +108,6 @@ def test_line_numbers_count_newlines_only(tmp_path):
             load_points(path)
 
 
-def test_a_memory_error_names_the_file(tmp_path, monkeypatch):
-    path = write(tmp_path, "1 2 3\n4 5 6\n7 8 9\n")
-
-    def out_of_memory(*args, **kwargs):
-        raise MemoryError
-
-    monkeypatch.setattr(np, "loadtxt", out_of_memory)  # the parser is numpy's: what a huge file would do
-    with pytest.raises(MemoryError, match="scan.txt"):
-        load_points(path)
-
-
 @pytest.mark.parametrize("content, error, match", [
     (None, IsADirectoryError, "is a directory"),
     ("", ValueError, "empty file"),
@@ -274,7 +263,7 @@ def test_the_data_folder_is_found_beside_the_package_or_named(tmp_path, monkeypa
 
 @pytest.mark.parametrize("call, error, match", [
     (lambda tmp: locate_scan("../etc/passwd"), ValueError, "name: need a plain scan name"),
-    (lambda tmp: locate_scan("clear_table", tmp / "missing"), FileNotFoundError, "data_dir"),
+    (lambda tmp: locate_scan("clear_table", tmp / "missing"), FileNotFoundError, "exists in .*missing$"),
     (lambda tmp: locate_scan("no_such_scan", tmp), FileNotFoundError, "no scan 'no_such_scan'"),
     (lambda tmp: load_points(3), TypeError, "path"),
     (lambda tmp: write_scan(np.zeros((3, 3)), tmp), TypeError, "scan"),
