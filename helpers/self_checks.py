@@ -11,7 +11,7 @@ Functions ``f`` and ``p`` are vectorised callables (numpy ufuncs, ``numpy.polyno
 - Problem 1: :func:`taylor_terms` (a); :func:`minimax` (c); :func:`least_squares` (d); :func:`error_norms` (c), (d)
 - Problem 2: :func:`break_location`, :func:`reproduces_samples`
 - Problem 3: :func:`chebyshev_polynomial`, :func:`orthogonality` (a); :func:`length` (b)
-- Problem 4: :func:`tls_plane` (a); :func:`ransac_inliers` (b), (c); :func:`hallway_planes` (d), (e)
+- Problem 4: :func:`tls_plane` (a); :func:`ransac_inliers` (b), (c); :func:`hallway_planes` (d), (e); :func:`smoothness` (e)
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ from helpers.taylor import taylor_coefficients
 __all__ = ["Verdict", "taylor_terms", "minimax", "least_squares", "error_norms", "reproduces_samples",
            "break_location", "chebyshev_polynomial", "orthogonality", "length", "tls_plane", "ransac_inliers",
            "hallway_planes"]
+__all__ += ["smoothness"]
 
 #: Sample counts tried when a residual is not orthogonal on the interval: is it a fit on that many equispaced points?
 COMMON_SAMPLE_COUNTS = (5, 10, 11, 20, 21, 40, 41, 50, 51, 100, 101, 200, 201, 500, 501, 1000, 1001)
@@ -480,3 +481,52 @@ def hallway_planes(normals, names, offsets=None, *, up=(0.0, -1.0, 0.0), right=(
                 where = "above" if low == "floor" else "right of"
                 return Verdict(False, f"your {low} lies {where} your {high}: swap the names")
     return Verdict(True, "your four planes are pairwise parallel or perpendicular and named by where they lie")
+
+
+def _graph_fit_rms(p: np.ndarray) -> float:
+    """RMS of the depth residuals z - (ax + by + c) of the least-squares fit of z on x and y (metres)."""
+    design = np.column_stack([p[:, 0], p[:, 1], np.ones(len(p))])
+    return float(np.sqrt(np.mean((p[:, 2] - design @ np.linalg.lstsq(design, p[:, 2], rcond=None)[0]) ** 2)))
+
+
+def smoothness(points, normal, offset, rms, root_lambda_min, *, tolerance: float = 1e-3,
+               angle_tolerance: float = 0.01) -> Verdict:
+    """The two smoothness scores of one surface: ``rms``, the RMS distance sqrt(mean (n . p + d)^2) of its
+    ``points`` (N x 3, metres) to the student's plane normal . p + offset = 0, and ``root_lambda_min``,
+    sqrt of the least eigenvalue of their covariance C = (1/N) sum (p - c)(p - c)^T (metres).
+
+    Each is compared with what the student's own plane and points give (relative ``tolerance``); a wrong one is
+    told apart from λ_min itself (m²), the scatter matrix (no 1/N), the mean distance and the depth residuals of
+    a z = ax + by + c fit. Both right, they agree only when the plane is the TLS plane of these points: its normal
+    within ``angle_tolerance`` degrees of the least eigenvector of C."""
+    p = checks.real_array(points, "points", ndim=2, columns=3, min_rows=3)
+    n, d = _unit_plane(normal, offset)
+    given_rms = checks.real(rms, "rms", nonnegative=True)
+    given_root = checks.real(root_lambda_min, "root_lambda_min", nonnegative=True)
+    distances = p @ n + d
+    own_rms = float(np.sqrt(np.mean(distances ** 2)))
+    lambda_min = max(float(np.linalg.eigvalsh(np.cov(p.T, bias=True))[0]), 0.0)
+    near = lambda given, value: abs(given - value) <= tolerance * value  # noqa: E731
+    problems = []
+    if not near(given_rms, own_rms):
+        hints = ((float(np.mean(np.abs(distances))), "that is the mean distance, not the root of the mean square"),
+                 (_graph_fit_rms(p), "that is the RMS of the depth residuals of a z = ax + by + c fit, which "
+                                     "measures vertical distances, not distances to the plane"))
+        hint = next((text for value, text in hints if near(given_rms, value)), "recompute it")
+        problems.append(f"your RMS {_g(given_rms)} m is not that of the distances |n . p + d| of these points to "
+                        f"your plane: {hint}")
+    if not near(given_root, np.sqrt(lambda_min)):
+        hints = ((lambda_min, "that is λ_min itself (m²): take its square root to compare it with the RMS"),
+                 (np.sqrt(lambda_min * len(p)), "that is from the scatter matrix: divide it by N for the covariance"))
+        hint = next((text for value, text in hints if near(given_root, value)),
+                    "take the least eigenvalue of the covariance (1/N) Σ (p − p̄)(p − p̄)ᵀ, then its square root")
+        problems.append(f"your √λ_min {_g(given_root)} is not that of these points: {hint}")
+    tilt = _angle(n, np.linalg.eigh(np.cov(p.T, bias=True))[1][:, 0])
+    if not problems and tilt > angle_tolerance:
+        problems.append(f"your normal is {tilt:.2g}° from the least eigenvector of these points' covariance: your "
+                        f"plane is not their TLS plane (fit it to them alone, by orthogonal distances), so its RMS "
+                        f"exceeds √λ_min")
+    if problems:
+        return Verdict(False, "; ".join(problems))
+    return Verdict(True, "your RMS distance is that of your plane's points and equals their √λ_min: your plane is "
+                         "their TLS plane, and the two scores agree")

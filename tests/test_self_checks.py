@@ -352,3 +352,68 @@ def test_bad_input_is_refused_naming_the_argument():
         sc.orthogonality(sympy.Symbol("x"), 6, 7)
     with pytest.raises(ValueError, match="^degree"):
         sc.minimax(np.sinh, line(1.0), -2, 2, -1)
+
+
+def tilted_surface(seed=1, noise=0.005, half_width=1.0):
+    """A plane facing the camera at 53 degrees (unit normal (0.8, 0, -0.6)), 3 m ahead, 2 half_width across,
+    ``noise`` (5 mm) along its normal: its TLS plane's RMS distance and sqrt(lambda_min) are both near 5 mm, the
+    depth residuals of a z = ax + by + c fit 5 / 0.6 = 8.3 mm."""
+    rng = np.random.default_rng(seed)
+    normal, u, v = np.array([0.8, 0.0, -0.6]), np.array([0.6, 0.0, 0.8]), np.array([0.0, 1.0, 0.0])
+    s = rng.uniform(-half_width, half_width, (4000, 2))
+    return np.array([0.0, 0.0, 3.0]) + s[:, :1] * u + s[:, 1:] * v + rng.normal(0, noise, (4000, 1)) * normal
+
+
+def assert_no_score(verdict, *scores):
+    """A failed verdict that shows none of the right scores (metres or millimetres, 2 or 3 significant digits)."""
+    assert not verdict.passed
+    for score in scores:
+        for shown in (f"{score:#.2g}", f"{score:#.3g}", f"{1e3 * score:#.2g}", f"{1e3 * score:#.3g}"):
+            assert shown not in verdict.message, shown
+
+
+def test_smoothness_of_a_tls_plane_passes():
+    points = tilted_surface()
+    normal, offset = tls(points)
+    rms = float(np.sqrt(np.mean((points @ normal + offset) ** 2)))
+    root = float(np.sqrt(np.linalg.eigvalsh(np.cov(points.T, bias=True))[0]))
+    assert abs(rms - 0.005) < 2e-4 and abs(rms - root) < 1e-12  # the closed form: both are the noise's RMS
+    verdict = sc.smoothness(points, normal, offset, rms, root)
+    assert verdict.passed and "the two scores agree" in verdict.message
+
+
+def test_smoothness_lambda_min_for_its_root_fails_and_says_so():
+    points = tilted_surface()
+    normal, offset = tls(points)
+    lambda_min = float(np.linalg.eigvalsh(np.cov(points.T, bias=True))[0])
+    rms = float(np.sqrt(lambda_min))
+    verdict = sc.smoothness(points, normal, offset, rms, lambda_min)
+    assert "your √λ_min 2.5e-05 is not that of these points: that is λ_min itself (m²)" in verdict.message
+    assert_no_score(verdict, rms)
+    scatter = sc.smoothness(points, normal, offset, rms, np.sqrt(lambda_min * len(points)))
+    assert "divide it by N" in scatter.message
+
+
+def test_smoothness_about_a_graph_fit_fails_and_says_why():
+    points = tilted_surface()
+    design = np.column_stack([points[:, 0], points[:, 1], np.ones(len(points))])
+    a, b, c = np.linalg.lstsq(design, points[:, 2], rcond=None)[0]
+    depth_rms = float(np.sqrt(np.mean((points[:, 2] - design @ [a, b, c]) ** 2)))
+    assert abs(depth_rms - 0.005 / 0.6) < 3e-4  # 5 mm along the normal is 5 / |n_z| mm in depth
+    normal, offset = tls(points)
+    root = float(np.sqrt(np.linalg.eigvalsh(np.cov(points.T, bias=True))[0]))
+    verdict = sc.smoothness(points, normal, offset, depth_rms, root)
+    assert verdict.message.startswith("your RMS 0.0083 m is not that of the distances") and \
+        "depth residuals of a z = ax + by + c fit" in verdict.message
+    assert_no_score(verdict, root)
+    # the same fit's own plane, (a, b, -1) . p + c = 0, with its own RMS: the right RMS of the wrong plane. Its
+    # tilt from the TLS plane grows with (noise / extent)^2: 0.006 deg here, so a rougher, smaller surface
+    points = tilted_surface(noise=0.02, half_width=0.5)
+    design = np.column_stack([points[:, 0], points[:, 1], np.ones(len(points))])
+    a, b, c = np.linalg.lstsq(design, points[:, 2], rcond=None)[0]
+    root = float(np.sqrt(np.linalg.eigvalsh(np.cov(points.T, bias=True))[0]))
+    graph = np.array([a, b, -1.0]) / np.linalg.norm([a, b, -1.0]), c / np.linalg.norm([a, b, -1.0])
+    own = float(np.sqrt(np.mean((points @ graph[0] + graph[1]) ** 2)))
+    tilted = sc.smoothness(points, *graph, own, root)
+    assert not tilted.passed and "your plane is not their TLS plane" in tilted.message
+    assert sc.smoothness(points, *tls(points), root, root).passed
