@@ -144,7 +144,7 @@ ANSWERS = {
     "02_identifying_a_function.ipynb": ["37.5", "7.5x", "7.5 x", "0.5x^3", "0.5 x^3", "10x - x^2", "10 x - x**2"],
     "03_chebyshev_polynomials.ipynb": ["32x^6", "32 x^{6}", "32*x**6", "112x^5", "112 x^{5}", "112*x**5",
                                        r"\sqrt{\pi/2}", "sqrt(pi/2)"],
-    "04_planes_in_point_clouds.ipynb": ["0.002737", "0.00271"],
+    "04_planes_in_point_clouds.ipynb": ["0.002737", "0.00271", "6.49", "35.7", "7.73"],
 }
 
 
