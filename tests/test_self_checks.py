@@ -417,3 +417,15 @@ def test_smoothness_about_a_graph_fit_fails_and_says_why():
     tilted = sc.smoothness(points, *graph, own, root)
     assert not tilted.passed and "your plane is not their TLS plane" in tilted.message
     assert sc.smoothness(points, *tls(points), root, root).passed
+
+
+def test_smoothness_mean_distance_for_the_rms_is_named_and_bad_input_refused():
+    points = tilted_surface()
+    normal, offset = tls(points)
+    root = float(np.sqrt(np.linalg.eigvalsh(np.cov(points.T, bias=True))[0]))
+    mean = float(np.mean(np.abs(points @ normal + offset)))  # sqrt(2 / pi) of the RMS for Gaussian noise
+    verdict = sc.smoothness(points, normal, offset, mean, root)
+    assert "that is the mean distance, not the root of the mean square" in verdict.message
+    assert_no_score(verdict, root)
+    with pytest.raises(ValueError, match="^rms"):
+        sc.smoothness(points, normal, offset, -mean, root)
