@@ -229,15 +229,24 @@ class Verdict:
         return "\n".join([f"rule: {self.rule}", head, *(f"  {name}: {why}" for name, why in self.reasons)])
 
 
+def _roughness_text(r: Roughness) -> str:
+    """The roughness beyond the sensor in words: below ``r.resolution`` it is no evidence of roughness, and
+    the reason says how much the scan could miss."""
+    if r.rms < r.resolution:
+        return (f"{1e3 * r.rms:.1f} mm beyond the sensor, below the {1e3 * r.resolution:.1f} mm "
+                "this scan resolves there")
+    return f"{1e3 * r.rms:.1f} mm beyond the sensor"
+
+
 def _reason(s: SurfaceReport, best: SurfaceReport | None, max_roughness: float) -> str:
-    rough, free = 1e3 * s.roughness.rms, f"{s.free_area:.1f} m² free ({100 * s.occupied:.1f} % occupied)"
+    rough, free = _roughness_text(s.roughness), f"{s.free_area:.1f} m² free ({100 * s.occupied:.1f} % occupied)"
     if s.roughness.rms > max_roughness:
-        return f"too rough: {rough:.1f} mm beyond the sensor (over {1e3 * max_roughness:g} mm); {free}"
+        return f"too rough: {rough} (over {1e3 * max_roughness:g} mm); {free}"
     if best is None:
-        return f"smooth enough ({rough:.1f} mm beyond the sensor), but no free area: {free}"
+        return f"smooth enough ({rough}), but no free area: {free}"
     if s is best:
-        return f"smooth enough ({rough:.1f} mm beyond the sensor) and the most obstacle-free area: {free}"
-    return f"smooth enough ({rough:.1f} mm beyond the sensor), but less free area: {free}"
+        return f"smooth enough ({rough}) and the most obstacle-free area: {free}"
+    return f"smooth enough ({rough}), but less free area: {free}"
 
 
 def verdict(reports, *, max_roughness: float = MAX_ROUGHNESS) -> Verdict:

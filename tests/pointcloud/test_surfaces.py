@@ -145,6 +145,16 @@ def test_the_verdict_rule_in_every_case():
         assert v.safest is None and "safest: none" in str(v) and "floor" in dict(v.reasons)
 
 
+def test_a_roughness_below_the_scans_resolution_is_said_to_be_no_evidence():
+    """0 mm beyond the sensor on a far wall (its sensor share above its RMS) means the scan cannot tell, not that
+    the wall is perfectly smooth: the reason gives the resolution; one above it reads plainly."""
+    far = SurfaceReport("right wall", 100, 0.013, 0.013, Roughness(0.0, 0.005, 0.014, 100), np.zeros(1, bool),
+                        2.5, 0.0)
+    reasons = dict(verdict([far, report("floor", 0.002, 8.0, 0.05)]).reasons)
+    assert "0.0 mm beyond the sensor, below the 5.0 mm this scan resolves there" in reasons["right wall"]
+    assert "(2.0 mm beyond the sensor)" in reasons["floor"]
+
+
 def test_sequential_ransac_stops_at_a_quarter_of_the_points():
     rng = np.random.default_rng(3)
     tube = []
