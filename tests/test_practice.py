@@ -148,33 +148,37 @@ ANSWERS = {
 }
 
 
-@pytest.mark.parametrize("name", sorted(ANSWERS))
-def test_chapter_practice_edition_hides_the_answers_and_stops_at_the_first_region(tmp_path, name):
-    chapter_path = ROOT / "notebooks" / name
-    nb = nbformat.read(chapter_path, as_version=4)
+def marked_chapter(name: str) -> nbformat.NotebookNode:
+    """The chapter ``name`` of notebooks/, skipping the test if it has no solution region."""
+    nb = nbformat.read(ROOT / "notebooks" / name, as_version=4)
     if not any(practice.MARKER.search(cell.source) for cell in nb.cells):
         pytest.skip(f"{name}: no solution region marked yet")
-    edition = practice.practice(nb, name)
+    return nb
+
+
+def execute_beside_the_chapters(nb: nbformat.NotebookNode) -> None:
+    """Run ``nb`` in a fresh kernel from notebooks/, where the chapters' relative paths (../data) hold."""
+    NotebookClient(nb, timeout=600, kernel_name="python3",
+                   resources={"metadata": {"path": str(ROOT / "notebooks")}}).execute()
+
+
+@pytest.mark.parametrize("name", sorted(ANSWERS))
+def test_chapter_practice_edition_hides_the_answers_and_stops_at_the_first_region(tmp_path, name):
+    edition = practice.practice(marked_chapter(name), name)
     text = "\n".join(cell.source for cell in edition.cells)
     assert [a for a in ANSWERS[name] if a in text] == []
-    client = NotebookClient(edition, timeout=600, kernel_name="python3",
-                            resources={"metadata": {"path": str(chapter_path.parent)}})
     with pytest.raises(CellExecutionError) as stopped:
-        client.execute()
+        execute_beside_the_chapters(edition)
     assert stopped.value.ename == "NotImplementedError"  # not a NameError for something the answers cell defined
 
 
 @pytest.mark.parametrize("name", sorted(ANSWERS))
 def test_chapter_with_its_solutions_put_back_runs_through_and_passes_every_self_check(tmp_path, name):
-    chapter_path = ROOT / "notebooks" / name
-    nb = nbformat.read(chapter_path, as_version=4)
-    if not any(practice.MARKER.search(cell.source) for cell in nb.cells):
-        pytest.skip(f"{name}: no solution region marked yet")
+    nb = marked_chapter(name)
     for cell in nb.cells:  # the official solution code put back: the markers dropped, the code kept
         cell.source = "\n".join(line for line in cell.source.splitlines() if not practice.MARKER.match(line))
     filled = practice.practice(nb, name)  # without the answers cell, as a student's notebook is
-    NotebookClient(filled, timeout=600, kernel_name="python3",
-                   resources={"metadata": {"path": str(chapter_path.parent)}}).execute()
+    execute_beside_the_chapters(filled)
     shown = [o.get("text", "") + str(o.get("data", {}).get("text/plain", "")) for c in filled.cells
              if c.cell_type == "code" for o in c.outputs]
     assert any(text.startswith("✓ ") for text in shown)  # the self-checks ran
