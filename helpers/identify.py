@@ -213,14 +213,15 @@ class _Search:
         is found whatever the number of samples); None when no jump stands out by MIN_CONTRAST."""
         _require_uniform(self.x[i:j + 1])
         noise = float(np.max(self.sigma[i:j + 1]))
-        stride = 1
+        stride, clearest = 1, 0.0
         while (j - i) // stride + 1 >= 2 * MIN_PIECE - 1:
             est = locate_break(self.y[i:j + 1:stride], noise=noise)
             if est.contrast >= MIN_CONTRAST:
                 start = i + stride * est.index
                 return start, start + stride * (est.order + 1)
-            self.contrast[i, j] = max(est.contrast, self.contrast.get((i, j), 0.0))
+            clearest = max(clearest, est.contrast)
             stride *= 2
+        self.contrast[i, j] = clearest  # recorded only when no step located it
         return None
 
     def shortlist(self, i: int, j: int, window: tuple[int, int]) -> range:

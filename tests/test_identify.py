@@ -364,6 +364,15 @@ def test_a_break_too_faint_at_the_sample_step_is_found_at_a_coarser_one():
     assert model.sympy(t)[0] == 10 * t - t**2 and sympy.expand(model.sympy(t)[1] - (25 + (t - 5) ** 3 / 2)) == 0
 
 
+def test_a_break_found_at_a_coarser_step_is_not_blamed_when_the_pieces_do_not_fit():
+    # Before: a step too fine to see the break was remembered even when a coarser one found it, so pieces
+    # beyond the candidates (a cubic with max_degree=1) were reported as "no break could be located".
+    x = np.linspace(0, 10, 301)
+    with pytest.raises(ValueError) as refused:
+        identify(x, rounded(f_2015(x), digits=6), digits=6, max_degree=1, max_frequency=0)
+    assert str(refused.value).startswith("y: no sparse description found: no combination")
+
+
 def test_a_search_that_cannot_finish_is_refused_at_once():
     # Before: max_degree=10**6 died of MemoryError after 37 s, max_frequency=10**5 after 14 s.
     x = sample_points(101, 0.0, 0.1)
