@@ -8,6 +8,8 @@ module changes no global style.
 
 from __future__ import annotations
 
+import itertools
+
 import matplotlib.pyplot as plt
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
@@ -36,10 +38,11 @@ NAMED = {"floor": 0, "table": 0, "ceiling": 1, "left wall": 2, "right wall": 3, 
 
 def surface_colors(names) -> list[str]:
     """Colours of the surfaces ``names`` of one figure: a name in NAMED has its fixed colour; the others take,
-    in order, the colours of SURFACE_COLORS that no named surface of the figure uses."""
+    in order, the colours of SURFACE_COLORS that no named surface of the figure uses (again from the first,
+    when there are more surfaces than colours)."""
     names = list(names)
     fixed = {NAMED[n] for n in names if n in NAMED}
-    free = iter([k for k in range(len(SURFACE_COLORS)) if k not in fixed])
+    free = itertools.cycle([k for k in range(len(SURFACE_COLORS)) if k not in fixed])
     return [SURFACE_COLORS[NAMED[n]] if n in NAMED else SURFACE_COLORS[next(free)] for n in names]
 
 

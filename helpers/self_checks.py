@@ -29,8 +29,7 @@ from helpers.taylor import taylor_coefficients
 
 __all__ = ["Verdict", "taylor_terms", "minimax", "least_squares", "error_norms", "reproduces_samples",
            "break_location", "chebyshev_polynomial", "orthogonality", "length", "tls_plane", "ransac_inliers",
-           "hallway_planes"]
-__all__ += ["smoothness"]
+           "hallway_planes", "smoothness"]
 
 #: Sample counts tried when a residual is not orthogonal on the interval: is it a fit on that many equispaced points?
 COMMON_SAMPLE_COUNTS = (5, 10, 11, 20, 21, 40, 41, 50, 51, 100, 101, 200, 201, 500, 501, 1000, 1001)
@@ -427,9 +426,8 @@ def _threshold(threshold, count: int) -> tuple[np.ndarray | float, str]:
     if np.ndim(threshold) == 0:
         t = checks.real(threshold, "threshold", positive=True)
         return t, f"{t:g} m"
-    t = checks.real_array(threshold, "threshold", ndim=1)
-    if t.size != count or not np.all(t > 0):
-        raise ValueError(f"threshold: need one positive value per point ({count}), got {t.size} values")
+    t = checks.real_array(threshold, "threshold", ndim=1, positive=True)
+    checks.length(t, "threshold", count, "values, one per point")
     return t, f"their thresholds ({t.min():.2g} to {t.max():.2g} m)"
 
 
@@ -458,6 +456,9 @@ def hallway_planes(normals, names, offsets=None, *, up=(0.0, -1.0, 0.0), right=(
     and "ceiling" along ``up``, "left wall" and "right wall" along ``right`` (camera frame: y down, x right).
     With ``offsets`` (n . p + offset = 0), the floor must lie lower along ``up`` than the ceiling, and the
     left wall lower along ``right`` than the right wall."""
+    checks.length(normals, "normals", 4, "normals, one per surface")
+    if offsets is not None:
+        checks.length(offsets, "offsets", 4, "offsets, one per surface")
     planes = [_unit_plane(nv, 0.0 if offsets is None else offsets[k]) for k, nv in enumerate(normals)]
     units = [nv for nv, _ in planes]
     up, right = _unit_plane(up, 0.0)[0], _unit_plane(right, 0.0)[0]

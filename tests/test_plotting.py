@@ -51,3 +51,11 @@ def test_curve_colors_are_the_roles_then_distinct_extras():
     assert colors[:6] == [plotting.COLORS[k] for k in ("data", "fit", "alt", "extra", "accent", "muted")]
     assert len(colors) == 8 and len(set(colors)) == 8
     assert all(matplotlib.colors.is_color_like(c) for c in colors)
+
+
+def test_more_unnamed_surfaces_than_colours_reuse_the_free_colours():
+    """Past the palette, surface_colors ended in a bare StopIteration; now the free colours come round again."""
+    names = ["floor"] + [f"patch {k}" for k in range(12)]
+    colours = plotting.surface_colors(names)
+    assert len(colours) == 13 and colours[0] == plotting.SURFACE_COLORS[0]
+    assert plotting.SURFACE_COLORS[0] not in colours[1:] and colours[1] == colours[1 + len(set(colours[1:]))]

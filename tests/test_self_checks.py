@@ -322,7 +322,8 @@ def test_plain_fit_of_the_cat_scan_as_the_tables_plane():
     per_point = np.full(len(points), 0.01)  # a noise model's threshold, one per point
     assert sc.ransac_inliers(points, normal, offset, per_point, reference).passed
     assert "pulling it" in sc.ransac_inliers(points, *cat_pulled, per_point, reference).message
-    with pytest.raises(ValueError, match="^threshold: need one positive value per point"):
+    n = len(points)
+    with pytest.raises(ValueError, match=f"^threshold: need {n} values, one per point, got {n - 1}"):
         sc.ransac_inliers(points, normal, offset, per_point[1:], reference)
 
 
@@ -429,3 +430,16 @@ def test_smoothness_mean_distance_for_the_rms_is_named_and_bad_input_refused():
     assert_no_score(verdict, root)
     with pytest.raises(ValueError, match="^rms"):
         sc.smoothness(points, normal, offset, -mean, root)
+
+
+def test_the_planes_and_thresholds_are_counted_before_they_are_judged():
+    """Three normals for four names passed (one surface was never looked at), and a non-positive threshold was
+    reported as a wrong count."""
+    normals = [(0, -1.0, 0), (0, 1.0, 0), (1.0, 0, 0)]
+    with pytest.raises(ValueError, match="^normals: need 4 normals, one per surface, got 3"):
+        sc.hallway_planes(normals, ["floor", "ceiling", "left wall", "right wall"])
+    points = np.random.default_rng(0).normal(size=(5, 3))
+    with pytest.raises(ValueError, match="^threshold: need positive"):
+        sc.ransac_inliers(points, (0, 0, 1.0), 0.0, [0.1, 0.1, 0.0, 0.1, 0.1], 5)
+    with pytest.raises(ValueError, match="^threshold: need 5 values, one per point, got 4"):
+        sc.ransac_inliers(points, (0, 0, 1.0), 0.0, [0.1] * 4, 5)

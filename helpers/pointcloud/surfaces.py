@@ -24,7 +24,7 @@ import numpy as np
 from scipy.spatial import Delaunay, cKDTree
 
 from helpers import checks
-from helpers.pointcloud.planes import Plane, as_points, fit_plane
+from helpers.pointcloud.planes import Plane, as_points, as_thresholds, fit_plane
 from helpers.pointcloud.ransac import PlaneResult, ransac_plane
 from helpers.pointcloud.surface_noise import Roughness, own_roughness
 
@@ -204,6 +204,7 @@ def survey(points, results, names, *, reach: float = REACH, cell: float = CELL) 
     band do not count as roughness."""
     p = as_points(points)
     reach = checks.real(reach, "reach", positive=True)
+    checks.length(names, "names", len(results), "names, one per result")  # zip would drop the rest
     areas = [footprint(p[r.inliers], r.plane, cell=cell) for r in results]
     masks = _obstacle_masks(p, results, areas, reach)
     reports = []
@@ -312,7 +313,7 @@ def sequential_ransac(points, threshold, count: int, *, seed: int = 0, probabili
     scene whose surfaces differ in size the rule cannot be met: compare ``r.count`` with
     ``len(points) / count``).  Each result's ``inliers`` is a mask over all ``points``."""
     p = as_points(points)
-    t = np.broadcast_to(np.asarray(threshold, dtype=float), (len(p),))
+    t = np.broadcast_to(as_thresholds(threshold, len(p)), (len(p),))
     count = checks.integer(count, "count", minimum=1)
     tries = checks.integer(tries, "tries", minimum=1)
     left, results = np.arange(len(p)), []

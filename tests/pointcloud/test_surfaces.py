@@ -169,3 +169,15 @@ def test_sequential_ransac_stops_at_a_quarter_of_the_points():
     # a plane far smaller than a quarter of the points cannot meet the rule: the round tries `tries` times
     small = sequential_ransac(np.vstack([tube[0], tube[1][:100]]), 0.01, 2, seed=0, tries=3)
     assert small[1].count < 0.4 * 1600 and small[1].iterations > small[0].iterations
+
+
+def test_names_and_thresholds_must_match_the_points_and_planes():
+    """A short list of names silently dropped surfaces from the survey (zip); a threshold of the wrong length
+    gave numpy's broadcasting error."""
+    rng = np.random.default_rng(1)
+    pts = np.c_[rng.uniform(-1, 1, (400, 2)), 2.0 + 0.001 * rng.normal(size=400)]
+    result = PlaneResult(Plane([0, 0, 1.0], -2.0), np.ones(400, bool), 0)
+    with pytest.raises(ValueError, match="^names: need 2 names, one per result, got 1"):
+        survey(pts, [result, result], ["floor"])
+    with pytest.raises(ValueError, match="^threshold"):
+        sequential_ransac(pts, np.full(399, 0.01), 1)
