@@ -25,6 +25,7 @@ import sympy
 from scipy import integrate, optimize
 
 from helpers import checks
+from helpers.pointcloud.planes import Plane, fit_graph_plane, unit_vector
 from helpers.taylor import taylor_coefficients
 
 __all__ = ["Verdict", "taylor_terms", "minimax", "least_squares", "error_norms", "reproduces_samples",
@@ -375,17 +376,15 @@ def length(value, n, *, tolerance: float = 1e-9) -> Verdict:
 
 # ----------------------------------------------------------------------------------------------- problem 4
 def _unit_plane(normal, offset) -> tuple[np.ndarray, float]:
-    """The plane normal . p + offset = 0 rescaled to a unit normal (ValueError for a zero normal)."""
-    n, d = checks.vector(normal, "normal"), checks.real(offset, "offset")
-    size = float(np.linalg.norm(n))
-    if size == 0:
-        raise ValueError("normal: must not be the zero vector")
-    return n / size, d / size
+    """The plane normal . p + offset = 0 with a unit normal (:class:`~helpers.pointcloud.Plane`'s; ValueError for
+    a zero normal)."""
+    plane = Plane(normal, offset)
+    return plane.normal, plane.offset
 
 
 def _angle(u: np.ndarray, v: np.ndarray) -> float:
-    """Angle between two lines with directions u, v (unit vectors), in degrees, in [0, 90]."""
-    return float(np.degrees(np.arctan2(np.linalg.norm(np.cross(u, v)), abs(float(u @ v)))))
+    """Angle between two lines with directions u, v, in degrees, in [0, 90] (:meth:`Plane.angle_to`)."""
+    return Plane(u, 0.0).angle_to(Plane(v, 0.0))
 
 
 def tls_plane(points, normal, offset, mean_distance=None, *, angle_tolerance: float = 0.01,
@@ -461,7 +460,7 @@ def hallway_planes(normals, names, offsets=None, *, up=(0.0, -1.0, 0.0), right=(
         checks.length(offsets, "offsets", 4, "offsets, one per surface")
     planes = [_unit_plane(nv, 0.0 if offsets is None else offsets[k]) for k, nv in enumerate(normals)]
     units = [nv for nv, _ in planes]
-    up, right = _unit_plane(up, 0.0)[0], _unit_plane(right, 0.0)[0]
+    up, right = unit_vector(up, "up"), unit_vector(right, "right")  # directions: no sign convention
     axes = {"floor": up, "ceiling": up, "left wall": right, "right wall": right}
     if sorted(names) != sorted(axes):
         raise ValueError(f"names: need each of {sorted(axes)} once, got {list(names)}")
@@ -485,9 +484,10 @@ def hallway_planes(normals, names, offsets=None, *, up=(0.0, -1.0, 0.0), right=(
 
 
 def _graph_fit_rms(p: np.ndarray) -> float:
-    """RMS of the depth residuals z - (ax + by + c) of the least-squares fit of z on x and y (metres)."""
-    design = np.column_stack([p[:, 0], p[:, 1], np.ones(len(p))])
-    return float(np.sqrt(np.mean((p[:, 2] - design @ np.linalg.lstsq(design, p[:, 2], rcond=None)[0]) ** 2)))
+    """RMS of the depth residuals z - (ax + by + c) of the least-squares fit of z on x and y (metres): the
+    distances to :func:`~helpers.pointcloud.fit_graph_plane`'s plane over its normal's z component."""
+    graph = fit_graph_plane(p)
+    return float(np.sqrt(np.mean((graph.distance(p) / graph.normal[2]) ** 2)))
 
 
 def smoothness(points, normal, offset, rms, root_lambda_min, *, tolerance: float = 1e-3,
@@ -506,7 +506,8 @@ def smoothness(points, normal, offset, rms, root_lambda_min, *, tolerance: float
     given_root = checks.real(root_lambda_min, "root_lambda_min", nonnegative=True)
     distances = p @ n + d
     own_rms = float(np.sqrt(np.mean(distances ** 2)))
-    lambda_min = max(float(np.linalg.eigvalsh(np.cov(p.T, bias=True))[0]), 0.0)
+    eigenvalues, eigenvectors = np.linalg.eigh(np.cov(p.T, bias=True))
+    lambda_min = max(float(eigenvalues[0]), 0.0)
     near = lambda given, value: abs(given - value) <= tolerance * value  # noqa: E731
     problems = []
     if not near(given_rms, own_rms):
@@ -522,7 +523,7 @@ def smoothness(points, normal, offset, rms, root_lambda_min, *, tolerance: float
         hint = next((text for value, text in hints if near(given_root, value)),
                     "take the least eigenvalue of the covariance (1/N) Σ (p − p̄)(p − p̄)ᵀ, then its square root")
         problems.append(f"your √λ_min {_g(given_root)} is not that of these points: {hint}")
-    tilt = _angle(n, np.linalg.eigh(np.cov(p.T, bias=True))[1][:, 0])
+    tilt = _angle(n, eigenvectors[:, 0])
     if not problems and tilt > angle_tolerance:
         problems.append(f"your normal is {tilt:.2g}° from the least eigenvector of these points' covariance: your "
                         f"plane is not their TLS plane (fit it to them alone, by orthogonal distances), so its RMS "

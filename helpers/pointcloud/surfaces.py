@@ -109,7 +109,13 @@ def open_sides(points, planes) -> np.ndarray:
     """Signed distances (m) of every point to every plane, turned so that each plane's *open side*, the side
     most points lie on (the sign of the median distance), is positive: a (planes, points) array."""
     u = np.array([pl.distance(points) for pl in planes])
-    return u * np.where(np.median(u, axis=1, keepdims=True) < 0, -1.0, 1.0)
+    return u * _open_signs(u)
+
+
+def _open_signs(distances: np.ndarray) -> np.ndarray:
+    """+1 or -1 per row of a (planes, points) array of signed distances: the sign of its median (+1 at 0), the
+    side of the plane most points lie on.  A (planes, 1) array."""
+    return np.where(np.median(distances, axis=1, keepdims=True) < 0, -1.0, 1.0)
 
 
 def standing(points, planes, *, neighbours: int = NEIGHBOURS) -> np.ndarray:
@@ -128,8 +134,8 @@ def standing(points, planes, *, neighbours: int = NEIGHBOURS) -> np.ndarray:
     q = p[near] - centroids[:, None, :]
     faces = np.linalg.eigh(np.einsum("nki,nkj->nij", q, q))[1][:, :, 0]
     across = np.abs(faces @ np.array([pl.normal for pl in planes]).T).max(axis=1) < 0.5
-    sides = np.array([np.sign(np.median(pl.distance(p))) or 1.0 for pl in planes])
-    return across & np.all(np.array([pl.distance(centroids) for pl in planes]) * sides[:, None] >= 0, axis=0)
+    sides = _open_signs(np.array([pl.distance(p) for pl in planes]))
+    return across & np.all(np.array([pl.distance(centroids) for pl in planes]) * sides >= 0, axis=0)
 
 
 def _obstacle_masks(p, results, footprints, reach: float) -> list[np.ndarray]:
