@@ -1,10 +1,8 @@
 """The planes of a hallway: floor, ceiling and two walls, chosen by what makes a hallway a hallway.
 
-:func:`candidate_planes` extracts planar patches one after another with
-:func:`helpers.pointcloud.ransac.ransac_plane` (an over-segmentation of the cloud); :func:`find_planes` adds for
-each patch the densest parallel slabs across from it, and chooses the arrangement of candidates that forms
-facing parallel pairs, perpendicular to each other, meeting at their edges.  :func:`hallway_names` names
-the planes by where they are: of a pair across the ``up`` direction, the lower one is the floor.
+:func:`candidate_planes` over-segments the cloud by sequential RANSAC; :func:`find_planes` adds for each patch the
+densest parallel slabs across from it and chooses the candidates that form facing parallel pairs, perpendicular
+to each other, meeting at their edges; :func:`hallway_names` names the planes by where they are.
 """
 
 from __future__ import annotations
@@ -15,7 +13,7 @@ import math
 import numpy as np
 
 from helpers import checks
-from helpers.pointcloud.planes import Plane, as_points, as_thresholds, check_not_collinear, tls_plane, unit_vector
+from helpers.pointcloud.planes import Plane, as_points, as_thresholds, tls_plane, unit_vector
 from helpers.pointcloud.ransac import PlaneResult, homogeneous, polish, search
 from helpers.pointcloud.surface_noise import noise_threshold
 
@@ -26,53 +24,34 @@ ANGLE_TOL = 10.0
 MAX_COUNT = 6
 #: Default inlier threshold of find_planes, in Kinect noise standard deviations at each point's depth.
 HALLWAY_SIGMAS = 2.0
-#: The default thresholds' noise model (fitted over a Kinect's 0.5-5.5 m) is refused for points deeper than
-#: this (metres): there it gives thresholds of metres, and such a row would be an inlier of every plane.
+#: The default thresholds' noise model is refused for points deeper than this (metres): it would give
+#: thresholds of metres, and such a row would be an inlier of every plane.
 MAX_MODEL_DEPTH = 100.0
 #: Points per chunk when counting the points on one plane and behind another (bounded memory).
 CHUNK = 1 << 16
 
 
-def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[Plane, np.ndarray]]:
-    """Split the points among ``planes``, let each plane's band grow to its surface's roughness, refit.
-
-    A point belongs to the plane it is nearest to in units of that plane's band half-width, if within it.
-    The band is ``max(t_i, 3 s)`` with ``s = 1.4826 median |residual|`` over the plane's own points (a robust
-    Gaussian standard deviation: boxes touching a wall put strips of their faces into its band), so a
-    surface rougher than the threshold allows keeps its rough points.  Each plane is refit by TLS on its
-    points weighted by ``(1 - (r_i / band_i)^2)^2 / band_i^2`` (inverse noise variance, times Tukey's
-    biweight so that strips crossing the band pull less), until the split stops changing.
-    """
-    bands = [t] * len(planes)
-    owner = None
-    for _ in range(12):
-        scaled = np.array([np.abs(pl.distance(p)) / b for pl, b in zip(planes, bands)])
-        scaled[scaled > 1] = np.inf
-        new = np.where(np.isfinite(scaled.min(axis=0)), np.argmin(scaled, axis=0), -1)
-        if owner is not None and np.array_equal(new, owner):
-            break
-        owner = new
-        for k in range(len(planes)):
-            own = owner == k
-            if np.count_nonzero(own) < 3:
-                continue
-            mine, band = p[own], bands[k][own]
-            r = planes[k].distance(mine) / band
-            w = (1 - r ** 2) ** 2 / band ** 2
-            planes[k] = tls_plane(mine[w > 0], w[w > 0] / w.max())
-            bands[k] = np.maximum(t, 3 * 1.4826 * np.median(np.abs(planes[k].distance(mine))))
-    return [(pl, owner == k) for k, pl in enumerate(planes)]
+def _inputs(points, threshold, seed, min_support):
+    """The checked (N, 3) points, one threshold per point, the support and the random generator."""
+    p = as_points(points)
+    if threshold is None:
+        if p[:, 2].max() > MAX_MODEL_DEPTH:
+            far = int(np.argmax(p[:, 2]))
+            raise ValueError(f"points: row {far} lies {p[far, 2]:g} m deep, beyond the {MAX_MODEL_DEPTH:g} m "
+                             "up to which the default threshold's noise model is used; pass threshold= (metres)")
+        t = noise_threshold(p, k=HALLWAY_SIGMAS)
+    else:
+        t = np.broadcast_to(as_thresholds(threshold, len(p)), (len(p),))
+    min_support = checks.integer(max(3, math.ceil(0.01 * len(p))) if min_support is None else min_support,
+                                 "min_support", minimum=3)
+    return p, t, min_support, np.random.default_rng(checks.seed(seed))
 
 
 def _candidates(p, t, min_support, max_candidates, rng) -> list[PlaneResult]:
-    """Planar patches found one after another by RANSAC on the points not yet explained (the step 1 of
-    :func:`find_planes`, see :func:`candidate_planes`); each result's inliers are a mask over ``p``.
-
-    A patch parallel to an earlier one and within twice the threshold of it (median over its points) is the
-    rest of that surface's noise or roughness, not a surface of its own: its points are set aside.  Each
-    RANSAC runs with the default ``max_iterations``, and on the small patches at the end that cap stops it
-    before its bound, by design and without a warning: the search only proposes, :func:`find_planes`
-    checks what it chooses."""
+    """Planar patches found one after another by RANSAC on the points not yet explained.  A patch parallel
+    to an earlier one and within twice the threshold of it (median over its points) is that surface's noise:
+    its points are set aside.  On the small last patches the default cap stops RANSAC early, without a
+    warning: the search only proposes, :func:`find_planes` checks what it chooses."""
     qh = homogeneous(p)
     left = np.arange(len(p))
     found = []
@@ -94,46 +73,23 @@ def _candidates(p, t, min_support, max_candidates, rng) -> list[PlaneResult]:
 
 def candidate_planes(points, threshold=None, *, seed: int = 0, min_support: int | None = None,
                      max_candidates: int = 16) -> tuple[PlaneResult, ...]:
-    """The planar patches that :func:`find_planes` starts from: RANSAC's best plane, then RANSAC again on the
-    points it left, and so on, until a patch has fewer than ``min_support`` points (default 1 % of them) or
-    ``max_candidates`` are found.  A patch parallel to an earlier one and within twice the threshold of it is
-    dropped (the rest of that surface's noise), its points set aside all the same.
-
-    ``threshold`` (metres, a number or one per point) defaults to ``noise_threshold(points, k=HALLWAY_SIGMAS)``
-    (camera-frame points).  Each result's ``inliers`` is a mask over all ``points``: the points that patch
-    took (so the masks do not overlap).  Sequential RANSAC like this over-segments a cluttered scene: a box
-    front or a strip of the floor is a patch of its own, which is why :func:`find_planes` chooses among them.
-    """
+    """The planar patches :func:`find_planes` starts from: RANSAC's best plane, then RANSAC on the points it
+    left, and so on, until a patch has fewer than ``min_support`` points (default 1 %) or ``max_candidates``
+    are found; a patch that is the rest of an earlier one's noise is dropped.  ``threshold`` (metres, one or
+    one per point) defaults to ``noise_threshold(points, k=HALLWAY_SIGMAS)``.  The masks, over all ``points``,
+    do not overlap."""
     p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
     max_candidates = checks.integer(max_candidates, "max_candidates", minimum=1)
     return tuple(_candidates(p, t, min_support, max_candidates, rng))
 
 
-def _inputs(points, threshold, seed, min_support):
-    """The checked inputs of :func:`candidate_planes` and :func:`find_planes`: the (N, 3) points, one
-    threshold per point, the support, the random generator."""
-    p = as_points(points)
-    if threshold is None:
-        if p[:, 2].max() > MAX_MODEL_DEPTH:  # a glitch row: its threshold would make it everyone's inlier
-            far = int(np.argmax(p[:, 2]))
-            raise ValueError(f"points: row {far} lies {p[far, 2]:g} m deep, beyond the {MAX_MODEL_DEPTH:g} m "
-                             "up to which the default threshold's noise model is used; pass threshold= (metres)")
-        t = noise_threshold(p, k=HALLWAY_SIGMAS)
-    else:
-        t = np.broadcast_to(as_thresholds(threshold, len(p)), (len(p),))
-    min_support = checks.integer(max(3, math.ceil(0.01 * len(p))) if min_support is None else min_support,
-                                 "min_support", minimum=3)
-    return p, t, min_support, np.random.default_rng(checks.seed(seed))
-
-
 def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plane]:
-    """Planes parallel to ``plane`` where the points are densest across from it (the other side of a
-    hallway): the ``peaks`` highest peaks, of at least ``min_support``, of the count of points within ``t_i``
-    of each offset ``u_i = n . p_i + d`` (n turned toward the inside), each polished like a RANSAC winner.
-    ``p`` should hold only points off the surfaces perpendicular to ``plane`` (those cross every slab)."""
-    side = 1.0 if np.median(plane.distance(p)) >= 0 else -1.0  # a median: one far-off point cannot turn it
+    """Planes parallel to ``plane`` where the points ``p`` are densest across from it: the ``peaks`` highest
+    peaks, of at least ``min_support``, of the count of points within ``t_i`` of each offset
+    ``u_i = n . p_i + d`` (``n`` turned to the open side), each polished like a RANSAC winner."""
+    side = plane.open_side(p)
     n, base = side * plane.normal, side * plane.offset
-    u = p @ n + base  # distance from ``plane``, positive inside the cloud
+    u = p @ n + base
     far = u > 4 * t
     order = np.argsort(u[far], kind="stable")
     us, ts = u[far][order], t[far][order]
@@ -153,18 +109,22 @@ def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plan
     return found
 
 
-def _inward(p: np.ndarray, planes: list[Plane]) -> np.ndarray:
-    """+-1 per plane: the sign that turns its normal toward the side the median of the points is on (the
-    inside of the hallway wherever the camera stands: its points lie on the hallway's surfaces).  The
-    coordinate-wise median, not the mean, so that a glitch row far away cannot move it."""
-    centre = np.median(p, axis=0)
-    return np.array([1.0 if pl.distance(centre) >= 0 else -1.0 for pl in planes])
+def _with_partners(p, t, found: list[PlaneResult], min_support: int) -> list[tuple[Plane, int]]:
+    """(plane, samples drawn) of each patch, then of the partners across from each patch, sought among the
+    points off the patches perpendicular to it (those cross every slab)."""
+    candidates = [(f.plane, f.iterations) for f in found]
+    for f in found:
+        pool = np.ones(len(p), dtype=bool)
+        for other in found:
+            if abs(other.plane.normal @ f.plane.normal) < 0.5:
+                pool &= np.abs(other.plane.distance(p)) > t
+        candidates += [(partner, f.iterations) for partner in _partners(p[pool], t[pool], f.plane, min_support)]
+    return candidates
 
 
 def _tallies(p: np.ndarray, t: np.ndarray, planes: list[Plane], inward: np.ndarray):
-    """For the planes turned by ``inward``: the number of points on each (within ``t_i``), the number clearly
-    behind each (more than ``2 t_i``), and ``crossing[j, k]``, the points on ``j`` that are behind ``k``.
-    Counted CHUNK points at a time, so memory grows with the number of planes times CHUNK only."""
+    """For the planes turned by ``inward``: the points on each (within ``t_i``), clearly behind each (beyond
+    ``2 t_i``), and ``crossing[j, k]``, those on ``j`` behind ``k``; counted CHUNK points at a time."""
     h = np.array([np.append(pl.normal, pl.offset) for pl in planes]) * inward[:, None]
     support, beyond = np.zeros(len(planes), dtype=np.int64), np.zeros(len(planes), dtype=np.int64)
     crossing = np.zeros((len(planes), len(planes)), dtype=np.int64)
@@ -174,19 +134,22 @@ def _tallies(p: np.ndarray, t: np.ndarray, planes: list[Plane], inward: np.ndarr
         on, behind = np.abs(d) <= tc, d < -2 * tc
         support += on.sum(axis=1)
         beyond += behind.sum(axis=1)
-        crossing += on.astype(np.int64) @ behind.T.astype(np.int64)  # small: planes x CHUNK
+        crossing += on.astype(np.int64) @ behind.T.astype(np.int64)
     return support, beyond, crossing
 
 
-def _arrangement(planes: list[Plane], inward: np.ndarray, support, beyond, crossing, count: int):
-    """Indices of the ``count`` planes that best make a hallway (or box room), or ``None``.
+def _relations(planes: list[Plane], inward: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``facing[i, j]``: parallel (``ANGLE_TOL``) with the ``inward``-turned normals opposite (the data between
+    them); ``square[i, j]``: perpendicular within ``ANGLE_TOL``."""
+    normals = np.array([pl.normal for pl in planes]) * inward[:, None]
+    cos = normals @ normals.T
+    return cos <= -np.cos(np.radians(ANGLE_TOL)), np.abs(cos) <= np.sin(np.radians(ANGLE_TOL))
 
-    ``inward`` (+-1 per plane) turns each normal toward the inside of the cloud; ``support``, ``beyond`` and
-    ``crossing`` are :func:`_tallies` (points on, behind, on one and behind another).  Admissible: every two planes
-    parallel or perpendicular (``ANGLE_TOL``), ``count // 2`` parallel pairs facing each other (opposite
-    inward normals), and the surfaces meet at their edges: at most 1 % of the chosen surfaces' points lie
-    behind another chosen plane (no floor beyond a wall).  Best: most points on, less all points behind.
-    """
+
+def _arrangement(planes: list[Plane], inward: np.ndarray, support, beyond, crossing, count: int):
+    """Indices of the ``count`` planes that best make a hallway (or box room), or None: every two facing or
+    perpendicular, ``count // 2`` facing pairs, at most 1 % of their points behind another chosen plane (no
+    floor beyond a wall); the best has most points on it, less the points behind it (:func:`_tallies`)."""
     facing, square = _relations(planes, inward)
     pairs = [(i, j) for i, j in itertools.combinations(range(len(planes)), 2) if facing[i, j]]
     best, best_score = None, -math.inf
@@ -207,16 +170,6 @@ def _arrangement(planes: list[Plane], inward: np.ndarray, support, beyond, cross
     return best
 
 
-def chosen_planes(points, count: int, *, threshold=None, seed: int = 0, min_support: int | None = None,
-                  max_candidates: int = 16) -> list[PlaneResult]:
-    """Steps 1 and 2 of :func:`find_planes` (same arguments): the ``count`` candidate planes chosen, before the
-    split and refit of step 3, each with the points within its band (masks may overlap where surfaces meet)."""
-    p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
-    count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
-    return [PlaneResult(plane, np.abs(plane.distance(p)) <= t, samples)
-            for plane, samples in _choice(p, t, count, min_support, max_candidates, rng)]
-
-
 def _choice(p, t, count: int, min_support: int, max_candidates, rng) -> list[tuple[Plane, int]]:
     """Steps 1 and 2 of :func:`find_planes` on checked inputs: the chosen candidates as (plane, samples drawn)."""
     max_candidates = checks.integer(max_candidates, "max_candidates", minimum=count)
@@ -224,13 +177,13 @@ def _choice(p, t, count: int, min_support: int, max_candidates, rng) -> list[tup
         raise ValueError(f"count: {count} planes of {min_support} points each need more than {len(p)} points")
     found = _candidates(p, t, min_support, max_candidates, rng)
     if not found:
-        check_not_collinear(p)  # collinear points: say so
+        tls_plane(p)  # collinear points: say so
     if len(found) < count:
         raise ValueError(f"count: found only {len(found)} planar patches of >= {min_support} points, "
                          f"fewer than count = {count}")
     candidates = _with_partners(p, t, found, min_support)
     planes = [pl for pl, _ in candidates]
-    inward = _inward(p, planes)
+    inward = np.array([pl.open_side(p) for pl in planes])
     chosen = _arrangement(planes, inward, *_tallies(p, t, planes, inward), count)
     if chosen is None:
         raise ValueError(f"count: no {count} of the {len(planes)} planar patches form {count // 2} facing "
@@ -238,64 +191,39 @@ def _choice(p, t, count: int, min_support: int, max_candidates, rng) -> list[tup
     return [candidates[k] for k in chosen]
 
 
-def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_support: int | None = None,
-                max_candidates: int = 16) -> list[PlaneResult]:
-    """The ``count`` planes that bound a hallway (floor, ceiling, two walls for ``count = 4``), largest first.
-
-    1. Candidates: the patches of :func:`candidate_planes` (same ``seed`` and ``min_support``), and for each
-       the parallel planes where the points are densest across from it (``_partners``: a small wall seen far
-       away is found from the big wall facing it).
-    2. Choice: among the sets of ``count`` candidates, pairwise parallel or perpendicular (``ANGLE_TOL``),
-       forming ``count // 2`` facing pairs (normals turned toward the cloud's median opposite: the data lies
-       between them, wherever the camera stands) and meeting at their edges (no floor behind a wall), the one
-       with most points on it, less the points behind it, wins (``_arrangement``): a box face in front of a
-       wall, or a box top above the floor, loses to the wall or floor.
-    3. The points are split among the chosen planes, each band widened to its surface's roughness and each
-       plane refit by weighted TLS (``_surfaces``); the masks do not overlap.  If the refit planes no longer
-       form facing pairs, parallel or perpendicular, the scan is not a hallway: ValueError.
-
-    Each result's ``iterations`` is the number of samples drawn by the RANSAC that found its patch (for a
-    partner plane: the patch across from it).  :func:`hallway_names` names the results by position;
-    :func:`chosen_planes` gives the planes of step 2, before the refit.
-
-    ``threshold`` (metres, a number or one per point) defaults to ``noise_threshold(points, k=2)``, twice the
-    Kinect depth noise at each point's depth (1.2 cm at 2 m, 8 cm at 5 m; 3 sigma would let a slightly tilted
-    plane through a wall and a recessed door outscore the wall), for camera-frame points (metres, z > 0):
-    for a moved cloud, compute the thresholds before moving it and pass them.
-    """
+def chosen_planes(points, count: int, *, threshold=None, seed: int = 0, min_support: int | None = None,
+                  max_candidates: int = 16) -> list[PlaneResult]:
+    """Steps 1 and 2 of :func:`find_planes` (same arguments): the ``count`` candidates chosen, before the split
+    and refit, each with the points within its band (masks may overlap where surfaces meet)."""
     p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
     count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
-    chosen = _choice(p, t, count, min_support, max_candidates, rng)
-    fits = _surfaces(p, t, [plane for plane, _ in chosen])
-    refit = [pl for pl, _ in fits]
-    if not _square(refit, _inward(p, refit), count):
-        raise ValueError(f"points: refit on their surfaces, the {count} planes chosen are no longer "
-                         f"{count // 2} facing pair(s), all parallel or perpendicular (within {ANGLE_TOL:g} deg): "
-                         "the scan is not a hallway")
-    results = [PlaneResult(pl, mask, samples) for (pl, mask), (_, samples) in zip(fits, chosen)]
-    return sorted(results, key=lambda r: -r.count)
+    return [PlaneResult(plane, np.abs(plane.distance(p)) <= t, samples)
+            for plane, samples in _choice(p, t, count, min_support, max_candidates, rng)]
 
 
-def _with_partners(p, t, found: list[PlaneResult], min_support: int) -> list[tuple[Plane, int]]:
-    """The candidates of :func:`find_planes` as (plane, samples drawn): each patch, then for each patch the
-    parallel surfaces across from it (:func:`_partners`, on the points off the patches perpendicular to it,
-    which cross every slab)."""
-    candidates = [(f.plane, f.iterations) for f in found]
-    for f in found:
-        pool = np.ones(len(p), dtype=bool)
-        for other in found:
-            if abs(other.plane.normal @ f.plane.normal) < 0.5:
-                pool &= np.abs(other.plane.distance(p)) > t
-        candidates += [(partner, f.iterations) for partner in _partners(p[pool], t[pool], f.plane, min_support)]
-    return candidates
-
-
-def _relations(planes: list[Plane], inward: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``facing[i, j]``: planes i and j parallel (``ANGLE_TOL``) with their ``inward``-turned normals opposite
-    (the data between them); ``square[i, j]``: perpendicular within ``ANGLE_TOL``."""
-    normals = np.array([pl.normal for pl in planes]) * inward[:, None]
-    cos = normals @ normals.T
-    return cos <= -np.cos(np.radians(ANGLE_TOL)), np.abs(cos) <= np.sin(np.radians(ANGLE_TOL))
+def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[Plane, np.ndarray]]:
+    """Split the points among ``planes``, widen each band to its surface's roughness, refit, until the split
+    stops changing.  A point goes to the plane nearest in units of its band ``max(t_i, 3 s)``, if within it
+    (``s = 1.4826 median |r|``, a robust standard deviation of the plane's own points); each refit is TLS
+    weighted by ``(1 - (r_i / band_i)^2)^2 / band_i^2`` (Tukey's biweight over the noise variance)."""
+    bands = [t] * len(planes)
+    owner = None
+    for _ in range(12):
+        scaled = np.array([np.abs(pl.distance(p)) / b for pl, b in zip(planes, bands)])
+        scaled[scaled > 1] = np.inf
+        new = np.where(np.isfinite(scaled.min(axis=0)), np.argmin(scaled, axis=0), -1)
+        if owner is not None and np.array_equal(new, owner):
+            break
+        owner = new
+        for k in range(len(planes)):
+            own = owner == k
+            if np.count_nonzero(own) < 3:
+                continue
+            mine, band = p[own], bands[k][own]
+            w = (1 - (planes[k].distance(mine) / band) ** 2) ** 2 / band ** 2
+            planes[k] = tls_plane(mine[w > 0], w[w > 0] / w.max())
+            bands[k] = np.maximum(t, 3 * 1.4826 * np.median(np.abs(planes[k].distance(mine))))
+    return [(pl, owner == k) for k, pl in enumerate(planes)]
 
 
 def _square(planes: list[Plane], inward: np.ndarray, count: int) -> bool:
@@ -306,27 +234,45 @@ def _square(planes: list[Plane], inward: np.ndarray, count: int) -> bool:
             and sum(facing[i, j] for i, j in pairs) >= count // 2)
 
 
+def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_support: int | None = None,
+                max_candidates: int = 16) -> list[PlaneResult]:
+    """The ``count`` planes that bound a hallway (floor, ceiling, two walls for ``count = 4``), largest first.
+
+    1. Candidates: the patches of :func:`candidate_planes`, and for each the parallel planes where the points
+       are densest across from it (a small wall seen far away is found from the big wall facing it).
+    2. Choice: of the sets of ``count`` candidates, pairwise parallel or perpendicular (``ANGLE_TOL``), in
+       ``count // 2`` facing pairs (normals turned to their open sides opposite) and meeting at their edges,
+       the one with most points on it, less the points behind it: a box face in front of a wall loses.
+    3. The points are split among the chosen planes, each band widened to its surface's roughness and each
+       plane refit (the masks do not overlap); ValueError if the refit planes are no longer such pairs.
+
+    ``threshold`` (metres, one or one per point) defaults to twice the Kinect depth noise at each point's
+    depth, for camera-frame points: for a moved cloud, compute the thresholds before moving it.  Each result's
+    ``iterations`` is the samples drawn by the RANSAC that found its patch (or the patch across from it).
+    """
+    p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
+    count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
+    chosen = _choice(p, t, count, min_support, max_candidates, rng)
+    fits = _surfaces(p, t, [plane for plane, _ in chosen])
+    refit = [pl for pl, _ in fits]
+    if not _square(refit, np.array([pl.open_side(p) for pl in refit]), count):
+        raise ValueError(f"points: refit on their surfaces, the {count} planes chosen are no longer "
+                         f"{count // 2} facing pair(s), all parallel or perpendicular (within {ANGLE_TOL:g} deg): "
+                         "the scan is not a hallway")
+    results = [PlaneResult(pl, mask, samples) for (pl, mask), (_, samples) in zip(fits, chosen)]
+    return sorted(results, key=lambda r: -r.count)
+
+
 def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0), *, points=None) -> list[str]:
-    """Names of the surfaces of a hallway (or box room) by where they are, one per plane in ``planes``
-    (Plane objects, or the PlaneResults of :func:`find_planes`).
+    """Names of the surfaces of a hallway (or box room) by where they are, one per Plane or PlaneResult.
 
-    Of the two parallel planes most nearly perpendicular to ``up``, the floor is the one lower along ``up``
-    and the other the ceiling; of the two left most nearly perpendicular to ``right``, the left wall is the
-    one lower along ``right``; of a last pair (a box room), the near wall is the one lower along
-    ``forward = up x right``.  "Lower along ``a``" compares where the planes cross the line through a
-    reference point ``c`` along their common normal ``n`` turned toward ``a``: plane ``k`` at
-    ``s_k = -(n_k . c + d_k) / (n_k . n)``.  ``c`` is the median of ``points`` (where the surfaces are, so
-    that two planes a fraction of a degree apart are not compared kilometres away) or, without them, the
-    origin (the camera, for a scan in its own frame).  So the names depend neither on where the camera stands
-    nor which way it looks: rotating the cloud together with ``up`` and ``right``, or moving it, leaves them
-    unchanged.  Only planes within 60 degrees of perpendicular to an axis are paired along it; two planes
-    of a pair that coincide are refused.  A plane left without a partner (the only wall found, say) is
-    named by the side of it ``c`` lies on: the floor if ``c`` is above it along ``up``, and so on; for a
-    PlaneResult, ``c`` is the median of the points off its own inliers (its own points straddle it).
-    Without ``points`` that is right only when the camera stands between the surfaces.
-
-    ``up`` and ``right`` are directions in the cloud's frame (defaults: a camera's y down, x right); they
-    need to be perpendicular (within 1e-6).
+    Of the two parallel planes most nearly perpendicular to ``up``, the floor is the lower along ``up``; of the
+    two left most nearly perpendicular to ``right``, the left wall is the lower along ``right``; of a last pair,
+    the near wall is the lower along ``up x right``.  Planes are compared where they cross the line along their
+    normal through the median of ``points`` (the origin without them), so the names depend neither on where the
+    camera stands nor which way it looks.  A plane without a partner is named by the side of it the median of
+    the points off its own inliers lies on (the camera's side without ``points``).  ``up`` and ``right`` are
+    perpendicular directions in the cloud's frame; two planes of a pair that coincide are refused.
     """
     up, right = unit_vector(up, "up"), unit_vector(right, "right")
     if abs(up @ right) > 1e-6:
@@ -355,8 +301,8 @@ def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0), *, points=
 
 
 def _reference(plane, p: np.ndarray | None) -> np.ndarray:
-    """The point a lone ``plane`` is named against: the origin without points; the median of the points
-    off its inliers for a PlaneResult whose mask fits them; else the median of the points."""
+    """The point a lone ``plane`` is named against: the origin without points; the median of the points off
+    its inliers for a PlaneResult whose mask fits them; else the median of the points."""
     if p is None:
         return np.zeros(3)
     if isinstance(plane, PlaneResult) and plane.inliers.shape == (len(p),) and not plane.inliers.all():
@@ -370,8 +316,9 @@ def _side(plane: Plane, centre: np.ndarray, axis: np.ndarray, low: str, high: st
 
 
 def _order(planes: list[Plane], i: int, j: int, axis: np.ndarray, centre: np.ndarray, low: str, high: str):
-    """The names of the parallel planes ``i`` and ``j``: ``low`` for the one that the line through ``centre``
-    along their common normal (turned toward ``axis``) crosses first; ValueError if they coincide there."""
+    """``(low, high)`` or ``(high, low)`` for the parallel planes ``i`` and ``j``: ``low`` for the one the line
+    through ``centre`` along their normal (turned toward ``axis``) crosses first, at
+    ``s_k = -(n_k . c + d_k) / (n_k . n)``; ValueError if they coincide there."""
     n = planes[i].normal * (1.0 if planes[i].normal @ axis >= 0 else -1.0)
     s_i, s_j = (-float(planes[k].distance(centre)) / float(planes[k].normal @ n) for k in (i, j))
     if abs(s_i - s_j) <= 1e-12 * max(abs(s_i), abs(s_j), float(np.abs(centre).max()), 1.0):

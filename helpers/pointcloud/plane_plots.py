@@ -1,23 +1,18 @@
-"""Figures for notebook 04: point clouds with their planes, 2D projections, an edge-on side view of nearly
-parallel planes, a map of candidate patches, residual histograms.  No input checks: matplotlib reports
-what it cannot draw.
+"""Figures for notebook 04: clouds with their planes, 2D projections, an edge-on side view of nearly parallel
+planes, a map of candidate patches, residual histograms.  No input checks: matplotlib reports what it cannot draw.
 
-Clouds are in a depth camera's frame (x right, y down, z forward); every figure shows them with x to the
-right, z (depth) into the picture and -y up, so floors are at the bottom (the 3D scatter itself is
-:func:`helpers.pointcloud.scene_plots.scatter_3d`, shared with the appendix).  A surface's colour follows its name
-(:func:`helpers.plotting.surface_colors`: the floor or a table is always blue, the ceiling red, ...; other names
-take the remaining colours in order), for its points and its translucent plane alike; points on no surface
-(outliers, clutter) are grey in every view.  Every function returns ``(fig, ax)`` (``(fig, axes)`` for
-several panels), like :func:`helpers.plotting.figure`.
+Clouds are in a camera's frame (x right, y down, z forward) and shown with x right, depth into the picture and -y
+up.  A surface's colour follows its name (:func:`helpers.plotting.surface_colors`); points on no surface are grey.
+Every function returns ``(fig, ax)``, or ``(fig, axes)`` for several panels.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from helpers.pointcloud.planes import Plane
-from helpers.plotting import COLORS, figure, label, surface_colors
+from helpers.pointcloud.planes import Plane, unit_vector
 from helpers.pointcloud.scene_plots import VIEW_LABELS, frame_3d, scatter_3d, view_coordinates
+from helpers.plotting import COLORS, figure, label, surface_colors
 
 #: Camera-frame column, sign and label of each projection axis name.
 _AXES = {"x": (0, 1.0, VIEW_LABELS[0]), "z": (2, 1.0, VIEW_LABELS[1]), "y": (1, -1.0, VIEW_LABELS[2])}
@@ -30,7 +25,6 @@ _OTHERS = {False: dict(s=1, color=COLORS["muted"], alpha=0.35), True: dict(s=5, 
 
 
 def _marker_sizes(legend, size: float = 25.0):
-    """One readable marker size in the legend, whatever the size of the points drawn."""
     for handle in legend.legend_handles:
         if hasattr(handle, "set_sizes"):  # scatter handles (lines keep their width)
             handle.set_sizes([size])
@@ -39,7 +33,6 @@ def _marker_sizes(legend, size: float = 25.0):
 
 
 def _split(points, masks):
-    """The points as an array, the masks as boolean arrays, and the mask of the points in none of them."""
     p = np.asarray(points, dtype=float)
     masks = [np.asarray(m, dtype=bool) for m in masks]
     rest = ~np.any(masks, axis=0) if masks else np.ones(len(p), dtype=bool)
@@ -49,8 +42,7 @@ def _split(points, masks):
 def _patch(plane: Plane, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Grid over the rectangle, in the plane, that spans ``points`` projected onto it (view coordinates)."""
     n = plane.normal
-    u = np.cross(n, [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0])
-    u /= np.linalg.norm(u)
+    u = unit_vector(np.cross(n, [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0]), "u")
     v = np.cross(n, u)
     origin = -plane.offset * n
     a, b = (points - origin) @ u, (points - origin) @ v
@@ -63,9 +55,8 @@ def _patch(plane: Plane, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np
 def cloud_3d(points, masks, names, planes=None, *, title: str, others: str = "other points",
              emphasise_others: bool = False, elev: float = 20.0, azim: float = -60.0,
              size: tuple[float, float] = (7.0, 5.5)):
-    """3D scatter: points of ``masks[i]`` named ``names[i]`` in ``surface_colors(names)[i]``, the rest grey
-    (with ``emphasise_others`` larger and darker: outliers), and (if given) ``planes[i]`` as a translucent
-    patch spanning its own points.  Returns ``(fig, ax)``."""
+    """3D scatter: points of ``masks[i]`` named ``names[i]`` in their colour, the rest grey (larger and darker
+    with ``emphasise_others``), and ``planes[i]`` (if given) as a translucent patch spanning its own points."""
     p, masks, rest = _split(points, masks)
     fig, ax = figure(size=size, projection="3d")
     if rest.any():
@@ -82,11 +73,9 @@ def cloud_3d(points, masks, names, planes=None, *, title: str, others: str = "ot
 def projections(points, masks, names, *, title: str, views=(("x", "z"), ("z", "y")),
                 others: str = "other points", emphasise_others: bool = False, colors=None,
                 others_below: bool = False, size: float = 1.0):
-    """2D projections (default: from above, x against depth; from the side, height against depth), the
-    surfaces coloured and the other points grey as in :func:`cloud_3d` (drawn on top, unless
-    ``others_below``: they are what these views are usually for).  ``title`` heads the figure, each panel is
-    titled by its view.  Returns ``(fig, axes)``, one axes per view.  ``colors`` (one per mask) replaces the
-    colours by name; ``size`` is the coloured points' marker size."""
+    """2D projections, one panel per view (default: from above and from the side), coloured as by
+    :func:`cloud_3d`, the other points on top unless ``others_below``; ``colors`` (one per mask) replaces the
+    colours by name, ``size`` is the coloured points' marker size."""
     p, masks, rest = _split(points, masks)
     colors = surface_colors(names) if colors is None else list(colors)
     fig, axes = figure(len(views), size=(4.4 * len(views) + 1.4, 4.0))
@@ -109,8 +98,7 @@ def projections(points, masks, names, *, title: str, views=(("x", "z"), ("z", "y
 def residual_histogram(residuals, *, title: str, label_text: str = "signed distance to the plane",
                        gaussians: dict[str, float] | None = None, bins: int = 60):
     """Histogram of signed point-to-plane distances in millimetres, with, for each ``label: sigma`` (metres)
-    of ``gaussians``, the zero-mean Gaussian of that standard deviation and the same count.  Returns
-    ``(fig, ax)``."""
+    of ``gaussians``, the zero-mean Gaussian of that standard deviation and the same count."""
     r = np.asarray(residuals, dtype=float)
     gaussians = {} if gaussians is None else dict(gaussians)
     fig, ax = figure()
@@ -127,32 +115,24 @@ def residual_histogram(residuals, *, title: str, label_text: str = "signed dista
 
 
 def _in_plane_axis(reference: Plane, others) -> np.ndarray:
-    """A unit direction ``u`` in the ``reference`` plane along which the plane of ``others`` most tilted from
-    it rises fastest (perpendicular to the line the two share); for planes all parallel to the reference, the
-    in-plane direction closest to the camera's x axis."""
+    """A unit direction in the ``reference`` plane along which the plane of ``others`` most tilted from it
+    rises fastest; for planes all parallel to it, the in-plane direction closest to the camera's x (or z) axis."""
     n = reference.normal
     tilted = max(others, key=lambda pl: np.linalg.norm(np.cross(n, pl.normal)), default=None)
     hinge = np.zeros(3) if tilted is None else np.cross(n, tilted.normal)
-    if np.linalg.norm(hinge) < 1e-12:
-        u = np.array([1.0, 0.0, 0.0]) - n[0] * n  # x projected into the plane
-        if np.linalg.norm(u) < 1e-9:
-            u = np.array([0.0, 0.0, 1.0]) - n[2] * n
-    else:
-        u = np.cross(hinge / np.linalg.norm(hinge), n)
-    return u / np.linalg.norm(u)
+    if np.linalg.norm(hinge) >= 1e-12:
+        return unit_vector(np.cross(unit_vector(hinge, "hinge"), n), "u")
+    u = np.array([1.0, 0.0, 0.0]) - n[0] * n  # x projected into the plane
+    return unit_vector(u if np.linalg.norm(u) >= 1e-9 else np.array([0.0, 0.0, 1.0]) - n[2] * n, "u")
 
 
 def side_view(points, planes, names, *, title: str, reference: int = 0, masks=(), mask_names=(),
               others: str = "other points"):
-    """Nearly parallel planes seen edge-on, as lines over the points.
-
-    The view looks along the line where ``planes[reference]`` and the plane most tilted from it meet, so
-    every plane is seen edge-on and the tilt at its full angle.  Horizontal: ``s = u . (p - c)`` (m), with
-    ``c`` the points' centroid moved onto the reference plane and ``u`` in that plane, perpendicular to the
-    line; vertical: ``h``, the signed distance to the reference plane (m, positive on the camera's side).
-    Plane k is drawn as its section through ``c``: ``n_k . (c + s u + h n_ref) + d_k = 0`` solved for ``h``.  Points of
-    ``masks[i]`` (named ``mask_names[i]``) are coloured, the rest grey.  Returns ``(fig, ax)``.
-    """
+    """Nearly parallel planes seen edge-on, as lines over the points, looking along the line where
+    ``planes[reference]`` and the plane most tilted from it meet (the tilt at its full angle).  Horizontal:
+    ``s = u . (p - c)`` (m), ``c`` the centroid moved onto the reference plane and ``u`` in it, across the line;
+    vertical: ``h``, the signed distance to the reference plane (m); plane k is the line
+    ``n_k . (c + s u + h n_ref) + d_k = 0``.  Points of ``masks[i]`` (named ``mask_names[i]``) are coloured."""
     p, masks, rest = _split(points, masks)
     planes = list(planes)
     ref = planes[reference]
@@ -178,9 +158,8 @@ def side_view(points, planes, names, *, title: str, reference: int = 0, masks=()
 
 
 def patch_map(points, masks, *, title: str, views=(("x", "z"), ("x", "y")), labels=None):
-    """Candidate planar patches in 2D projections (the views of :func:`projections`): patch k's points in
-    ``PATCH_COLORS[k]``, labelled ``labels[k]`` (default ``"k+1"``) with its count; a point in several
-    masks is drawn in the first, points in none grey.  Returns ``(fig, axes)``."""
+    """Candidate planar patches in the views of :func:`projections`: patch k's points in ``PATCH_COLORS[k]``,
+    labelled ``labels[k]`` (default ``"k+1"``) with its count; a point in several masks goes to the first."""
     p, masks, _ = _split(points, masks)
     labels = [str(k + 1) for k in range(len(masks))] if labels is None else [str(x) for x in labels]
     owner = np.full(len(p), -1)

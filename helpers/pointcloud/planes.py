@@ -1,44 +1,50 @@
-"""Planes in 3D point clouds: the plane object, total-least-squares fitting, smoothness.
+"""Planes in 3D point clouds: the plane object, total-least-squares fitting, distances and smoothness.
 
-A plane is the set of points p with ``n . p + d = 0`` for a unit normal ``n`` and an offset ``d`` (metres).
-Point clouds here are in a depth camera's frame (x right, y down, z forward, metres, camera at the origin),
-so every :class:`Plane` is stored in one canonical orientation: **the normal points toward the camera**, i.e.
-the origin lies on the positive side and ``d >= 0``.  This makes printed normals independent of the sign an
-SVD happens to return.  Robust fitting (RANSAC) lives in :mod:`helpers.pointcloud.ransac`, the planes of a
-hallway in :mod:`helpers.pointcloud.hallway`; :mod:`helpers.pointcloud` exports the whole API.
+A plane is the set of points p with ``n . p + d = 0``, ``n`` a unit normal and ``d`` an offset in metres.  Clouds
+are in a depth camera's frame (x right, y down, z forward, metres, camera at the origin), and every :class:`Plane`
+is stored with its normal toward the camera (``d >= 0``), so printed normals do not depend on an SVD's signs.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from helpers import checks
 
-#: Relative size of the second singular value of the centred points below which they count as collinear
-#: (the one collinearity test of problem 4: fitting, RANSAC and the hallway all use :func:`check_not_collinear`).
+#: Relative size of the second singular value of the centred points below which they count as collinear.
 COLLINEAR_TOL = 1e-9
 #: Per-point inlier thresholds may span at most this ratio (see :func:`as_thresholds`).
 MAX_THRESHOLD_RATIO = 1e100
+
+
+def unit_vector(value, name: str) -> np.ndarray:
+    """``value`` (3 finite numbers, not all zero) scaled to unit length; divided by its largest ``|component|``
+    first, so that ``|v|`` cannot overflow (TypeError / ValueError naming ``name``)."""
+    v = checks.vector(value, name)
+    scale = float(np.abs(v).max())
+    if scale == 0.0:
+        raise ValueError(f"{name}: must not be the zero vector")
+    v = v / scale
+    return v / np.sqrt(v @ v)
 
 
 @dataclass(frozen=True, eq=False)
 class Plane:
     """The plane ``normal . p + offset = 0``; ``normal`` is a unit vector, ``offset`` is in metres.
 
-    The constructor accepts any non-zero normal and rescales it (and the offset) to unit length, then orients
-    it toward the origin (the camera): ``offset > 0``.  Tie-break for a plane through the origin
-    (``offset == 0``): the normal's largest-magnitude component (the first such) is made positive.
+    Any non-zero normal is accepted and rescaled with the offset, then turned toward the origin (the camera):
+    ``offset > 0``; for a plane through the origin, the normal's largest component (the first such) is positive.
     """
 
     normal: np.ndarray
     offset: float
 
     def __post_init__(self) -> None:
-        n, scale, length = _normalise(checks.vector(self.normal, "normal"), "normal")
-        d = checks.real(self.offset, "offset") / scale / length
+        v = checks.vector(self.normal, "normal")
+        n, scale = unit_vector(v, "normal"), float(np.abs(v).max())
+        d = checks.real(self.offset, "offset") / scale / float(np.linalg.norm(v / scale))  # |v| cannot overflow
         if d < 0 or (d == 0 and n[np.argmax(np.abs(n))] < 0):
             n, d = -n, -d
         n = n + 0.0  # turns -0.0 into 0.0 so printing is stable
@@ -54,16 +60,20 @@ class Plane:
 
     @classmethod
     def from_surface(cls, surface) -> "Plane":
-        """The plane of a ground-truth surface (anything with ``.normal`` and ``.offset``, e.g.
-        :class:`helpers.pointcloud.scenes.Surface`); AttributeError for something else, ValueError for a surface
-        that is not planar (``normal`` is None)."""
+        """The plane of a ground-truth surface (a :class:`helpers.pointcloud.scenes.Surface`); ValueError for a
+        surface that is not planar (``normal`` is None)."""
         if surface.normal is None or surface.offset is None:
             raise ValueError(f"surface: {getattr(surface, 'name', surface)!r} is not planar, so it has no plane")
         return cls(surface.normal, surface.offset)
 
     def distance(self, points) -> np.ndarray:
         """Signed distance ``n . p + d`` (metres) of each point; positive on the camera's side."""
-        return checks.real_array(points, "points", columns=3, finite=False) @ self.normal + self.offset
+        return np.asarray(points, dtype=float) @ self.normal + self.offset
+
+    def open_side(self, points) -> float:
+        """+1 or -1: the sign of the median of the points' distances (+1 at 0), the side most of them lie on
+        (the inside of a hallway, wherever the camera stands).  A median, so one far-off point cannot turn it."""
+        return -1.0 if np.median(self.distance(points)) < 0 else 1.0
 
     def angle_to(self, other: "Plane") -> float:
         """Angle between the two planes in degrees, in [0, 90] (normals compared up to sign)."""
@@ -73,10 +83,8 @@ class Plane:
 
     def transformed(self, rotation, translation) -> "Plane":
         """The image of this plane under ``p -> R p + t``: normal ``R n``, offset ``d - (R n) . t``."""
-        r = checks.rotation(rotation, "rotation")
-        t = checks.vector(translation, "translation")
-        n = r @ self.normal
-        return Plane(n, self.offset - float(n @ t))
+        n = checks.rotation(rotation, "rotation") @ self.normal
+        return Plane(n, self.offset - float(n @ checks.vector(translation, "translation")))
 
     def __repr__(self) -> str:
         nx, ny, nz = self.normal
@@ -91,8 +99,8 @@ def as_points(points, name: str = "points", *, minimum: int = 3) -> np.ndarray:
 
 def as_thresholds(threshold, n: int) -> np.ndarray | float:
     """An inlier ``threshold`` (metres): one positive number (returned as a float) or one per point for ``n``
-    points (an (n,) array), at most MAX_THRESHOLD_RATIO apart: a refit weighs each point by ``(t_min / t_i)^2``,
-    and a wider span would leave every weight but the least threshold's at round-off or zero."""
+    points (an (n,) array) at most MAX_THRESHOLD_RATIO apart: refits weigh each point by ``(t_min / t_i)^2``,
+    and a wider span leaves every weight but the least threshold's at zero."""
     if np.ndim(threshold) == 0:  # a number, or a 0-d array
         return checks.real(threshold.item() if isinstance(threshold, np.ndarray) else threshold, "threshold",
                            positive=True)
@@ -104,28 +112,10 @@ def as_thresholds(threshold, n: int) -> np.ndarray | float:
     return t
 
 
-def _normalise(v: np.ndarray, name: str) -> tuple[np.ndarray, float, float]:
-    """``(v / scale / length, scale, length)``: the unit vector along the finite 3-vector ``v``, with ``scale``
-    its largest ``|component|`` (divided out first, so that ``|v|`` cannot overflow: 1e300 * 3) and ``length``
-    ``|v / scale|``.  The one normaliser of problem 4's directions; ValueError for the zero vector."""
-    scale = float(np.abs(v).max())
-    if scale == 0.0:
-        raise ValueError(f"{name}: must not be the zero vector")
-    length = math.sqrt(float((v / scale) @ (v / scale)))
-    return v / scale / length, scale, length
-
-
-def unit_vector(value, name: str) -> np.ndarray:
-    """``value`` (3 finite numbers, not all zero) scaled to unit length, overflow-safe (TypeError / ValueError
-    naming ``name``)."""
-    return _normalise(checks.vector(value, name), name)[0]
-
-
 def principal_axes(points: np.ndarray, weights: np.ndarray | None = None):
     """Weighted centroid ``c``, singular values ``s`` and right singular vectors ``vt`` of the rows
-    ``sqrt(w_i) (p_i - c)`` of a checked (N, 3) array (weights >= 0, largest 1; None: all 1); ``vt[2]`` is the
-    TLS plane's normal.  The points are divided by their largest ``|coordinate|`` first, so the squares
-    cannot overflow; ``s`` is in those units.  The one TLS fit of problem 4 (fitting, RANSAC, hallway)."""
+    ``sqrt(w_i) (p_i - c)`` (weights >= 0, largest 1; None: all 1); ``vt[2]`` is the TLS plane's normal.  The
+    points are divided by their largest ``|coordinate|`` first (no overflow); ``s`` is in those units."""
     scale = max(float(np.abs(points).max()), np.finfo(float).tiny)
     q = points / scale
     c = q.mean(axis=0) if weights is None else weights @ q / weights.sum()
@@ -137,12 +127,11 @@ def principal_axes(points: np.ndarray, weights: np.ndarray | None = None):
 
 
 def is_flat(s: np.ndarray) -> bool:
-    """Whether singular values ``s`` of :func:`principal_axes` span a plane: the second above
-    ``COLLINEAR_TOL`` times the first (otherwise the points are collinear or coincident)."""
+    """Whether singular values ``s`` of :func:`principal_axes` span a plane (not collinear or coincident)."""
     return len(s) > 1 and s[1] > COLLINEAR_TOL * max(s[0], np.finfo(float).tiny)
 
 
-def tls_plane(points: np.ndarray, weights: np.ndarray | None, name: str = "points") -> Plane:
+def tls_plane(points: np.ndarray, weights: np.ndarray | None = None, name: str = "points") -> Plane:
     """The (weighted) TLS plane of checked points; ValueError if they do not span a plane, naming the row
     farthest from the median point (a glitch row far away makes the rest look like one point)."""
     centroid, s, vt = principal_axes(points, weights)
@@ -154,30 +143,18 @@ def tls_plane(points: np.ndarray, weights: np.ndarray | None, name: str = "point
     return Plane.through(centroid, vt[2])
 
 
-def check_not_collinear(points, name: str = "points") -> None:
-    """Raise ValueError if the checked (N, 3) ``points`` are collinear or coincident (no plane)."""
-    tls_plane(points, None, name)
-
-
 def fit_plane(points) -> Plane:
     """Total-least-squares plane: minimises the sum of squared orthogonal distances ``sum (n . p_i + d)^2``.
 
-    The minimiser passes through the centroid ``c`` and its normal is the right singular vector of the centred
-    points ``P - c`` with the smallest singular value, so ``d = -n . c``.  Unlike ``z = a x + b y + c`` it treats
-    the three coordinates alike and so fits planes of any orientation (walls included).
+    It passes through the centroid ``c``; its normal is the right singular vector of ``P - c`` with the least
+    singular value, and ``d = -n . c``.  Unlike ``z = a x + b y + c`` it fits planes of any orientation.
     """
-    return tls_plane(as_points(points), None)
+    return tls_plane(as_points(points))
 
 
 def fit_plane_weighted(points, weights) -> Plane:
-    """Weighted TLS plane: minimises ``sum w_i (n . p_i + d)^2`` for weights ``w_i >= 0`` (not all zero).
-
-    It passes through the weighted centroid ``c``; its normal is the right singular vector with the least
-    singular value of the rows ``sqrt(w_i) (p_i - c)`` (the least eigenvector of the weighted scatter matrix
-    ``sum w_i (p_i - c)(p_i - c)^T``; 0/1 weights: the TLS plane of the chosen points).  The weights are
-    divided by the largest first (the plane does not change; 1e308 cannot overflow their sum).  Like
-    :func:`fit_plane` it refuses points (of positive weight) that are collinear.
-    """
+    """Weighted TLS plane: minimises ``sum w_i (n . p_i + d)^2`` for weights ``w_i >= 0``, not all zero (through
+    the weighted centroid; normal: the least right singular vector of the rows ``sqrt(w_i) (p_i - c)``)."""
     p = as_points(points)
     w = checks.real_array(weights, "weights", ndim=1)
     if w.shape != (len(p),) or np.any(w < 0) or not w.max() > 0:
@@ -187,45 +164,43 @@ def fit_plane_weighted(points, weights) -> Plane:
 
 
 def fit_graph_plane(points) -> Plane:
-    """The least-squares plane ``z = a x + b y + c`` (minimises the squared *depth* residuals, not the
-    orthogonal ones), as the Plane ``a x + b y - z + c = 0``.  It cannot represent a plane containing the z
-    direction (a wall seen from inside a hallway); shown beside :func:`fit_plane` as the wrong model."""
+    """The least-squares plane ``z = a x + b y + c`` (squared *depth* residuals, not orthogonal ones), as the
+    Plane ``a x + b y - z + c = 0``; it cannot represent a plane containing the z direction (a wall)."""
     p = as_points(points)
-    check_not_collinear(p)
+    tls_plane(p)  # collinear points: refused, as by fit_plane
     (a, b, c), *_ = np.linalg.lstsq(np.c_[p[:, :2], np.ones(len(p))], p[:, 2], rcond=None)
     return Plane([a, b, -1.0], c)
 
 
 def rotation_between(a, b) -> np.ndarray:
-    """The rotation matrix ``R`` taking the direction of ``a`` to that of ``b`` (both non-zero 3-vectors) by
-    the smallest angle: Rodrigues' formula ``R = I + K + K^2 / (1 + cos)`` with ``K`` the cross-product matrix
-    of ``a x b`` (unit vectors); for opposite directions, a half turn about an axis perpendicular to ``a``."""
+    """The rotation matrix taking the direction of ``a`` to that of ``b`` by the smallest angle: Rodrigues'
+    ``R = I + K + K^2 / (1 + cos)``, ``K`` the cross-product matrix of ``a x b`` (unit vectors); for opposite
+    directions, the half turn ``2 u u^T - I`` about an axis ``u`` perpendicular to ``a``."""
     a, b = unit_vector(a, "a"), unit_vector(b, "b")
     c = float(a @ b)
-    if c < -1 + 1e-12:  # opposite: turn by pi about the unit axis u perpendicular to a, R = 2 u u^T - I
-        u = np.cross(a, np.eye(3)[np.argmin(np.abs(a))])
-        u /= np.linalg.norm(u)
+    if c < -1 + 1e-12:
+        u = unit_vector(np.cross(a, np.eye(3)[np.argmin(np.abs(a))]), "axis")
         return 2 * np.outer(u, u) - np.eye(3)
     v = np.cross(a, b)
     k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
     return np.eye(3) + k + k @ k / (1 + c)
 
 
+def _distances(points, plane: Plane) -> np.ndarray:
+    return checks.instance(plane, Plane, "plane", "a Plane").distance(as_points(points, minimum=1))
+
+
 def mean_distance(points, plane: Plane) -> float:
     """Mean orthogonal point-to-plane distance ``mean_i |n . p_i + d|`` in metres (the course's accuracy figure)."""
-    return float(np.mean(np.abs(checks.instance(plane, Plane, "plane", "a Plane").distance(as_points(points, minimum=1)))))
+    return float(np.mean(np.abs(_distances(points, plane))))
 
 
 def rms_distance(points, plane: Plane) -> float:
     """Root-mean-square signed distance ``sqrt(mean (n . p_i + d)^2)`` in metres."""
-    return float(np.sqrt(np.mean(checks.instance(plane, Plane, "plane", "a Plane").distance(as_points(points, minimum=1)) ** 2)))
+    return float(np.sqrt(np.mean(_distances(points, plane) ** 2)))
 
 
 def smoothness(points, plane: Plane) -> float:
-    """Smoothness score of a surface: RMS point-to-plane distance in metres (lower is smoother).
-
-    ``sqrt(mean_i (n . p_i + d)^2)`` over the surface's points (at least 3).  When ``plane`` is the TLS plane
-    of exactly these points this equals ``sqrt(lambda_min)`` of their covariance normalised by N: that
-    eigenvalue is the mean squared orthogonal residual about the TLS plane.
-    """
+    """Smoothness score of a surface (at least 3 points): its RMS point-to-plane distance in metres.  About the
+    TLS plane of these points it equals ``sqrt(lambda_min)`` of their N-normalised covariance."""
     return rms_distance(as_points(points), plane)

@@ -1,22 +1,10 @@
-"""RANSAC for the dominant plane of a point cloud: the textbook algorithm, its hypotheses scored on a sample.
+"""RANSAC for the dominant plane of a point cloud, with local optimisation (LO-RANSAC).
 
-1. Draw three points at random; the plane through them is a hypothesis (collinear samples are skipped).
-2. Score it: the number of points within the threshold of the plane, counted on a random sample of
-   SCORED points drawn once (all the points of a smaller cloud).  The inlier ratio of 1,024 random points
-   has a standard error of at most ``sqrt(0.25 / 1024)``, 1.6 %, which tells a good hypothesis from a bad
-   one; the polished planes of step 4 are counted exactly.  A batch of hypotheses is scored at once, by a
-   matrix product of the hypotheses ``(n, d)`` with the sampled points ``(p, 1)`` (computed in slabs of at
-   most SLAB distances).
-3. Stop after ``N = log(1 - p) / log(1 - w^3)`` samples, ``w`` the best inlier ratio so far: then at least
-   one sample was all inliers with probability ``p`` (:func:`required_iterations`).
-4. Local optimisation (LO-RANSAC): refit each batch's best plane by total least squares on its inliers
-   in the whole cloud, reselect them, and repeat while the count grows (:func:`local_optimisation`); the
-   polished plane with most inliers wins, and its inlier ratio is the ``w`` of step 3.
-
-The points are not centred on a common origin (a mean would be dragged by a single far-off point): a
-plane through three points and a distance need none, and each TLS refit is centred on its own inliers.  So
-a glitch row is an outlier like any other.  Everything is computed in float64.  How the batch
-sizes were chosen, and what was measured against Open3D, is in ``bench/README.md``.
+Batches of three-point samples give plane hypotheses, scored at once by a matrix product with SCORED points drawn
+once; each batch's best is refit by TLS on its inliers in the whole cloud while the count grows, and the sampling
+stops after ``N = log(1 - p) / log(1 - w^3)`` samples, ``w`` the best polished plane's inlier ratio.  The points are
+not centred on a common origin, so a glitch row far away is an outlier like any other.  How the sizes were chosen,
+and what was measured against Open3D: ``bench/README.md``.
 """
 
 from __future__ import annotations
@@ -28,28 +16,24 @@ from dataclasses import dataclass
 import numpy as np
 
 from helpers import checks
-from helpers.pointcloud.planes import Plane, as_points, as_thresholds, check_not_collinear, is_flat, principal_axes
+from helpers.pointcloud.planes import Plane, as_points, as_thresholds, is_flat, principal_axes, tls_plane
 
 #: Hypotheses in the first batch; each further batch is twice as large, up to BATCH.
 FIRST_BATCH = 16
 BATCH = 128
-#: The local optimisation stops when a refit wins no more points, or after MAX_ROUNDS refit-and-reselect rounds.
+#: The local optimisation stops when a refit wins no more points, or after MAX_ROUNDS refits.
 MAX_ROUNDS = 20
-#: Hypotheses are scored on a random sample of this many points (drawn once per call, with replacement), so
-#: a batch's distances take at most BATCH x SCORED x 8 bytes (1 MB) however large the cloud.
+#: Hypotheses are scored on a random sample of this many points (drawn once per call, with replacement).
 SCORED = 1024
-#: At most this many distances per matrix product: products this small (128 hypotheses x 4 x 512 points) run on
-#: one thread in OpenBLAS, which on a busy machine is many times faster (see bench/README.md).
+#: At most this many distances per matrix product (small products run on one BLAS thread: bench/README.md).
 SLAB = 1 << 16
 
 
 @dataclass(frozen=True, eq=False)
 class PlaneResult:
     """A plane found in a cloud: the ``plane``, the boolean ``inliers`` mask over the input points,
-    ``iterations``, the number of three-point samples drawn, and ``required``, the number the stopping bound
-    :func:`required_iterations` asked for at the best plane's inlier ratio (0 when nothing was sampled).
-    ``iterations < required`` (:attr:`capped`) means ``max_iterations`` stopped the search early.  Unpacks as
-    ``plane, inliers = result``."""
+    ``iterations``, the three-point samples drawn, and ``required``, the number :func:`required_iterations` asked
+    for at the best plane's inlier ratio (0 when nothing was sampled).  Unpacks as ``plane, inliers = result``."""
 
     plane: Plane
     inliers: np.ndarray
@@ -77,11 +61,7 @@ def required_iterations(inlier_ratio: float, probability: float = 0.999, sample_
     """
     w = checks.in_range(inlier_ratio, "inlier_ratio", 0, 1)
     s = checks.integer(sample_size, "sample_size", minimum=1)
-    return _required(w ** s, _probability(probability))
-
-
-def _probability(p) -> float:
-    return checks.in_range(p, "probability", 0, 1, low_open=True, high_open=True)
+    return _required(w ** s, checks.in_range(probability, "probability", 0, 1, low_open=True, high_open=True))
 
 
 def _required(good: float, p: float) -> float:
@@ -92,9 +72,9 @@ def _required(good: float, p: float) -> float:
 
 
 def _hypotheses(q: np.ndarray, samples: np.ndarray) -> np.ndarray:
-    """Rows ``(n, d)``: the plane ``n . q + d = 0`` through each sample's points a, b, c of ``q`` (3, N), with
-    ``n`` the unit vector along ``(b - a) x (c - a)``.  ``samples`` is (k, 3) indices.  Degenerate samples
-    (collinear or repeated points: ``|u x v| <= 1e-6 |u| |v|``, a sine below 1e-6) are left out."""
+    """Rows ``(n, d)``: the plane through each sample's points a, b, c of ``q`` (3, N), ``n`` the unit vector along
+    ``(b - a) x (c - a)``; ``samples`` is (k, 3) indices.  Degenerate samples (``|u x v| <= 1e-6 |u| |v|``)
+    are left out."""
     a, b, c = (q[:, corner] for corner in samples.T)  # (3, k) each
     u, v = b - a, c - a
     with np.errstate(over="ignore", invalid="ignore"):  # a glitch row far away: an inf here is skipped
@@ -106,8 +86,8 @@ def _hypotheses(q: np.ndarray, samples: np.ndarray) -> np.ndarray:
 
 
 def _distances(h: np.ndarray, qh: np.ndarray) -> np.ndarray:
-    """``|h @ qh|``: the distances of the homogeneous points ``qh`` (4, N) to the planes ``h`` (k, 4) or
-    (4,), by products of at most SLAB values each."""
+    """``|h @ qh|``: the distances of the homogeneous points ``qh`` (4, N) to the planes ``h`` (k, 4) or (4,),
+    by products of at most SLAB values each."""
     d = np.empty(h.shape[:-1] + qh.shape[1:])
     step = max(1, SLAB // len(h)) if h.ndim == 2 else SLAB // 32
     for i in range(0, qh.shape[1], step):
@@ -115,51 +95,34 @@ def _distances(h: np.ndarray, qh: np.ndarray) -> np.ndarray:
     return np.abs(d, out=d)
 
 
-def _inliers(qh: np.ndarray, h: np.ndarray, t) -> np.ndarray:
-    """Boolean mask of the points within ``t`` of the plane ``h = (n, d)``: ``|n . q_i + d| <= t_i``, for the
-    homogeneous points ``qh`` (4, N)."""
-    return _distances(h, qh) <= t
-
-
-def _tls_plane(q: np.ndarray, weights) -> np.ndarray | None:
-    """The (weighted) TLS plane ``(n, d)`` of the points ``q`` (3, k) by :func:`principal_axes`, or None if
-    they do not span a plane."""
-    c, s, vt = principal_axes(q.T, None if weights is None else weights / weights.max())
-    return np.append(vt[2], -vt[2] @ c) if is_flat(s) else None
-
-
-def _optimise(qh: np.ndarray, t, weights, h: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Local optimisation of ``h`` on the homogeneous points ``qh`` (4, N): refit by TLS on the inliers and
-    reselect them, while the count grows (at most MAX_ROUNDS times); ``mask`` holds the inliers of ``h``.
-    A refit that loses points is not kept.  Returns the last plane kept and its inliers."""
+def _optimise(qh: np.ndarray, t, h: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Local optimisation of the plane ``h = (n, d)`` with inliers ``mask`` on the homogeneous points ``qh``
+    (4, N): refit by TLS on the inliers, weighted by ``(t_min / t_i)^2`` (inverse noise variance) for per-point
+    thresholds, and reselect, while the count grows; a refit that loses points is not kept."""
+    weights = None if np.ndim(t) == 0 else (t.min() / t) ** 2
     count = np.count_nonzero(mask)
     for _ in range(MAX_ROUNDS):
         if count < 3:
             break
-        refit = _tls_plane(qh[:3].compress(mask, axis=1), None if weights is None else weights[mask])
-        if refit is None:  # the inliers are collinear: nothing to refit
+        c, s, vt = principal_axes(qh[:3].compress(mask, axis=1).T,
+                                  None if weights is None else weights[mask] / weights[mask].max())
+        if not is_flat(s):  # the inliers are collinear: nothing to refit
             break
-        new = _inliers(qh, refit, t)
+        refit = np.append(vt[2], -vt[2] @ c)
+        new = _distances(refit, qh) <= t
         new_count = np.count_nonzero(new)
-        if new_count < count:  # the refit lost points: keep the plane before it
+        if new_count < count:
             break
         grew = new_count > count
         h, mask, count = refit, new, new_count
-        if not grew:  # no more points to win: stop (points at the band's edge may still swap in and out)
+        if not grew:  # points at the band's edge may still swap in and out
             break
     return h, mask
 
 
-def _weights(t) -> np.ndarray | None:
-    """Inverse noise variances ``(t_min / t_i)^2`` for per-point thresholds (None for one threshold)."""
-    return None if np.ndim(t) == 0 else (t.min() / t) ** 2
-
-
 def homogeneous(p: np.ndarray) -> np.ndarray:
-    """The checked (N, 3) points as homogeneous columns ``(p, 1)`` (4, N), so that the distances of all of
-    them to planes ``(n, d)`` are one matrix product.  Not centred: a plane through three points, a distance
-    and a TLS refit (centred on its own inliers) need no common origin, and a glitch row far away cannot
-    shift one."""
+    """The checked (N, 3) points as homogeneous columns ``(p, 1)`` (4, N): distances to planes ``(n, d)`` are
+    then one matrix product."""
     qh = np.empty((4, len(p)))
     qh[:3], qh[3] = p.T, 1.0
     return qh
@@ -167,21 +130,16 @@ def homogeneous(p: np.ndarray) -> np.ndarray:
 
 def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     """Improve ``plane`` for ``points`` (N, 3): refit it by TLS on its inliers (within ``threshold``, metres, a
-    number or one per point), reselect the inliers, and repeat while the count grows (a refit that would
-    lose points is not kept).
-    Per-point thresholds weight the refit by ``1 / t_i^2`` (inverse noise variance when ``t`` is
-    proportional to the noise).  The result's inliers are exactly the points within the threshold of its
-    plane (``iterations`` = 0: nothing is sampled)."""
+    number or one per point, which then weights the refit by ``1 / t_i^2``), reselect, and repeat while the
+    count grows.  The result's inliers are exactly the points within the threshold of its plane."""
     qh = homogeneous(as_points(points))
-    t = as_thresholds(threshold, qh.shape[1])
-    checks.instance(plane, Plane, "plane", "a Plane")
-    return polish(qh, t, plane)
+    return polish(qh, as_thresholds(threshold, qh.shape[1]), checks.instance(plane, Plane, "plane", "a Plane"))
 
 
 def polish(qh: np.ndarray, t, plane: Plane) -> PlaneResult:
     """:func:`local_optimisation` on checked homogeneous points ``qh`` (4, N) and thresholds ``t``."""
     h = np.append(plane.normal, plane.offset)
-    h, mask = _optimise(qh, t, _weights(t), h, _inliers(qh, h, t))
+    h, mask = _optimise(qh, t, h, _distances(h, qh) <= t)
     return PlaneResult(Plane(h[:3], h[3]), mask, 0)
 
 
@@ -189,24 +147,20 @@ def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999
                  max_iterations: int = 10_000) -> PlaneResult:
     """The plane with most points within ``threshold`` (metres; a number or one per point) of it.
 
-    Samples of three points are drawn with ``numpy.random.default_rng(seed)``, in batches of FIRST_BATCH,
-    then twice as many each time up to BATCH; every batch's planes are scored by a matrix product.  The
-    sampling stops once ``required_iterations(w, probability)`` samples are drawn, ``w`` the inlier ratio of
-    the best plane so far, or ``max_iterations``: then a RuntimeWarning says how many the bound asked for,
-    and the result records it (``required``, ``capped``).  Hypotheses are scored on a random sample of SCORED
-    points, drawn once (all the points if there are no more).  The best hypothesis of every batch is
-    polished as by :func:`local_optimisation` (LO-RANSAC), and the polished plane with most inliers is the
-    result: its inliers are exactly the points within the threshold of it.  The same input and seed give the
-    same result.  Memory grows with the number of points only (a few masks, and the points once as float64).
+    Samples are drawn with ``numpy.random.default_rng(seed)`` in batches (FIRST_BATCH, doubling up to BATCH)
+    until ``required_iterations(w, probability)`` are drawn, ``w`` the best inlier ratio so far, or
+    ``max_iterations``: then a RuntimeWarning says how many the bound asked for (the result's ``required`` and
+    ``capped``).  Each batch's best hypothesis is polished as by :func:`local_optimisation`; the polished plane
+    with most inliers is the result, its inliers exactly the points within the threshold of it.
     """
     p = as_points(points)
     t = as_thresholds(threshold, len(p))
     rng = np.random.default_rng(checks.seed(seed))
-    probability = _probability(probability)
+    probability = checks.in_range(probability, "probability", 0, 1, low_open=True, high_open=True)
     max_iterations = checks.integer(max_iterations, "max_iterations", minimum=1)
     result = search(homogeneous(p), t, rng, probability, max_iterations)
     if result is None:
-        check_not_collinear(p)  # collinear data make every sample degenerate: say so
+        tls_plane(p)  # collinear data make every sample degenerate: say so
         raise ValueError(f"points: all {max_iterations} samples drawn were degenerate (repeated points); "
                          "no plane hypothesis (max_iterations: draw more)")
     if result.capped:
@@ -222,7 +176,6 @@ def search(qh: np.ndarray, t, rng: np.random.Generator, probability: float,
     """:func:`ransac_plane` on checked homogeneous points ``qh`` (4, N) and thresholds ``t``, without the
     warning; None if every sample was degenerate."""
     n = qh.shape[1]
-    weights = _weights(t)
     qs, ts = qh, t  # the points hypotheses are scored on: all of them, or a random sample of SCORED
     if n > SCORED:
         scored = rng.integers(0, n, SCORED)
@@ -236,10 +189,10 @@ def search(qh: np.ndarray, t, rng: np.random.Generator, probability: float,
             continue
         within = _distances(hyp, qs) <= ts  # (k, scored points): the points each hypothesis explains
         top = np.argmax(within.sum(axis=1))  # the batch's best hypothesis, and its inliers in the whole cloud
-        h, mask = hyp[top], (within[top] if qs is qh else _inliers(qh, hyp[top], t))
-        h, mask = _optimise(qh, t, weights, h, mask)  # polished (LO-RANSAC)
+        h, mask = hyp[top], (within[top] if qs is qh else _distances(hyp[top], qh) <= t)
+        h, mask = _optimise(qh, t, h, mask)
         count = int(np.count_nonzero(mask))
-        if count > best_count:  # keep the best polished plane
+        if count > best_count:
             best, best_count = (h, mask), count
             needed = _required((best_count / n) ** 3, probability)
     if best is None:

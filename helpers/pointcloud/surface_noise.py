@@ -1,11 +1,9 @@
 """Noise on a scanned surface: the depth sensor's noise and the surface's own roughness beyond it.
 
-A point on a surface seen by a Kinect-style depth camera (camera frame: x right, y down, z forward, metres)
-lies off the surface's plane for two reasons: the sensor's depth noise, which grows with range and viewing
-angle (:func:`kinect_sigma`, the model of :meth:`helpers.pointcloud.camera.Sensor.axial_sigma`) and moves the point
-along its viewing ray, and the surface's own bumps.  :func:`noise_threshold` turns the first into per-point
-inlier thresholds for RANSAC, :func:`sensor_rms` predicts the spread it alone causes about a plane, and
-:func:`own_roughness` estimates the second (a :class:`Roughness`).
+A point seen by a Kinect-style camera (camera frame, metres) lies off its surface's plane for two reasons: depth
+noise along its viewing ray, growing with range and viewing angle (:func:`kinect_sigma`), and the surface's own
+bumps.  :func:`noise_threshold` turns the first into inlier thresholds, :func:`sensor_rms` predicts the spread it
+alone causes about a plane, and :func:`own_roughness` estimates the second.
 """
 
 from __future__ import annotations
@@ -20,27 +18,18 @@ from helpers import checks
 from helpers.pointcloud.camera import Sensor
 from helpers.pointcloud.planes import Plane, as_points
 
-#: Viewing angles beyond this (degrees, the sensor's own limit: it returns no points there) are clipped
-#: before the incidence term of the noise model, which grows without bound toward 90 degrees.
+#: Viewing angles beyond this (degrees: the sensor returns no points there) are clipped in the incidence term.
 MAX_INCIDENCE_DEG = Sensor().max_incidence_deg
 #: Core of a surface for :func:`own_roughness`: residuals within this many expected standard deviations.
 CORE_SIGMAS = 2.5
 
 
-def _depths(depth, name: str) -> np.ndarray:
-    """Check ``depth`` holds finite positive depths z (metres); return them as a float array."""
-    return checks.real_array(depth, name, positive=True)  # in front of the camera
-
-
 def kinect_sigma(depth, incidence=0.0) -> np.ndarray:
-    """Kinect v1 axial depth noise (m) at ``depth`` z (m) and viewing ``incidence`` (rad, angle between the ray
-    and the surface normal): the sensor model of :meth:`helpers.pointcloud.camera.Sensor.axial_sigma` (Nguyen et al. 2012),
-    ``0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2``.
-
-    The model holds for z >= 0.4 m, so smaller positive depths are taken as 0.4 m.  Head-on: about 3.5 mm at
-    1.5 m, 6 mm at 2 m, 4 cm at 5 m; the incidence term adds little below 60 degrees.
+    """Kinect v1 axial depth noise (m) at ``depth`` z (m, positive) and viewing ``incidence`` (rad, in [0, pi/2)),
+    Nguyen et al. 2012 (:meth:`helpers.pointcloud.camera.Sensor.axial_sigma`):
+    ``0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2``, with z < 0.4 m taken as 0.4 m.
     """
-    z = _depths(depth, "depth")
+    z = checks.real_array(depth, "depth", positive=True)
     th = checks.real_array(incidence, "incidence")
     if np.any(th < 0) or np.any(th >= np.pi / 2):
         raise ValueError("incidence: need viewing angles in [0, pi/2) radians")
@@ -48,56 +37,45 @@ def kinect_sigma(depth, incidence=0.0) -> np.ndarray:
 
 
 def noise_threshold(points, *, k: float = 3.0) -> np.ndarray:
-    """Per-point inlier threshold ``k * sigma_z(z_i)`` (metres) from :func:`kinect_sigma` at normal incidence.
-
-    ``points`` must be in the camera frame (metres, z = depth forward, all z > 0), since the noise depends on
-    the depth: a rotated or shifted cloud needs its thresholds computed before it is moved.  The depth error
-    moves a point along its viewing ray, changing its distance to a plane by at most ``|p| / z`` (<= 1.204 in a
-    Kinect's 57 x 43 degree field of view) times the depth error (see :func:`sensor_rms`), so ``k = 3`` keeps
-    practically all of a flat surface's points under Gaussian depth noise, at any range.  Keeping every point
-    is not all a band is for: on a surface seen obliquely (``|n . p| / z`` well below 1) a band of several of
-    its points' own deviations lets the plane with most inliers lean onto clutter that touches the surface,
-    which is why notebook 04 uses ``k = 2`` (its part (c)).
-    """
+    """Per-point inlier threshold ``k * sigma_z(z_i)`` (metres) from :func:`kinect_sigma` at normal incidence,
+    for camera-frame ``points`` (z > 0): compute it before moving a cloud.  A depth error changes a point's
+    distance to a plane by at most ``|p| / z`` (<= 1.204 in a 57 x 43 degree view) times itself, so ``k = 3``
+    keeps practically all of a flat surface; notebook 04 uses ``k = 2`` (a wider band leans onto clutter)."""
     k = checks.real(k, "k", positive=True)
     p = as_points(points, minimum=1)
-    return k * kinect_sigma(_depths(p[:, 2], "points"))
+    return k * kinect_sigma(checks.real_array(p[:, 2], "points", positive=True))
+
+
+def _surface_points(points, plane, minimum: int = 1) -> np.ndarray:
+    checks.instance(plane, Plane, "plane", "a Plane")
+    p = as_points(points, minimum=minimum)
+    checks.real_array(p[:, 2], "points", positive=True)  # in front of the camera
+    return p
 
 
 def _sensor_spread(p: np.ndarray, plane: Plane) -> np.ndarray:
     """Each point's expected distance spread from depth noise: ``sigma_z(z_i, theta_i) |n . p_i| / z_i``."""
     along = np.abs(p @ plane.normal)
     theta = np.arccos(np.clip(along / np.linalg.norm(p, axis=1), 0.0, 1.0))
-    theta = np.minimum(theta, np.radians(MAX_INCIDENCE_DEG))
-    return kinect_sigma(p[:, 2], theta) * along / p[:, 2]
-
-
-def _surface_points(points, plane, minimum: int = 1) -> np.ndarray:
-    checks.instance(plane, Plane, "plane", "a Plane")
-    p = as_points(points, minimum=minimum)
-    _depths(p[:, 2], "points")
-    return p
+    sigma = Sensor.axial_sigma(np.maximum(p[:, 2], 0.4), np.minimum(theta, np.radians(MAX_INCIDENCE_DEG)))
+    return sigma * along / p[:, 2]
 
 
 def sensor_rms(points, plane: Plane) -> float:
     """RMS point-to-plane distance (m) that the Kinect's depth noise alone would cause.
 
-    A point is ``p = z rho`` with ``rho = p / z`` along its viewing ray, so a depth error ``dz`` moves it by
-    ``dz rho`` and its distance to the plane by ``dz (n . rho)``: the expected spread of point ``i`` is
-    ``sigma_z(z_i, theta_i) |n . p_i| / z_i`` (:func:`kinect_sigma`, ``cos theta_i = |n . p_i| / |p_i|`` the
-    viewing angle, clipped at ``MAX_INCIDENCE_DEG``), small where the rays graze the surface.
+    A depth error ``dz`` moves ``p = z rho`` by ``dz rho``, and its distance to the plane by ``dz (n . rho)``: point
+    ``i`` spreads by ``sigma_z(z_i, theta_i) |n . p_i| / z_i``, with ``cos theta_i = |n . p_i| / |p_i|`` (clipped at
+    ``MAX_INCIDENCE_DEG``).
     """
-    p = _surface_points(points, plane)
-    return float(np.sqrt(np.mean(_sensor_spread(p, plane) ** 2)))
+    return float(np.sqrt(np.mean(_sensor_spread(_surface_points(points, plane), plane) ** 2)))
 
 
 @dataclass(frozen=True)
 class Roughness:
-    """A surface's own roughness beyond the sensor's noise (all in metres).
-
-    ``rms``: the estimated RMS height of the surface's bumps; ``resolution``: the smallest roughness the data
-    can tell from none (``sqrt(2 SE)``, SE the standard error of ``rms^2``): an ``rms`` below it is no evidence
-    of roughness; ``sensor``: the RMS sensor spread over the core; ``core``: the number of points used."""
+    """A surface's own roughness beyond the sensor's noise (metres): ``rms``, the RMS height of its bumps;
+    ``resolution``, the least roughness the data tell from none (``sqrt(2 SE)``, SE the standard error of
+    ``rms^2``); ``sensor``, the RMS sensor spread over the core; ``core``, the number of points used."""
 
     rms: float
     resolution: float
@@ -108,16 +86,14 @@ class Roughness:
 def own_roughness(points, plane: Plane, *, sigmas: float = CORE_SIGMAS) -> Roughness:
     """Maximum-likelihood roughness ``rho`` of a surface from its points' distances ``r_i`` to ``plane``.
 
-    Model: ``r_i ~ Normal(0, s_i^2 + rho^2)`` with ``s_i`` the sensor spread of point ``i`` (see
-    :func:`sensor_rms`; range and viewing angle differ from point to point) and ``rho`` the RMS height of the
-    surface itself (bumps along the normal).  Strips of other surfaces that cross the band (a box side, a
-    door jamb) are not Gaussian about the plane, so only the *core* ``|r_i| <= sigmas * sqrt(s_i^2 + rho^2)``
-    is used, and ``rho`` solves the truncated-Gaussian moment equation
-    ``mean_core r_i^2 / (s_i^2 + rho^2) = 1 - 2 k phi(k) / (2 Phi(k) - 1)`` (k = ``sigmas``), alternating with
-    the core until it settles; ``rho = 0`` when the sensor alone explains the spread.
+    Model: ``r_i ~ Normal(0, s_i^2 + rho^2)``, ``s_i`` the sensor spread of point ``i`` (:func:`sensor_rms`).
+    Strips of other surfaces crossing the band are not Gaussian, so only the core
+    ``|r_i| <= k sqrt(s_i^2 + rho^2)`` (``k = sigmas``) is used: ``rho`` solves the truncated-Gaussian moment
+    equation ``mean_core r_i^2 / (s_i^2 + rho^2) = 1 - 2 k phi(k) / (2 Phi(k) - 1)``, alternating with the core
+    until it settles; ``rho = 0`` when the sensor alone explains the spread.
     """
     p = _surface_points(points, plane, minimum=3)
-    k = checks.in_range(sigmas, "sigmas", 1, 10)  # the core's half-width, in standard deviations
+    k = checks.in_range(sigmas, "sigmas", 1, 10)
     r2, s2 = plane.distance(p) ** 2, _sensor_spread(p, plane) ** 2
     kept = 1.0 - 2 * k * np.exp(-k * k / 2) / np.sqrt(2 * np.pi) / (2 * ndtr(k) - 1)
     rho2, core = 0.0, None

@@ -1,19 +1,9 @@
 """The surfaces of a hallway as a walking robot meets them: what stands on each, how rough each is, which to take.
 
-Problem 4(e) asks which of the four surfaces (floor, ceiling, two walls) a robot with suction feet should walk
-on.  Three things answer it, each a function here:
-
-- :func:`obstacles`: the points that stand on a surface within the robot's reach ``h`` of it, counted only
-  over the part of the surface the scan shows (its :class:`Footprint`), never behind any chosen surface;
-- :func:`survey`: per surface, the solutions' two smoothness measures (RMS distance and ``sqrt(lambda_min)``),
-  the sensor's share, the roughness of the surface itself beyond the sensor (robust to clutter in its band:
-  :func:`helpers.pointcloud.surface_noise.own_roughness`), and the share of its area obstacles occupy;
-- :func:`verdict`: one rule a reader can apply, with a reason for every surface.
-
-:func:`sequential_ransac` is the official solutions' route for (d), kept for comparison: RANSAC's dominant
-plane, its inliers removed, again, until ``count`` planes are found.
-
-Distances are in metres; points in the cloud's frame (the camera's, for the sensor's share).
+:func:`obstacles` finds the points standing on a surface within the robot's reach, over the part of it the scan
+shows (its :class:`Footprint`); :func:`survey` gives per surface the solutions' two smoothness measures, the
+roughness beyond the sensor and the share of its area obstacles occupy; :func:`verdict` applies one stated rule.
+:func:`sequential_ransac` is the official solutions' route for (d), kept for comparison.  Distances in metres.
 """
 
 from __future__ import annotations
@@ -21,18 +11,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import Delaunay, cKDTree
+from scipy.spatial import ConvexHull, Delaunay, cKDTree
 
 from helpers import checks
-from helpers.pointcloud.planes import Plane, as_points, as_thresholds, fit_plane
+from helpers.pointcloud.planes import Plane, as_points, as_thresholds, fit_plane, unit_vector
 from helpers.pointcloud.ransac import PlaneResult, ransac_plane
 from helpers.pointcloud.surface_noise import Roughness, own_roughness
 
-#: The robot's reach (m): its body stands about 0.2 m off the surface it walks on, so whatever stands closer
-#: than that to the surface is in the way of its legs and body, and whatever is farther passes over its back.
+#: The robot's reach (m): its body stands about 0.2 m off the surface it walks on, so what stands closer than
+#: that to the surface is in its way, and what is farther passes over its back.
 REACH = 0.2
-#: Side of a grid cell in a surface's plane (m), about the size of a suction foot: a cell with an obstacle in
-#: it is a place the robot cannot put a foot.
+#: Side of a grid cell in a surface's plane (m), about a suction foot: a cell holding an obstacle takes no foot.
 CELL = 0.1
 #: Roughness beyond the sensor (m) up to which a suction cup seals: its lip gives a few millimetres.
 MAX_ROUGHNESS = 0.005
@@ -40,26 +29,11 @@ MAX_ROUGHNESS = 0.005
 NEIGHBOURS = 16
 
 
-def _in_plane_frame(points: np.ndarray, normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The principal axes (2, 3) of ``points`` projected into the plane with ``normal``, and their centroid in
-    those axes: a frame fixed by the surface itself, so that its grid moves with it when the cloud is turned
-    or moved (an axis's sign does not matter: the grid is symmetric about the centroid)."""
-    e = np.eye(3)[int(np.argmin(np.abs(normal)))]
-    u = np.cross(normal, e)
-    u /= np.linalg.norm(u)
-    basis = np.array([u, np.cross(normal, u)])
-    feet = points @ basis.T
-    _, _, vt = np.linalg.svd(feet - feet.mean(axis=0), full_matrices=False)
-    axes = vt @ basis
-    return axes, (points @ axes.T).mean(axis=0)
-
-
 @dataclass(frozen=True, eq=False)
 class Footprint:
     """The part of a plane a scan shows: the convex hull of its points' feet (projections onto the plane, in
-    coordinates along ``axes`` from ``origin``), gridded in cells of side ``cell`` (m).  ``cells`` holds the
-    integer grid indices ``(i, j)`` of the cells whose centres lie in the hull: the surface's area is
-    ``len(cells) * cell**2``."""
+    coordinates along ``axes`` from ``origin``), gridded in cells of side ``cell`` (m); ``cells`` holds the
+    integer indices ``(i, j)`` of the cells whose centres lie in the hull."""
 
     plane: Plane
     axes: np.ndarray
@@ -87,17 +61,18 @@ class Footprint:
 
 
 def footprint(points, plane: Plane, *, cell: float = CELL) -> Footprint:
-    """The :class:`Footprint` of a surface's ``points`` (at least 3, not collinear) in ``plane``.
-
-    The hull is convex because a camera's view of a plane is: the view frustum cut by the plane.  Holes and
-    notches in a surface's points (under a box, behind a cabinet) are where something hides the surface, so
-    they belong to it; what lies beyond the hull does not.
-    """
+    """The :class:`Footprint` of a surface's ``points`` (at least 3, not collinear) in ``plane``.  Convex, as a
+    camera's view of a plane is; holes in a surface's points are where something hides it, so they belong to it.
+    The in-plane axes are the principal axes of the feet, so the grid moves with the surface."""
     p = as_points(points)
     cell = checks.real(cell, "cell", positive=True)
-    axes, origin = _in_plane_frame(p, plane.normal)
+    u = unit_vector(np.cross(plane.normal, np.eye(3)[int(np.argmin(np.abs(plane.normal)))]), "u")
+    basis = np.array([u, np.cross(plane.normal, u)])
+    flat = p @ basis.T
+    axes = np.linalg.svd(flat - flat.mean(axis=0), full_matrices=False)[2] @ basis
+    origin = (p @ axes.T).mean(axis=0)
     feet = p @ axes.T - origin
-    hull = Delaunay(feet)
+    hull = Delaunay(feet[ConvexHull(feet).vertices])  # the hull's corners only: a fast find_simplex
     low, high = np.floor(feet.min(axis=0) / cell), np.ceil(feet.max(axis=0) / cell)
     grid = np.stack(np.meshgrid(np.arange(low[0], high[0]), np.arange(low[1], high[1]), indexing="ij"), -1)
     grid = grid.reshape(-1, 2)
@@ -105,28 +80,12 @@ def footprint(points, plane: Plane, *, cell: float = CELL) -> Footprint:
     return Footprint(plane, axes, origin, hull, cell, grid[inside].astype(np.int64))
 
 
-def open_sides(points, planes) -> np.ndarray:
-    """Signed distances (m) of every point to every plane, turned so that each plane's *open side*, the side
-    most points lie on (the sign of the median distance), is positive: a (planes, points) array."""
-    u = np.array([pl.distance(points) for pl in planes])
-    return u * _open_signs(u)
-
-
-def _open_signs(distances: np.ndarray) -> np.ndarray:
-    """+1 or -1 per row of a (planes, points) array of signed distances: the sign of its median (+1 at 0), the
-    side of the plane most points lie on.  A (planes, 1) array."""
-    return np.where(np.median(distances, axis=1, keepdims=True) < 0, -1.0, 1.0)
-
-
 def standing(points, planes, *, neighbours: int = NEIGHBOURS) -> np.ndarray:
-    """Mask: the points that belong to something standing across ``planes`` (the side of a box), even
-    inside a surface's band, as the foot of a box side is.
+    """Mask: the points of something standing across ``planes`` (a box's side), even inside a surface's band.
 
-    A point's face is the TLS plane of its ``neighbours`` nearest points (itself included).  The point
-    stands across the planes when its face's normal is more than 60 degrees from every plane's normal and the
-    centroid of its neighbours lies on every plane's open side (:func:`open_sides`): the face rises from the
-    surfaces into the open, not into a recess behind them.  Points along the edge where two of the planes
-    meet have faces between the two and are not taken."""
+    A point's face is the TLS plane of its ``neighbours`` nearest points; it stands across when that face's
+    normal is more than 60 degrees from every plane's normal and its neighbours' centroid lies on every plane's
+    open side (:meth:`Plane.open_side`): it rises into the open, not into a recess behind a surface."""
     p = as_points(points)
     k = checks.integer(neighbours, "neighbours", minimum=3)
     _, near = cKDTree(p).query(p, k=min(k, len(p)))
@@ -134,27 +93,23 @@ def standing(points, planes, *, neighbours: int = NEIGHBOURS) -> np.ndarray:
     q = p[near] - centroids[:, None, :]
     faces = np.linalg.eigh(np.einsum("nki,nkj->nij", q, q))[1][:, :, 0]
     across = np.abs(faces @ np.array([pl.normal for pl in planes]).T).max(axis=1) < 0.5
-    sides = _open_signs(np.array([pl.distance(p) for pl in planes]))
-    return across & np.all(np.array([pl.distance(centroids) for pl in planes]) * sides >= 0, axis=0)
+    return across & np.all([pl.open_side(p) * pl.distance(centroids) >= 0 for pl in planes], axis=0)
 
 
 def _obstacle_masks(p, results, footprints, reach: float) -> list[np.ndarray]:
     planes = [r.plane for r in results]
-    u = open_sides(p, planes)
+    u = np.array([pl.open_side(p) * pl.distance(p) for pl in planes])
     on_surface = np.any([r.inliers for r in results], axis=0) & ~standing(p, planes)
     free = ~on_surface & np.all(u >= 0, axis=0)
     return [free & (u[k] > 0) & (u[k] <= reach) & f.contains(p) for k, f in enumerate(footprints)]
 
 
 def obstacles(points, results, *, reach: float = REACH, cell: float = CELL) -> list[np.ndarray]:
-    """One mask per surface in ``results`` (PlaneResults over ``points``, e.g. from :func:`find_planes`): the
-    points that stand on it.
+    """One mask per surface in ``results`` (PlaneResults over ``points``): the points that stand on it.
 
-    A point is an obstacle on surface S when it lies on none of the surfaces (in no result's inliers, unless
-    it is :func:`standing` across them), on S's open side (see :func:`open_sides`) within ``reach`` (m) of
-    S, behind none of the surfaces (a point on the closed side of any of them, a door's recess say, is seen
-    through an opening and stands on nothing), and its foot falls inside S's :func:`footprint`.  A point
-    may stand on two surfaces (a box in a corner).
+    A point stands on surface S when it lies on none of the surfaces (unless :func:`standing` across them), on
+    S's open side within ``reach`` (m) of it, behind none of the surfaces (what is seen through a door stands on
+    nothing), with its foot inside S's :func:`footprint`.  A box in a corner stands on two surfaces.
     """
     p = as_points(points)
     reach = checks.real(reach, "reach", positive=True)
@@ -171,13 +126,10 @@ def occupied_share(points, mask, surface: Footprint) -> float:
 
 @dataclass(frozen=True, eq=False)
 class SurfaceReport:
-    """What a walking robot needs to know of one surface (lengths in m, areas in m^2).
-
-    ``rms``: RMS distance of its points to their TLS plane; ``eigen``: ``sqrt(lambda_min)`` of their
-    N-normalised covariance (the solutions' two measures, equal for a TLS plane); ``roughness``: the surface's
-    own roughness beyond the sensor, robust to clutter in its band (its ``sensor`` field is the sensor's
-    share); ``obstacles``: mask of the points standing on it; ``area``: the area the scan shows; ``occupied``:
-    the share of it obstacles occupy."""
+    """What a walking robot needs to know of one surface (m, m^2): ``rms``, the RMS distance of its points to
+    their TLS plane, and ``eigen``, ``sqrt(lambda_min)`` of their N-normalised covariance (the solutions' two
+    measures, equal for a TLS plane); ``roughness`` beyond the sensor (its ``sensor``: the sensor's share);
+    ``obstacles``, the mask of the points standing on it; ``area`` shown, and the share ``occupied``."""
 
     name: str
     count: int
@@ -195,19 +147,14 @@ class SurfaceReport:
 
     @property
     def plain(self) -> float:
-        """``sqrt(max(rms^2 - sensor^2, 0))``: the sensor's share removed from the plain RMS, not robust to
-        clutter in the band."""
+        """``sqrt(max(rms^2 - sensor^2, 0))``: the sensor's share removed from the RMS, not robust to clutter."""
         return float(np.sqrt(max(self.rms ** 2 - self.roughness.sensor ** 2, 0.0)))
 
 
 def survey(points, results, names, *, reach: float = REACH, cell: float = CELL) -> tuple[SurfaceReport, ...]:
     """A :class:`SurfaceReport` per surface: ``results`` (PlaneResults over camera-frame ``points``) named
-    ``names`` (e.g. by :func:`hallway_names`); ``reach`` and ``cell`` as in :func:`obstacles`.
-
-    The roughness is :func:`own_roughness` about the surface's own plane (a robust fit such as
-    :func:`find_planes` gives): a maximum-likelihood estimate that takes each point's sensor noise from its
-    range and viewing angle and uses only the core of the distances, so that strips of clutter inside the
-    band do not count as roughness."""
+    ``names``; ``reach`` and ``cell`` as in :func:`obstacles`.  The roughness is :func:`own_roughness` about each
+    result's own plane, so that strips of clutter inside the band do not count."""
     p = as_points(points)
     reach = checks.real(reach, "reach", positive=True)
     checks.length(names, "names", len(results), "names, one per result")  # zip would drop the rest
@@ -224,7 +171,7 @@ def survey(points, results, names, *, reach: float = REACH, cell: float = CELL) 
 
 
 @dataclass(frozen=True)
-class Verdict:
+class SafestSurface:
     """The safest surface (None when none is safe), the rule applied, and one reason per surface."""
 
     safest: str | None
@@ -236,18 +183,13 @@ class Verdict:
         return "\n".join([f"rule: {self.rule}", head, *(f"  {name}: {why}" for name, why in self.reasons)])
 
 
-def _roughness_text(r: Roughness) -> str:
-    """The roughness beyond the sensor in words: below ``r.resolution`` it is no evidence of roughness, and
-    the reason says how much the scan could miss."""
-    if r.rms < r.resolution:
-        return (f"{1e3 * r.rms:.1f} mm beyond the sensor, below the {1e3 * r.resolution:.1f} mm "
-                "this scan resolves there")
-    return f"{1e3 * r.rms:.1f} mm beyond the sensor"
-
-
 def _reason(s: SurfaceReport, best: SurfaceReport | None, max_roughness: float) -> str:
-    rough, free = _roughness_text(s.roughness), f"{s.free_area:.1f} m² free ({100 * s.occupied:.1f} % occupied)"
-    if s.roughness.rms > max_roughness:
+    r = s.roughness
+    rough = f"{1e3 * r.rms:.1f} mm beyond the sensor"
+    if r.rms < r.resolution:  # no evidence of roughness: say how much the scan could miss
+        rough += f", below the {1e3 * r.resolution:.1f} mm this scan resolves there"
+    free = f"{s.free_area:.1f} m² free ({100 * s.occupied:.1f} % occupied)"
+    if r.rms > max_roughness:
         return f"too rough: {rough} (over {1e3 * max_roughness:g} mm); {free}"
     if best is None:
         return f"smooth enough ({rough}), but no free area: {free}"
@@ -256,24 +198,22 @@ def _reason(s: SurfaceReport, best: SurfaceReport | None, max_roughness: float) 
     return f"smooth enough ({rough}), but less free area: {free}"
 
 
-def verdict(reports, *, max_roughness: float = MAX_ROUGHNESS) -> Verdict:
-    """The rule: a surface is fit for suction when its roughness beyond the sensor is at most
-    ``max_roughness`` (m); of the fit surfaces, the safest is the one with the most obstacle-free area
-    (:attr:`SurfaceReport.free_area`).  When no surface is fit, or no fit surface has any free area, none is
-    safe, and the reasons say why for each surface."""
+def verdict(reports, *, max_roughness: float = MAX_ROUGHNESS) -> SafestSurface:
+    """The rule: a surface is fit for suction when its roughness beyond the sensor is at most ``max_roughness``
+    (m); of the fit surfaces with free area, the safest has the most (:attr:`SurfaceReport.free_area`)."""
     max_roughness = checks.real(max_roughness, "max_roughness", positive=True)
     fit = [s for s in reports if s.roughness.rms <= max_roughness and s.free_area > 0]
     best = max(fit, key=lambda s: s.free_area, default=None)
     rule = (f"fit for suction: at most {1e3 * max_roughness:g} mm rough beyond the sensor; "
             "of those, the most obstacle-free area")
-    return Verdict(None if best is None else best.name, rule,
-                   tuple((s.name, _reason(s, best, max_roughness)) for s in reports))
+    return SafestSurface(None if best is None else best.name, rule,
+                         tuple((s.name, _reason(s, best, max_roughness)) for s in reports))
 
 
 @dataclass(frozen=True)
 class TruthRow:
-    """One surface of a simulated scan, the simulator's truth beside ours (lengths in m): roughness, the
-    number of points standing on it, and the share of its area they occupy."""
+    """One surface of a simulated scan, the simulator's truth beside ours (m): roughness, the number of points
+    standing on it, and the share of its area they occupy."""
 
     name: str
     true_roughness: float
@@ -285,12 +225,11 @@ class TruthRow:
 
 
 def against_truth(points, truth, reports, *, reach: float = REACH, cell: float = CELL) -> tuple[TruthRow, ...]:
-    """The :class:`SurfaceReport` s of :func:`survey` beside the simulator's ``truth`` (a
-    :class:`helpers.pointcloud.scenes.Truth` for ``points``): for each surface, the true obstacles are the
-    points labelled with another surface, within ``reach`` of its true plane on the camera's side, behind none
-    of the true planes of the surfaces reported, whose feet fall in the footprint of the points labelled with
-    it.  A true surface whose points mostly lie behind one of those planes (a door in its recess) is seen
-    through an opening and is never clutter."""
+    """The reports of :func:`survey` beside the simulator's ``truth`` (a :class:`helpers.pointcloud.scenes.Truth`).
+    The true obstacles on a surface are the points labelled with another surface, within ``reach`` of its true
+    plane on the camera's side, behind none of the reported surfaces' true planes, with their feet in the
+    footprint of its own labelled points; a surface mostly behind one of those planes (a door in its recess) is
+    seen through an opening and is never clutter."""
     p = as_points(points)
     names = [s.name for s in reports]
     planes = [Plane.from_surface(truth.surface(nm)) for nm in names]
@@ -310,14 +249,10 @@ def against_truth(points, truth, reports, *, reach: float = REACH, cell: float =
 
 def sequential_ransac(points, threshold, count: int, *, seed: int = 0, probability: float = 0.999,
                       tries: int = 5) -> list[PlaneResult]:
-    """The official solutions' route for (d): RANSAC until a plane with about ``1/count`` of the points is
-    found, its inliers removed, ``count`` times.
-
-    Each round runs :func:`ransac_plane` on the points left (``threshold``: metres, one per point or one for
-    all), with seeds ``seed``, ``seed + 1``, ... until a plane holds at least ``0.8 / count`` of all the
-    points, at most ``tries`` times; a round that never gets there keeps the largest plane it found (in a
-    scene whose surfaces differ in size the rule cannot be met: compare ``r.count`` with
-    ``len(points) / count``).  Each result's ``inliers`` is a mask over all ``points``."""
+    """The official solutions' route for (d): RANSAC until a plane with about ``1/count`` of the points is found,
+    its inliers removed, ``count`` times.  Each round runs :func:`ransac_plane` on the points left (``threshold``:
+    metres, one or one per point) with seeds ``seed``, ``seed + 1``, ... until a plane holds ``0.8 / count`` of
+    all the points, at most ``tries`` times, else keeps its largest plane.  The masks are over all ``points``."""
     p = as_points(points)
     t = np.broadcast_to(as_thresholds(threshold, len(p)), (len(p),))
     count = checks.integer(count, "count", minimum=1)
@@ -338,6 +273,6 @@ def sequential_ransac(points, threshold, count: int, *, seed: int = 0, probabili
     return results
 
 
-__all__ = ["CELL", "MAX_ROUGHNESS", "NEIGHBOURS", "REACH", "Footprint", "SurfaceReport", "TruthRow", "Verdict",
-           "against_truth", "footprint", "obstacles", "occupied_share", "open_sides", "sequential_ransac", "standing",
-           "survey", "verdict"]
+__all__ = ["CELL", "MAX_ROUGHNESS", "NEIGHBOURS", "REACH", "Footprint", "SafestSurface", "SurfaceReport", "TruthRow",
+           "against_truth", "footprint", "obstacles", "occupied_share", "sequential_ransac", "standing", "survey",
+           "verdict"]

@@ -8,7 +8,7 @@ import pytest
 from helpers.pointcloud import (DATA_DIR, Plane, PlaneResult, Roughness, find_planes, hallway_names, load_points,
                                 load_truth, noise_threshold, simulate)
 from helpers.pointcloud.surfaces import (CELL, REACH, SurfaceReport, footprint, obstacles, occupied_share,
-                                         open_sides, sequential_ransac, standing, survey, verdict)
+                                         sequential_ransac, standing, survey, verdict)
 
 #: One worker runs this module, so that the bundled hallway's fixtures below are computed once, not once per worker.
 pytestmark = pytest.mark.xdist_group("test_surfaces.py")
@@ -63,7 +63,7 @@ def test_obstacle_counts_match_the_truth_labelled_clutter_within_reach(bundled, 
 def test_the_door_and_its_recess_stand_on_no_surface(bundled):
     points, truth, found, names, reports = bundled
     opening = truth.mask("door") | truth.mask("door recess")
-    within = np.abs(open_sides(points, [r.plane for r in found])).min(axis=0) <= REACH
+    within = np.abs([r.plane.distance(points) for r in found]).min(axis=0) <= REACH
     assert np.count_nonzero(opening & within) > 50  # the recess is within reach of the ceiling and the left wall
     for report in reports:
         assert not np.any(report.obstacles & opening), report.name
