@@ -31,7 +31,7 @@ from helpers.pointcloud.scenes import (SCENE_NAMES, Part, Scan, Scene, Surface, 
 from helpers.pointcloud.surface_noise import (CORE_SIGMAS, MAX_INCIDENCE_DEG, Roughness, kinect_sigma,
                                               noise_threshold, own_roughness, sensor_rms)
 from helpers.pointcloud.surfaces import (CELL, MAX_ROUGHNESS, REACH, Footprint, SafestSurface, SurfaceReport, TruthRow,
-                                         against_truth, footprint, obstacles, occupied_share, sequential_ransac,
+                                         against_truth, footprint, occupied_share, sequential_ransac,
                                          standing, survey, verdict)
 
 __all__ = ["BATCH", "CELL", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ellipsoid", "FIRST_BATCH", "Footprint",
@@ -41,6 +41,6 @@ __all__ = ["BATCH", "CELL", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ell
            "candidate_planes", "cast", "cat", "chosen_planes", "data_folder", "find_planes", "fit_graph_plane", "fit_plane",
            "fit_plane_weighted", "flat_wall", "footprint", "format_points", "hallway_names", "kinect_sigma",
            "load_points", "load_truth", "local_optimisation", "locate_scan", "mean_distance", "noise_threshold",
-           "obstacles", "occupied_share", "own_roughness", "ransac_plane", "required_iterations",
+           "occupied_share", "own_roughness", "ransac_plane", "required_iterations",
            "rms_distance", "rotation", "rotation_between", "scene", "sensor_rms", "sequential_ransac", "simulate",
            "smoothness", "standing", "survey", "truth_json", "verdict", "write_atomic", "write_scan"]

@@ -17,17 +17,15 @@ from helpers.pointcloud.planes import Plane, as_points, as_thresholds, tls_plane
 from helpers.pointcloud.ransac import PlaneResult, homogeneous, polish, search
 from helpers.pointcloud.surface_noise import noise_threshold
 
-#: Two planes count as parallel when their normals are within this angle (degrees), perpendicular when
-#: within this angle of 90 degrees.
+#: Two planes are parallel within this angle (degrees), perpendicular within it of 90 degrees.
 ANGLE_TOL = 10.0
 #: At most this many planes face each other in perpendicular pairs (three pairs: a box-shaped room).
 MAX_COUNT = 6
 #: Default inlier threshold of find_planes, in Kinect noise standard deviations at each point's depth.
 HALLWAY_SIGMAS = 2.0
-#: The default thresholds' noise model is refused for points deeper than this (metres): it would give
-#: thresholds of metres, and such a row would be an inlier of every plane.
+#: The default thresholds' noise model is refused beyond this depth (m): a row there would be everyone's inlier.
 MAX_MODEL_DEPTH = 100.0
-#: Points per chunk when counting the points on one plane and behind another (bounded memory).
+#: Points per chunk when counting the points on and behind each plane (bounded memory).
 CHUNK = 1 << 16
 
 
@@ -48,10 +46,8 @@ def _inputs(points, threshold, seed, min_support):
 
 
 def _candidates(p, t, min_support, max_candidates, rng) -> list[PlaneResult]:
-    """Planar patches found one after another by RANSAC on the points not yet explained.  A patch parallel
-    to an earlier one and within twice the threshold of it (median over its points) is that surface's noise:
-    its points are set aside.  On the small last patches the default cap stops RANSAC early, without a
-    warning: the search only proposes, :func:`find_planes` checks what it chooses."""
+    """:func:`candidate_planes` on checked inputs.  RANSAC's cap stops it early on the last small patches,
+    without a warning: the search only proposes, :func:`find_planes` checks what it chooses."""
     qh = homogeneous(p)
     left = np.arange(len(p))
     found = []
@@ -73,20 +69,18 @@ def _candidates(p, t, min_support, max_candidates, rng) -> list[PlaneResult]:
 
 def candidate_planes(points, threshold=None, *, seed: int = 0, min_support: int | None = None,
                      max_candidates: int = 16) -> tuple[PlaneResult, ...]:
-    """The planar patches :func:`find_planes` starts from: RANSAC's best plane, then RANSAC on the points it
-    left, and so on, until a patch has fewer than ``min_support`` points (default 1 %) or ``max_candidates``
-    are found; a patch that is the rest of an earlier one's noise is dropped.  ``threshold`` (metres, one or
-    one per point) defaults to ``noise_threshold(points, k=HALLWAY_SIGMAS)``.  The masks, over all ``points``,
-    do not overlap."""
+    """The patches :func:`find_planes` starts from: RANSAC's best plane, RANSAC on the points it left, and so on,
+    until a patch has under ``min_support`` points (default 1 %) or ``max_candidates`` are found.  A patch
+    parallel to an earlier one and within twice the threshold of it is that surface's noise: dropped.  The
+    masks (over all ``points``) do not overlap; ``threshold`` as in :func:`find_planes`."""
     p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
     max_candidates = checks.integer(max_candidates, "max_candidates", minimum=1)
     return tuple(_candidates(p, t, min_support, max_candidates, rng))
 
 
 def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plane]:
-    """Planes parallel to ``plane`` where the points ``p`` are densest across from it: the ``peaks`` highest
-    peaks, of at least ``min_support``, of the count of points within ``t_i`` of each offset
-    ``u_i = n . p_i + d`` (``n`` turned to the open side), each polished like a RANSAC winner."""
+    """Planes parallel to ``plane`` where ``p`` is densest across from it: the ``peaks`` highest peaks (of at least
+    ``min_support``) of the count of points within ``t_i`` of each ``u_i = n . p_i + d``, each polished."""
     side = plane.open_side(p)
     n, base = side * plane.normal, side * plane.offset
     u = p @ n + base
@@ -123,8 +117,8 @@ def _with_partners(p, t, found: list[PlaneResult], min_support: int) -> list[tup
 
 
 def _tallies(p: np.ndarray, t: np.ndarray, planes: list[Plane], inward: np.ndarray):
-    """For the planes turned by ``inward``: the points on each (within ``t_i``), clearly behind each (beyond
-    ``2 t_i``), and ``crossing[j, k]``, those on ``j`` behind ``k``; counted CHUNK points at a time."""
+    """Points on each plane turned by ``inward`` (within ``t_i``), behind it (beyond ``2 t_i``), and
+    ``crossing[j, k]``, those on ``j`` behind ``k``, counted CHUNK points at a time."""
     h = np.array([np.append(pl.normal, pl.offset) for pl in planes]) * inward[:, None]
     support, beyond = np.zeros(len(planes), dtype=np.int64), np.zeros(len(planes), dtype=np.int64)
     crossing = np.zeros((len(planes), len(planes)), dtype=np.int64)
@@ -139,17 +133,14 @@ def _tallies(p: np.ndarray, t: np.ndarray, planes: list[Plane], inward: np.ndarr
 
 
 def _relations(planes: list[Plane], inward: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``facing[i, j]``: parallel (``ANGLE_TOL``) with the ``inward``-turned normals opposite (the data between
-    them); ``square[i, j]``: perpendicular within ``ANGLE_TOL``."""
+    """``facing``: parallel with the ``inward``-turned normals opposite; ``square``: perpendicular."""
     normals = np.array([pl.normal for pl in planes]) * inward[:, None]
     cos = normals @ normals.T
     return cos <= -np.cos(np.radians(ANGLE_TOL)), np.abs(cos) <= np.sin(np.radians(ANGLE_TOL))
 
 
 def _arrangement(planes: list[Plane], inward: np.ndarray, support, beyond, crossing, count: int):
-    """Indices of the ``count`` planes that best make a hallway (or box room), or None: every two facing or
-    perpendicular, ``count // 2`` facing pairs, at most 1 % of their points behind another chosen plane (no
-    floor beyond a wall); the best has most points on it, less the points behind it (:func:`_tallies`)."""
+    """Indices of the ``count`` planes that best make a hallway (step 2 of :func:`find_planes`), or None."""
     facing, square = _relations(planes, inward)
     pairs = [(i, j) for i, j in itertools.combinations(range(len(planes)), 2) if facing[i, j]]
     best, best_score = None, -math.inf
@@ -171,7 +162,7 @@ def _arrangement(planes: list[Plane], inward: np.ndarray, support, beyond, cross
 
 
 def _choice(p, t, count: int, min_support: int, max_candidates, rng) -> list[tuple[Plane, int]]:
-    """Steps 1 and 2 of :func:`find_planes` on checked inputs: the chosen candidates as (plane, samples drawn)."""
+    """Steps 1 and 2 of :func:`find_planes`: the chosen candidates as (plane, samples drawn)."""
     max_candidates = checks.integer(max_candidates, "max_candidates", minimum=count)
     if len(p) < count * min_support:
         raise ValueError(f"count: {count} planes of {min_support} points each need more than {len(p)} points")
@@ -193,8 +184,7 @@ def _choice(p, t, count: int, min_support: int, max_candidates, rng) -> list[tup
 
 def chosen_planes(points, count: int, *, threshold=None, seed: int = 0, min_support: int | None = None,
                   max_candidates: int = 16) -> list[PlaneResult]:
-    """Steps 1 and 2 of :func:`find_planes` (same arguments): the ``count`` candidates chosen, before the split
-    and refit, each with the points within its band (masks may overlap where surfaces meet)."""
+    """Steps 1 and 2 of :func:`find_planes`: the candidates chosen, each with the points within its band."""
     p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
     count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
     return [PlaneResult(plane, np.abs(plane.distance(p)) <= t, samples)
@@ -202,10 +192,9 @@ def chosen_planes(points, count: int, *, threshold=None, seed: int = 0, min_supp
 
 
 def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[Plane, np.ndarray]]:
-    """Split the points among ``planes``, widen each band to its surface's roughness, refit, until the split
-    stops changing.  A point goes to the plane nearest in units of its band ``max(t_i, 3 s)``, if within it
-    (``s = 1.4826 median |r|``, a robust standard deviation of the plane's own points); each refit is TLS
-    weighted by ``(1 - (r_i / band_i)^2)^2 / band_i^2`` (Tukey's biweight over the noise variance)."""
+    """Step 3 of :func:`find_planes`.  A point goes to the plane nearest in units of its band ``max(t_i, 3 s)``
+    (``s = 1.4826 median |r|`` over the plane's points), refit by TLS weighted ``(1 - (r_i / band_i)^2)^2 / band_i^2``
+    (Tukey's biweight over the noise variance), until the split stops changing."""
     bands = [t] * len(planes)
     owner = None
     for _ in range(12):
@@ -226,36 +215,30 @@ def _surfaces(p: np.ndarray, t: np.ndarray, planes: list[Plane]) -> list[tuple[P
     return [(pl, owner == k) for k, pl in enumerate(planes)]
 
 
-def _square(planes: list[Plane], inward: np.ndarray, count: int) -> bool:
-    """Whether ``planes`` still hold ``count // 2`` facing pairs, every two planes facing or perpendicular."""
-    facing, square = _relations(planes, inward)
-    pairs = list(itertools.combinations(range(len(planes)), 2))
-    return (all(facing[i, j] or square[i, j] for i, j in pairs)
-            and sum(facing[i, j] for i, j in pairs) >= count // 2)
-
-
 def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_support: int | None = None,
                 max_candidates: int = 16) -> list[PlaneResult]:
     """The ``count`` planes that bound a hallway (floor, ceiling, two walls for ``count = 4``), largest first.
 
     1. Candidates: the patches of :func:`candidate_planes`, and for each the parallel planes where the points
-       are densest across from it (a small wall seen far away is found from the big wall facing it).
+       are densest across from it (a small far wall is found from the big wall facing it).
     2. Choice: of the sets of ``count`` candidates, pairwise parallel or perpendicular (``ANGLE_TOL``), in
-       ``count // 2`` facing pairs (normals turned to their open sides opposite) and meeting at their edges,
-       the one with most points on it, less the points behind it: a box face in front of a wall loses.
+       ``count // 2`` facing pairs (open sides toward each other), with at most 1 % of their points behind
+       another (no floor beyond a wall), the one with most points on it less the points behind it.
     3. The points are split among the chosen planes, each band widened to its surface's roughness and each
-       plane refit (the masks do not overlap); ValueError if the refit planes are no longer such pairs.
+       plane refit; ValueError if the refit planes no longer make such pairs (the scan is not a hallway).
 
-    ``threshold`` (metres, one or one per point) defaults to twice the Kinect depth noise at each point's
-    depth, for camera-frame points: for a moved cloud, compute the thresholds before moving it.  Each result's
-    ``iterations`` is the samples drawn by the RANSAC that found its patch (or the patch across from it).
+    ``threshold`` (metres, one or one per point) defaults to ``HALLWAY_SIGMAS`` times the Kinect depth noise of
+    camera-frame points: for a moved cloud, compute it before the move.  ``iterations``: the samples drawn by
+    the RANSAC that found the patch (or the patch across from it).
     """
     p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
     count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
     chosen = _choice(p, t, count, min_support, max_candidates, rng)
     fits = _surfaces(p, t, [plane for plane, _ in chosen])
-    refit = [pl for pl, _ in fits]
-    if not _square(refit, np.array([pl.open_side(p) for pl in refit]), count):
+    facing, square = _relations([pl for pl, _ in fits], np.array([pl.open_side(p) for pl, _ in fits]))
+    pairs = list(itertools.combinations(range(count), 2))
+    squared = all(facing[i, j] or square[i, j] for i, j in pairs) and sum(facing[i, j] for i, j in pairs) >= count // 2
+    if not squared:
         raise ValueError(f"points: refit on their surfaces, the {count} planes chosen are no longer "
                          f"{count // 2} facing pair(s), all parallel or perpendicular (within {ANGLE_TOL:g} deg): "
                          "the scan is not a hallway")
@@ -266,13 +249,11 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
 def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0), *, points=None) -> list[str]:
     """Names of the surfaces of a hallway (or box room) by where they are, one per Plane or PlaneResult.
 
-    Of the two parallel planes most nearly perpendicular to ``up``, the floor is the lower along ``up``; of the
-    two left most nearly perpendicular to ``right``, the left wall is the lower along ``right``; of a last pair,
-    the near wall is the lower along ``up x right``.  Planes are compared where they cross the line along their
-    normal through the median of ``points`` (the origin without them), so the names depend neither on where the
-    camera stands nor which way it looks.  A plane without a partner is named by the side of it the median of
-    the points off its own inliers lies on (the camera's side without ``points``).  ``up`` and ``right`` are
-    perpendicular directions in the cloud's frame; two planes of a pair that coincide are refused.
+    Of the parallel pair most nearly perpendicular to ``up`` the floor is the lower along ``up``, then the left
+    wall of the pair across ``right``, the near wall of a pair across ``up x right``; lower where they cross the
+    line along their normal through the median of ``points`` (the origin without them), so that the names do
+    not depend on the camera's pose.  A plane without a partner is named by the side of it where the median of
+    the points off its inliers lies (the camera without ``points``).  ``up`` ⟂ ``right``, in the cloud's frame.
     """
     up, right = unit_vector(up, "up"), unit_vector(right, "right")
     if abs(up @ right) > 1e-6:
@@ -301,8 +282,7 @@ def hallway_names(planes, up=(0.0, -1.0, 0.0), right=(1.0, 0.0, 0.0), *, points=
 
 
 def _reference(plane, p: np.ndarray | None) -> np.ndarray:
-    """The point a lone ``plane`` is named against: the origin without points; the median of the points off
-    its inliers for a PlaneResult whose mask fits them; else the median of the points."""
+    """The point a lone ``plane`` is named against (see :func:`hallway_names`)."""
     if p is None:
         return np.zeros(3)
     if isinstance(plane, PlaneResult) and plane.inliers.shape == (len(p),) and not plane.inliers.all():
@@ -316,9 +296,8 @@ def _side(plane: Plane, centre: np.ndarray, axis: np.ndarray, low: str, high: st
 
 
 def _order(planes: list[Plane], i: int, j: int, axis: np.ndarray, centre: np.ndarray, low: str, high: str):
-    """``(low, high)`` or ``(high, low)`` for the parallel planes ``i`` and ``j``: ``low`` for the one the line
-    through ``centre`` along their normal (turned toward ``axis``) crosses first, at
-    ``s_k = -(n_k . c + d_k) / (n_k . n)``; ValueError if they coincide there."""
+    """The names of the parallel planes ``i``, ``j``: ``low`` for the one the line through ``centre`` along ``n``
+    (their normal turned toward ``axis``) crosses first, at ``s_k = -(n_k . c + d_k) / (n_k . n)``."""
     n = planes[i].normal * (1.0 if planes[i].normal @ axis >= 0 else -1.0)
     s_i, s_j = (-float(planes[k].distance(centre)) / float(planes[k].normal @ n) for k in (i, j))
     if abs(s_i - s_j) <= 1e-12 * max(abs(s_i), abs(s_j), float(np.abs(centre).max()), 1.0):

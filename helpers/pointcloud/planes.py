@@ -1,8 +1,5 @@
-"""Planes in 3D point clouds: the plane object, total-least-squares fitting, distances and smoothness.
-
-A plane is the set of points p with ``n . p + d = 0``, ``n`` a unit normal and ``d`` an offset in metres.  Clouds
-are in a depth camera's frame (x right, y down, z forward, metres, camera at the origin), and every :class:`Plane`
-is stored with its normal toward the camera (``d >= 0``), so printed normals do not depend on an SVD's signs.
+"""Planes ``n . p + d = 0`` (``n`` a unit normal, ``d`` in metres) in a depth camera's frame (x right, y down,
+z forward, camera at the origin): the plane object, total-least-squares fitting, distances and smoothness.
 """
 
 from __future__ import annotations
@@ -32,11 +29,9 @@ def unit_vector(value, name: str) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class Plane:
-    """The plane ``normal . p + offset = 0``; ``normal`` is a unit vector, ``offset`` is in metres.
-
-    Any non-zero normal is accepted and rescaled with the offset, then turned toward the origin (the camera):
-    ``offset > 0``; for a plane through the origin, the normal's largest component (the first such) is positive.
-    """
+    """The plane ``normal . p + offset = 0``, ``offset`` in metres.  Any non-zero normal is rescaled to unit
+    length with the offset and turned toward the camera, ``offset > 0`` (through the origin: its largest
+    component positive), so that printed normals do not depend on the sign an SVD returns."""
 
     normal: np.ndarray
     offset: float
@@ -60,8 +55,7 @@ class Plane:
 
     @classmethod
     def from_surface(cls, surface) -> "Plane":
-        """The plane of a ground-truth surface (a :class:`helpers.pointcloud.scenes.Surface`); ValueError for a
-        surface that is not planar (``normal`` is None)."""
+        """The plane of a simulated :class:`helpers.pointcloud.scenes.Surface`; ValueError if it is not planar."""
         if surface.normal is None or surface.offset is None:
             raise ValueError(f"surface: {getattr(surface, 'name', surface)!r} is not planar, so it has no plane")
         return cls(surface.normal, surface.offset)
@@ -71,8 +65,8 @@ class Plane:
         return np.asarray(points, dtype=float) @ self.normal + self.offset
 
     def open_side(self, points) -> float:
-        """+1 or -1: the sign of the median of the points' distances (+1 at 0), the side most of them lie on
-        (the inside of a hallway, wherever the camera stands).  A median, so one far-off point cannot turn it."""
+        """+1 or -1: the sign of the median distance of ``points`` (+1 at 0), the side most of them lie on (a
+        hallway's inside, wherever the camera stands); one far-off point cannot turn a median."""
         return -1.0 if np.median(self.distance(points)) < 0 else 1.0
 
     def angle_to(self, other: "Plane") -> float:
@@ -80,11 +74,6 @@ class Plane:
         checks.instance(other, Plane, "other", "a Plane")
         sine = float(np.linalg.norm(np.cross(self.normal, other.normal)))
         return float(np.degrees(np.arctan2(sine, abs(float(self.normal @ other.normal)))))  # accurate near 0
-
-    def transformed(self, rotation, translation) -> "Plane":
-        """The image of this plane under ``p -> R p + t``: normal ``R n``, offset ``d - (R n) . t``."""
-        n = checks.rotation(rotation, "rotation") @ self.normal
-        return Plane(n, self.offset - float(n @ checks.vector(translation, "translation")))
 
     def __repr__(self) -> str:
         nx, ny, nz = self.normal
@@ -98,9 +87,8 @@ def as_points(points, name: str = "points", *, minimum: int = 3) -> np.ndarray:
 
 
 def as_thresholds(threshold, n: int) -> np.ndarray | float:
-    """An inlier ``threshold`` (metres): one positive number (returned as a float) or one per point for ``n``
-    points (an (n,) array) at most MAX_THRESHOLD_RATIO apart: refits weigh each point by ``(t_min / t_i)^2``,
-    and a wider span leaves every weight but the least threshold's at zero."""
+    """An inlier ``threshold`` (metres): one positive float, or an (n,) array at most MAX_THRESHOLD_RATIO apart
+    (refits weigh points by ``(t_min / t_i)^2``: a wider span leaves all weights but one at zero)."""
     if np.ndim(threshold) == 0:  # a number, or a 0-d array
         return checks.real(threshold.item() if isinstance(threshold, np.ndarray) else threshold, "threshold",
                            positive=True)
@@ -113,9 +101,8 @@ def as_thresholds(threshold, n: int) -> np.ndarray | float:
 
 
 def principal_axes(points: np.ndarray, weights: np.ndarray | None = None):
-    """Weighted centroid ``c``, singular values ``s`` and right singular vectors ``vt`` of the rows
-    ``sqrt(w_i) (p_i - c)`` (weights >= 0, largest 1; None: all 1); ``vt[2]`` is the TLS plane's normal.  The
-    points are divided by their largest ``|coordinate|`` first (no overflow); ``s`` is in those units."""
+    """Weighted centroid ``c``, singular values ``s`` and right singular vectors ``vt`` (``vt[2]``: the TLS normal)
+    of the rows ``sqrt(w_i) (p_i - c)`` (weights in [0, 1], None: all 1), the points scaled to at most 1 first."""
     scale = max(float(np.abs(points).max()), np.finfo(float).tiny)
     q = points / scale
     c = q.mean(axis=0) if weights is None else weights @ q / weights.sum()
@@ -127,7 +114,7 @@ def principal_axes(points: np.ndarray, weights: np.ndarray | None = None):
 
 
 def is_flat(s: np.ndarray) -> bool:
-    """Whether singular values ``s`` of :func:`principal_axes` span a plane (not collinear or coincident)."""
+    """Whether the singular values ``s`` of :func:`principal_axes` span a plane."""
     return len(s) > 1 and s[1] > COLLINEAR_TOL * max(s[0], np.finfo(float).tiny)
 
 
@@ -144,17 +131,13 @@ def tls_plane(points: np.ndarray, weights: np.ndarray | None = None, name: str =
 
 
 def fit_plane(points) -> Plane:
-    """Total-least-squares plane: minimises the sum of squared orthogonal distances ``sum (n . p_i + d)^2``.
-
-    It passes through the centroid ``c``; its normal is the right singular vector of ``P - c`` with the least
-    singular value, and ``d = -n . c``.  Unlike ``z = a x + b y + c`` it fits planes of any orientation.
-    """
+    """Total-least-squares plane, minimising ``sum (n . p_i + d)^2``: through the centroid ``c``, ``n`` the right
+    singular vector of ``P - c`` with the least singular value, ``d = -n . c``; walls included."""
     return tls_plane(as_points(points))
 
 
 def fit_plane_weighted(points, weights) -> Plane:
-    """Weighted TLS plane: minimises ``sum w_i (n . p_i + d)^2`` for weights ``w_i >= 0``, not all zero (through
-    the weighted centroid; normal: the least right singular vector of the rows ``sqrt(w_i) (p_i - c)``)."""
+    """Weighted TLS plane, minimising ``sum w_i (n . p_i + d)^2`` for weights ``w_i >= 0``, not all zero."""
     p = as_points(points)
     w = checks.real_array(weights, "weights", ndim=1)
     if w.shape != (len(p),) or np.any(w < 0) or not w.max() > 0:
@@ -164,8 +147,8 @@ def fit_plane_weighted(points, weights) -> Plane:
 
 
 def fit_graph_plane(points) -> Plane:
-    """The least-squares plane ``z = a x + b y + c`` (squared *depth* residuals, not orthogonal ones), as the
-    Plane ``a x + b y - z + c = 0``; it cannot represent a plane containing the z direction (a wall)."""
+    """The plane ``z = a x + b y + c`` minimising the squared *depth* residuals, as ``a x + b y - z + c = 0``
+    (it cannot represent a wall, a plane containing the z direction)."""
     p = as_points(points)
     tls_plane(p)  # collinear points: refused, as by fit_plane
     (a, b, c), *_ = np.linalg.lstsq(np.c_[p[:, :2], np.ones(len(p))], p[:, 2], rcond=None)
@@ -173,9 +156,8 @@ def fit_graph_plane(points) -> Plane:
 
 
 def rotation_between(a, b) -> np.ndarray:
-    """The rotation matrix taking the direction of ``a`` to that of ``b`` by the smallest angle: Rodrigues'
-    ``R = I + K + K^2 / (1 + cos)``, ``K`` the cross-product matrix of ``a x b`` (unit vectors); for opposite
-    directions, the half turn ``2 u u^T - I`` about an axis ``u`` perpendicular to ``a``."""
+    """The smallest rotation taking the direction of ``a`` to that of ``b``: ``R = I + K + K^2 / (1 + cos)``, ``K``
+    the cross-product matrix of ``a x b`` (unit vectors); for opposite directions ``2 u u^T - I``, ``u`` ⟂ ``a``."""
     a, b = unit_vector(a, "a"), unit_vector(b, "b")
     c = float(a @ b)
     if c < -1 + 1e-12:
@@ -201,6 +183,6 @@ def rms_distance(points, plane: Plane) -> float:
 
 
 def smoothness(points, plane: Plane) -> float:
-    """Smoothness score of a surface (at least 3 points): its RMS point-to-plane distance in metres.  About the
-    TLS plane of these points it equals ``sqrt(lambda_min)`` of their N-normalised covariance."""
+    """A surface's smoothness score (m, at least 3 points): its RMS distance to ``plane``, which about their TLS
+    plane is ``sqrt(lambda_min)`` of their N-normalised covariance."""
     return rms_distance(as_points(points), plane)

@@ -1,10 +1,6 @@
-"""RANSAC for the dominant plane of a point cloud, with local optimisation (LO-RANSAC).
-
-Batches of three-point samples give plane hypotheses, scored at once by a matrix product with SCORED points drawn
-once; each batch's best is refit by TLS on its inliers in the whole cloud while the count grows, and the sampling
-stops after ``N = log(1 - p) / log(1 - w^3)`` samples, ``w`` the best polished plane's inlier ratio.  The points are
-not centred on a common origin, so a glitch row far away is an outlier like any other.  How the sizes were chosen,
-and what was measured against Open3D: ``bench/README.md``.
+"""RANSAC for the dominant plane of a point cloud, with local optimisation (LO-RANSAC).  The points are not
+centred on a common origin, so a glitch row far away is an outlier like any other; the sizes below were chosen
+by measurement (``bench/README.md``).
 """
 
 from __future__ import annotations
@@ -31,9 +27,8 @@ SLAB = 1 << 16
 
 @dataclass(frozen=True, eq=False)
 class PlaneResult:
-    """A plane found in a cloud: the ``plane``, the boolean ``inliers`` mask over the input points,
-    ``iterations``, the three-point samples drawn, and ``required``, the number :func:`required_iterations` asked
-    for at the best plane's inlier ratio (0 when nothing was sampled).  Unpacks as ``plane, inliers = result``."""
+    """A ``plane`` found in a cloud, its boolean ``inliers`` mask, the three-point samples drawn (``iterations``) and
+    those :func:`required_iterations` asked for (``required``, 0 if none).  Unpacks as ``plane, inliers``."""
 
     plane: Plane
     inliers: np.ndarray
@@ -55,26 +50,22 @@ class PlaneResult:
 
 
 def required_iterations(inlier_ratio: float, probability: float = 0.999, sample_size: int = 3) -> float:
-    """Samples needed so that with ``probability`` at least one is all inliers: ``log(1-p) / log(1-w^s)``.
-
-    ``w`` is the inlier ratio and ``s`` the sample size (3 for a plane); ``inf`` when ``w = 0``, 1 when ``w = 1``.
-    """
+    """Samples needed so that with ``probability`` p at least one is all inliers: ``log(1-p) / log(1-w^s)`` for
+    the inlier ratio ``w`` and sample size ``s`` (3 for a plane); ``inf`` when ``w = 0``, 1 when ``w = 1``."""
     w = checks.in_range(inlier_ratio, "inlier_ratio", 0, 1)
     s = checks.integer(sample_size, "sample_size", minimum=1)
     return _required(w ** s, checks.in_range(probability, "probability", 0, 1, low_open=True, high_open=True))
 
 
 def _required(good: float, p: float) -> float:
-    """``log(1 - p) / log(1 - good)`` (at least 1) for the probability ``good`` that a sample is all inliers."""
     if good == 0:
         return math.inf
     return 1.0 if good >= 1 else max(1.0, math.log(1 - p) / math.log1p(-good))
 
 
 def _hypotheses(q: np.ndarray, samples: np.ndarray) -> np.ndarray:
-    """Rows ``(n, d)``: the plane through each sample's points a, b, c of ``q`` (3, N), ``n`` the unit vector along
-    ``(b - a) x (c - a)``; ``samples`` is (k, 3) indices.  Degenerate samples (``|u x v| <= 1e-6 |u| |v|``)
-    are left out."""
+    """Rows ``(n, d)``: the plane through each sample (k, 3) of ``q`` (3, N), ``n`` along ``(b - a) x (c - a)``;
+    degenerate samples (``|u x v| <= 1e-6 |u| |v|``) left out."""
     a, b, c = (q[:, corner] for corner in samples.T)  # (3, k) each
     u, v = b - a, c - a
     with np.errstate(over="ignore", invalid="ignore"):  # a glitch row far away: an inf here is skipped
@@ -86,8 +77,7 @@ def _hypotheses(q: np.ndarray, samples: np.ndarray) -> np.ndarray:
 
 
 def _distances(h: np.ndarray, qh: np.ndarray) -> np.ndarray:
-    """``|h @ qh|``: the distances of the homogeneous points ``qh`` (4, N) to the planes ``h`` (k, 4) or (4,),
-    by products of at most SLAB values each."""
+    """``|h @ qh|`` for planes ``h`` (k, 4) or (4,) and homogeneous points ``qh`` (4, N), SLAB values at a time."""
     d = np.empty(h.shape[:-1] + qh.shape[1:])
     step = max(1, SLAB // len(h)) if h.ndim == 2 else SLAB // 32
     for i in range(0, qh.shape[1], step):
@@ -96,9 +86,8 @@ def _distances(h: np.ndarray, qh: np.ndarray) -> np.ndarray:
 
 
 def _optimise(qh: np.ndarray, t, h: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Local optimisation of the plane ``h = (n, d)`` with inliers ``mask`` on the homogeneous points ``qh``
-    (4, N): refit by TLS on the inliers, weighted by ``(t_min / t_i)^2`` (inverse noise variance) for per-point
-    thresholds, and reselect, while the count grows; a refit that loses points is not kept."""
+    """Refit ``h = (n, d)`` by TLS on its inliers ``mask`` (weights ``(t_min / t_i)^2``, the inverse noise
+    variance, for per-point thresholds) and reselect them, while the count grows."""
     weights = None if np.ndim(t) == 0 else (t.min() / t) ** 2
     count = np.count_nonzero(mask)
     for _ in range(MAX_ROUNDS):
@@ -121,17 +110,15 @@ def _optimise(qh: np.ndarray, t, h: np.ndarray, mask: np.ndarray) -> tuple[np.nd
 
 
 def homogeneous(p: np.ndarray) -> np.ndarray:
-    """The checked (N, 3) points as homogeneous columns ``(p, 1)`` (4, N): distances to planes ``(n, d)`` are
-    then one matrix product."""
+    """The checked (N, 3) points as homogeneous columns ``(p, 1)``, (4, N)."""
     qh = np.empty((4, len(p)))
     qh[:3], qh[3] = p.T, 1.0
     return qh
 
 
 def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
-    """Improve ``plane`` for ``points`` (N, 3): refit it by TLS on its inliers (within ``threshold``, metres, a
-    number or one per point, which then weights the refit by ``1 / t_i^2``), reselect, and repeat while the
-    count grows.  The result's inliers are exactly the points within the threshold of its plane."""
+    """Improve ``plane``: refit it by TLS on its inliers (within ``threshold``, metres, one or one per point, then
+    weighted by ``1 / t_i^2``), reselect, and repeat while the count grows (``iterations`` = 0)."""
     qh = homogeneous(as_points(points))
     return polish(qh, as_thresholds(threshold, qh.shape[1]), checks.instance(plane, Plane, "plane", "a Plane"))
 
@@ -145,13 +132,12 @@ def polish(qh: np.ndarray, t, plane: Plane) -> PlaneResult:
 
 def ransac_plane(points, threshold, *, seed: int = 0, probability: float = 0.999,
                  max_iterations: int = 10_000) -> PlaneResult:
-    """The plane with most points within ``threshold`` (metres; a number or one per point) of it.
+    """The plane with most points within ``threshold`` (metres; one or one per point) of it.
 
-    Samples are drawn with ``numpy.random.default_rng(seed)`` in batches (FIRST_BATCH, doubling up to BATCH)
-    until ``required_iterations(w, probability)`` are drawn, ``w`` the best inlier ratio so far, or
-    ``max_iterations``: then a RuntimeWarning says how many the bound asked for (the result's ``required`` and
-    ``capped``).  Each batch's best hypothesis is polished as by :func:`local_optimisation`; the polished plane
-    with most inliers is the result, its inliers exactly the points within the threshold of it.
+    Batches of samples (FIRST_BATCH, doubling up to BATCH; ``default_rng(seed)``) are scored at once on SCORED
+    points drawn once; each batch's best is polished by :func:`local_optimisation` on all the points, and the
+    best polished plane wins.  Sampling stops after ``required_iterations(w, probability)`` samples, ``w`` the
+    best inlier ratio so far, or at ``max_iterations`` with a RuntimeWarning (the result is ``capped``).
     """
     p = as_points(points)
     t = as_thresholds(threshold, len(p))

@@ -1,9 +1,6 @@
-"""The surfaces of a hallway as a walking robot meets them: what stands on each, how rough each is, which to take.
-
-:func:`obstacles` finds the points standing on a surface within the robot's reach, over the part of it the scan
-shows (its :class:`Footprint`); :func:`survey` gives per surface the solutions' two smoothness measures, the
-roughness beyond the sensor and the share of its area obstacles occupy; :func:`verdict` applies one stated rule.
-:func:`sequential_ransac` is the official solutions' route for (d), kept for comparison.  Distances in metres.
+"""The surfaces of a hallway as a walking robot meets them: :func:`survey` gives what stands on each, how rough
+each is and how much of it is free, :func:`verdict` which to take.  :func:`sequential_ransac` is the official
+solutions' route for (d), kept for comparison.  Distances in metres.
 """
 
 from __future__ import annotations
@@ -18,8 +15,7 @@ from helpers.pointcloud.planes import Plane, as_points, as_thresholds, fit_plane
 from helpers.pointcloud.ransac import PlaneResult, ransac_plane
 from helpers.pointcloud.surface_noise import Roughness, own_roughness
 
-#: The robot's reach (m): its body stands about 0.2 m off the surface it walks on, so what stands closer than
-#: that to the surface is in its way, and what is farther passes over its back.
+#: The robot's reach (m): its body stands about 0.2 m off the surface it walks on; what is farther passes over it.
 REACH = 0.2
 #: Side of a grid cell in a surface's plane (m), about a suction foot: a cell holding an obstacle takes no foot.
 CELL = 0.1
@@ -31,9 +27,8 @@ NEIGHBOURS = 16
 
 @dataclass(frozen=True, eq=False)
 class Footprint:
-    """The part of a plane a scan shows: the convex hull of its points' feet (projections onto the plane, in
-    coordinates along ``axes`` from ``origin``), gridded in cells of side ``cell`` (m); ``cells`` holds the
-    integer indices ``(i, j)`` of the cells whose centres lie in the hull."""
+    """The part of a plane a scan shows: the convex hull of its points' feet (projections, along ``axes`` from
+    ``origin``), gridded in cells of side ``cell`` (m); ``cells``: the indices ``(i, j)`` of those in the hull."""
 
     plane: Plane
     axes: np.ndarray
@@ -50,10 +45,6 @@ class Footprint:
         """Mask: the points whose feet fall inside the footprint."""
         return self.hull.find_simplex(self.feet(points)) >= 0
 
-    def cell_of(self, points) -> np.ndarray:
-        """Grid indices ``floor(foot / cell)`` of each point's foot, an (N, 2) integer array."""
-        return np.floor(self.feet(points) / self.cell).astype(np.int64)
-
     @property
     def area(self) -> float:
         """Area shown (m^2): the number of cells in the hull times a cell's area."""
@@ -61,9 +52,8 @@ class Footprint:
 
 
 def footprint(points, plane: Plane, *, cell: float = CELL) -> Footprint:
-    """The :class:`Footprint` of a surface's ``points`` (at least 3, not collinear) in ``plane``.  Convex, as a
-    camera's view of a plane is; holes in a surface's points are where something hides it, so they belong to it.
-    The in-plane axes are the principal axes of the feet, so the grid moves with the surface."""
+    """The :class:`Footprint` of a surface's ``points`` (at least 3, not collinear) in ``plane``: convex, as a
+    camera's view of a plane is (holes are where something hides it); its grid follows the feet's principal axes."""
     p = as_points(points)
     cell = checks.real(cell, "cell", positive=True)
     u = unit_vector(np.cross(plane.normal, np.eye(3)[int(np.argmin(np.abs(plane.normal)))]), "u")
@@ -81,11 +71,9 @@ def footprint(points, plane: Plane, *, cell: float = CELL) -> Footprint:
 
 
 def standing(points, planes, *, neighbours: int = NEIGHBOURS) -> np.ndarray:
-    """Mask: the points of something standing across ``planes`` (a box's side), even inside a surface's band.
-
-    A point's face is the TLS plane of its ``neighbours`` nearest points; it stands across when that face's
-    normal is more than 60 degrees from every plane's normal and its neighbours' centroid lies on every plane's
-    open side (:meth:`Plane.open_side`): it rises into the open, not into a recess behind a surface."""
+    """Mask: the points of something standing across ``planes`` (a box's side), even inside a surface's band: the
+    TLS plane of a point's ``neighbours`` nearest points is over 60 degrees from every plane, and their centroid on
+    every plane's open side (:meth:`Plane.open_side`: it rises into the open, not into a recess)."""
     p = as_points(points)
     k = checks.integer(neighbours, "neighbours", minimum=3)
     _, near = cKDTree(p).query(p, k=min(k, len(p)))
@@ -96,7 +84,10 @@ def standing(points, planes, *, neighbours: int = NEIGHBOURS) -> np.ndarray:
     return across & np.all([pl.open_side(p) * pl.distance(centroids) >= 0 for pl in planes], axis=0)
 
 
-def _obstacle_masks(p, results, footprints, reach: float) -> list[np.ndarray]:
+def _obstacles(p, results, footprints, reach: float) -> list[np.ndarray]:
+    """Per surface S, the points standing on it: on none of the surfaces (unless :func:`standing`), on S's open
+    side within ``reach``, behind none of the surfaces (what is seen through a door stands on nothing), with
+    their feet in S's footprint."""
     planes = [r.plane for r in results]
     u = np.array([pl.open_side(p) * pl.distance(p) for pl in planes])
     on_surface = np.any([r.inliers for r in results], axis=0) & ~standing(p, planes)
@@ -104,32 +95,20 @@ def _obstacle_masks(p, results, footprints, reach: float) -> list[np.ndarray]:
     return [free & (u[k] > 0) & (u[k] <= reach) & f.contains(p) for k, f in enumerate(footprints)]
 
 
-def obstacles(points, results, *, reach: float = REACH, cell: float = CELL) -> list[np.ndarray]:
-    """One mask per surface in ``results`` (PlaneResults over ``points``): the points that stand on it.
-
-    A point stands on surface S when it lies on none of the surfaces (unless :func:`standing` across them), on
-    S's open side within ``reach`` (m) of it, behind none of the surfaces (what is seen through a door stands on
-    nothing), with its foot inside S's :func:`footprint`.  A box in a corner stands on two surfaces.
-    """
-    p = as_points(points)
-    reach = checks.real(reach, "reach", positive=True)
-    return _obstacle_masks(p, results, [footprint(p[r.inliers], r.plane, cell=cell) for r in results], reach)
-
-
 def occupied_share(points, mask, surface: Footprint) -> float:
     """Share of ``surface``'s cells that hold the foot of at least one of the points in ``mask``."""
     if not len(surface.cells):
         return 0.0
     key = lambda ij: ij[:, 0] * (1 << 32) + ij[:, 1]  # noqa: E731  (one integer per cell)
-    return float(np.mean(np.isin(key(surface.cells), key(surface.cell_of(np.asarray(points)[mask])))))
+    occupied = np.floor(surface.feet(np.asarray(points)[mask]) / surface.cell).astype(np.int64)
+    return float(np.mean(np.isin(key(surface.cells), key(occupied))))
 
 
 @dataclass(frozen=True, eq=False)
 class SurfaceReport:
-    """What a walking robot needs to know of one surface (m, m^2): ``rms``, the RMS distance of its points to
-    their TLS plane, and ``eigen``, ``sqrt(lambda_min)`` of their N-normalised covariance (the solutions' two
-    measures, equal for a TLS plane); ``roughness`` beyond the sensor (its ``sensor``: the sensor's share);
-    ``obstacles``, the mask of the points standing on it; ``area`` shown, and the share ``occupied``."""
+    """One surface (m, m^2): ``rms``, the RMS distance of its points to their TLS plane, and ``eigen``,
+    ``sqrt(lambda_min)`` of their N-normalised covariance (the solutions' two measures); ``roughness`` beyond the
+    sensor; ``obstacles``, the mask of the points standing on it; the ``area`` shown, the share ``occupied``."""
 
     name: str
     count: int
@@ -153,13 +132,12 @@ class SurfaceReport:
 
 def survey(points, results, names, *, reach: float = REACH, cell: float = CELL) -> tuple[SurfaceReport, ...]:
     """A :class:`SurfaceReport` per surface: ``results`` (PlaneResults over camera-frame ``points``) named
-    ``names``; ``reach`` and ``cell`` as in :func:`obstacles`.  The roughness is :func:`own_roughness` about each
-    result's own plane, so that strips of clutter inside the band do not count."""
+    ``names``, obstacles within ``reach`` (m) on a grid of ``cell`` (m), :func:`own_roughness` about each plane."""
     p = as_points(points)
     reach = checks.real(reach, "reach", positive=True)
     checks.length(names, "names", len(results), "names, one per result")  # zip would drop the rest
     areas = [footprint(p[r.inliers], r.plane, cell=cell) for r in results]
-    masks = _obstacle_masks(p, results, areas, reach)
+    masks = _obstacles(p, results, areas, reach)
     reports = []
     for name, r, mask, area in zip(names, results, masks, areas):
         own = p[r.inliers]
@@ -200,7 +178,7 @@ def _reason(s: SurfaceReport, best: SurfaceReport | None, max_roughness: float) 
 
 def verdict(reports, *, max_roughness: float = MAX_ROUGHNESS) -> SafestSurface:
     """The rule: a surface is fit for suction when its roughness beyond the sensor is at most ``max_roughness``
-    (m); of the fit surfaces with free area, the safest has the most (:attr:`SurfaceReport.free_area`)."""
+    (m); of the fit surfaces, the safest has the most free area (none is safe without any)."""
     max_roughness = checks.real(max_roughness, "max_roughness", positive=True)
     fit = [s for s in reports if s.roughness.rms <= max_roughness and s.free_area > 0]
     best = max(fit, key=lambda s: s.free_area, default=None)
@@ -212,8 +190,7 @@ def verdict(reports, *, max_roughness: float = MAX_ROUGHNESS) -> SafestSurface:
 
 @dataclass(frozen=True)
 class TruthRow:
-    """One surface of a simulated scan, the simulator's truth beside ours (m): roughness, the number of points
-    standing on it, and the share of its area they occupy."""
+    """One surface of a simulated scan, truth beside ours: roughness (m), obstacle points, share occupied."""
 
     name: str
     true_roughness: float
@@ -225,11 +202,8 @@ class TruthRow:
 
 
 def against_truth(points, truth, reports, *, reach: float = REACH, cell: float = CELL) -> tuple[TruthRow, ...]:
-    """The reports of :func:`survey` beside the simulator's ``truth`` (a :class:`helpers.pointcloud.scenes.Truth`).
-    The true obstacles on a surface are the points labelled with another surface, within ``reach`` of its true
-    plane on the camera's side, behind none of the reported surfaces' true planes, with their feet in the
-    footprint of its own labelled points; a surface mostly behind one of those planes (a door in its recess) is
-    seen through an opening and is never clutter."""
+    """The reports of :func:`survey` beside the simulator's ``truth``: as :func:`survey`'s obstacles, with the
+    labels and true planes; a surface mostly behind a reported one (a door in its recess) is never clutter."""
     p = as_points(points)
     names = [s.name for s in reports]
     planes = [Plane.from_surface(truth.surface(nm)) for nm in names]
@@ -249,10 +223,9 @@ def against_truth(points, truth, reports, *, reach: float = REACH, cell: float =
 
 def sequential_ransac(points, threshold, count: int, *, seed: int = 0, probability: float = 0.999,
                       tries: int = 5) -> list[PlaneResult]:
-    """The official solutions' route for (d): RANSAC until a plane with about ``1/count`` of the points is found,
-    its inliers removed, ``count`` times.  Each round runs :func:`ransac_plane` on the points left (``threshold``:
-    metres, one or one per point) with seeds ``seed``, ``seed + 1``, ... until a plane holds ``0.8 / count`` of
-    all the points, at most ``tries`` times, else keeps its largest plane.  The masks are over all ``points``."""
+    """The official solutions' route for (d), ``count`` times: :func:`ransac_plane` on the points left (seeds
+    ``seed``, ``seed + 1``, ...) until a plane holds ``0.8 / count`` of all the points or ``tries`` are made (then
+    the largest), its inliers removed.  ``threshold``: metres, one or one per point; masks over all ``points``."""
     p = as_points(points)
     t = np.broadcast_to(as_thresholds(threshold, len(p)), (len(p),))
     count = checks.integer(count, "count", minimum=1)
@@ -272,7 +245,3 @@ def sequential_ransac(points, threshold, count: int, *, seed: int = 0, probabili
         left = left[~best.inliers]
     return results
 
-
-__all__ = ["CELL", "MAX_ROUGHNESS", "NEIGHBOURS", "REACH", "Footprint", "SafestSurface", "SurfaceReport", "TruthRow",
-           "against_truth", "footprint", "obstacles", "occupied_share", "sequential_ransac", "standing", "survey",
-           "verdict"]

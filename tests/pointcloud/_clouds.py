@@ -13,6 +13,12 @@ def random_rotation(rng):
     return q if np.linalg.det(q) > 0 else -q
 
 
+def image_of(plane, rotation, shift):
+    """The image of ``plane`` under ``p -> R p + t``: normal ``R n``, offset ``d - (R n) . t``."""
+    normal = rotation @ plane.normal
+    return Plane(normal, plane.offset - normal @ shift)
+
+
 def plane_points(rng, normal, offset, n=500, half=1.0, sigma=0.0):
     """Points on n . p + offset = 0 (uniform on a square of side 2 half), with Gaussian noise along n."""
     normal = np.asarray(normal, float) / np.linalg.norm(normal)

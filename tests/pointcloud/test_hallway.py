@@ -5,7 +5,7 @@ import tracemalloc
 import numpy as np
 import pytest
 
-from _clouds import random_rotation, true_plane
+from _clouds import image_of, random_rotation, true_plane
 from helpers.pointcloud import hallway as hallway_module
 from helpers.pointcloud.camera import Camera, Rectangle, Sensor, rotation
 from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, chosen_planes, find_planes, hallway_names
@@ -76,9 +76,9 @@ def test_find_planes_is_equivariant_and_deterministic():
     rot, shift = random_rotation(rng), rng.uniform(-2, 2, 3)
     moved = find_planes(pts @ rot.T + shift, 4, threshold=0.03, seed=4)
     for r in moved:  # each found plane is the image of a true plane, and its points are that surface's
-        name = min(truth, key=lambda nm: r.plane.angle_to(truth[nm].transformed(rot, shift))
-                   + abs(r.plane.offset - truth[nm].transformed(rot, shift).offset))
-        image = truth[name].transformed(rot, shift)
+        name = min(truth, key=lambda nm: r.plane.angle_to(image_of(truth[nm], rot, shift))
+                   + abs(r.plane.offset - image_of(truth[nm], rot, shift).offset))
+        image = image_of(truth[name], rot, shift)
         assert r.plane.angle_to(image) < 1.0 and abs(r.plane.offset - image.offset) < 0.01
         assert np.mean(labels[r.inliers] == list(truth).index(name)) > 0.93
 
@@ -94,7 +94,7 @@ def test_find_planes_on_a_moved_simulated_scan():
         rot, shift = random_rotation(rng), rng.uniform(-3, 3, 3)
         moved = find_planes(scan.points @ rot.T + shift, 4, threshold=t)
         for a, b in zip(here, moved):
-            image = a.plane.transformed(rot, shift)
+            image = image_of(a.plane, rot, shift)
             assert b.plane.angle_to(image) < 0.05 and abs(b.plane.offset - image.offset) < 0.002
             assert np.mean(a.inliers == b.inliers) > 0.99
     behind = scan.points @ np.diag([1.0, 1.0, -1.0])  # turned to face away: depths z < 0
@@ -182,7 +182,7 @@ def test_names_do_not_change_when_the_scan_is_moved(name):
         moved_names = hallway_names(moved, up=rot @ [0, -1.0, 0], right=rot @ [1.0, 0, 0])
         named_right(moved, moved_names, scan.truth)
         # and the planes alone, moved exactly: the same names in the same order
-        assert hallway_names([r.plane.transformed(rot, shift) for r in here], up=rot @ [0, -1.0, 0],
+        assert hallway_names([image_of(r.plane, rot, shift) for r in here], up=rot @ [0, -1.0, 0],
                              right=rot @ [1.0, 0, 0]) == names
 
 

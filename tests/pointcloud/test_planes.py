@@ -49,15 +49,6 @@ def test_angle_between_planes_closed_form():
     assert a.angle_to(Plane([0, 0, -1.0], 1.0)) == pytest.approx(0.0)  # orientation does not matter
 
 
-def test_transformed_plane_contains_transformed_points():
-    rng = np.random.default_rng(4)
-    pl = Plane([0.3, -0.9, -0.2], 1.7)
-    pts = plane_points(rng, pl.normal, pl.offset, 50)
-    rot, shift = random_rotation(rng), rng.normal(size=3)
-    moved = pl.transformed(rot, shift)
-    assert np.allclose(moved.distance(pts @ rot.T + shift), 0, atol=1e-12)
-
-
 def test_plane_from_a_simulated_surface():
     truth = load_truth("clear_table")
     s = truth.surfaces[truth.index("table")]
@@ -216,7 +207,6 @@ def test_one_far_row_is_named_when_the_points_look_like_a_line():
     (lambda: fit_plane([[0, 0, 0], [1, 0, 0], [np.nan, 1, 0]]), ValueError, "finite"),
     (lambda: fit_plane_weighted(np.eye(3), [1, -1, 1]), ValueError, "weights"),
     (lambda: mean_distance(np.eye(3), "z = -2"), TypeError, "plane"),
-    (lambda: Plane([1, 0, 0], 1).transformed(2 * np.eye(3), np.zeros(3)), ValueError, "rotation"),
 ])
 def test_rejections(call, error, match):
     with pytest.raises(error, match=match):

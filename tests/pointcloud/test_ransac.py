@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from _clouds import plane_points, random_rotation, true_plane
+from _clouds import image_of, plane_points, random_rotation, true_plane
 from helpers.pointcloud.planes import Plane, fit_plane, fit_plane_weighted
 from helpers.pointcloud.surface_noise import noise_threshold
 from helpers.pointcloud.ransac import (BATCH, FIRST_BATCH, SCORED, PlaneResult, _hypotheses, local_optimisation,
@@ -105,9 +105,9 @@ def test_ransac_is_equivariant_under_rotation_and_translation():
     for _ in range(3):
         rot, shift = random_rotation(rng), rng.uniform(-3, 3, 3)
         moved = ransac_plane(pts @ rot.T + shift, 0.01)
-        expected = base.plane.transformed(rot, shift)
+        expected = image_of(base.plane, rot, shift)
         assert moved.plane.angle_to(expected) < 0.05 and abs(moved.plane.offset - expected.offset) < 0.001
-        assert moved.plane.angle_to(truth.transformed(rot, shift)) < 0.5
+        assert moved.plane.angle_to(image_of(truth, rot, shift)) < 0.5
 
 
 def test_ransac_picks_the_larger_of_two_planes_of_nearly_equal_size():
@@ -218,7 +218,7 @@ def test_ransac_far_from_the_origin():
     pts, on_plane, truth = outlier_scene(rng, 0.4)
     shift = np.array([1000.0, -2000.0, 500.0])
     base, moved = ransac_plane(pts, 0.01), ransac_plane(pts + shift, 0.01)
-    expected = base.plane.transformed(np.eye(3), shift)
+    expected = image_of(base.plane, np.eye(3), shift)
     assert moved.plane.angle_to(expected) < 1e-6 and abs(moved.plane.offset - expected.offset) < 1e-6
     assert np.mean(moved.inliers[on_plane]) > 0.99
 

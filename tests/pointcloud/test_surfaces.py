@@ -7,8 +7,8 @@ import pytest
 
 from helpers.pointcloud import (DATA_DIR, Plane, PlaneResult, Roughness, find_planes, hallway_names, load_points,
                                 load_truth, noise_threshold, simulate)
-from helpers.pointcloud.surfaces import (CELL, REACH, SurfaceReport, footprint, obstacles, occupied_share,
-                                         sequential_ransac, standing, survey, verdict)
+from helpers.pointcloud.surfaces import (CELL, REACH, SurfaceReport, footprint, occupied_share, sequential_ransac,
+                                         standing, survey, verdict)
 
 #: One worker runs this module, so that the bundled hallway's fixtures below are computed once, not once per worker.
 pytestmark = pytest.mark.xdist_group("test_surfaces.py")
@@ -120,7 +120,7 @@ def test_a_box_on_a_floor_stands_on_it_even_inside_the_floors_band():
     up = standing(pts, [plane])
     assert up[:3000].mean() < 0.01 and up[3000:][band[3000:]].mean() > 0.3  # the edge itself is mixed
     result = PlaneResult(plane, band, 0)
-    on_floor = obstacles(pts, [result], reach=0.2)[0]
+    on_floor = survey(pts, [result], ["floor"], reach=0.2)[0].obstacles
     expected = np.r_[np.zeros(3000, bool), 1.0 - pts[3000:, 1] <= 0.2]
     assert not np.any(on_floor & ~expected)
     assert expected.sum() - on_floor.sum() < 0.7 * np.count_nonzero(expected & band)  # without standing: all
