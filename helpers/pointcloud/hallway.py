@@ -14,7 +14,7 @@ import numpy as np
 
 from helpers import checks
 from helpers.pointcloud.planes import Plane, as_points, as_thresholds, tls_plane, unit_vector
-from helpers.pointcloud.ransac import PlaneResult, homogeneous, polish, search
+from helpers.pointcloud.ransac import PlaneResult, homogeneous, local_optimisation, search
 from helpers.pointcloud.surface_noise import noise_threshold
 
 #: Two planes are parallel within this angle (degrees), perpendicular within it of 90 degrees.
@@ -98,22 +98,9 @@ def _partners(p, t, plane: Plane, min_support: int, peaks: int = 2) -> list[Plan
         j = int(np.argmax(counts))
         if counts[j] < min_support:
             break
-        found.append(polish(homogeneous(p), t, Plane(n, base - us[j])).plane)
+        found.append(local_optimisation(p, t, Plane(n, base - us[j])).plane)
         alive &= np.abs(us - us[j]) > 3 * ts[j]
     return found
-
-
-def _with_partners(p, t, found: list[PlaneResult], min_support: int) -> list[tuple[Plane, int]]:
-    """(plane, samples drawn) of each patch, then of the partners across from each patch, sought among the
-    points off the patches perpendicular to it (those cross every slab)."""
-    candidates = [(f.plane, f.iterations) for f in found]
-    for f in found:
-        pool = np.ones(len(p), dtype=bool)
-        for other in found:
-            if abs(other.plane.normal @ f.plane.normal) < 0.5:
-                pool &= np.abs(other.plane.distance(p)) > t
-        candidates += [(partner, f.iterations) for partner in _partners(p[pool], t[pool], f.plane, min_support)]
-    return candidates
 
 
 def _tallies(p: np.ndarray, t: np.ndarray, planes: list[Plane], inward: np.ndarray):
@@ -163,6 +150,7 @@ def _arrangement(planes: list[Plane], inward: np.ndarray, support, beyond, cross
 
 def _choice(p, t, count: int, min_support: int, max_candidates, rng) -> list[tuple[Plane, int]]:
     """Steps 1 and 2 of :func:`find_planes`: the chosen candidates as (plane, samples drawn)."""
+    count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
     max_candidates = checks.integer(max_candidates, "max_candidates", minimum=count)
     if len(p) < count * min_support:
         raise ValueError(f"count: {count} planes of {min_support} points each need more than {len(p)} points")
@@ -172,7 +160,13 @@ def _choice(p, t, count: int, min_support: int, max_candidates, rng) -> list[tup
     if len(found) < count:
         raise ValueError(f"count: found only {len(found)} planar patches of >= {min_support} points, "
                          f"fewer than count = {count}")
-    candidates = _with_partners(p, t, found, min_support)
+    candidates = [(f.plane, f.iterations) for f in found]  # (plane, samples drawn), then the partners of each
+    for f in found:  # sought off the patches perpendicular to it (those cross every slab)
+        pool = np.ones(len(p), dtype=bool)
+        for other in found:
+            if abs(other.plane.normal @ f.plane.normal) < 0.5:
+                pool &= np.abs(other.plane.distance(p)) > t
+        candidates += [(partner, f.iterations) for partner in _partners(p[pool], t[pool], f.plane, min_support)]
     planes = [pl for pl, _ in candidates]
     inward = np.array([pl.open_side(p) for pl in planes])
     chosen = _arrangement(planes, inward, *_tallies(p, t, planes, inward), count)
@@ -186,7 +180,6 @@ def chosen_planes(points, count: int, *, threshold=None, seed: int = 0, min_supp
                   max_candidates: int = 16) -> list[PlaneResult]:
     """Steps 1 and 2 of :func:`find_planes`: the candidates chosen, each with the points within its band."""
     p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
-    count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
     return [PlaneResult(plane, np.abs(plane.distance(p)) <= t, samples)
             for plane, samples in _choice(p, t, count, min_support, max_candidates, rng)]
 
@@ -232,7 +225,6 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
     the RANSAC that found the patch (or the patch across from it).
     """
     p, t, min_support, rng = _inputs(points, threshold, seed, min_support)
-    count = checks.integer(count, "count", minimum=1, maximum=MAX_COUNT)
     chosen = _choice(p, t, count, min_support, max_candidates, rng)
     fits = _surfaces(p, t, [plane for plane, _ in chosen])
     facing, square = _relations([pl for pl, _ in fits], np.array([pl.open_side(p) for pl, _ in fits]))

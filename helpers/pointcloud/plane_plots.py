@@ -1,9 +1,6 @@
-"""Figures for notebook 04: clouds with their planes, 2D projections, an edge-on side view of nearly parallel
-planes, a map of candidate patches, residual histograms.  No input checks: matplotlib reports what it cannot draw.
-
-Clouds are in a camera's frame (x right, y down, z forward) and shown with x right, depth into the picture and -y
-up.  A surface's colour follows its name (:func:`helpers.plotting.surface_colors`); points on no surface are grey.
-Every function returns ``(fig, ax)``, or ``(fig, axes)`` for several panels.
+"""Figures of notebook 04, each returning ``(fig, ax)`` or ``(fig, axes)``; no input checks.  Camera-frame clouds
+are shown with x right, depth into the picture and -y up; a surface's colour follows its name
+(:func:`helpers.plotting.surface_colors`), points on no surface are grey.
 """
 
 from __future__ import annotations
@@ -53,12 +50,11 @@ def _patch(plane: Plane, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np
 
 
 def cloud_3d(points, masks, names, planes=None, *, title: str, others: str = "other points",
-             emphasise_others: bool = False, elev: float = 20.0, azim: float = -60.0,
-             size: tuple[float, float] = (7.0, 5.5)):
+             emphasise_others: bool = False, elev: float = 20.0, azim: float = -60.0):
     """3D scatter: points of ``masks[i]`` named ``names[i]`` in their colour, the rest grey (larger and darker
     with ``emphasise_others``), and ``planes[i]`` (if given) as a translucent patch spanning its own points."""
     p, masks, rest = _split(points, masks)
-    fig, ax = figure(size=size, projection="3d")
+    fig, ax = figure(size=(7.0, 5.5), projection="3d")
     if rest.any():
         scatter_3d(ax, p[rest], label=others, **_OTHERS[bool(emphasise_others)])
     for i, (m, name, colour) in enumerate(zip(masks, names, surface_colors(names))):
@@ -95,15 +91,12 @@ def projections(points, masks, names, *, title: str, views=(("x", "z"), ("z", "y
     return fig, axes
 
 
-def residual_histogram(residuals, *, title: str, label_text: str = "signed distance to the plane",
-                       gaussians: dict[str, float] | None = None, bins: int = 60):
+def residual_histogram(residuals, *, title: str, gaussians: dict[str, float]):
     """Histogram of signed point-to-plane distances in millimetres, with, for each ``label: sigma`` (metres)
     of ``gaussians``, the zero-mean Gaussian of that standard deviation and the same count."""
-    r = np.asarray(residuals, dtype=float)
-    gaussians = {} if gaussians is None else dict(gaussians)
     fig, ax = figure()
-    mm = 1e3 * r
-    _, edges, _ = ax.hist(mm, bins=bins, color=COLORS["data"], alpha=0.7, label=label_text)
+    mm = 1e3 * np.asarray(residuals, dtype=float)
+    _, edges, _ = ax.hist(mm, bins=60, color=COLORS["data"], alpha=0.7, label="signed distance to the plane")
     x = np.linspace(edges[0], edges[-1], 300)
     width = edges[1] - edges[0]
     for (name, sigma), colour in zip(gaussians.items(), (COLORS["fit"], COLORS["alt"], COLORS["extra"])):
@@ -118,8 +111,7 @@ def _in_plane_axis(reference: Plane, others) -> np.ndarray:
     """A unit direction in the ``reference`` plane along which the plane of ``others`` most tilted from it
     rises fastest; for planes all parallel to it, the in-plane direction closest to the camera's x (or z) axis."""
     n = reference.normal
-    tilted = max(others, key=lambda pl: np.linalg.norm(np.cross(n, pl.normal)), default=None)
-    hinge = np.zeros(3) if tilted is None else np.cross(n, tilted.normal)
+    hinge = max((np.cross(n, pl.normal) for pl in others), key=np.linalg.norm)
     if np.linalg.norm(hinge) >= 1e-12:
         return unit_vector(np.cross(unit_vector(hinge, "hinge"), n), "u")
     u = np.array([1.0, 0.0, 0.0]) - n[0] * n  # x projected into the plane
@@ -157,14 +149,13 @@ def side_view(points, planes, names, *, title: str, reference: int = 0, masks=()
     return fig, ax
 
 
-def patch_map(points, masks, *, title: str, views=(("x", "z"), ("x", "y")), labels=None):
+def patch_map(points, masks, *, title: str, views=(("x", "z"), ("x", "y"))):
     """Candidate planar patches in the views of :func:`projections`: patch k's points in ``PATCH_COLORS[k]``,
-    labelled ``labels[k]`` (default ``"k+1"``) with its count; a point in several masks goes to the first."""
+    labelled ``k + 1`` with its count; a point in several masks goes to the first."""
     p, masks, _ = _split(points, masks)
-    labels = [str(k + 1) for k in range(len(masks))] if labels is None else [str(x) for x in labels]
     owner = np.full(len(p), -1)
     for k in range(len(masks) - 1, -1, -1):  # the first mask wins
         owner[masks[k]] = k
-    named = [f"{lab} ({np.count_nonzero(owner == k)} points)" for k, lab in enumerate(labels)]
+    named = [f"{k + 1} ({np.count_nonzero(owner == k)} points)" for k in range(len(masks))]
     return projections(p, [owner == k for k in range(len(masks))], named, title=title, views=views,
                        others="in no patch", colors=PATCH_COLORS[:len(masks)])

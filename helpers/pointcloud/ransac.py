@@ -120,12 +120,8 @@ def local_optimisation(points, threshold, plane: Plane) -> PlaneResult:
     """Improve ``plane``: refit it by TLS on its inliers (within ``threshold``, metres, one or one per point, then
     weighted by ``1 / t_i^2``), reselect, and repeat while the count grows (``iterations`` = 0)."""
     qh = homogeneous(as_points(points))
-    return polish(qh, as_thresholds(threshold, qh.shape[1]), checks.instance(plane, Plane, "plane", "a Plane"))
-
-
-def polish(qh: np.ndarray, t, plane: Plane) -> PlaneResult:
-    """:func:`local_optimisation` on checked homogeneous points ``qh`` (4, N) and thresholds ``t``."""
-    h = np.append(plane.normal, plane.offset)
+    t = as_thresholds(threshold, qh.shape[1])
+    h = np.append(checks.instance(plane, Plane, "plane", "a Plane").normal, plane.offset)
     h, mask = _optimise(qh, t, h, _distances(h, qh) <= t)
     return PlaneResult(Plane(h[:3], h[3]), mask, 0)
 

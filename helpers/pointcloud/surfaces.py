@@ -30,7 +30,6 @@ class Footprint:
     """The part of a plane a scan shows: the convex hull of its points' feet (projections, along ``axes`` from
     ``origin``), gridded in cells of side ``cell`` (m); ``cells``: the indices ``(i, j)`` of those in the hull."""
 
-    plane: Plane
     axes: np.ndarray
     origin: np.ndarray
     hull: Delaunay
@@ -67,16 +66,15 @@ def footprint(points, plane: Plane, *, cell: float = CELL) -> Footprint:
     grid = np.stack(np.meshgrid(np.arange(low[0], high[0]), np.arange(low[1], high[1]), indexing="ij"), -1)
     grid = grid.reshape(-1, 2)
     inside = hull.find_simplex((grid + 0.5) * cell) >= 0
-    return Footprint(plane, axes, origin, hull, cell, grid[inside].astype(np.int64))
+    return Footprint(axes, origin, hull, cell, grid[inside].astype(np.int64))
 
 
-def standing(points, planes, *, neighbours: int = NEIGHBOURS) -> np.ndarray:
+def standing(points, planes) -> np.ndarray:
     """Mask: the points of something standing across ``planes`` (a box's side), even inside a surface's band: the
-    TLS plane of a point's ``neighbours`` nearest points is over 60 degrees from every plane, and their centroid on
+    TLS plane of a point's NEIGHBOURS nearest points is over 60 degrees from every plane, and their centroid on
     every plane's open side (:meth:`Plane.open_side`: it rises into the open, not into a recess)."""
     p = as_points(points)
-    k = checks.integer(neighbours, "neighbours", minimum=3)
-    _, near = cKDTree(p).query(p, k=min(k, len(p)))
+    _, near = cKDTree(p).query(p, k=min(NEIGHBOURS, len(p)))
     centroids = p[near].mean(axis=1)
     q = p[near] - centroids[:, None, :]
     faces = np.linalg.eigh(np.einsum("nki,nkj->nij", q, q))[1][:, :, 0]
@@ -221,8 +219,7 @@ def against_truth(points, truth, reports, *, reach: float = REACH, cell: float =
     return tuple(rows)
 
 
-def sequential_ransac(points, threshold, count: int, *, seed: int = 0, probability: float = 0.999,
-                      tries: int = 5) -> list[PlaneResult]:
+def sequential_ransac(points, threshold, count: int, *, seed: int = 0, tries: int = 5) -> list[PlaneResult]:
     """The official solutions' route for (d), ``count`` times: :func:`ransac_plane` on the points left (seeds
     ``seed``, ``seed + 1``, ...) until a plane holds ``0.8 / count`` of all the points or ``tries`` are made (then
     the largest), its inliers removed.  ``threshold``: metres, one or one per point; masks over all ``points``."""
@@ -234,8 +231,7 @@ def sequential_ransac(points, threshold, count: int, *, seed: int = 0, probabili
     for _ in range(count):
         runs = []
         for attempt in range(tries):
-            runs.append(ransac_plane(p[left], t[left], seed=seed + len(results) * tries + attempt,
-                                     probability=probability))
+            runs.append(ransac_plane(p[left], t[left], seed=seed + len(results) * tries + attempt))
             if runs[-1].count >= 0.8 * len(p) / count:
                 break
         best = max(runs, key=lambda r: r.count)

@@ -116,9 +116,9 @@ def test_side_view_draws_each_plane_edge_on_at_its_true_tilt():
 def test_patch_map_gives_each_point_to_its_first_patch(scene):
     pts, masks, _ = scene
     both = masks[0] | masks[1]  # overlaps the first patch entirely
-    fig, axes = plane_plots.patch_map(pts, [masks[0], both], title="P", labels=["floor patch", "big"])
+    fig, axes = plane_plots.patch_map(pts, [masks[0], both], title="P")
     texts = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert texts == ["floor patch (200 points)", "big (100 points)", "in no patch"]
+    assert texts == ["1 (200 points)", "2 (100 points)", "in no patch"]
     top = axes[0]
     assert [to_hex(c.get_facecolor()[0], keep_alpha=False) for c in top.collections[:2]] == \
         plane_plots.PATCH_COLORS[:2]
