@@ -48,13 +48,13 @@ class Plane:
         object.__setattr__(self, "offset", d + 0.0)
 
     @classmethod
-    def through(cls, point, normal) -> "Plane":
+    def through(cls, point, normal) -> Plane:
         """The plane with the given ``normal`` (any length) through ``point``: ``offset = -n . point``."""
         p, n = checks.vector(point, "point"), checks.vector(normal, "normal")
         return cls(n, -float(n @ p))
 
     @classmethod
-    def from_surface(cls, surface) -> "Plane":
+    def from_surface(cls, surface) -> Plane:
         """The plane of a simulated :class:`helpers.pointcloud.scenes.Surface`; ValueError if it is not planar."""
         if surface.normal is None or surface.offset is None:
             raise ValueError(f"surface: {getattr(surface, 'name', surface)!r} is not planar, so it has no plane")
@@ -69,7 +69,7 @@ class Plane:
         hallway's inside, wherever the camera stands); one far-off point cannot turn a median."""
         return -1.0 if np.median(self.distance(points)) < 0 else 1.0
 
-    def angle_to(self, other: "Plane") -> float:
+    def angle_to(self, other: Plane) -> float:
         """Angle between the two planes in degrees, in [0, 90] (normals compared up to sign)."""
         checks.instance(other, Plane, "other", "a Plane")
         sine = float(np.linalg.norm(np.cross(self.normal, other.normal)))

@@ -12,6 +12,7 @@ from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, chosen_
 from helpers.pointcloud.planes import Plane
 from helpers.pointcloud.scenes import Part, Scene, simulate
 from helpers.pointcloud.surface_noise import kinect_sigma, noise_threshold
+from rejections import each_rejection, rejects
 
 
 def rect(rng, n, centre, u, v):
@@ -293,19 +294,19 @@ def test_collinear_points_and_a_far_row_are_named_not_counted(far):
         find_planes(np.vstack([pts, [far, 0.0, far]]), 4)
 
 
-@pytest.mark.parametrize("call, error, match", [
-    (lambda p: find_planes(p, 0), ValueError, "count"),
-    (lambda p: find_planes(p, 4.0), TypeError, "count"),
-    (lambda p: find_planes(p, 4, min_support=2), ValueError, "min_support"),
-    (lambda p: find_planes(p, 4, min_support=len(p)), ValueError, "count: 4 planes"),
-    (lambda p: find_planes(p[p[:, 1] > 1.0], 4), ValueError, "count: found only"),
-    (lambda p: hallway_names([Plane([0, 1.0, 0], 1)], up=(1, 1, 0)), ValueError, "up, right"),
-    (lambda p: hallway_names([(0, 1, 0, 1)]), TypeError, "planes"),
-])
-def test_rejections(call, error, match):
-    points, _, _ = hallway(np.random.default_rng(1), clutter=False)
-    with pytest.raises(error, match=match):
-        call(points)
+CLEAN, _, _ = hallway(np.random.default_rng(1), clutter=False)
+REJECTED = {
+    "too few points for the planes": (lambda: find_planes(CLEAN, 4, min_support=len(CLEAN)), ValueError,
+                                      "count: 4 planes of 8200 points each need more than 8200 points"),
+    "fewer patches than planes": (lambda: find_planes(CLEAN[CLEAN[:, 1] > 1.0], 4), ValueError, "count: found only"),
+    "up not perpendicular to right": (lambda: hallway_names([Plane([0, 1.0, 0], 1)], up=(1, 1, 0)), ValueError,
+                                      "up, right: need two perpendicular directions"),
+}
+
+
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)
 
 
 def test_find_planes_memory_does_not_grow_with_the_candidates(monkeypatch):

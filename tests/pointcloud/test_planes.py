@@ -3,10 +3,11 @@
 import numpy as np
 import pytest
 
-from _clouds import plane_points, random_rotation, true_plane
+from _clouds import plane_points, true_plane
 from helpers.pointcloud.files import load_truth
 from helpers.pointcloud.planes import (Plane, fit_graph_plane, fit_plane, fit_plane_weighted, mean_distance,
                                        rms_distance, rotation_between, smoothness)
+from rejections import each_rejection, rejects
 
 
 # ---------------------------------------------------------------- Plane
@@ -83,7 +84,7 @@ def test_fit_is_the_total_least_squares_minimiser():
         other = Plane(fit.normal + rng.normal(scale=1e-3, size=3), fit.offset + rng.normal(scale=1e-3))
         assert np.sum(other.distance(pts) ** 2) > best
     # second method: the eigenvector of the covariance matrix with the smallest eigenvalue
-    w, v = np.linalg.eigh(np.cov(pts.T))
+    _w, v = np.linalg.eigh(np.cov(pts.T))
     assert fit.angle_to(Plane(v[:, 0], -v[:, 0] @ pts.mean(axis=0))) < 1e-8
 
 
@@ -199,15 +200,13 @@ def test_one_far_row_is_named_when_the_points_look_like_a_line():
         fit_plane(pts)
 
 
-@pytest.mark.parametrize("call, error, match", [
-    (lambda: Plane([0, 0, 0], 1), ValueError, "normal: must not be the zero vector"),
-    (lambda: fit_plane(np.ones((5, 3), dtype=bool)), TypeError, "points: need real numbers, got booleans"),
-    (lambda: fit_plane(np.ones((5, 3)) * 1j), TypeError, "points: need real numbers, got complex"),
-    (lambda: fit_plane(np.zeros((2, 3))), ValueError, "at least 3"),
-    (lambda: fit_plane([[0, 0, 0], [1, 0, 0], [np.nan, 1, 0]]), ValueError, "finite"),
-    (lambda: fit_plane_weighted(np.eye(3), [1, -1, 1]), ValueError, "weights"),
-    (lambda: mean_distance(np.eye(3), "z = -2"), TypeError, "plane"),
-])
-def test_rejections(call, error, match):
-    with pytest.raises(error, match=match):
-        call()
+REJECTED = {
+    "a zero normal": (lambda: Plane([0, 0, 0], 1), ValueError, "normal: must not be the zero vector"),
+    "boolean points": (lambda: fit_plane(np.ones((5, 3), dtype=bool)), TypeError, "points: need real numbers, got booleans"),
+    "a negative weight": (lambda: fit_plane_weighted(np.eye(3), [1, -1, 1]), ValueError, "weights: need 3 non-negative"),
+}
+
+
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)

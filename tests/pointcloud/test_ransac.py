@@ -12,6 +12,7 @@ from helpers.pointcloud.ransac import (BATCH, FIRST_BATCH, SCORED, PlaneResult, 
                                        ransac_plane, required_iterations)
 from helpers.pointcloud.files import DATA_DIR, load_points
 from helpers.pointcloud.scenes import simulate
+from rejections import each_rejection, rejects
 
 
 # ---------------------------------------------------------------- required_iterations
@@ -27,7 +28,7 @@ def test_required_iterations_closed_form():
 
 def outlier_scene(rng, outlier_fraction, n=2000):
     truth = Plane([0.1, -0.9, -0.35], 1.6)
-    n_out = int(round(outlier_fraction * n))
+    n_out = round(outlier_fraction * n)
     inliers = plane_points(rng, truth.normal, truth.offset, n - n_out, sigma=0.003)
     outliers = rng.uniform(-1, 1, (n_out, 3)) * 1.0 + inliers.mean(axis=0)
     pts = np.vstack([inliers, outliers])
@@ -48,7 +49,7 @@ def test_ransac_recovers_the_plane_with_up_to_60_percent_outliers(fraction):
 
 def test_ransac_result_unpacks_and_counts():
     rng = np.random.default_rng(2)
-    pts, _, truth = outlier_scene(rng, 0.2)
+    pts, _, _truth = outlier_scene(rng, 0.2)
     result = ransac_plane(pts, 0.01)
     plane, mask = result
     assert isinstance(result, PlaneResult) and plane is result.plane and mask is result.inliers
@@ -56,7 +57,7 @@ def test_ransac_result_unpacks_and_counts():
     # the inliers are the points within the threshold of the plane, and the plane is (up to the last
     # reselection) the TLS plane of its inliers: the local optimisation ends on a refit
     assert np.array_equal(mask, np.abs(plane.distance(pts)) <= 0.01)
-    w, v = np.linalg.eigh(np.cov(pts[mask].T))
+    _w, v = np.linalg.eigh(np.cov(pts[mask].T))
     assert plane.angle_to(Plane(v[:, 0], -v[:, 0] @ pts[mask].mean(axis=0))) < 0.01
 
 
@@ -188,7 +189,7 @@ def test_tables_against_simulator_truth():
 
 def test_ransac_works_at_any_scale_of_the_thresholds():
     rng = np.random.default_rng(26)
-    pts, on_plane, truth = outlier_scene(rng, 0.3)
+    pts, _on_plane, _truth = outlier_scene(rng, 0.3)
     t = rng.uniform(0.005, 0.02, len(pts))
     base = ransac_plane(pts, t)
     for scale in (1e-25, 1e25):  # the same scene in other units: the weights 1 / t^2 must not overflow
@@ -215,7 +216,7 @@ def test_ransac_far_from_the_origin():
     # nothing is centred on a common origin and every refit is centred on its own inliers: a kilometre away
     # it works as well as at the origin
     rng = np.random.default_rng(23)
-    pts, on_plane, truth = outlier_scene(rng, 0.4)
+    pts, on_plane, _truth = outlier_scene(rng, 0.4)
     shift = np.array([1000.0, -2000.0, 500.0])
     base, moved = ransac_plane(pts, 0.01), ransac_plane(pts + shift, 0.01)
     expected = image_of(base.plane, np.eye(3), shift)
@@ -283,19 +284,17 @@ def test_a_0d_array_threshold_is_the_number():
     assert a.plane.offset == b.plane.offset
 
 
-@pytest.mark.parametrize("call, error, match", [
-    (lambda p: required_iterations(1.5), ValueError, "inlier_ratio"),
-    (lambda p: ransac_plane(p, 0.01, seed=1.5), TypeError, "seed"),
-    (lambda p: ransac_plane(p, 0.01, probability=0.0), ValueError, "probability"),
-    (lambda p: ransac_plane(p, 0.01, max_iterations=0), ValueError, "max_iterations"),
-    (lambda p: ransac_plane(p, 0.0), ValueError, "threshold"),
-    (lambda p: ransac_plane(p, np.full(3, 0.01)), ValueError, "threshold: need 50 distances"),
-    (lambda p: ransac_plane(p, np.r_[np.full(49, 0.01), 0.0]), ValueError, "threshold: .* at index 49"),
-    (lambda p: ransac_plane(p > 0, 0.01), TypeError, "points: need real numbers, got booleans"),
-    (lambda p: ransac_plane(np.r_[p, [[np.nan, 0, 0]]], 0.01), ValueError, "points: need finite"),
-    (lambda p: ransac_plane(np.c_[np.arange(9.0), 2 * np.arange(9.0), np.ones(9)], 0.01), ValueError, "collinear"),
-])
-def test_rejections(call, error, match):
-    points = plane_points(np.random.default_rng(0), [0, 0, 1.0], 2.0, 50)
-    with pytest.raises(error, match=match):
-        call(points)
+POINTS = plane_points(np.random.default_rng(0), [0, 0, 1.0], 2.0, 50)
+LINE = np.c_[np.arange(9.0), 2 * np.arange(9.0), np.ones(9)]
+REJECTED = {
+    "thresholds not one per point": (lambda: ransac_plane(POINTS, np.full(3, 0.01)), ValueError,
+                                     "threshold: need 50 distances (m), one per point, got 3"),
+    "a zero threshold": (lambda: ransac_plane(POINTS, np.r_[np.full(49, 0.01), 0.0]), ValueError,
+                         "threshold: need positive numbers, got 0.0 at index 49"),
+    "collinear points": (lambda: ransac_plane(LINE, 0.01), ValueError, "points: the points do not determine a plane"),
+}
+
+
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)

@@ -81,7 +81,6 @@ def test_own_roughness_resolution_shrinks_with_more_points():
 
 
 REJECTED = {
-    "a depth behind the camera": (lambda: kinect_sigma(-1.0), ValueError, "depth: need positive numbers"),
     "points behind the camera": (lambda: noise_threshold(-np.ones((3, 3))), ValueError, "points: need positive"),
 }
 

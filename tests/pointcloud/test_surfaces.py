@@ -7,7 +7,7 @@ import pytest
 
 from helpers.pointcloud import (DATA_DIR, Plane, PlaneResult, Roughness, find_planes, hallway_names, load_points,
                                 load_truth, noise_threshold, simulate)
-from helpers.pointcloud.surfaces import (CELL, REACH, SurfaceReport, footprint, occupied_share, sequential_ransac,
+from helpers.pointcloud.surfaces import (REACH, SurfaceReport, footprint, occupied_share, sequential_ransac,
                                          standing, survey, verdict)
 
 #: One worker runs this module, so that the bundled hallway's fixtures below are computed once, not once per worker.
@@ -61,7 +61,7 @@ def test_obstacle_counts_match_the_truth_labelled_clutter_within_reach(bundled, 
 
 
 def test_the_door_and_its_recess_stand_on_no_surface(bundled):
-    points, truth, found, names, reports = bundled
+    points, truth, found, _names, reports = bundled
     opening = truth.mask("door") | truth.mask("door recess")
     within = np.abs([r.plane.distance(points) for r in found]).min(axis=0) <= REACH
     assert np.count_nonzero(opening & within) > 50  # the recess is within reach of the ceiling and the left wall
@@ -78,7 +78,7 @@ def test_occupied_shares_match_the_truth(bundled, truth_obstacles):
 
 
 def test_roughness_is_the_surfaces_own(bundled):
-    points, truth, found, names, reports = bundled
+    _points, truth, _found, names, reports = bundled
     rough = {r.name: r.roughness.rms for r in reports}
     assert max(rough, key=rough.get) == "left wall"
     assert rough["left wall"] == pytest.approx(truth.surface("left wall").roughness, rel=0.3)
