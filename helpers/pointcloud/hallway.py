@@ -229,8 +229,8 @@ def find_planes(points, count: int, *, threshold=None, seed: int = 0, min_suppor
     fits = _surfaces(p, t, [plane for plane, _ in chosen])
     facing, square = _relations([pl for pl, _ in fits], np.array([pl.open_side(p) for pl, _ in fits]))
     pairs = list(itertools.combinations(range(count), 2))
-    squared = all(facing[i, j] or square[i, j] for i, j in pairs) and sum(facing[i, j] for i, j in pairs) >= count // 2
-    if not squared:
+    squared = all(facing[i, j] or square[i, j] for i, j in pairs)
+    if not squared or sum(facing[i, j] for i, j in pairs) < count // 2:
         raise ValueError(f"points: refit on their surfaces, the {count} planes chosen are no longer "
                          f"{count // 2} facing pair(s), all parallel or perpendicular (within {ANGLE_TOL:g} deg): "
                          "the scan is not a hallway")

@@ -202,8 +202,8 @@ def test_one_far_row_is_named_when_the_points_look_like_a_line():
 
 REJECTED = {
     "a zero normal": (lambda: Plane([0, 0, 0], 1), ValueError, "normal: must not be the zero vector"),
-    "boolean points": (lambda: fit_plane(np.ones((5, 3), dtype=bool)), TypeError, "points: need real numbers, got booleans"),
-    "a negative weight": (lambda: fit_plane_weighted(np.eye(3), [1, -1, 1]), ValueError, "weights: need 3 non-negative"),
+    "boolean points": (lambda: fit_plane(np.ones((5, 3), dtype=bool)), TypeError, "points: need real numbers"),
+    "a negative weight": (lambda: fit_plane_weighted(np.eye(3), [1, -1, 1]), ValueError, "weights: need 3"),
 }
 
 

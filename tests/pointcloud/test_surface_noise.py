@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from helpers.pointcloud.planes import Plane, rms_distance
-from helpers.pointcloud.surface_noise import (MAX_INCIDENCE_DEG, Roughness, kinect_sigma, noise_threshold, own_roughness,
-                                              sensor_rms)
+from helpers.pointcloud.surface_noise import (MAX_INCIDENCE_DEG, Roughness, kinect_sigma, noise_threshold,
+                                              own_roughness, sensor_rms)
 from rejections import each_rejection, rejects
 
 
