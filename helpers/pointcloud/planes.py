@@ -100,9 +100,10 @@ def as_thresholds(threshold, n: int) -> np.ndarray | float:
     return t
 
 
-def principal_axes(points: np.ndarray, weights: np.ndarray | None = None):
-    """Weighted centroid ``c``, singular values ``s`` and right singular vectors ``vt`` (``vt[2]``: the TLS normal)
-    of the rows ``sqrt(w_i) (p_i - c)`` (weights in [0, 1], None: all 1), the points scaled to at most 1 first."""
+def tls_normal(points: np.ndarray, weights: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Weighted centroid ``c``, the least right singular vector of the rows ``sqrt(w_i) (p_i - c)`` (weights in
+    [0, 1], None: all 1; the points scaled to at most 1 first), and whether the points span a plane (the second
+    singular value above COLLINEAR_TOL times the first)."""
     scale = max(float(np.abs(points).max()), np.finfo(float).tiny)
     q = points / scale
     c = q.mean(axis=0) if weights is None else weights @ q / weights.sum()
@@ -110,24 +111,19 @@ def principal_axes(points: np.ndarray, weights: np.ndarray | None = None):
     if weights is not None:
         q *= np.sqrt(weights)[:, None]
     _, s, vt = np.linalg.svd(q, full_matrices=False)
-    return c * scale, s, vt
-
-
-def is_flat(s: np.ndarray) -> bool:
-    """Whether the singular values ``s`` of :func:`principal_axes` span a plane."""
-    return len(s) > 1 and s[1] > COLLINEAR_TOL * max(s[0], np.finfo(float).tiny)
+    return c * scale, vt[2], len(s) > 1 and s[1] > COLLINEAR_TOL * max(s[0], np.finfo(float).tiny)
 
 
 def tls_plane(points: np.ndarray, weights: np.ndarray | None = None, name: str = "points") -> Plane:
     """The (weighted) TLS plane of checked points; ValueError if they do not span a plane, naming the row
     farthest from the median point (a glitch row far away makes the rest look like one point)."""
-    centroid, s, vt = principal_axes(points, weights)
-    if not is_flat(s):
+    centroid, normal, flat = tls_normal(points, weights)
+    if not flat:
         far = int(np.argmax(np.abs(points - np.median(points, axis=0)).max(axis=1)))
         raise ValueError(f"{name}: the points do not determine a plane: they lie within {COLLINEAR_TOL:g} of "
                          f"their extent of one line (collinear or coincident; the farthest from the median "
                          f"point is row {far}, {points[far].tolist()})")
-    return Plane.through(centroid, vt[2])
+    return Plane.through(centroid, normal)
 
 
 def fit_plane(points) -> Plane:

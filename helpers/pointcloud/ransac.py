@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from helpers import checks
-from helpers.pointcloud.planes import Plane, as_points, as_thresholds, is_flat, principal_axes, tls_plane
+from helpers.pointcloud.planes import Plane, as_points, as_thresholds, tls_normal, tls_plane
 
 #: Hypotheses in the first batch; each further batch is twice as large, up to BATCH.
 FIRST_BATCH = 16
@@ -93,11 +93,11 @@ def _optimise(qh: np.ndarray, t, h: np.ndarray, mask: np.ndarray) -> tuple[np.nd
     for _ in range(MAX_ROUNDS):
         if count < 3:
             break
-        c, s, vt = principal_axes(qh[:3].compress(mask, axis=1).T,
-                                  None if weights is None else weights[mask] / weights[mask].max())
-        if not is_flat(s):  # the inliers are collinear: nothing to refit
+        c, normal, flat = tls_normal(qh[:3].compress(mask, axis=1).T,
+                                     None if weights is None else weights[mask] / weights[mask].max())
+        if not flat:  # the inliers are collinear: nothing to refit
             break
-        refit = np.append(vt[2], -vt[2] @ c)
+        refit = np.append(normal, -normal @ c)
         new = _distances(refit, qh) <= t
         new_count = np.count_nonzero(new)
         if new_count < count:
