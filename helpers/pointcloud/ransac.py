@@ -28,15 +28,12 @@ SLAB = 1 << 16
 @dataclass(frozen=True, eq=False)
 class PlaneResult:
     """A ``plane`` found in a cloud, its boolean ``inliers`` mask, the three-point samples drawn (``iterations``) and
-    those :func:`required_iterations` asked for (``required``, 0 if none).  Unpacks as ``plane, inliers``."""
+    those :func:`required_iterations` asked for (``required``, 0 if none)."""
 
     plane: Plane
     inliers: np.ndarray
     iterations: int
     required: float = 0.0
-
-    def __iter__(self):
-        return iter((self.plane, self.inliers))
 
     @property
     def capped(self) -> bool:

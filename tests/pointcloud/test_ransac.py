@@ -47,12 +47,12 @@ def test_ransac_recovers_the_plane_with_up_to_60_percent_outliers(fraction):
     assert np.mean(band[result.inliers]) > 0.99
 
 
-def test_ransac_result_unpacks_and_counts():
+def test_ransac_result_counts_its_inliers():
     rng = np.random.default_rng(2)
     pts, _, _truth = outlier_scene(rng, 0.2)
     result = ransac_plane(pts, 0.01)
-    plane, mask = result
-    assert isinstance(result, PlaneResult) and plane is result.plane and mask is result.inliers
+    plane, mask = result.plane, result.inliers
+    assert isinstance(result, PlaneResult)
     assert mask.dtype == bool and mask.shape == (len(pts),) and result.count == int(mask.sum())
     # the inliers are the points within the threshold of the plane, and the plane is (up to the last
     # reselection) the TLS plane of its inliers: the local optimisation ends on a refit
