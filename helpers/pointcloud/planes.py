@@ -48,12 +48,6 @@ class Plane:
         object.__setattr__(self, "offset", d + 0.0)
 
     @classmethod
-    def through(cls, point, normal) -> Plane:
-        """The plane with the given ``normal`` (any length) through ``point``: ``offset = -n . point``."""
-        p, n = checks.vector(point, "point"), checks.vector(normal, "normal")
-        return cls(n, -float(n @ p))
-
-    @classmethod
     def from_surface(cls, surface) -> Plane:
         """The plane of a simulated :class:`helpers.pointcloud.scenes.Surface`; ValueError if it is not planar."""
         if surface.normal is None or surface.offset is None:
@@ -123,7 +117,7 @@ def tls_plane(points: np.ndarray, weights: np.ndarray | None = None, name: str =
         raise ValueError(f"{name}: the points do not determine a plane: they lie within {COLLINEAR_TOL:g} of "
                          f"their extent of one line (collinear or coincident; the farthest from the median "
                          f"point is row {far}, {points[far].tolist()})")
-    return Plane.through(centroid, normal)
+    return Plane(normal, -float(normal @ centroid))
 
 
 def fit_plane(points) -> Plane:

@@ -36,7 +36,7 @@ def test_plane_is_frozen_and_read_only():
 
 
 def test_distance_is_signed_orthogonal_distance():
-    pl = Plane.through([0, 0, 2.0], [0, 0, 1.0])  # the plane z = 2, normal toward the camera (-z)
+    pl = Plane([0, 0, 1.0], -2.0)  # the plane z = 2, normal toward the camera (-z)
     d = pl.distance(np.array([[0, 0, 0], [1, 2, 2], [5, -3, 3.5]]))
     assert np.allclose(d, [2.0, 0.0, -1.5])
 
