@@ -1,44 +1,45 @@
-"""Planes in 3D point clouds: the plane object, total-least-squares fitting, smoothness.
-
-A plane is the set of points p with ``n . p + d = 0`` for a unit normal ``n`` and an offset ``d`` (metres).
-Point clouds here are in a depth camera's frame (x right, y down, z forward, metres, camera at the origin),
-so every :class:`Plane` is stored in one canonical orientation: **the normal points toward the camera**, i.e.
-the origin lies on the positive side and ``d >= 0``.  This makes printed normals independent of the sign an
-SVD happens to return.  Robust fitting (RANSAC) lives in :mod:`helpers.pointcloud.ransac`, the planes of a
-hallway in :mod:`helpers.pointcloud.hallway`; :mod:`helpers.pointcloud` exports the whole API.
+"""Planes ``n . p + d = 0`` (``n`` a unit normal, ``d`` in metres) in a depth camera's frame (x right, y down,
+z forward, camera at the origin): the plane object, total-least-squares fitting, distances and smoothness.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from helpers import checks
 
-#: Relative size of the second singular value of the centred points below which they count as collinear
-#: (the one collinearity test of problem 4: fitting, RANSAC and the hallway all use :func:`check_not_collinear`).
+#: Relative size of the second singular value of the centred points below which they count as collinear.
 COLLINEAR_TOL = 1e-9
 #: Per-point inlier thresholds may span at most this ratio (see :func:`as_thresholds`).
 MAX_THRESHOLD_RATIO = 1e100
 
 
+def unit_vector(value, name: str) -> np.ndarray:
+    """``value`` (3 finite numbers, not all zero) scaled to unit length; divided by its largest ``|component|``
+    first, so that ``|v|`` cannot overflow (TypeError / ValueError naming ``name``)."""
+    v = checks.vector(value, name)
+    scale = float(np.abs(v).max())
+    if scale == 0.0:
+        raise ValueError(f"{name}: must not be the zero vector")
+    v = v / scale
+    return v / np.sqrt(v @ v)
+
+
 @dataclass(frozen=True, eq=False)
 class Plane:
-    """The plane ``normal . p + offset = 0``; ``normal`` is a unit vector, ``offset`` is in metres.
-
-    The constructor accepts any non-zero normal and rescales it (and the offset) to unit length, then orients
-    it toward the origin (the camera): ``offset > 0``.  Tie-break for a plane through the origin
-    (``offset == 0``): the normal's largest-magnitude component (the first such) is made positive.
-    """
+    """The plane ``normal . p + offset = 0``, ``offset`` in metres.  Any non-zero normal is rescaled to unit
+    length with the offset and turned toward the camera, ``offset > 0`` (through the origin: its largest
+    component positive), so that printed normals do not depend on the sign an SVD returns."""
 
     normal: np.ndarray
     offset: float
 
     def __post_init__(self) -> None:
-        n, scale, length = _normalise(checks.vector(self.normal, "normal"), "normal")
-        d = checks.real(self.offset, "offset") / scale / length
+        v = checks.vector(self.normal, "normal")
+        n, scale = unit_vector(v, "normal"), float(np.abs(v).max())
+        d = checks.real(self.offset, "offset") / scale / float(np.linalg.norm(v / scale))  # |v| cannot overflow
         if d < 0 or (d == 0 and n[np.argmax(np.abs(n))] < 0):
             n, d = -n, -d
         n = n + 0.0  # turns -0.0 into 0.0 so printing is stable
@@ -47,36 +48,26 @@ class Plane:
         object.__setattr__(self, "offset", d + 0.0)
 
     @classmethod
-    def through(cls, point, normal) -> "Plane":
-        """The plane with the given ``normal`` (any length) through ``point``: ``offset = -n . point``."""
-        p, n = checks.vector(point, "point"), checks.vector(normal, "normal")
-        return cls(n, -float(n @ p))
-
-    @classmethod
-    def from_surface(cls, surface) -> "Plane":
-        """The plane of a ground-truth surface (anything with ``.normal`` and ``.offset``, e.g.
-        :class:`helpers.pointcloud.scenes.Surface`); AttributeError for something else, ValueError for a surface
-        that is not planar (``normal`` is None)."""
+    def from_surface(cls, surface) -> Plane:
+        """The plane of a simulated :class:`helpers.pointcloud.scenes.Surface`; ValueError if it is not planar."""
         if surface.normal is None or surface.offset is None:
             raise ValueError(f"surface: {getattr(surface, 'name', surface)!r} is not planar, so it has no plane")
         return cls(surface.normal, surface.offset)
 
     def distance(self, points) -> np.ndarray:
         """Signed distance ``n . p + d`` (metres) of each point; positive on the camera's side."""
-        return checks.real_array(points, "points", columns=3, finite=False) @ self.normal + self.offset
+        return np.asarray(points, dtype=float) @ self.normal + self.offset
 
-    def angle_to(self, other: "Plane") -> float:
+    def open_side(self, points) -> float:
+        """+1 or -1: the sign of the median distance of ``points`` (+1 at 0), the side most of them lie on (a
+        hallway's inside, wherever the camera stands); one far-off point cannot turn a median."""
+        return -1.0 if np.median(self.distance(points)) < 0 else 1.0
+
+    def angle_to(self, other: Plane) -> float:
         """Angle between the two planes in degrees, in [0, 90] (normals compared up to sign)."""
         checks.instance(other, Plane, "other", "a Plane")
         sine = float(np.linalg.norm(np.cross(self.normal, other.normal)))
         return float(np.degrees(np.arctan2(sine, abs(float(self.normal @ other.normal)))))  # accurate near 0
-
-    def transformed(self, rotation, translation) -> "Plane":
-        """The image of this plane under ``p -> R p + t``: normal ``R n``, offset ``d - (R n) . t``."""
-        r = checks.rotation(rotation, "rotation")
-        t = checks.vector(translation, "translation")
-        n = r @ self.normal
-        return Plane(n, self.offset - float(n @ t))
 
     def __repr__(self) -> str:
         nx, ny, nz = self.normal
@@ -90,9 +81,8 @@ def as_points(points, name: str = "points", *, minimum: int = 3) -> np.ndarray:
 
 
 def as_thresholds(threshold, n: int) -> np.ndarray | float:
-    """An inlier ``threshold`` (metres): one positive number (returned as a float) or one per point for ``n``
-    points (an (n,) array), at most MAX_THRESHOLD_RATIO apart: a refit weighs each point by ``(t_min / t_i)^2``,
-    and a wider span would leave every weight but the least threshold's at round-off or zero."""
+    """An inlier ``threshold`` (metres): one positive float, or an (n,) array at most MAX_THRESHOLD_RATIO apart
+    (refits weigh points by ``(t_min / t_i)^2``: a wider span leaves all weights but one at zero)."""
     if np.ndim(threshold) == 0:  # a number, or a 0-d array
         return checks.real(threshold.item() if isinstance(threshold, np.ndarray) else threshold, "threshold",
                            positive=True)
@@ -104,28 +94,10 @@ def as_thresholds(threshold, n: int) -> np.ndarray | float:
     return t
 
 
-def _normalise(v: np.ndarray, name: str) -> tuple[np.ndarray, float, float]:
-    """``(v / scale / length, scale, length)``: the unit vector along the finite 3-vector ``v``, with ``scale``
-    its largest ``|component|`` (divided out first, so that ``|v|`` cannot overflow: 1e300 * 3) and ``length``
-    ``|v / scale|``.  The one normaliser of problem 4's directions; ValueError for the zero vector."""
-    scale = float(np.abs(v).max())
-    if scale == 0.0:
-        raise ValueError(f"{name}: must not be the zero vector")
-    length = math.sqrt(float((v / scale) @ (v / scale)))
-    return v / scale / length, scale, length
-
-
-def unit_vector(value, name: str) -> np.ndarray:
-    """``value`` (3 finite numbers, not all zero) scaled to unit length, overflow-safe (TypeError / ValueError
-    naming ``name``)."""
-    return _normalise(checks.vector(value, name), name)[0]
-
-
-def principal_axes(points: np.ndarray, weights: np.ndarray | None = None):
-    """Weighted centroid ``c``, singular values ``s`` and right singular vectors ``vt`` of the rows
-    ``sqrt(w_i) (p_i - c)`` of a checked (N, 3) array (weights >= 0, largest 1; None: all 1); ``vt[2]`` is the
-    TLS plane's normal.  The points are divided by their largest ``|coordinate|`` first, so the squares
-    cannot overflow; ``s`` is in those units.  The one TLS fit of problem 4 (fitting, RANSAC, hallway)."""
+def tls_normal(points: np.ndarray, weights: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Weighted centroid ``c``, the least right singular vector of the rows ``sqrt(w_i) (p_i - c)`` (weights in
+    [0, 1], None: all 1; the points scaled to at most 1 first), and whether the points span a plane (the second
+    singular value above COLLINEAR_TOL times the first)."""
     scale = max(float(np.abs(points).max()), np.finfo(float).tiny)
     q = points / scale
     c = q.mean(axis=0) if weights is None else weights @ q / weights.sum()
@@ -133,51 +105,29 @@ def principal_axes(points: np.ndarray, weights: np.ndarray | None = None):
     if weights is not None:
         q *= np.sqrt(weights)[:, None]
     _, s, vt = np.linalg.svd(q, full_matrices=False)
-    return c * scale, s, vt
+    return c * scale, vt[2], len(s) > 1 and s[1] > COLLINEAR_TOL * max(s[0], np.finfo(float).tiny)
 
 
-def is_flat(s: np.ndarray) -> bool:
-    """Whether singular values ``s`` of :func:`principal_axes` span a plane: the second above
-    ``COLLINEAR_TOL`` times the first (otherwise the points are collinear or coincident)."""
-    return len(s) > 1 and s[1] > COLLINEAR_TOL * max(s[0], np.finfo(float).tiny)
-
-
-def tls_plane(points: np.ndarray, weights: np.ndarray | None, name: str = "points") -> Plane:
+def tls_plane(points: np.ndarray, weights: np.ndarray | None = None, name: str = "points") -> Plane:
     """The (weighted) TLS plane of checked points; ValueError if they do not span a plane, naming the row
     farthest from the median point (a glitch row far away makes the rest look like one point)."""
-    centroid, s, vt = principal_axes(points, weights)
-    if not is_flat(s):
+    centroid, normal, flat = tls_normal(points, weights)
+    if not flat:
         far = int(np.argmax(np.abs(points - np.median(points, axis=0)).max(axis=1)))
         raise ValueError(f"{name}: the points do not determine a plane: they lie within {COLLINEAR_TOL:g} of "
                          f"their extent of one line (collinear or coincident; the farthest from the median "
                          f"point is row {far}, {points[far].tolist()})")
-    return Plane.through(centroid, vt[2])
-
-
-def check_not_collinear(points, name: str = "points") -> None:
-    """Raise ValueError if the checked (N, 3) ``points`` are collinear or coincident (no plane)."""
-    tls_plane(points, None, name)
+    return Plane(normal, -float(normal @ centroid))
 
 
 def fit_plane(points) -> Plane:
-    """Total-least-squares plane: minimises the sum of squared orthogonal distances ``sum (n . p_i + d)^2``.
-
-    The minimiser passes through the centroid ``c`` and its normal is the right singular vector of the centred
-    points ``P - c`` with the smallest singular value, so ``d = -n . c``.  Unlike ``z = a x + b y + c`` it treats
-    the three coordinates alike and so fits planes of any orientation (walls included).
-    """
-    return tls_plane(as_points(points), None)
+    """Total-least-squares plane, minimising ``sum (n . p_i + d)^2``: through the centroid ``c``, ``n`` the right
+    singular vector of ``P - c`` with the least singular value, ``d = -n . c``; walls included."""
+    return tls_plane(as_points(points))
 
 
 def fit_plane_weighted(points, weights) -> Plane:
-    """Weighted TLS plane: minimises ``sum w_i (n . p_i + d)^2`` for weights ``w_i >= 0`` (not all zero).
-
-    It passes through the weighted centroid ``c``; its normal is the right singular vector with the least
-    singular value of the rows ``sqrt(w_i) (p_i - c)`` (the least eigenvector of the weighted scatter matrix
-    ``sum w_i (p_i - c)(p_i - c)^T``; 0/1 weights: the TLS plane of the chosen points).  The weights are
-    divided by the largest first (the plane does not change; 1e308 cannot overflow their sum).  Like
-    :func:`fit_plane` it refuses points (of positive weight) that are collinear.
-    """
+    """Weighted TLS plane, minimising ``sum w_i (n . p_i + d)^2`` for weights ``w_i >= 0``, not all zero."""
     p = as_points(points)
     w = checks.real_array(weights, "weights", ndim=1)
     if w.shape != (len(p),) or np.any(w < 0) or not w.max() > 0:
@@ -187,45 +137,42 @@ def fit_plane_weighted(points, weights) -> Plane:
 
 
 def fit_graph_plane(points) -> Plane:
-    """The least-squares plane ``z = a x + b y + c`` (minimises the squared *depth* residuals, not the
-    orthogonal ones), as the Plane ``a x + b y - z + c = 0``.  It cannot represent a plane containing the z
-    direction (a wall seen from inside a hallway); shown beside :func:`fit_plane` as the wrong model."""
+    """The plane ``z = a x + b y + c`` minimising the squared *depth* residuals, as ``a x + b y - z + c = 0``
+    (it cannot represent a wall, a plane containing the z direction)."""
     p = as_points(points)
-    check_not_collinear(p)
+    tls_plane(p)  # collinear points: refused, as by fit_plane
     (a, b, c), *_ = np.linalg.lstsq(np.c_[p[:, :2], np.ones(len(p))], p[:, 2], rcond=None)
     return Plane([a, b, -1.0], c)
 
 
 def rotation_between(a, b) -> np.ndarray:
-    """The rotation matrix ``R`` taking the direction of ``a`` to that of ``b`` (both non-zero 3-vectors) by
-    the smallest angle: Rodrigues' formula ``R = I + K + K^2 / (1 + cos)`` with ``K`` the cross-product matrix
-    of ``a x b`` (unit vectors); for opposite directions, a half turn about an axis perpendicular to ``a``."""
+    """The smallest rotation taking the direction of ``a`` to that of ``b``: ``R = I + K + K^2 / (1 + cos)``, ``K``
+    the cross-product matrix of ``a x b`` (unit vectors); for opposite directions ``2 u u^T - I``, ``u`` ⟂ ``a``."""
     a, b = unit_vector(a, "a"), unit_vector(b, "b")
     c = float(a @ b)
-    if c < -1 + 1e-12:  # opposite: turn by pi about the unit axis u perpendicular to a, R = 2 u u^T - I
-        u = np.cross(a, np.eye(3)[np.argmin(np.abs(a))])
-        u /= np.linalg.norm(u)
+    if c < -1 + 1e-12:
+        u = unit_vector(np.cross(a, np.eye(3)[np.argmin(np.abs(a))]), "axis")
         return 2 * np.outer(u, u) - np.eye(3)
     v = np.cross(a, b)
     k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
     return np.eye(3) + k + k @ k / (1 + c)
 
 
+def _distances(points, plane: Plane) -> np.ndarray:
+    return checks.instance(plane, Plane, "plane", "a Plane").distance(as_points(points, minimum=1))
+
+
 def mean_distance(points, plane: Plane) -> float:
     """Mean orthogonal point-to-plane distance ``mean_i |n . p_i + d|`` in metres (the course's accuracy figure)."""
-    return float(np.mean(np.abs(checks.instance(plane, Plane, "plane", "a Plane").distance(as_points(points, minimum=1)))))
+    return float(np.mean(np.abs(_distances(points, plane))))
 
 
 def rms_distance(points, plane: Plane) -> float:
     """Root-mean-square signed distance ``sqrt(mean (n . p_i + d)^2)`` in metres."""
-    return float(np.sqrt(np.mean(checks.instance(plane, Plane, "plane", "a Plane").distance(as_points(points, minimum=1)) ** 2)))
+    return float(np.sqrt(np.mean(_distances(points, plane) ** 2)))
 
 
 def smoothness(points, plane: Plane) -> float:
-    """Smoothness score of a surface: RMS point-to-plane distance in metres (lower is smoother).
-
-    ``sqrt(mean_i (n . p_i + d)^2)`` over the surface's points (at least 3).  When ``plane`` is the TLS plane
-    of exactly these points this equals ``sqrt(lambda_min)`` of their covariance normalised by N: that
-    eigenvalue is the mean squared orthogonal residual about the TLS plane.
-    """
+    """A surface's smoothness score (m, at least 3 points): its RMS distance to ``plane``, which about their TLS
+    plane is ``sqrt(lambda_min)`` of their N-normalised covariance."""
     return rms_distance(as_points(points), plane)

@@ -5,13 +5,14 @@ import tracemalloc
 import numpy as np
 import pytest
 
-from _clouds import random_rotation, true_plane
+from _clouds import image_of, random_rotation, true_plane
 from helpers.pointcloud import hallway as hallway_module
 from helpers.pointcloud.camera import Camera, Rectangle, Sensor, rotation
 from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, chosen_planes, find_planes, hallway_names
 from helpers.pointcloud.planes import Plane
 from helpers.pointcloud.scenes import Part, Scene, simulate
 from helpers.pointcloud.surface_noise import kinect_sigma, noise_threshold
+from rejections import each_rejection, rejects
 
 
 def rect(rng, n, centre, u, v):
@@ -76,9 +77,9 @@ def test_find_planes_is_equivariant_and_deterministic():
     rot, shift = random_rotation(rng), rng.uniform(-2, 2, 3)
     moved = find_planes(pts @ rot.T + shift, 4, threshold=0.03, seed=4)
     for r in moved:  # each found plane is the image of a true plane, and its points are that surface's
-        name = min(truth, key=lambda nm: r.plane.angle_to(truth[nm].transformed(rot, shift))
-                   + abs(r.plane.offset - truth[nm].transformed(rot, shift).offset))
-        image = truth[name].transformed(rot, shift)
+        name = min(truth, key=lambda nm: r.plane.angle_to(image_of(truth[nm], rot, shift))
+                   + abs(r.plane.offset - image_of(truth[nm], rot, shift).offset))
+        image = image_of(truth[name], rot, shift)
         assert r.plane.angle_to(image) < 1.0 and abs(r.plane.offset - image.offset) < 0.01
         assert np.mean(labels[r.inliers] == list(truth).index(name)) > 0.93
 
@@ -94,7 +95,7 @@ def test_find_planes_on_a_moved_simulated_scan():
         rot, shift = random_rotation(rng), rng.uniform(-3, 3, 3)
         moved = find_planes(scan.points @ rot.T + shift, 4, threshold=t)
         for a, b in zip(here, moved):
-            image = a.plane.transformed(rot, shift)
+            image = image_of(a.plane, rot, shift)
             assert b.plane.angle_to(image) < 0.05 and abs(b.plane.offset - image.offset) < 0.002
             assert np.mean(a.inliers == b.inliers) > 0.99
     behind = scan.points @ np.diag([1.0, 1.0, -1.0])  # turned to face away: depths z < 0
@@ -182,7 +183,7 @@ def test_names_do_not_change_when_the_scan_is_moved(name):
         moved_names = hallway_names(moved, up=rot @ [0, -1.0, 0], right=rot @ [1.0, 0, 0])
         named_right(moved, moved_names, scan.truth)
         # and the planes alone, moved exactly: the same names in the same order
-        assert hallway_names([r.plane.transformed(rot, shift) for r in here], up=rot @ [0, -1.0, 0],
+        assert hallway_names([image_of(r.plane, rot, shift) for r in here], up=rot @ [0, -1.0, 0],
                              right=rot @ [1.0, 0, 0]) == names
 
 
@@ -293,19 +294,19 @@ def test_collinear_points_and_a_far_row_are_named_not_counted(far):
         find_planes(np.vstack([pts, [far, 0.0, far]]), 4)
 
 
-@pytest.mark.parametrize("call, error, match", [
-    (lambda p: find_planes(p, 0), ValueError, "count"),
-    (lambda p: find_planes(p, 4.0), TypeError, "count"),
-    (lambda p: find_planes(p, 4, min_support=2), ValueError, "min_support"),
-    (lambda p: find_planes(p, 4, min_support=len(p)), ValueError, "count: 4 planes"),
-    (lambda p: find_planes(p[p[:, 1] > 1.0], 4), ValueError, "count: found only"),
-    (lambda p: hallway_names([Plane([0, 1.0, 0], 1)], up=(1, 1, 0)), ValueError, "up, right"),
-    (lambda p: hallway_names([(0, 1, 0, 1)]), TypeError, "planes"),
-])
-def test_rejections(call, error, match):
-    points, _, _ = hallway(np.random.default_rng(1), clutter=False)
-    with pytest.raises(error, match=match):
-        call(points)
+CLEAN, _, _ = hallway(np.random.default_rng(1), clutter=False)
+REJECTED = {
+    "too few points for the planes": (lambda: find_planes(CLEAN, 4, min_support=len(CLEAN)), ValueError,
+                                      "count: 4 planes of 8200 points each need more than 8200 points"),
+    "fewer patches than planes": (lambda: find_planes(CLEAN[CLEAN[:, 1] > 1.0], 4), ValueError, "count: found only"),
+    "up not perpendicular to right": (lambda: hallway_names([Plane([0, 1.0, 0], 1)], up=(1, 1, 0)), ValueError,
+                                      "up, right: need two perpendicular directions"),
+}
+
+
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)
 
 
 def test_find_planes_memory_does_not_grow_with_the_candidates(monkeypatch):

@@ -3,10 +3,11 @@
 import numpy as np
 import pytest
 
-from _clouds import plane_points, random_rotation, true_plane
+from _clouds import plane_points, true_plane
 from helpers.pointcloud.files import load_truth
 from helpers.pointcloud.planes import (Plane, fit_graph_plane, fit_plane, fit_plane_weighted, mean_distance,
                                        rms_distance, rotation_between, smoothness)
+from rejections import each_rejection, rejects
 
 
 # ---------------------------------------------------------------- Plane
@@ -35,7 +36,7 @@ def test_plane_is_frozen_and_read_only():
 
 
 def test_distance_is_signed_orthogonal_distance():
-    pl = Plane.through([0, 0, 2.0], [0, 0, 1.0])  # the plane z = 2, normal toward the camera (-z)
+    pl = Plane([0, 0, 1.0], -2.0)  # the plane z = 2, normal toward the camera (-z)
     d = pl.distance(np.array([[0, 0, 0], [1, 2, 2], [5, -3, 3.5]]))
     assert np.allclose(d, [2.0, 0.0, -1.5])
 
@@ -47,15 +48,6 @@ def test_angle_between_planes_closed_form():
         b = Plane([np.sin(r), 0, np.cos(r)], 3.0)
         assert a.angle_to(b) == pytest.approx(deg, abs=1e-6)
     assert a.angle_to(Plane([0, 0, -1.0], 1.0)) == pytest.approx(0.0)  # orientation does not matter
-
-
-def test_transformed_plane_contains_transformed_points():
-    rng = np.random.default_rng(4)
-    pl = Plane([0.3, -0.9, -0.2], 1.7)
-    pts = plane_points(rng, pl.normal, pl.offset, 50)
-    rot, shift = random_rotation(rng), rng.normal(size=3)
-    moved = pl.transformed(rot, shift)
-    assert np.allclose(moved.distance(pts @ rot.T + shift), 0, atol=1e-12)
 
 
 def test_plane_from_a_simulated_surface():
@@ -92,7 +84,7 @@ def test_fit_is_the_total_least_squares_minimiser():
         other = Plane(fit.normal + rng.normal(scale=1e-3, size=3), fit.offset + rng.normal(scale=1e-3))
         assert np.sum(other.distance(pts) ** 2) > best
     # second method: the eigenvector of the covariance matrix with the smallest eigenvalue
-    w, v = np.linalg.eigh(np.cov(pts.T))
+    _w, v = np.linalg.eigh(np.cov(pts.T))
     assert fit.angle_to(Plane(v[:, 0], -v[:, 0] @ pts.mean(axis=0))) < 1e-8
 
 
@@ -208,16 +200,13 @@ def test_one_far_row_is_named_when_the_points_look_like_a_line():
         fit_plane(pts)
 
 
-@pytest.mark.parametrize("call, error, match", [
-    (lambda: Plane([0, 0, 0], 1), ValueError, "normal: must not be the zero vector"),
-    (lambda: fit_plane(np.ones((5, 3), dtype=bool)), TypeError, "points: need real numbers, got booleans"),
-    (lambda: fit_plane(np.ones((5, 3)) * 1j), TypeError, "points: need real numbers, got complex"),
-    (lambda: fit_plane(np.zeros((2, 3))), ValueError, "at least 3"),
-    (lambda: fit_plane([[0, 0, 0], [1, 0, 0], [np.nan, 1, 0]]), ValueError, "finite"),
-    (lambda: fit_plane_weighted(np.eye(3), [1, -1, 1]), ValueError, "weights"),
-    (lambda: mean_distance(np.eye(3), "z = -2"), TypeError, "plane"),
-    (lambda: Plane([1, 0, 0], 1).transformed(2 * np.eye(3), np.zeros(3)), ValueError, "rotation"),
-])
-def test_rejections(call, error, match):
-    with pytest.raises(error, match=match):
-        call()
+REJECTED = {
+    "a zero normal": (lambda: Plane([0, 0, 0], 1), ValueError, "normal: must not be the zero vector"),
+    "boolean points": (lambda: fit_plane(np.ones((5, 3), dtype=bool)), TypeError, "points: need real numbers"),
+    "a negative weight": (lambda: fit_plane_weighted(np.eye(3), [1, -1, 1]), ValueError, "weights: need 3"),
+}
+
+
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)

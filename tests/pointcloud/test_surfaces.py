@@ -7,8 +7,8 @@ import pytest
 
 from helpers.pointcloud import (DATA_DIR, Plane, PlaneResult, Roughness, find_planes, hallway_names, load_points,
                                 load_truth, noise_threshold, simulate)
-from helpers.pointcloud.surfaces import (CELL, REACH, SurfaceReport, footprint, obstacles, occupied_share,
-                                         open_sides, sequential_ransac, standing, survey, verdict)
+from helpers.pointcloud.surfaces import (REACH, SurfaceReport, footprint, occupied_share, sequential_ransac,
+                                         standing, survey, verdict)
 
 #: One worker runs this module, so that the bundled hallway's fixtures below are computed once, not once per worker.
 pytestmark = pytest.mark.xdist_group("test_surfaces.py")
@@ -61,9 +61,9 @@ def test_obstacle_counts_match_the_truth_labelled_clutter_within_reach(bundled, 
 
 
 def test_the_door_and_its_recess_stand_on_no_surface(bundled):
-    points, truth, found, names, reports = bundled
+    points, truth, found, _names, reports = bundled
     opening = truth.mask("door") | truth.mask("door recess")
-    within = np.abs(open_sides(points, [r.plane for r in found])).min(axis=0) <= REACH
+    within = np.abs([r.plane.distance(points) for r in found]).min(axis=0) <= REACH
     assert np.count_nonzero(opening & within) > 50  # the recess is within reach of the ceiling and the left wall
     for report in reports:
         assert not np.any(report.obstacles & opening), report.name
@@ -78,7 +78,7 @@ def test_occupied_shares_match_the_truth(bundled, truth_obstacles):
 
 
 def test_roughness_is_the_surfaces_own(bundled):
-    points, truth, found, names, reports = bundled
+    _points, truth, _found, names, reports = bundled
     rough = {r.name: r.roughness.rms for r in reports}
     assert max(rough, key=rough.get) == "left wall"
     assert rough["left wall"] == pytest.approx(truth.surface("left wall").roughness, rel=0.3)
@@ -120,7 +120,7 @@ def test_a_box_on_a_floor_stands_on_it_even_inside_the_floors_band():
     up = standing(pts, [plane])
     assert up[:3000].mean() < 0.01 and up[3000:][band[3000:]].mean() > 0.3  # the edge itself is mixed
     result = PlaneResult(plane, band, 0)
-    on_floor = obstacles(pts, [result], reach=0.2)[0]
+    on_floor = survey(pts, [result], ["floor"], reach=0.2)[0].obstacles
     expected = np.r_[np.zeros(3000, bool), 1.0 - pts[3000:, 1] <= 0.2]
     assert not np.any(on_floor & ~expected)
     assert expected.sum() - on_floor.sum() < 0.7 * np.count_nonzero(expected & band)  # without standing: all
