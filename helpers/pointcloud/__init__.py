@@ -1,21 +1,10 @@
 """Problem 4: planes in point clouds, and the simulated depth camera that made the bundled scans.
 
-Modules, each importing only those above it (no cycles):
-
-- :mod:`.camera`         a Kinect-v1-like depth camera: rays, shapes, exact intersections, sensor noise
-- :mod:`.scenes`         the four simulated scenes and their ground truth
-- :mod:`.files`          point-cloud files in the course's format, locating the course's own scans, the
-                         bundled scans' ground truth; ``python -m helpers.pointcloud --out DIR`` rewrites them
-- :mod:`.planes`         the plane, total-least-squares fits, distances and smoothness
-- :mod:`.surface_noise`  the sensor's depth noise on a surface, inlier thresholds, a surface's own roughness
-- :mod:`.ransac`         RANSAC for one dominant plane, with local optimisation
-- :mod:`.hallway`        the floor, ceiling and walls of a hallway, named by where they are
-- :mod:`.scene_plots`    figures of the sensor appendix and the shared 3D view of a cloud (imported on its own:
-                         ``from helpers.pointcloud import scene_plots``; it needs matplotlib)
-- :mod:`.surfaces`       sequential RANSAC; what stands on each surface, its roughness, the safest surface
-- :mod:`.plane_plots`    the figures of notebook 04 (import it as a module; not re-exported)
-
-Everything a notebook needs is importable from here: ``from helpers.pointcloud import ransac_plane``.
+Modules, each importing only those before it: :mod:`.camera` (rays, shapes, sensor noise), :mod:`.scenes`
+(the four simulated scenes, their ground truth), :mod:`.files` (the course's format, finding the scans;
+``python -m helpers.pointcloud --out DIR`` rewrites them), :mod:`.planes`, :mod:`.surface_noise`,
+:mod:`.ransac`, :mod:`.hallway`, :mod:`.surfaces`; the figures :mod:`.scene_plots` and :mod:`.plane_plots`,
+imported as modules.  Everything else a notebook needs imports from here.
 """
 
 from helpers.pointcloud.camera import Camera, Capsule, Ellipsoid, Rectangle, Sensor, Triangle, cast, rotation

@@ -1,8 +1,5 @@
-"""``python -m helpers.pointcloud --out DIR``: simulate the bundled scans and write their files (see
-:func:`helpers.pointcloud.files.main`)."""
-
-import sys
+"""``python -m helpers.pointcloud --out DIR``: simulate the bundled scans and write their files."""
 
 from helpers.pointcloud.files import main
 
-sys.exit(main())
+raise SystemExit(main())

@@ -1,17 +1,10 @@
-"""Files of problem 4: point clouds in the course's text format, where a notebook finds them, and the
-bundled scans' ground truth.
+"""Files of problem 4: point clouds in the course's format, where a notebook finds them, and the bundled
+scans' ground truth.
 
-A point-cloud file has one point per line, ``x y z`` in metres separated by white space (the course's files
-and ours use single spaces and 5 significant digits); blank lines are ignored.  A bundled scan is two files,
-``NAME.txt`` (its points) and ``NAME.truth.json`` (its ground truth, see :func:`truth_json`), written by
-:func:`write_scan`; ``python -m helpers.pointcloud --out DIR`` simulates the four scenes of
-:mod:`helpers.pointcloud.scenes` and writes both files for each, byte-identical to the committed ``data/``:
-points with 5 significant digits (:func:`format_points`), truth floats with 10, so the text does not
-depend on the last bits of a floating-point result.
-
-The truth file is JSON: ``scene``, ``seed``, ``points`` (count), ``surfaces`` (each with ``name``,
-``planar``, ``normal``, ``offset``, ``roughness``; plane ``normal . p + offset = 0`` in the camera frame,
-metres) and ``labels`` (one surface index per point, -1 = unknown), the labels on one line.
+A point-cloud file has one ``x y z`` line per point (m, separated by white space; blank lines and text after
+'#' ignored).  A bundled scan is ``NAME.txt`` (5 significant digits) and ``NAME.truth.json`` (floats to 10, so
+the text does not depend on the last bits of a result); ``python -m helpers.pointcloud --out DIR`` simulates
+the four scenes and writes both, byte for byte as in ``data/``.
 """
 
 from __future__ import annotations
@@ -19,7 +12,6 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
-import math
 import os
 import re
 import warnings
@@ -32,25 +24,18 @@ from helpers import checks
 from helpers.atomic import write_atomic
 from helpers.pointcloud.scenes import SCENE_NAMES, Scan, Surface, Truth, simulate
 
-ROOT = Path(__file__).resolve().parent.parent.parent
 #: The bundled scans' folder in a source checkout (and so in an editable install); see :func:`data_folder`.
-DATA_DIR = ROOT / "data"
+DATA_DIR = Path(__file__).resolve().parents[2] / "data"
 _NAME = re.compile(r"^[A-Za-z0-9_\-]+$")
-#: A number as the course's files write it: plain ASCII decimal, optionally with an exponent (nan and inf
-#: are read, then refused as not finite).  ``1_000`` and other scripts' digits are not numbers here.
-_DECIMAL = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[+-]?(?:nan|inf|infinity)",
-                      re.ASCII | re.IGNORECASE)
-_ROW = re.compile(r"at row (\d+)")
+_ROW = re.compile(r"(.*) at row (\d+)")  # the end of numpy's message for a bad row
 
 
 def data_folder() -> Path:
-    """The folder of the bundled scans: :data:`DATA_DIR` in a source checkout or an editable install, else
-    (a package installed without its data) the first ``data/`` holding ``clear_table.txt`` in the current
-    folder or one of its parents, such as a notebook's run from ``notebooks/``.  FileNotFoundError naming
-    every place looked in."""
+    """The bundled scans' folder: :data:`DATA_DIR`, else (a package installed without its data) the first
+    ``data/`` holding ``clear_table.txt`` in the current folder or above it, as from ``notebooks/``.
+    FileNotFoundError naming every place looked in."""
     here = Path.cwd()
-    places = [DATA_DIR, *(folder / "data" for folder in (here, *here.parents))]
-    for place in places:
+    for place in (DATA_DIR, *(folder / "data" for folder in (here, *here.parents))):
         if (place / "clear_table.txt").is_file():
             return place
     raise FileNotFoundError(f"the bundled scans (data/clear_table.txt, ...) are not installed with the package: "
@@ -59,66 +44,28 @@ def data_folder() -> Path:
 
 
 def format_points(points) -> str:
-    """Text of an (N, 3) array in the course's format: "x y z" per line with '%.5g', newline-terminated."""
+    """The (N, 3) points in the course's format: "x y z" lines with '%.5g', each ending in a newline."""
     p = checks.real_array(points, "points", ndim=2, columns=3)
     return "".join("%.5g %.5g %.5g\n" % tuple(row) for row in p.tolist())
 
 
-def _line_problem(line: str) -> str | None:
-    """What is wrong with one line of a point-cloud file (None if nothing: three finite decimal numbers,
-    or nothing but white space and a comment)."""
-    tokens = line.split("#", 1)[0].split()
-    if not tokens:
-        return None
-    if len(tokens) != 3:
-        return f"expected 3 numbers (x y z), found {len(tokens)}"
-    for token in tokens:
-        if not _DECIMAL.fullmatch(token):
-            return f"{token!r} is not a number"
-        if not math.isfinite(float(token)):
-            return f"{token!r} is not finite"
-    return None
-
-
-def _bad_line(path: Path, row: int | None) -> ValueError:
-    """The error for the first offending line of the file (lines end at '\n' only), run only when numpy's
-    parse failed or found a non-finite value.  ``row`` is the 0-based data row numpy names (blank and
-    comment lines not counted): the file is read up to it, line by line; only if that line looks fine is
-    every line checked."""
-    if row is not None:
-        with path.open(encoding="utf-8-sig", newline="\n") as f:
-            data = ((n, line) for n, line in enumerate(f, start=1) if line.split("#", 1)[0].strip())
-            number, line = next(itertools.islice(data, row, None), (0, ""))
-        if problem := _line_problem(line):
-            return checks.at_line(path, number, problem)
-    with path.open(encoding="utf-8-sig", newline="\n") as f:
-        for number, line in enumerate(f, start=1):
-            if problem := _line_problem(line):
-                return checks.at_line(path, number, problem)
-    return ValueError(f"{path}: could not be read as x y z lines")  # pragma: no cover
-
-
-def _point_file(path) -> Path:
-    """``path`` as the Path of something to read points from: an existing file other than a folder (a
-    device such as /dev/null, or a pipe, reads like a file); ValueError for an empty name."""
-    if isinstance(path, str) and not path.strip():
-        raise ValueError(f"path: need a file name, got {path!r}")
-    if isinstance(path, (str, os.PathLike)) and Path(path).exists() and not Path(path).is_dir():
-        return Path(path)
-    return checks.existing_file(path, "path", what="point-cloud file")
+def _line_of_row(path: Path, row: int) -> int:
+    """The line number (from 1) of data row ``row`` (from 0; blank and comment lines are not rows), as numpy
+    counts them; read in constant memory."""
+    with path.open(encoding="utf-8-sig") as f:
+        data = (number for number, line in enumerate(f, start=1) if line.split("#", 1)[0].strip())
+        return next(itertools.islice(data, row, None))
 
 
 def load_points(path: str | os.PathLike) -> np.ndarray:
-    """Read a point cloud, one ``x y z`` line per point (m), into an (N, 3) float64 array.
-
-    Parsed by ``numpy.loadtxt`` (UTF-8, a byte-order mark allowed; text after '#' ignored; numbers in plain
-    decimal notation).  Raises FileNotFoundError / IsADirectoryError for a missing file or a folder,
-    numpy's MemoryError if it does not fit, and ValueError naming the file and the line (counting
-    '\n' only) for a line without exactly 3 numbers, a token that is not a decimal number (``1_000``), NaN
-    or Inf; or naming the file for fewer than 3 points.  A bad line costs one more pass over the file up to
-    it, in constant memory.
-    """
-    path = _point_file(path)
+    """Read a point cloud, one ``x y z`` line per point (m), into an (N, 3) float64 array by ``numpy.loadtxt``
+    (UTF-8, a byte-order mark allowed).  A device or a pipe reads like a file.  FileNotFoundError or
+    IsADirectoryError for what is not a file; ValueError for an empty name, fewer than 3 points, or naming the
+    file and the line for a line without 3 finite numbers in plain decimal notation (not ``1_000``)."""
+    if isinstance(path, str) and not path.strip():
+        raise ValueError(f"path: need a file name, got {path!r}")
+    exists = isinstance(path, (str, os.PathLike)) and Path(path).exists() and not Path(path).is_dir()
+    path = Path(path) if exists else checks.existing_file(path, "path", what="point-cloud file")
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # "input contained no data": reported below
@@ -126,10 +73,16 @@ def load_points(path: str | os.PathLike) -> np.ndarray:
     except UnicodeDecodeError as exc:
         raise ValueError(f"{path}: not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
     except ValueError as exc:
-        row = _ROW.search(str(exc))
-        raise _bad_line(path, int(row.group(1)) if row else None) from None
-    if points.size and points.shape[1] != 3 or not np.isfinite(points).all():  # the first such row, else row 0
-        raise _bad_line(path, int(np.argmin(np.isfinite(points).all(axis=1))) if points.shape[1] == 3 else 0)
+        found = _ROW.match(str(exc))
+        if found is None:
+            raise ValueError(f"{path}: {exc}") from None
+        row = int(found.group(2)) - ("number of columns changed" in found.group(1))  # numpy counts that from 1
+        raise checks.at_line(path, _line_of_row(path, row), found.group(1)) from None
+    if points.size and points.shape[1] != 3:
+        raise checks.at_line(path, _line_of_row(path, 0), f"need 3 numbers (x y z) a line, found {points.shape[1]}")
+    if not np.isfinite(points).all():
+        row = int(np.argmin(np.isfinite(points).all(axis=1)))
+        raise checks.at_line(path, _line_of_row(path, row), "a coordinate is not finite (NaN or infinite)")
     if len(points) < 3:
         raise ValueError(f"{path}: {'empty file, no points' if not points.size else f'only {len(points)} point(s)'}"
                          f"; a plane needs at least 3")
@@ -138,12 +91,13 @@ def load_points(path: str | os.PathLike) -> np.ndarray:
 
 @dataclass(frozen=True)
 class ScanSource:
-    """Which file a notebook reads for scan ``name``: ``origin`` is "course" or "bundled"."""
+    """The file a notebook reads for scan ``name``: ``origin`` "course" or "bundled"; ``shown`` is its path
+    from the data folder's parent, such as "data/clear_table.txt"."""
 
     name: str
     path: Path
     origin: str
-    shown: str  # the path relative to the data folder's parent, e.g. "data/clear_table.txt"
+    shown: str
 
     def __str__(self) -> str:
         if self.origin == "course":
@@ -153,12 +107,12 @@ class ScanSource:
 
 
 def locate_scan(name: str, data_dir: str | os.PathLike | None = None) -> ScanSource:
-    """Find scan ``name``: ``<data_dir>/course/<name>.txt`` (a student's copy of the course's file)
-    if present, else the bundled ``<data_dir>/<name>.txt``.  ``data_dir`` defaults to :func:`data_folder`;
-    it is resolved first (so ``"data/sub/.."`` is shown as ``data/...``)."""
+    """Scan ``name`` (a plain name, no path): ``<data_dir>/course/<name>.txt``, a student's copy of the course's
+    file, if present, else the bundled ``<data_dir>/<name>.txt``.  ``data_dir`` (default :func:`data_folder`)
+    is resolved first, so ``"data/sub/.."`` is shown as ``data/...``.  FileNotFoundError if neither exists."""
     if not _NAME.match(checks.instance(name, str, "name", "a scan name (str)")):
         raise ValueError(f"name: need a plain scan name such as 'clear_table', got {name!r}")
-    data = (data_folder() if data_dir is None else Path(data_dir)).resolve()  # not a folder: found in none
+    data = (data_folder() if data_dir is None else Path(data_dir)).resolve()
     folder = data.name or str(data)
     for origin, rel in (("course", f"course/{name}.txt"), ("bundled", f"{name}.txt")):
         if (data / rel).is_file():
@@ -167,22 +121,15 @@ def locate_scan(name: str, data_dir: str | os.PathLike | None = None) -> ScanSou
                             f"nor {folder}/{name}.txt exists in {data}")
 
 
-@dataclass(frozen=True)
-class ScanFiles:
-    """The two files written for one scan: ``points`` (``NAME.txt``) and ``truth`` (``NAME.truth.json``)."""
-
-    points: Path
-    truth: Path
-
-
 def _ten_digits(x: float) -> float:
-    """x rounded to 10 significant digits; a rounding residue below 1e-12 (a normal's zero component) is 0."""
+    """x to 10 significant digits; a residue below 1e-12 (a normal's zero component) is 0."""
     return 0.0 if abs(x) < 1e-12 else float(f"{x:.10g}")
 
 
 def truth_json(truth: Truth, scene_name: str, seed: int) -> str:
-    """The ground truth as JSON text (floats to 10 significant digits, so the file is reproducible)."""
-    seed = checks.seed(seed)
+    """The ground truth as JSON text: ``scene``, ``seed``, ``points`` (the count), ``surfaces`` (``name``,
+    ``planar``, ``normal``, ``offset``, ``roughness``, floats to 10 significant digits) and, on one line,
+    ``labels``."""
     surfaces = [{"name": s.name, "planar": s.planar,
                  "normal": None if s.normal is None else [_ten_digits(v) for v in s.normal],
                  "offset": None if s.offset is None else _ten_digits(s.offset), "roughness": _ten_digits(s.roughness)}
@@ -193,8 +140,9 @@ def truth_json(truth: Truth, scene_name: str, seed: int) -> str:
 
 
 def load_truth(name_or_path: str | os.PathLike) -> Truth:
-    """Ground truth of a bundled scan (a name from SCENE_NAMES, read from :func:`data_folder`) or of a
-    ``.truth.json`` file."""
+    """The ground truth of a bundled scan (a name from SCENE_NAMES, read from :func:`data_folder`) or of a
+    ``.truth.json`` file; ValueError unless each label indexes a surface (or is -1) and a surface has a unit
+    normal exactly when it is planar."""
     path = data_folder() / f"{name_or_path}.truth.json" if name_or_path in SCENE_NAMES else name_or_path
     path = checks.existing_file(path, "name_or_path", what="ground-truth file")
     try:
@@ -212,27 +160,26 @@ def load_truth(name_or_path: str | os.PathLike) -> Truth:
     return Truth(labels, surfaces)
 
 
-def write_scan(scan: Scan, out_dir: str | os.PathLike) -> ScanFiles:
-    """Write ``<scene>.txt`` (x y z per line, 5 significant digits) and ``<scene>.truth.json`` into ``out_dir``
-    (created if missing)."""
+def write_scan(scan: Scan, out_dir: str | os.PathLike) -> tuple[Path, Path]:
+    """Write ``<scene>.txt`` and ``<scene>.truth.json`` into ``out_dir`` (created if missing); their paths."""
     checks.instance(scan, Scan, "scan", "a helpers.pointcloud.Scan")
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)  # FileExistsError if out_dir is a file
-    files = ScanFiles(out / f"{scan.scene}.txt", out / f"{scan.scene}.truth.json")
-    write_atomic(files.points, format_points(scan.points))
-    write_atomic(files.truth, truth_json(scan.truth, scan.scene, scan.seed))
-    return files
+    out.mkdir(parents=True, exist_ok=True)
+    points, truth = out / f"{scan.scene}.txt", out / f"{scan.scene}.truth.json"
+    write_atomic(points, format_points(scan.points))
+    write_atomic(truth, truth_json(scan.truth, scan.scene, scan.seed))
+    return points, truth
 
 
 def _out_folder(parser: argparse.ArgumentParser, out: str | None) -> Path:
-    """The ``--out`` folder, checked before anything is simulated: not empty, not a file, writable (or
-    creatable); the bundled data folder if not given."""
+    """The ``--out`` folder (default: the bundled data), refused before anything is simulated if it is empty,
+    a file, or in a folder that cannot be written."""
     if out is None:
         return data_folder()
     if not out.strip():
         parser.error("--out: need a folder name, got ''")
     folder = Path(out)
-    existing = next(p for p in (folder, *folder.absolute().parents) if p.exists())  # the folder, or its parent
+    existing = next(p for p in (folder, *folder.absolute().parents) if p.exists())  # the folder or its parent
     if not existing.is_dir():
         parser.error(f"--out: {existing} is a file, not a folder")
     if not os.access(existing, os.W_OK | os.X_OK):
@@ -241,7 +188,7 @@ def _out_folder(parser: argparse.ArgumentParser, out: str | None) -> Path:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Command line: simulate the scenes (all, or each ``--scene``) and write their files to ``--out``."""
+    """The command line: simulate the scenes (all, or each ``--scene``) and write their files to ``--out``."""
     parser = argparse.ArgumentParser(prog="python -m helpers.pointcloud", description="Write the bundled scans.")
     parser.add_argument("--out", help="output folder (default: the bundled data/ folder)")
     parser.add_argument("--scene", action="append", choices=SCENE_NAMES, help="only this scene (repeatable)")
@@ -249,6 +196,5 @@ def main(argv: list[str] | None = None) -> int:
     out = _out_folder(parser, args.out)
     for name in args.scene or SCENE_NAMES:
         scan = simulate(name)
-        files = write_scan(scan, out)
-        print(f"{files.points.name}: {len(scan.points)} points")
+        print(f"{write_scan(scan, out)[0].name}: {len(scan.points)} points")
     return 0

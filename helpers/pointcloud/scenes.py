@@ -1,17 +1,9 @@
-"""The four bundled scans: scenes built from primitives, seen by the simulated Kinect (:mod:`.camera`).
+"""The four bundled scans: scenes built from the shapes of :mod:`.camera`, seen by its simulated Kinect.
 
-``simulate(name, seed)`` returns a :class:`Scan` (points in the camera frame, metres, and the ground
-:class:`Truth`).  Writing and reading the bundled files (``NAME.txt`` in the course's format and
-``NAME.truth.json``) is :mod:`helpers.pointcloud.files`; ``python -m helpers.pointcloud --out DIR``
-simulates the four scenes and writes them, byte-identical to the files in ``data/``.
-
-Ground truth: ``labels[i]`` is the index in ``surfaces`` of the surface point ``i`` was measured on.
-Every point lies on some surface, so no label is -1 in these scans (-1 is reserved for "unknown").
-Clutter is labelled too: each visible box face is a planar surface of its own ("cabinet front", ...),
-the cat is one non-planar surface.  A planar surface has its plane ``normal . p + offset = 0`` in the
-camera frame with the unit normal pointing toward the camera (so ``offset`` > 0, the camera's distance
-to the plane); a non-planar one has ``normal = offset = None``.  ``roughness`` is the RMS height (m) of
-the simulated bumps (a sum of random plane waves, wavelengths 5-50 cm), 0 for a smooth surface.
+``simulate(name, seed)`` gives a :class:`Scan`: the points in the camera frame (m) and their :class:`Truth`,
+the surface each point was measured on.  Clutter is labelled too: each visible box face is a surface of its
+own, the cat one non-planar surface.  A rough surface carries bumps along its normal, a sum of random plane
+waves 5-50 cm long of the given RMS height.
 """
 
 from __future__ import annotations
@@ -30,7 +22,7 @@ _WAVES = 24  # plane waves per rough surface
 
 @dataclass(frozen=True)
 class Part:
-    """One shape of a scene, the surface it belongs to, and that surface's roughness (RMS, m)."""
+    """One shape of a scene, the name of the surface it belongs to, and that surface's RMS roughness (m, >= 0)."""
 
     shape: Rectangle | Triangle | Ellipsoid | Capsule
     surface: str
@@ -42,9 +34,8 @@ class Part:
 
 @dataclass(frozen=True)
 class Scene:
-    """Parts in the world frame, a camera and a sensor.  Rays go through a grid of pixel positions
-    ``stride`` pixels apart (1 = every pixel; a fractional stride gives an in-between point count);
-    ``density`` (points/m^2), if given, instead samples the planar parts uniformly by area."""
+    """Parts (world frame), a camera and a sensor.  The rays go through pixel positions ``stride`` (>= 1)
+    pixels apart; a ``density`` (points/m^2) instead samples the rectangles uniformly by area."""
 
     name: str
     parts: tuple[Part, ...]
@@ -56,14 +47,15 @@ class Scene:
     def __post_init__(self):
         for part in self.parts or (None,):  # an empty tuple is refused as well
             checks.instance(part, Part, "parts", "a non-empty tuple of Part")
-        checks.in_range(self.stride, "stride", 1, np.inf)  # pixels
+        checks.in_range(self.stride, "stride", 1, np.inf)
         if self.density is not None:
             checks.real(self.density, "density", positive=True)
 
 
 @dataclass(frozen=True)
 class Surface:
-    """A ground-truth surface: plane normal . p + offset = 0 (camera frame, normal toward the camera)."""
+    """A true surface; if ``planar``, its plane normal . p + offset = 0 in the camera frame (m), the unit
+    normal toward the camera (so offset > 0), else ``normal = offset = None``."""
 
     name: str
     normal: np.ndarray | None
@@ -74,32 +66,31 @@ class Surface:
 
 @dataclass(frozen=True)
 class Truth:
-    """Per-point surface labels (index into ``surfaces``; -1 = unknown) and the surfaces."""
+    """Per-point ``labels``, each the index in ``surfaces`` of the surface it was measured on (-1: unknown)."""
 
     labels: np.ndarray
     surfaces: tuple[Surface, ...]
 
     def counts(self) -> np.ndarray:
-        """Number of points on each surface, in the order of ``surfaces``."""
+        """The number of points on each surface, in the order of ``surfaces``."""
         return np.bincount(self.labels[self.labels >= 0], minlength=len(self.surfaces))
 
     def index(self, name: str) -> int:
-        """Index of the surface called ``name``."""
+        """The index of the surface called ``name`` (ValueError naming the choices for another name)."""
         names = [s.name for s in self.surfaces]
         return names.index(checks.one_of(name, names, "name"))
 
     def surface(self, name: str) -> Surface:
-        """The surface called ``name`` (its plane, planarity and roughness)."""
         return self.surfaces[self.index(name)]
 
     def mask(self, name: str) -> np.ndarray:
-        """Boolean mask of the points labelled with the surface called ``name``."""
+        """Which points are labelled with the surface called ``name``."""
         return self.labels == self.index(name)
 
 
 @dataclass(frozen=True)
 class Scan:
-    """A simulated scan: ``points`` (N, 3) in the camera frame (m), its ``truth``, scene and seed."""
+    """A simulated scan: ``points`` (N, 3) in the camera frame (m), their ``truth``, the scene's name, the seed."""
 
     points: np.ndarray
     truth: Truth
@@ -107,17 +98,12 @@ class Scan:
     seed: int
 
 
-# ---------------------------------------------------------------- building blocks
-
 def box_faces(name: str, center, size, faces, yaw_deg: float = 0.0) -> list[Part]:
-    """Faces of an upright box (``size`` = width x, height y, depth z, in m; turned by ``yaw_deg``)
-    as rectangles, each a planar surface of its own.  ``faces`` maps the box's faces - "left"/"right"
-    (-x/+x), "top"/"bottom" (-y/+y, y is down), "near"/"far" (-z/+z) - to the surface names to use
-    after ``name`` (e.g. {"left": "front"} names the -x face "<name> front").  Faces left out are not
-    built: a face against a wall or the floor is never seen."""
+    """The faces of an upright box (``size``: width x, height y, depth z in m; turned by ``yaw_deg``), each a
+    surface of its own.  ``faces`` maps the faces to build, "left"/"right" (-x/+x), "top"/"bottom" (-y/+y)
+    and "near"/"far" (-z/+z), to the names that follow ``name`` ({"left": "front"}: "<name> front")."""
     c = checks.vector(center, "center")
-    size = checks.vector(size, "size", positive=True)  # edge lengths (m)
-    hx, hy, hz = size / 2
+    hx, hy, hz = checks.vector(size, "size", positive=True) / 2
     R = rotation(yaw_deg)
     ex, ey, ez = R[:, 0], R[:, 1], R[:, 2]
     table = {"left": (-hx * ex, hz * ez, hy * ey), "right": (hx * ex, hz * ez, hy * ey),
@@ -125,25 +111,22 @@ def box_faces(name: str, center, size, faces, yaw_deg: float = 0.0) -> list[Part
              "near": (-hz * ez, hx * ex, hy * ey), "far": (hz * ez, hx * ex, hy * ey)}
     parts = []
     for face, label in dict(faces).items():
-        checks.one_of(face, tuple(table), "faces")
-        shift, u, v = table[face]
+        shift, u, v = table[checks.one_of(face, tuple(table), "faces")]
         parts.append(Part(Rectangle(c + shift, u, v), f"{name} {label}"))
     return parts
 
 
 def cat(paw_center, heading_deg: float = 0.0, size: float = 1.0) -> list[Part]:
-    """A cat standing on a level support at ``paw_center`` (the point between its four paws), facing
-    ``heading_deg`` about the vertical (0 = toward +x, 90 = toward +z, i.e. away from a forward-looking
-    camera): ellipsoid body, head and muzzle, triangle ears, capsule legs and an S-shaped capsule tail.
-    ``size`` 1 is a cat with a 0.42 m long body whose ear tips are 0.37 m above its paws."""
-    checks.real(size, "size", positive=True)
-    R = rotation(-heading_deg)  # cat frame: x forward along the spine, z to its left, up = -y
+    """A cat standing with its paws around ``paw_center``, facing ``heading_deg`` about the vertical (0: +x,
+    90: +z), of ellipsoids (body, head, muzzle), triangles (ears) and capsules (legs, an S-shaped tail).
+    At ``size`` 1 its body is 0.42 m long and its ear tips 0.37 m above its paws."""
+    s = checks.real(size, "size", positive=True)
+    R = rotation(-heading_deg)  # the cat's frame: x forward along the spine, z to its left, up = -y
     base = checks.vector(paw_center, "paw_center")
 
-    def at(x, h, z):  # cat-frame offsets in metres (h = height above the paws), scaled by size
-        return base + size * (R @ np.array([x, -h, z]))
+    def at(x, h, z):  # offsets in the cat's frame (m; h is the height above the paws), times the size
+        return base + s * (R @ np.array([x, -h, z]))
 
-    s = size
     parts = [Ellipsoid(at(0, 0.19, 0), s * np.array([0.21, 0.085, 0.09]), R),  # body
              Ellipsoid(at(0.21, 0.27, 0), s * np.array([0.065, 0.06, 0.06]), R),  # head
              Ellipsoid(at(0.265, 0.25, 0), s * np.array([0.03, 0.025, 0.03]), R)]  # muzzle
@@ -168,11 +151,9 @@ def _wall_y(name, y, x0, x1, z0, z1, roughness=0.0):
                 name, roughness)
 
 
-# ---------------------------------------------------------------- the four scenes
-
 def _table_scene(name: str, with_cat: bool) -> Scene:
-    # World: y down, table top 0.74 m above the floor; camera 1.6 m up, pitched down and slightly rolled.
-    # Only the table top (and the cat) are modelled: the rest of the room is cropped away, as in the course.
+    # The table top (the rest of the room cropped away, as in the course's scans) 0.74 m above the floor, seen
+    # by a camera 1.6 m up, pitched down and slightly rolled.
     top = -0.74
     parts = [_wall_y("table", top, -0.42, 0.42, 1.3, 2.1, roughness=0.0022)]
     if with_cat:
@@ -182,8 +163,8 @@ def _table_scene(name: str, with_cat: bool) -> Scene:
 
 
 def _clean_hallway() -> Scene:
-    # A square tube 2 m across from 2.6 m to 5.4 m ahead, sampled uniformly by area (the course's file
-    # looks synthetic), seen slightly obliquely by the camera standing back from its open end.
+    # A square tube 2 m across from 2.6 m to 5.4 m ahead, sampled uniformly by area (the course's file looks
+    # synthetic), seen slightly obliquely from before its open end.
     h, z0, z1 = 1.0, 2.6, 5.4
     parts = (_wall_y("floor", h, -h, h, z0, z1), _wall_y("ceiling", -h, -h, h, z0, z1),
              _wall_x("left wall", -h, -h, h, z0, z1), _wall_x("right wall", h, -h, h, z0, z1))
@@ -192,13 +173,15 @@ def _clean_hallway() -> Scene:
 
 
 def _cluttered_hallway() -> Scene:
-    # World (y down): floor y = 0, ceiling y = -2.1, left wall x = -1.6 (rough plaster), right wall x = +1.8.
+    # The floor at y = 0, the ceiling at y = -2.1, the left wall (rough plaster) at x = -1.6 with a door
+    # recessed 0.15 m into it, the right wall at x = 1.8; a cabinet and a box against the right wall, a stack
+    # of boxes against the left.
     left_x, right_x, ceiling_y = -1.6, 1.8, -2.1
     z0, z1 = -0.5, 14.0
-    door = (4.3, 5.2, -1.95)  # z from, z to, top height of a door recessed 0.15 m into the left wall
-    plaster = 0.012  # RMS roughness of the left wall (m)
+    door = (4.3, 5.2, -1.95)  # the door's z from and to, the height of its top
+    plaster = 0.012
 
-    def jamb(z):  # a side of the door's recess, from the wall plane to the door, at depth z
+    def jamb(z):  # a side of the door's recess, from the wall to the door, at depth z
         return Part(Rectangle([left_x - 0.075, door[2] / 2, z], [0.075, 0, 0], [0, -door[2] / 2, 0]), "door recess")
 
     parts = [_wall_y("floor", 0.0, left_x, right_x, z0, z1, 0.001),
@@ -209,7 +192,6 @@ def _cluttered_hallway() -> Scene:
              _wall_x("door", left_x - 0.15, door[2], 0.0, door[0], door[1], 0.0005), jamb(door[0]), jamb(door[1]),
              _wall_y("door recess", door[2], left_x - 0.15, left_x, door[0], door[1]),
              _wall_x("right wall", right_x, ceiling_y, 0.0, z0, z1, 0.002)]
-    # Clutter: a tall cabinet and a box against the right wall, a stack of boxes against the left.
     parts += box_faces("cabinet", [right_x - 0.225, -0.9, 2.9], [0.45, 1.8, 1.0], {"left": "front", "near": "side"})
     right_box = {"left": "front", "near": "side", "top": "top"}
     left_box = {"right": "front", "near": "side", "top": "top"}
@@ -221,56 +203,41 @@ def _cluttered_hallway() -> Scene:
 
 
 def flat_wall(distance: float, sensor: Sensor | None = None, stride: float = 2) -> Scene:
-    """A large smooth wall facing the camera at ``distance`` m (every pixel's true depth is ``distance``)."""
+    """A large smooth wall facing the camera at ``distance`` (m, > 0): every pixel's true depth."""
     checks.real(distance, "distance", positive=True)
     wall = Part(Rectangle([0, 0, distance], [50, 0, 0], [0, 50, 0]), "wall")
     return Scene(f"wall at {distance:g} m", (wall,), Camera(), Sensor() if sensor is None else sensor, stride=stride)
 
 
 def scene(name: str) -> Scene:
-    """The scene called ``name`` (one of :data:`SCENE_NAMES`)."""
+    """The scene called ``name``, one of :data:`SCENE_NAMES`."""
     builders = {"clear_table": lambda: _table_scene("clear_table", False),
                 "cluttered_table": lambda: _table_scene("cluttered_table", True),
                 "clean_hallway": _clean_hallway, "cluttered_hallway": _cluttered_hallway}
     return builders[checks.one_of(name, SCENE_NAMES, "name")]()
 
 
-# ---------------------------------------------------------------- ground truth
-
-def _plane(shape) -> tuple[np.ndarray, float] | None:
-    """World plane (n, c) with n . p + c = 0 of a flat shape, None for a curved one."""
-    if isinstance(shape, Rectangle):
-        return shape.normal, -float(shape.normal @ shape.center)
-    if isinstance(shape, Triangle):
-        n = np.cross(shape.b - shape.a, shape.c - shape.a)
-        n = n / np.linalg.norm(n)
-        return n, -float(n @ shape.a)
-    return None
-
-
 def surfaces_of(sc: Scene) -> tuple[Surface, ...]:
-    """The scene's surfaces in order of first appearance, planes in the camera frame (normal toward it)."""
+    """The scene's surfaces in order of first appearance.  One is planar when its parts are flat and coplanar;
+    its plane n . p + c = 0 is then turned into the camera frame, the normal toward the camera."""
     out = []
     for name in dict.fromkeys(p.surface for p in sc.parts):
         parts = [p for p in sc.parts if p.surface == name]
-        planes = [_plane(p.shape) for p in parts]
         normal = offset = None
-        if all(pl is not None for pl in planes):
-            (n0, c0), coplanar = planes[0], True
-            for n, c in planes[1:]:
-                s = np.sign(n @ n0)
-                coplanar &= bool(abs(n @ n0) > 1 - 1e-12 and abs(s * c - c0) < 1e-9)
-            if coplanar:
-                n_cam = sc.camera.rotation.T @ n0
+        if all(isinstance(p.shape, (Rectangle, Triangle)) for p in parts):
+            planes = [(p.shape.normal, -float(p.shape.normal @ p.shape.center)) for p in parts]
+            n0, c0 = planes[0]
+            if all(abs(n @ n0) > 1 - 1e-12 and abs(np.sign(n @ n0) * c - c0) < 1e-9 for n, c in planes[1:]):
                 off = float(n0 @ sc.camera.position + c0)
                 sign = 1.0 if off > 0 else -1.0
-                normal, offset = sign * n_cam, sign * off
+                normal, offset = sign * (sc.camera.rotation.T @ n0), sign * off
         out.append(Surface(name, normal, offset, normal is not None, float(parts[0].roughness)))
     return tuple(out)
 
 
 def _bumps(points: np.ndarray, part: Part, rng: np.random.Generator) -> np.ndarray:
-    """Height (m) of the surface's bumps at ``points``: sigma sqrt(2/K) sum_k sin(k_k . p + phi_k)."""
+    """The height (m) of the part's bumps at ``points``: roughness sqrt(2/K) sum_k sin(k_k . p + phi_k), K waves
+    of random directions (in the plane of a rectangle), wavelengths and phases."""
     if isinstance(part.shape, Rectangle):
         alpha = rng.uniform(0, 2 * np.pi, _WAVES)
         u, v = (part.shape.half_u / np.linalg.norm(part.shape.half_u),
@@ -285,9 +252,9 @@ def _bumps(points: np.ndarray, part: Part, rng: np.random.Generator) -> np.ndarr
 
 
 def simulate(scene_name: str | Scene, seed: int | None = None) -> Scan:
-    """Scan the scene ``scene_name`` (a name from SCENE_NAMES, or a Scene) with random seed ``seed``
-    (default: the seed of the bundled file).  Nearest hits win; each hit's depth is displaced by the
-    surface's bumps, then measured by the sensor (noise, quantisation, missing returns)."""
+    """Scan the scene ``scene_name`` (one of SCENE_NAMES, or a Scene) with the random ``seed`` (default: the
+    bundled file's).  The nearest hit of each ray wins; its depth is moved by the surface's bumps, then
+    measured by the sensor (noise, depth steps, missing returns)."""
     sc = scene_name if isinstance(scene_name, Scene) else scene(scene_name)
     seed = checks.seed(SEEDS.get(sc.name, 0) if seed is None else seed)
     rng = np.random.default_rng(seed)
@@ -297,15 +264,14 @@ def simulate(scene_name: str | Scene, seed: int | None = None) -> Scan:
     label_of_part = np.array([names.index(p.surface) for p in sc.parts])
     if sc.density is None:
         d_cam = cam.pixel_rays(sc.stride)
-        hits = cast(shapes, cam.position, cam.to_world(d_cam))
-        idx, r, n = hits.index, hits.distance, hits.normal
+        idx, r, n = cast(shapes, cam.position, d_cam @ cam.rotation.T)
     else:
         d_cam, idx, r, n = _area_samples(sc, shapes, rng)
-    d_w = cam.to_world(d_cam)
+    d_w = d_cam @ cam.rotation.T
     hit = idx >= 0
     cos = np.clip(-np.einsum("ij,ij->i", d_w, n), 0.0, 1.0)
     r = np.where(hit, r, np.inf)
-    for k, part in enumerate(sc.parts):  # bumps: the rough surface lies h along the normal, toward the camera
+    for k, part in enumerate(sc.parts):  # a rough surface lies its bump's height along the normal, toward the camera
         on = np.flatnonzero(idx == k)
         if part.roughness > 0 and on.size:
             p_w = cam.position + r[on, None] * d_w[on]
@@ -318,27 +284,26 @@ def simulate(scene_name: str | Scene, seed: int | None = None) -> Scan:
 
 
 def _area_samples(sc: Scene, shapes, rng):
-    """Points uniform by area on the planar parts, kept where the camera sees them, in raster order."""
-    cam = sc.camera
-    rays, index, dist, normal = [], [], [], []
+    """Points uniform by area on the rectangles, kept where the camera sees them, in raster order: their rays
+    (camera frame), part indices, distances and normals."""
+    cam, found = sc.camera, []
     for k, part in enumerate(sc.parts):
         if not isinstance(part.shape, Rectangle):
             continue
-        p = part.shape.sample(int(round(sc.density * part.shape.area)), rng)
-        d_w = p - cam.position
+        u, v = part.shape.half_u, part.shape.half_v
+        count = int(round(sc.density * 4.0 * float(np.linalg.norm(u) * np.linalg.norm(v))))  # density x area
+        ab = rng.uniform(-1.0, 1.0, size=(count, 2))
+        d_w = part.shape.center + ab[:, :1] * u + ab[:, 1:] * v - cam.position
         ray_length = np.linalg.norm(d_w, axis=1)
         d_w = d_w / ray_length[:, None]
         d_cam = d_w @ cam.rotation
         uv = cam.project(np.where(d_cam[:, 2:] > 0, d_cam, 1.0))
         inside = ((d_cam[:, 2] > 0) & (uv[:, 0] >= 0) & (uv[:, 0] < cam.width)
                   & (uv[:, 1] >= 0) & (uv[:, 1] < cam.height))
-        hits = cast(shapes, cam.position, d_w[inside])
-        seen = (hits.index == k) & (np.abs(hits.distance - ray_length[inside]) < 1e-6)
-        rays.append(d_cam[inside][seen])
-        index.append(hits.index[seen])
-        dist.append(hits.distance[seen])
-        normal.append(hits.normal[seen])
-    d_cam, idx, r, n = (np.concatenate(a) for a in (rays, index, dist, normal))
+        index, distance, normal = cast(shapes, cam.position, d_w[inside])
+        seen = (index == k) & (np.abs(distance - ray_length[inside]) < 1e-6)
+        found.append((d_cam[inside][seen], index[seen], distance[seen], normal[seen]))
+    d_cam, idx, r, n = (np.concatenate(a) for a in zip(*found))
     uv = cam.project(d_cam)
     order = np.lexsort((uv[:, 0], np.floor(uv[:, 1])))
     return d_cam[order], idx[order], r[order], n[order]

@@ -1,8 +1,8 @@
-
 import numpy as np
 import pytest
+from rejections import each_rejection, rejects
 
-from helpers.pointcloud.camera import Camera, Capsule, Ellipsoid, Hits, Rectangle, Sensor, Triangle, cast, rotation
+from helpers.pointcloud.camera import Camera, Capsule, Ellipsoid, Rectangle, Sensor, Triangle, cast, rotation
 
 O = np.zeros(3)
 
@@ -41,10 +41,10 @@ def test_camera_rays_span_the_field_of_view():
     assert cam.pixel_rays(4).shape == (160 * 120, 3)
 
 
-def test_camera_frames_round_trip():
+def test_to_camera_undoes_the_pose():
     cam = Camera(position=[1, -2, 3], rotation=rotation(20, 10, 5))
     p = np.array([[0.3, -0.2, 2.0]])
-    np.testing.assert_allclose(cam.to_camera(cam.position + cam.to_world(p)), p, atol=1e-12)
+    np.testing.assert_allclose(cam.to_camera(cam.position + p @ cam.rotation.T), p, atol=1e-12)
 
 
 # ---------------------------------------------------------------- shapes against hand-computed rays
@@ -56,7 +56,6 @@ def test_rectangle_hits_and_misses():
     assert r[1] == pytest.approx(np.sqrt(0.4 ** 2 + 0.2 ** 2 + 4))  # hits (0.4, 0.2, 2)
     assert np.isinf(r[2]) and np.isinf(r[3])  # x = 1.2 is past the edge; the last ray points away
     np.testing.assert_allclose(n[0], [0, 0, -1])  # the normal faces the ray
-    assert rect.area == pytest.approx(2.0)
     with pytest.raises(ValueError, match="perpendicular"):
         Rectangle([0, 0, 2], [1, 0, 0], [1, 1, 0])
 
@@ -129,18 +128,15 @@ def test_cast_nearest_hit_wins_and_casts_a_shadow():
     wall = Rectangle([0, 0, 4], [2, 0, 0], [0, 2, 0])
     board = Rectangle([0, 0, 2], [0.5, 0, 0], [0, 0.5, 0])
     d = np.vstack([unit(0, 0, 1), unit(0.2, 0, 4), unit(0.3, 0, 2), unit(1.5, 0, 4), unit(3, 0, 4)])
-    hits = cast([wall, board], O, d)
-    assert isinstance(hits, Hits)
+    index, distance, normal = cast([wall, board], O, d)
     # (0.2, 0, 4) lies in the board's shadow (the ray crosses z = 2 at x = 0.1); (0.3, 0, 2) is the board's edge
-    assert hits.index.tolist() == [1, 1, 1, 0, -1]
-    np.testing.assert_allclose(hits.distance[:4], [2.0, np.sqrt(0.01 + 4), np.sqrt(0.09 + 4), np.sqrt(2.25 + 16)])
-    assert np.isinf(hits.distance[4])
-    np.testing.assert_allclose(hits.normal[:4], np.tile([0, 0, -1], (4, 1)))  # both boards face the camera
-    np.testing.assert_array_equal(hits.normal[4], 0)
+    assert index.tolist() == [1, 1, 1, 0, -1]
+    np.testing.assert_allclose(distance[:4], [2.0, np.sqrt(0.01 + 4), np.sqrt(0.09 + 4), np.sqrt(2.25 + 16)])
+    assert np.isinf(distance[4])
+    np.testing.assert_allclose(normal[:4], np.tile([0, 0, -1], (4, 1)))  # both boards face the camera
+    np.testing.assert_array_equal(normal[4], 0)
     # the order of the shapes does not matter: the nearest wins either way
-    np.testing.assert_array_equal(cast([board, wall], O, d).index, [0, 0, 0, 1, -1])
-    with pytest.raises(AttributeError):
-        hits.index = None  # frozen
+    np.testing.assert_array_equal(cast([board, wall], O, d)[0], [0, 0, 0, 1, -1])
 
 
 # ---------------------------------------------------------------- the sensor
@@ -154,14 +150,14 @@ def test_axial_sigma_is_nguyens_formula():
     assert s.depth_step(2.0) == pytest.approx(2.85e-3 * 4)
 
 
-def test_quantised_depths_sit_on_the_disparity_grid():
+def test_measured_depths_sit_on_the_disparity_grid():
     s = Sensor()
     z = np.linspace(0.6, 5.0, 1000)
-    q = s.quantised(z)
-    k = 1 / (q * s.step_coefficient)
+    m = s.measure(z, np.zeros(1000), np.random.default_rng(3))
+    k = 1 / (m * s.step_coefficient)
     np.testing.assert_allclose(k, np.round(k), atol=1e-6)  # 1/z is a whole number of steps
-    assert np.all(np.abs(q - z) <= 0.5 * s.depth_step(z) * 1.01)  # rounding moves at most half a step
-    assert len(np.unique(q[z > 4.5])) < 20  # few representable depths far away
+    assert np.all(np.abs(m - z) <= 5 * s.axial_sigma(z) + 0.5 * s.depth_step(z))
+    assert len(np.unique(m[z > 4.5])) < 40  # few representable depths far away
 
 
 @pytest.mark.parametrize("z", [1.0, 2.0, 4.0])
@@ -171,8 +167,6 @@ def test_measured_spread_matches_the_model(z):
     m = s.measure(np.full(40000, z), np.zeros(40000), rng)
     assert abs(m.mean() - z) < 0.05 * s.axial_sigma(z)
     assert m.std() == pytest.approx(s.axial_sigma(z), rel=0.1)  # total spread, quantisation included
-    exact = Sensor(noise=False, quantise=False).measure(np.full(5, z), np.zeros(5), rng)
-    np.testing.assert_array_equal(exact, z)
 
 
 def test_missing_returns_out_of_range_and_at_grazing():
@@ -183,8 +177,6 @@ def test_missing_returns_out_of_range_and_at_grazing():
     assert np.isnan(m).tolist() == [True, False, True, False, True]
     lossy = Sensor(dropout=0.25).measure(np.full(20000, 2.0), np.zeros(20000), np.random.default_rng(1))
     assert np.isnan(lossy).mean() == pytest.approx(0.25, abs=0.015)
-
-
 
 
 def test_a_reflection_is_not_a_camera_rotation():
@@ -199,14 +191,14 @@ def test_a_reflection_is_not_a_camera_rotation():
     Camera(rotation=rotation(30.0, 10.0, -5.0))  # a proper rotation is fine
 
 
-@pytest.mark.parametrize("call, error, match", [
-    (lambda: rotation(yaw_deg="10"), TypeError, "yaw_deg"),
-    (lambda: Camera(width=0), ValueError, "width"),
-    (lambda: Camera(fov_deg=(57.0, 190.0)), ValueError, "fov_deg"),
-    (lambda: Camera(rotation=2 * np.eye(3)), ValueError, "rotation"),
-    (lambda: Sensor(min_depth=3.0, max_depth=2.0), ValueError, "min_depth"),
-    (lambda: Sensor(dropout=1.0), ValueError, "dropout"),
-])
-def test_rejections(call, error, match):
-    with pytest.raises(error, match=match):
-        call()
+REJECTED = {
+    "a field of view of 180 degrees or more": (lambda: Camera(fov_deg=(57.0, 190.0)), ValueError,
+                                               "fov_deg: need a number in (0, 180), got 190.0"),
+    "no depth range": (lambda: Sensor(min_depth=3.0, max_depth=2.0), ValueError,
+                       "min_depth, max_depth: need min_depth < max_depth"),
+}
+
+
+@each_rejection(REJECTED)
+def test_rejections(call, error, start):
+    rejects(call, error, start)

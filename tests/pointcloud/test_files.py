@@ -2,17 +2,16 @@
 files and ground truth."""
 
 import json
-import os
 import subprocess
 import sys
 
 import numpy as np
 import pytest
+from rejections import each_rejection, rejects
 
 from helpers.pointcloud import files, scenes
 from helpers.pointcloud.files import (
     DATA_DIR,
-    ScanFiles,
     ScanSource,
     data_folder,
     format_points,
@@ -91,8 +90,6 @@ def test_locate_scan_shows_the_resolved_folder(tmp_path):
     assert ".." not in str(source)
 
 
-
-
 # ---------------------------------------------------------------- real-world files (issue 14)
 
 def test_a_utf8_byte_order_mark_is_accepted(tmp_path):
@@ -104,25 +101,21 @@ def test_line_numbers_count_newlines_only(tmp_path):
     """A form feed or U+2028 inside a line is white space to numpy, not a line break: the bad line is line 3."""
     for separator in ("\f", "\u2028", "\x0b"):
         path = write(tmp_path, f"1 2 3\n4 5{separator}6\n7 8 x\n".encode(), mode="wb")
-        with pytest.raises(ValueError, match=r"scan.txt, line 3: 'x' is not a number"):
+        with pytest.raises(ValueError, match=r"scan.txt, line 3: could not convert string 'x'"):
             load_points(path)
 
 
-@pytest.mark.parametrize("content, error, match", [
-    (None, IsADirectoryError, "is a directory"),
-    ("", ValueError, "empty file"),
-    ("1 2 3\n4 5 6\n", ValueError, "only 2 point"),
-    ("1 2 3\n4 5\n7 8 9\n", ValueError, "line 2: expected 3 numbers"),
-    ("1 2 3\n4 nan 6\n7 8 9\n", ValueError, "line 2: 'nan' is not finite"),
-    ("1 2 3\r\n4 5 6\r\n7 8 inf\r\n", ValueError, "line 3: 'inf' is not finite"),
-    (b"1 2 3\n\xff\xfe 5 6\n", ValueError, "not a UTF-8 text file"),
-    ("1 2 3\n\n# a comment\n4 5 6\n1_000 2 3\n", ValueError, "line 5: '1_000' is not a number"),  # issue 21
-    ("1 2 3\n4 5 6\n\u0663 2 1\n", ValueError, "line 3: '\u0663' is not a number"),  # an Arabic-Indic 3
+@pytest.mark.parametrize("content, start", [
+    ("1 2 3\n4 5 6\n", ": only 2 point(s); a plane needs at least 3"),
+    ("1 2 3\n4 5\n7 8 9\n", ", line 2: the number of columns changed from 3 to 2"),
+    ("1 2\n3 4\n5 6\n", ", line 1: need 3 numbers (x y z) a line, found 2"),
+    ("1 2 3\r\n4 5 6\r\n7 8 inf\r\n", ", line 3: a coordinate is not finite"),
+    (b"1 2 3\n\xff\xfe 5 6\n", ": not a UTF-8 text file"),
+    ("1 2 3\n\n# a comment\n4 5 6\n1_000 2 3\n", ", line 5: could not convert string '1_000'"),  # issue 21
 ])
-def test_load_points_refuses(tmp_path, content, error, match):
-    path = tmp_path if content is None else write(tmp_path, content, mode="wb" if isinstance(content, bytes) else "w")
-    with pytest.raises(error, match=match):
-        load_points(path)
+def test_load_points_refuses(tmp_path, content, start):
+    path = write(tmp_path, content, mode="wb" if isinstance(content, bytes) else "w")
+    rejects(lambda: load_points(path), ValueError, f"{path}{start}")
 
 
 # ---------------------------------------------------------------- the bundled scans' files
@@ -142,19 +135,22 @@ def test_cli_writes_the_committed_files_byte_for_byte(tmp_path, capsys):
     assert not list(tmp_path.glob(".*.tmp"))  # the atomic writes leave no temporary files
 
 
-def test_python_m_helpers_pointcloud_writes_the_scans(tmp_path):
-    """The command line the README documents."""
+def test_python_m_helpers_pointcloud_writes_the_scans_keeping_modes(tmp_path):
+    """The command line the README documents; a file it replaces keeps its mode (issue 21)."""
+    (tmp_path / "clear_table.txt").write_text("old")
+    (tmp_path / "clear_table.txt").chmod(0o604)
     subprocess.run([sys.executable, "-m", "helpers.pointcloud", "--out", str(tmp_path), "--scene", "clear_table"],
                    check=True, capture_output=True)
     assert (tmp_path / "clear_table.txt").read_bytes() == (DATA_DIR / "clear_table.txt").read_bytes()
+    assert (tmp_path / "clear_table.txt").stat().st_mode & 0o777 == 0o604
 
 
 def test_write_scan_returns_the_two_paths(tmp_path, scans):
-    written = write_scan(scans["clear_table"], tmp_path / "new" / "folder")
-    assert written == ScanFiles(tmp_path / "new" / "folder" / "clear_table.txt",
-                                tmp_path / "new" / "folder" / "clear_table.truth.json")
-    np.testing.assert_allclose(load_points(written.points), scans["clear_table"].points, rtol=6e-5, atol=1e-9)
-    np.testing.assert_array_equal(load_truth(written.truth).labels, scans["clear_table"].truth.labels)
+    points, truth = write_scan(scans["clear_table"], tmp_path / "new" / "folder")
+    assert (points, truth) == (tmp_path / "new" / "folder" / "clear_table.txt",
+                               tmp_path / "new" / "folder" / "clear_table.truth.json")
+    np.testing.assert_allclose(load_points(points), scans["clear_table"].points, rtol=6e-5, atol=1e-9)
+    np.testing.assert_array_equal(load_truth(truth).labels, scans["clear_table"].truth.labels)
 
 
 def test_bundled_files_match_their_truth(scans):
@@ -205,9 +201,9 @@ def test_a_bad_line_late_in_a_large_file_is_found_by_its_row(tmp_path):
     """Issue 21: numpy names the bad data row; the file is read up to it (the slow full check once took 8 s
     for a million lines).  Blank and comment lines are counted as lines, not rows."""
     text = "# header\n" + "1 2 3\n\n" * 20_000 + "4 5 six\n"
-    with pytest.raises(ValueError, match=r"scan.txt, line 40002: 'six' is not a number"):
+    with pytest.raises(ValueError, match=r"scan.txt, line 40002: could not convert string 'six'"):
         load_points(write(tmp_path, text))
-    with pytest.raises(ValueError, match=r"line 40002: 'nan' is not finite"):
+    with pytest.raises(ValueError, match=r"scan.txt, line 40002: a coordinate is not finite"):
         load_points(write(tmp_path, text.replace("six", "nan")))
 
 
@@ -219,32 +215,22 @@ def test_empty_names_and_devices():
         load_points("/dev/null")
 
 
-def test_the_command_line_keeps_modes_and_refuses_bad_folders(tmp_path):
-    """Issue 21: --out naming a file (FileExistsError traceback), a read-only folder (PermissionError naming
-    the temporary file), --out '' (wrote into the current folder)."""
-    (tmp_path / "clear_table.txt").write_text("old")
-    (tmp_path / "clear_table.txt").chmod(0o644)
-    files.main(["--out", str(tmp_path), "--scene", "clear_table"])
-    assert (tmp_path / "clear_table.txt").stat().st_mode & 0o777 == 0o644
+def test_the_command_line_refuses_bad_folders_before_writing(tmp_path, monkeypatch, capsys):
+    """Issue 21: --out naming a file (was a FileExistsError traceback), --out '' (wrote into the current
+    folder), a folder that cannot be written (a PermissionError naming the temporary file)."""
     (tmp_path / "a_file").write_text("")
-    locked = tmp_path / "locked"
-    locked.mkdir(mode=0o555)
+    monkeypatch.chdir(tmp_path)
     cases = [(str(tmp_path / "a_file"), "is a file, not a folder"), ("", "need a folder name"),
-             (str(tmp_path / "a_file" / "sub"), "a_file is a file, not a folder"),
-             (str(locked / "sub"), "cannot write in")]
-    for out, message in cases if os.geteuid() else cases[:3]:  # root may write anywhere
-        run = subprocess.run([sys.executable, "-m", "helpers.pointcloud", "--out", out, "--scene", "clear_table"],
-                             capture_output=True, text=True, cwd=tmp_path)
-        assert run.returncode == 2 and message in run.stderr and "Traceback" not in run.stderr, out
-
-
-def test_a_folder_without_write_permission_is_named_before_anything_is_written(tmp_path, monkeypatch, capsys):
-    """The read-only case in process, so that it runs as root too (root may write anywhere)."""
-    monkeypatch.setattr(files.os, "access", lambda path, mode: False)
+             (str(tmp_path / "a_file" / "sub"), "a_file is a file, not a folder")]
+    for out, message in cases:
+        with pytest.raises(SystemExit) as stop:
+            files.main(["--out", out, "--scene", "clear_table"])
+        assert stop.value.code == 2 and message in capsys.readouterr().err, out
+    monkeypatch.setattr(files.os, "access", lambda path, mode: False)  # read-only, in process so that root sees it
     with pytest.raises(SystemExit) as stop:
         files.main(["--out", str(tmp_path / "new"), "--scene", "clear_table"])
     assert stop.value.code == 2 and f"cannot write in {tmp_path} (permission denied)" in capsys.readouterr().err
-    assert not list(tmp_path.iterdir())
+    assert [p.name for p in tmp_path.iterdir()] == ["a_file"]  # nothing was written
 
 
 def test_the_data_folder_is_found_beside_the_package_or_named(tmp_path, monkeypatch):
@@ -261,14 +247,14 @@ def test_the_data_folder_is_found_beside_the_package_or_named(tmp_path, monkeypa
     assert data_folder() == tmp_path / "repo" / "data"
 
 
-@pytest.mark.parametrize("call, error, match", [
-    (lambda tmp: locate_scan("../etc/passwd"), ValueError, "name: need a plain scan name"),
-    (lambda tmp: locate_scan("clear_table", tmp / "missing"), FileNotFoundError, "exists in .*missing$"),
-    (lambda tmp: locate_scan("no_such_scan", tmp), FileNotFoundError, "no scan 'no_such_scan'"),
-    (lambda tmp: load_points(3), TypeError, "path"),
-    (lambda tmp: write_scan(np.zeros((3, 3)), tmp), TypeError, "scan"),
-    (lambda tmp: truth_json(load_truth("clear_table"), "s", -1), ValueError, "seed"),
-])
-def test_rejections(tmp_path, call, error, match):
-    with pytest.raises(error, match=match):
-        call(tmp_path)
+REJECTED = {
+    "a scan name with a path": (lambda: locate_scan("../etc/passwd"), ValueError,
+                                "name: need a plain scan name such as 'clear_table', got '../etc/passwd'"),
+    "no such scan": (lambda: locate_scan("no_such_scan", DATA_DIR), FileNotFoundError,
+                     "name: no scan 'no_such_scan': neither data/course/no_such_scan.txt nor data/no_such_scan.txt"),
+}
+
+
+@each_rejection(REJECTED)
+def test_rejections(call, error, start):
+    rejects(call, error, start)

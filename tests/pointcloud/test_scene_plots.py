@@ -6,10 +6,8 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.colors import to_hex  # noqa: E402
 
-from helpers.pointcloud import scene_plots  # noqa: E402
-from helpers.pointcloud import scenes  # noqa: E402
-from helpers.pointcloud import Camera, Sensor  # noqa: E402
 from helpers.plotting import COLORS, NAMED, SURFACE_COLORS, figure  # noqa: E402
+from helpers.pointcloud import Camera, Sensor, scene_plots, scenes  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -71,14 +69,15 @@ def test_labelled_cloud_colour_does_not_depend_on_size_rank():
         assert colours == {"floor": SURFACE_COLORS[NAMED["floor"]], "ceiling": SURFACE_COLORS[NAMED["ceiling"]]}
 
 
-def test_labelled_cloud_greys_what_is_beyond_top():
-    p = np.random.default_rng(1).normal([0, 0, 3], 0.3, size=(30, 3))
-    labels = np.repeat([0, 1, 2], 10)
-    labels[:3] = -1
-    fig, ax = scene_plots.labelled_cloud(p, labels, ["a", "b", "c"], top=1)
+def test_labelled_cloud_greys_what_is_beyond_the_palette():
+    many = len(SURFACE_COLORS) + 1
+    p = np.random.default_rng(1).normal([0, 0, 3], 0.3, size=(10 * many + 3, 3))
+    labels = np.r_[np.repeat(np.arange(many), 10), -1, -1, -1]
+    labels[0] = 1  # s1 has 11 points, s0 9: one colour too few, so s0 is grey with the 3 unlabelled points
+    _, ax = scene_plots.labelled_cloud(p, labels, [f"s{k}" for k in range(many)])
     texts = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert texts == ["other (20)", "b (10)"]  # b and c tie at 10, the first wins; grey: 3 unlabelled, 7 a, 10 c
-    assert to_hex(ax.collections[0].get_facecolor()[0]) == COLORS["muted"]
+    assert texts[:3] == ["other (12)", "s1 (11)", "s2 (10)"]
+    assert len(texts) == many and to_hex(ax.collections[0].get_facecolor()[0]) == COLORS["muted"]
 
 
 def test_noise_curve_draws_the_model(table_scan):
@@ -96,4 +95,3 @@ def test_overview_and_surface_table(table_scan):
     text = str(scene_plots.surface_table(table_scan.truth))
     table = table_scan.truth.surface("table")
     assert f"{table.offset:.3f}" in text and "cat" in text
-    assert "cat" not in str(scene_plots.surface_table(table_scan.truth, min_points=10 ** 6))

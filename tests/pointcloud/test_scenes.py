@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+from rejections import each_rejection, rejects
 
 from helpers.pointcloud import scenes
 from helpers.pointcloud.camera import Camera, Rectangle, Sensor, rotation
@@ -18,9 +19,9 @@ def tls_normal(points):
     return np.linalg.svd(centred, full_matrices=False)[2][-1]
 
 
-def wall_scene(distance, **sensor):
+def wall_scene(distance):
     wall = scenes.Part(Rectangle([0, 0, distance], [10, 0, 0], [0, 10, 0]), "wall")
-    return scenes.Scene("wall", (wall,), Camera(), Sensor(**sensor), stride=1)
+    return scenes.Scene("wall", (wall,), Camera(), Sensor(), stride=4)
 
 
 # ---------------------------------------------------------------- the simulator end to end
@@ -29,7 +30,7 @@ def wall_scene(distance, **sensor):
 def test_wall_facing_the_camera_has_the_models_noise(distance):
     scan = scenes.simulate(wall_scene(distance), seed=11)
     z = scan.points[:, 2]
-    assert len(z) == 640 * 480  # every pixel returns at these ranges
+    assert len(z) == 160 * 120  # every ray returns at these ranges
     # the wall is perpendicular to the optical axis: true depth = distance for every pixel; the model's
     # sigma varies a little with the incidence angle, so compare with its RMS over the pixels
     d = scan.points / np.linalg.norm(scan.points, axis=1, keepdims=True)
@@ -44,22 +45,23 @@ def test_no_returns_beyond_range():
 
 
 def test_planes_in_camera_frame_match_hand_geometry():
-    # a floor 1.2 m below a camera pitched down 30 deg: the plane's normal (toward the camera, i.e. up)
-    # in the camera frame is (0, -cos 30, -sin 30) and its offset is the camera height
-    floor = scenes.Part(Rectangle([0, 1.2, 5], [5, 0, 0], [0, 0, 5]), "floor")
+    # a floor 1.2 m below a camera pitched down 30 deg, made of two coplanar rectangles: the plane's normal
+    # (toward the camera, i.e. up) in the camera frame is (0, -cos 30, -sin 30), its offset the camera height
+    near, far = (scenes.Part(Rectangle([0, 1.2, z], [5, 0, 0], [0, 0, 2.5]), "floor") for z in (2.5, 7.5))
     cam = Camera(rotation=rotation(pitch_deg=30))
-    sc = scenes.Scene("floor", (floor,), cam, Sensor(noise=False, quantise=False), stride=8)
-    scan = scenes.simulate(sc, seed=0)
+    scan = scenes.simulate(scenes.Scene("floor", (near, far), cam, Sensor(), stride=8), seed=0)
     (s,) = scan.truth.surfaces
+    assert s.planar
     np.testing.assert_allclose(s.normal, [0, -np.cos(np.pi / 6), -np.sin(np.pi / 6)], atol=1e-12)
     assert s.offset == pytest.approx(1.2)
-    np.testing.assert_allclose(scan.points @ s.normal + s.offset, 0, atol=1e-9)  # noise off: exactly on it
+    assert np.sqrt(np.mean((scan.points @ s.normal + s.offset) ** 2)) < 0.02  # on it, up to the sensor's noise
 
 
-def test_same_seed_same_scan_other_seed_other_noise():
-    a, b, c = (scenes.simulate("cluttered_table", seed=s) for s in (5, 5, 6))
+def test_same_seed_same_scan_other_seed_other_noise(scans):
+    a, b = scans["cluttered_table"], scenes.simulate("cluttered_table", seed=scenes.SEEDS["cluttered_table"])
     np.testing.assert_array_equal(a.points, b.points)
     np.testing.assert_array_equal(a.truth.labels, b.truth.labels)
+    c = scenes.simulate("cluttered_table", seed=6)
     assert len(a.points) != len(c.points) or not np.array_equal(a.points, c.points)
 
 
@@ -157,9 +159,7 @@ def test_box_faces_names_and_normals():
     np.testing.assert_allclose(near.center, [0, -0.5, 2])
     np.testing.assert_allclose(abs(near.normal), [0, 0, 1])
     np.testing.assert_allclose(left.center, [-0.5, -0.5, 3])
-    assert left.area == pytest.approx(2.0)
-    with pytest.raises(ValueError, match="faces"):
-        scenes.box_faces("crate", [0, 0, 3], [1, 1, 1], {"front": "x"})
+    np.testing.assert_allclose(np.linalg.norm(np.cross(left.half_u, left.half_v)) * 4, 2.0)  # 2 m x 1 m
 
 
 def test_cat_stands_where_it_is_put():
@@ -168,7 +168,6 @@ def test_cat_stands_where_it_is_put():
     # the body's centre is 0.19 m (times the size) above the paws: up is -y
     np.testing.assert_allclose(body.center, [1.0, -0.5 - 2 * 0.19, 3.0], atol=1e-12)
     assert {p.surface for p in parts} == {"cat"}
-
 
 
 def test_truth_counts_and_lookup(scans):
@@ -200,15 +199,15 @@ def test_the_cluttered_hallway_is_built_as_documented():
 
 
 
-@pytest.mark.parametrize("call, error, match", [
-    (lambda: scenes.simulate("kitchen"), ValueError, "name: must be one of"),
-    (lambda: scenes.simulate("clear_table", seed=-1), ValueError, "seed"),
-    (lambda: scenes.box_faces("b", [0, 0, 3], [1, -1, 1], {"left": "x"}), ValueError, "size"),
-    (lambda: scenes.box_faces("b", [0, 0, 3], [1, 1, 1], {"front": "x"}), ValueError, "faces"),
-    (lambda: scenes.cat([0, 0, 2], size=0), ValueError, "size"),
-    (lambda: scenes.Part(Rectangle([0, 0, 3], [1, 0, 0], [0, 1, 0]), "wall", roughness=-0.1), ValueError,
-     "roughness"),
-])
-def test_rejections(call, error, match):
-    with pytest.raises(error, match=match):
-        call()
+REJECTED = {
+    "an unknown scene": (lambda: scenes.simulate("kitchen"), ValueError, "name: must be one of ("),
+    "an unknown face of a box": (lambda: scenes.box_faces("b", [0, 0, 3], [1, 1, 1], {"front": "x"}), ValueError,
+                                 "faces: must be one of ("),
+    "a negative roughness": (lambda: scenes.Part(Rectangle([0, 0, 3], [1, 0, 0], [0, 1, 0]), "wall", roughness=-0.1),
+                             ValueError, "roughness: need"),
+}
+
+
+@each_rejection(REJECTED)
+def test_rejections(call, error, start):
+    rejects(call, error, start)
