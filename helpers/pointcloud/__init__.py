@@ -1,10 +1,7 @@
 """Problem 4: planes in point clouds, and the simulated depth camera that made the bundled scans.
 
-Modules, each importing only those before it: :mod:`.camera` (rays, shapes, sensor noise), :mod:`.scenes`
-(the four simulated scenes, their ground truth), :mod:`.files` (the course's format, finding the scans;
-``python -m helpers.pointcloud --out DIR`` rewrites them), :mod:`.planes`, :mod:`.surface_noise`,
-:mod:`.ransac`, :mod:`.hallway`, :mod:`.surfaces`; the figures :mod:`.scene_plots` and :mod:`.plane_plots`,
-imported as modules.  Everything else a notebook needs imports from here.
+Everything a notebook needs imports from here; the figures, :mod:`.scene_plots` and :mod:`.plane_plots`, as
+modules.  ``python -m helpers.pointcloud --out DIR`` rewrites the bundled scans.
 """
 
 from helpers.pointcloud.camera import Camera, Capsule, Ellipsoid, Rectangle, Sensor, Triangle, cast, rotation

@@ -1,8 +1,8 @@
 """A Kinect-v1-like depth camera: pinhole rays, exact ray-shape intersections and the sensor's errors.
 
-Metres; the camera and the world frame both have x right, y down, z forward (the course's convention).  A
-shape's ``intersect(origin, d)`` takes unit rays ``d`` (N, 3) from ``origin`` (3,) and returns the distance
-along each (inf for a miss) and the unit surface normal there, facing the ray.
+Metres; the camera and world frames have x right, y down, z forward.  A shape's ``intersect(origin, d)`` gives,
+for unit rays ``d`` (N, 3) from ``origin`` (3,), the distance along each (inf: a miss) and the unit normal
+there, facing the ray.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ _EPS = 1e-9
 
 
 def _vectors(shape, *names: str) -> None:
-    """Store the named fields of the frozen dataclass ``shape`` as checked 3-vectors of floats."""
+    """Store the named fields of the frozen dataclass ``shape`` as checked 3-vectors."""
     for name in names:
         object.__setattr__(shape, name, checks.vector(getattr(shape, name), name))
 
@@ -27,7 +27,7 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 
 def _facing(normal: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """The normals (3,) or (N, 3), each flipped where needed to face against its ray ``d`` (N, 3)."""
+    """The normals (3,) or (N, 3), each flipped if needed to face its ray ``d`` (N, 3)."""
     normal = np.broadcast_to(normal, d.shape)
     sign = np.where(np.einsum("ij,ij->i", normal, d) > 0, -1.0, 1.0)
     return normal * sign[:, None]
@@ -45,8 +45,7 @@ def rotation(yaw_deg: float = 0.0, pitch_deg: float = 0.0, roll_deg: float = 0.0
 
 @dataclass(frozen=True)
 class Rectangle:
-    """The points ``center + a half_u + b half_v``, |a|, |b| <= 1 (m); ValueError unless the half edges are
-    non-zero and perpendicular."""
+    """The points ``center + a half_u + b half_v``, |a|, |b| <= 1 (m), of non-zero perpendicular half edges."""
 
     center: np.ndarray
     half_u: np.ndarray
@@ -60,7 +59,6 @@ class Rectangle:
 
     @property
     def normal(self) -> np.ndarray:
-        """The unit normal half_u x half_v / |half_u x half_v|."""
         return _unit(np.cross(self.half_u, self.half_v))
 
     def intersect(self, origin: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -77,8 +75,7 @@ class Rectangle:
 
 @dataclass(frozen=True)
 class Triangle:
-    """The flat triangle with corners ``a``, ``b``, ``c`` (Möller-Trumbore intersection); ValueError if they
-    are collinear."""
+    """The triangle with corners ``a``, ``b``, ``c``, not collinear (Möller-Trumbore intersection)."""
 
     a: np.ndarray
     b: np.ndarray
@@ -95,7 +92,6 @@ class Triangle:
 
     @property
     def normal(self) -> np.ndarray:
-        """The unit normal (b - a) x (c - a) / |(b - a) x (c - a)|."""
         return _unit(np.cross(self.b - self.a, self.c - self.a))
 
     def intersect(self, origin, d):
@@ -148,8 +144,7 @@ class Ellipsoid:
 
 @dataclass(frozen=True)
 class Capsule:
-    """The points within ``radius`` (m, > 0) of the segment from ``a`` to ``b`` (a != b): a cylinder with
-    round caps."""
+    """The points within ``radius`` (m, > 0) of the segment from ``a`` to ``b`` (a != b)."""
 
     a: np.ndarray
     b: np.ndarray
@@ -185,7 +180,7 @@ class Capsule:
 def cast(shapes, origin: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Where each unit ray ``d`` (N, 3) from ``origin`` (3,) first hits ``shapes`` (nearer shapes hide farther
     ones): the index of the shape (-1 for none), the distance (m; inf) and the unit normal facing the ray (0)."""
-    origin, d = checks.vector(origin, "origin"), np.asarray(d, dtype=float)
+    d = np.asarray(d, dtype=float)
     best = np.full(len(d), np.inf)
     index = np.full(len(d), -1)
     normal = np.zeros_like(d)
@@ -223,8 +218,8 @@ class Camera:
                 self.height / 2 / np.tan(np.radians(self.fov_deg[1]) / 2))
 
     def pixel_rays(self, stride: float = 1) -> np.ndarray:
-        """Unit ray directions (camera frame) through a grid of pixel positions ``stride`` (> 0) pixels apart,
-        from half a stride inside the corner, row by row: stride 1 gives every pixel centre."""
+        """Unit rays (camera frame) through pixel positions ``stride`` (> 0) pixels apart, from half a stride
+        inside the corner, row by row: stride 1 gives every pixel centre."""
         s = checks.real(stride, "stride", positive=True)
         fx, fy = self.focal
         v, u = np.meshgrid(np.arange(s / 2, self.height, s), np.arange(s / 2, self.width, s), indexing="ij")
@@ -248,10 +243,9 @@ class Camera:
 
 @dataclass(frozen=True)
 class Sensor:
-    """The depth sensor's errors (m, degrees): no return outside [min_depth, max_depth], beyond the incidence
-    ``max_incidence_deg`` or, with probability ``dropout``, at random; else Nguyen's noise (:meth:`axial_sigma`)
-    rounded to the depth steps, 1/8-pixel disparity steps of about 2.85e-3 z^2 m (Khoshelham and Elberink,
-    Sensors 12(2), 2012)."""
+    """The depth sensor (m, degrees): no return outside [min_depth, max_depth], beyond ``max_incidence_deg`` or
+    (probability ``dropout``) at random; else Nguyen's noise, rounded to depth steps of 1/8-pixel disparity,
+    about 2.85e-3 z^2 m (Khoshelham and Elberink, Sensors 12(2), 2012)."""
 
     min_depth: float = 0.5
     max_depth: float = 5.5

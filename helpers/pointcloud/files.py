@@ -1,10 +1,8 @@
-"""Files of problem 4: point clouds in the course's format, where a notebook finds them, and the bundled
-scans' ground truth.
+"""Files of problem 4: point clouds in the course's format, finding the scans, and the bundled scans' truth.
 
-A point-cloud file has one ``x y z`` line per point (m, separated by white space; blank lines and text after
-'#' ignored).  A bundled scan is ``NAME.txt`` (5 significant digits) and ``NAME.truth.json`` (floats to 10, so
-the text does not depend on the last bits of a result); ``python -m helpers.pointcloud --out DIR`` simulates
-the four scenes and writes both, byte for byte as in ``data/``.
+A bundled scan is ``NAME.txt`` (5 significant digits) and ``NAME.truth.json`` (floats to 10, so that the text
+does not depend on the last bits of a result); ``python -m helpers.pointcloud --out DIR`` simulates the four
+scenes and writes both, byte for byte as in ``data/``.
 """
 
 from __future__ import annotations
@@ -44,24 +42,23 @@ def data_folder() -> Path:
 
 
 def format_points(points) -> str:
-    """The (N, 3) points in the course's format: "x y z" lines with '%.5g', each ending in a newline."""
+    """The (N, 3) points in the course's format: "x y z" lines with 5 significant digits, each ending in a newline."""
     p = checks.real_array(points, "points", ndim=2, columns=3)
-    return "".join("%.5g %.5g %.5g\n" % tuple(row) for row in p.tolist())
+    return "".join(f"{x:.5g} {y:.5g} {z:.5g}\n" for x, y, z in p.tolist())
 
 
 def _line_of_row(path: Path, row: int) -> int:
-    """The line number (from 1) of data row ``row`` (from 0; blank and comment lines are not rows), as numpy
-    counts them; read in constant memory."""
+    """The line (from 1) of data row ``row`` (from 0; blank and comment lines are not rows), in constant memory."""
     with path.open(encoding="utf-8-sig") as f:
         data = (number for number, line in enumerate(f, start=1) if line.split("#", 1)[0].strip())
         return next(itertools.islice(data, row, None))
 
 
 def load_points(path: str | os.PathLike) -> np.ndarray:
-    """Read a point cloud, one ``x y z`` line per point (m), into an (N, 3) float64 array by ``numpy.loadtxt``
-    (UTF-8, a byte-order mark allowed).  A device or a pipe reads like a file.  FileNotFoundError or
-    IsADirectoryError for what is not a file; ValueError for an empty name, fewer than 3 points, or naming the
-    file and the line for a line without 3 finite numbers in plain decimal notation (not ``1_000``)."""
+    """An (N, 3) array of the points of a file of ``x y z`` lines (m; UTF-8; blank lines and text after '#'
+    ignored), read by ``numpy.loadtxt``.  FileNotFoundError or IsADirectoryError for what cannot be read like a
+    file; ValueError for an empty name, fewer than 3 points, or, naming the file and the line, a line without
+    3 finite numbers."""
     if isinstance(path, str) and not path.strip():
         raise ValueError(f"path: need a file name, got {path!r}")
     exists = isinstance(path, (str, os.PathLike)) and Path(path).exists() and not Path(path).is_dir()
@@ -91,8 +88,8 @@ def load_points(path: str | os.PathLike) -> np.ndarray:
 
 @dataclass(frozen=True)
 class ScanSource:
-    """The file a notebook reads for scan ``name``: ``origin`` "course" or "bundled"; ``shown`` is its path
-    from the data folder's parent, such as "data/clear_table.txt"."""
+    """The file a notebook reads for scan ``name``: ``origin`` "course" or "bundled"; ``shown``, such as
+    "data/clear_table.txt", is its path from the data folder's parent."""
 
     name: str
     path: Path

@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from helpers.display import table
-from helpers.pointcloud.camera import Camera
 from helpers.plotting import COLORS, SURFACE_COLORS, figure, label, surface_colors
+from helpers.pointcloud.camera import Camera
 
 #: Axis labels of the 3D view: plotted x, y, z are the camera's x, z and -y.
 VIEW_LABELS = ("x, right (m)", "depth z, forward (m)", "height -y, up (m)")

@@ -9,6 +9,7 @@ waves 5-50 cm long of the given RMS height.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import pairwise
 
 import numpy as np
 
@@ -137,7 +138,7 @@ def cat(paw_center, heading_deg: float = 0.0, size: float = 1.0) -> list[Part]:
         for side in (-1, 1):
             parts.append(Capsule(at(x, 0.015, 0.045 * side), at(x, 0.16, 0.045 * side), 0.02 * s))
     tail = [at(-0.20, 0.20, 0), at(-0.30, 0.18, 0.03), at(-0.36, 0.26, 0.05), at(-0.35, 0.34, 0.04)]
-    parts += [Capsule(a, b, 0.017 * s) for a, b in zip(tail[:-1], tail[1:])]
+    parts += [Capsule(a, b, 0.017 * s) for a, b in pairwise(tail)]
     return [Part(p, "cat") for p in parts]
 
 
@@ -291,7 +292,7 @@ def _area_samples(sc: Scene, shapes, rng):
         if not isinstance(part.shape, Rectangle):
             continue
         u, v = part.shape.half_u, part.shape.half_v
-        count = int(round(sc.density * 4.0 * float(np.linalg.norm(u) * np.linalg.norm(v))))  # density x area
+        count = round(sc.density * 4.0 * float(np.linalg.norm(u) * np.linalg.norm(v)))  # density x area
         ab = rng.uniform(-1.0, 1.0, size=(count, 2))
         d_w = part.shape.center + ab[:, :1] * u + ab[:, 1:] * v - cam.position
         ray_length = np.linalg.norm(d_w, axis=1)

@@ -1,9 +1,10 @@
 """Tests for helpers.pointcloud itself: its public API and the order of its modules (no import cycles)."""
 
 import ast
+import graphlib
 from pathlib import Path
 
-import helpers.pointcloud as pointcloud
+from helpers import pointcloud
 
 MODULES = Path(pointcloud.__file__).parent
 
@@ -12,7 +13,7 @@ def test_the_public_api_is_exported():
     for name in pointcloud.__all__:
         assert getattr(pointcloud, name) is not None, name
     for name in ("Plane", "fit_plane", "fit_plane_weighted", "fit_graph_plane", "mean_distance", "rms_distance",
-                 "smoothness", "write_atomic", "data_folder", "ransac_plane", "PlaneResult", "required_iterations",
+                 "smoothness", "data_folder", "ransac_plane", "PlaneResult", "required_iterations",
                  "local_optimisation", "find_planes", "candidate_planes", "hallway_names", "kinect_sigma",
                  "noise_threshold", "load_points", "locate_scan", "load_truth", "simulate", "scene", "flat_wall"):
         assert name in pointcloud.__all__, name
@@ -20,26 +21,13 @@ def test_the_public_api_is_exported():
 
 def test_the_modules_import_each_other_without_cycles():
     """Every module's imports of its siblings, read from the source (top level and inside functions), form
-    an acyclic graph; and no module defines a module-level __getattr__ (a lazy re-export facade)."""
+    an acyclic graph (graphlib raises CycleError otherwise); and no module defines a module-level __getattr__
+    (a lazy re-export facade)."""
     graph = {}
     for path in MODULES.glob("*.py"):
-        if path.name == "__main__.py":
-            continue
         tree = ast.parse(path.read_text())
-        graph[path.stem] = {node.module.rsplit(".", 1)[1] for node in ast.walk(tree)
-                            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("helpers.pointcloud.")}
+        graph[path.stem] = {node.module.rsplit(".", 1)[1] for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)
+                            and (node.module or "").startswith("helpers.pointcloud.")}
         assert not any(isinstance(node, ast.FunctionDef) and node.name == "__getattr__" for node in tree.body), path
-    done, active = set(), set()
-
-    def visit(name):
-        assert name not in active, f"import cycle through {name}"
-        if name in done:
-            return
-        active.add(name)
-        for other in graph[name]:
-            visit(other)
-        active.discard(name)
-        done.add(name)
-
-    for name in graph:
-        visit(name)
+    order = list(graphlib.TopologicalSorter(graph).static_order())
+    assert order.index("camera") < order.index("scenes") < order.index("files") < order.index("__main__")

@@ -1,13 +1,12 @@
-import matplotlib
+"""Tests for helpers.pointcloud.scene_plots (drawn with Agg, which conftest.py selects)."""
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-from matplotlib.colors import to_hex  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+from matplotlib.colors import to_hex
 
-from helpers.plotting import COLORS, NAMED, SURFACE_COLORS, figure  # noqa: E402
-from helpers.pointcloud import Camera, Sensor, scene_plots, scenes  # noqa: E402
+from helpers.plotting import COLORS, NAMED, SURFACE_COLORS, figure
+from helpers.pointcloud import Camera, Sensor, scene_plots, scenes
 
 
 @pytest.fixture(scope="module")
@@ -28,7 +27,7 @@ def test_view_coordinates_put_up_up():
 
 def test_scatter_3d_draws_view_coordinates_and_frame_3d_sets_equal_scale():
     p = np.array([[0.0, 0.0, 1.0], [2.0, -1.0, 5.0], [1.0, 0.5, 3.0]])
-    fig, ax = figure(projection="3d")
+    _, ax = figure(projection="3d")
     art = scene_plots.scatter_3d(ax, p, s=2, color="k", label="pts")
     xs, ys, zs = art._offsets3d
     np.testing.assert_array_equal(np.column_stack([xs, ys, zs]), scene_plots.view_coordinates(p))
@@ -43,14 +42,14 @@ def test_scatter_3d_draws_view_coordinates_and_frame_3d_sets_equal_scale():
 
 def test_depth_image_puts_points_at_their_pixels(table_scan):
     cam = Camera()
-    fig, ax = scene_plots.depth_image(table_scan.points, title="t")
+    _, ax = scene_plots.depth_image(table_scan.points, title="t")
     assert ax.get_xlabel() == "u (pixel column)" and ax.get_ylim() == (480, 0)
     np.testing.assert_allclose(ax.collections[0].get_offsets(), cam.project(table_scan.points))
 
 
 def test_labelled_cloud_colours_surfaces_by_name(table_scan):
     names = [s.name for s in table_scan.truth.surfaces]
-    fig, ax = scene_plots.labelled_cloud(table_scan.points, table_scan.truth.labels, names)
+    _, ax = scene_plots.labelled_cloud(table_scan.points, table_scan.truth.labels, names)
     n_table, n_cat = table_scan.truth.counts()[[names.index("table"), names.index("cat")]]
     texts = [t.get_text() for t in ax.get_legend().get_texts()]
     assert texts == [f"table ({n_table})", f"cat ({n_cat})"]
@@ -64,7 +63,7 @@ def test_labelled_cloud_colour_does_not_depend_on_size_rank():
     rng = np.random.default_rng(0)
     p = rng.normal([0, 0, 3], 0.3, size=(60, 3))
     for labels in (np.r_[np.zeros(40, int), np.ones(20, int)], np.r_[np.zeros(20, int), np.ones(40, int)]):
-        fig, ax = scene_plots.labelled_cloud(p, labels, ["ceiling", "floor"])
+        _, ax = scene_plots.labelled_cloud(p, labels, ["ceiling", "floor"])
         colours = {c.get_label().split(" (")[0]: to_hex(c.get_facecolor()[0]) for c in ax.collections}
         assert colours == {"floor": SURFACE_COLORS[NAMED["floor"]], "ceiling": SURFACE_COLORS[NAMED["ceiling"]]}
 
@@ -82,7 +81,7 @@ def test_labelled_cloud_greys_what_is_beyond_the_palette():
 
 def test_noise_curve_draws_the_model(table_scan):
     sensor = Sensor()
-    fig, ax = scene_plots.noise_curve(sensor, measured=([1, 2], [0.002, 0.006]))
+    _, ax = scene_plots.noise_curve(sensor, measured=([1, 2], [0.002, 0.006]))
     assert ax.get_ylabel() == "standard deviation (mm)" and len(ax.get_lines()) == 5
     z, mm = ax.get_lines()[0].get_data()
     np.testing.assert_allclose(mm, 1e3 * (0.0012 + 0.0019 * (z - 0.4) ** 2))  # incidence 0: Nguyen's curve
@@ -90,7 +89,7 @@ def test_noise_curve_draws_the_model(table_scan):
 
 def test_overview_and_surface_table(table_scan):
     names = [s.name for s in table_scan.truth.surfaces]
-    fig, (ax_img, ax3) = scene_plots.overview(table_scan.points, table_scan.truth.labels, names, title="cat")
+    _, (ax_img, ax3) = scene_plots.overview(table_scan.points, table_scan.truth.labels, names, title="cat")
     assert ax_img.get_title() == "cat: depth image" and ax3.name == "3d"
     text = str(scene_plots.surface_table(table_scan.truth))
     table = table_scan.truth.surface("table")
