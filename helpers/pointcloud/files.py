@@ -48,10 +48,11 @@ def format_points(points) -> str:
 
 
 def _line_of_row(path: Path, row: int) -> int:
-    """The line (from 1) of data row ``row`` (from 0; blank and comment lines are not rows), in constant memory."""
+    """The line (from 1) of data row ``row`` (from 0; blank and comment lines are not rows), in constant memory;
+    ``row + 1`` if the file has no such row."""
     with path.open(encoding="utf-8-sig") as f:
         data = (number for number, line in enumerate(f, start=1) if line.split("#", 1)[0].strip())
-        return next(itertools.islice(data, row, None))
+        return next(itertools.islice(data, row, None), row + 1)
 
 
 def load_points(path: str | os.PathLike) -> np.ndarray:
@@ -73,7 +74,9 @@ def load_points(path: str | os.PathLike) -> np.ndarray:
         found = _ROW.match(str(exc))
         if found is None:
             raise ValueError(f"{path}: {exc}") from None
-        row = int(found.group(2)) - ("number of columns changed" in found.group(1))  # numpy counts that from 1
+        row = int(found.group(2))
+        if "number of columns changed" in found.group(1):  # numpy counts these rows from 1; the first row may be bad
+            row = row - 1 if "changed from 3 to" in found.group(1) else 0
         raise checks.at_line(path, _line_of_row(path, row), found.group(1)) from None
     if points.size and points.shape[1] != 3:
         raise checks.at_line(path, _line_of_row(path, 0), f"need 3 numbers (x y z) a line, found {points.shape[1]}")
