@@ -171,29 +171,26 @@ def write_scan(scan: Scan, out_dir: str | os.PathLike) -> tuple[Path, Path]:
     return points, truth
 
 
-def _out_folder(parser: argparse.ArgumentParser, out: str | None) -> Path:
-    """The ``--out`` folder (default: the bundled data), refused before anything is simulated if it is empty,
-    a file, or in a folder that cannot be written."""
-    if out is None:
-        return data_folder()
+def _out_folder(out: str) -> Path:
+    """The ``--out`` folder, refused before anything is simulated if its name is empty, it is a file, or it
+    would be written in a folder that cannot be written."""
     if not out.strip():
-        parser.error("--out: need a folder name, got ''")
-    folder = Path(out)
-    existing = next(p for p in (folder, *folder.absolute().parents) if p.exists())  # the folder or its parent
+        raise argparse.ArgumentTypeError("need a folder name, got ''")
+    existing = next(p for p in (Path(out), *Path(out).absolute().parents) if p.exists())  # the folder or its parent
     if not existing.is_dir():
-        parser.error(f"--out: {existing} is a file, not a folder")
+        raise argparse.ArgumentTypeError(f"{existing} is a file, not a folder")
     if not os.access(existing, os.W_OK | os.X_OK):
-        parser.error(f"--out: cannot write in {existing} (permission denied)")
-    return folder
+        raise argparse.ArgumentTypeError(f"cannot write in {existing} (permission denied)")
+    return Path(out)
 
 
 def main(argv: list[str] | None = None) -> int:
     """The command line: simulate the scenes (all, or each ``--scene``) and write their files to ``--out``."""
     parser = argparse.ArgumentParser(prog="python -m helpers.pointcloud", description="Write the bundled scans.")
-    parser.add_argument("--out", help="output folder (default: the bundled data/ folder)")
+    parser.add_argument("--out", type=_out_folder, help="output folder (default: the bundled data/ folder)")
     parser.add_argument("--scene", action="append", choices=SCENE_NAMES, help="only this scene (repeatable)")
     args = parser.parse_args(argv)
-    out = _out_folder(parser, args.out)
+    out = args.out or data_folder()
     for name in args.scene or SCENE_NAMES:
         scan = simulate(name)
         print(f"{write_scan(scan, out)[0].name}: {len(scan.points)} points")
