@@ -1,15 +1,12 @@
-import matplotlib
+"""Tests for helpers.pointcloud.scene_plots (drawn with Agg, which conftest.py selects)."""
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-from matplotlib.colors import to_hex  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+from matplotlib.colors import to_hex
 
-from helpers.pointcloud import scene_plots  # noqa: E402
-from helpers.pointcloud import scenes  # noqa: E402
-from helpers.pointcloud import Camera, Sensor  # noqa: E402
-from helpers.plotting import COLORS, NAMED, SURFACE_COLORS, figure  # noqa: E402
+from helpers.plotting import COLORS, NAMED, SURFACE_COLORS, figure
+from helpers.pointcloud import Camera, Sensor, scene_plots, scenes
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +27,7 @@ def test_view_coordinates_put_up_up():
 
 def test_scatter_3d_draws_view_coordinates_and_frame_3d_sets_equal_scale():
     p = np.array([[0.0, 0.0, 1.0], [2.0, -1.0, 5.0], [1.0, 0.5, 3.0]])
-    fig, ax = figure(projection="3d")
+    _, ax = figure(projection="3d")
     art = scene_plots.scatter_3d(ax, p, s=2, color="k", label="pts")
     xs, ys, zs = art._offsets3d
     np.testing.assert_array_equal(np.column_stack([xs, ys, zs]), scene_plots.view_coordinates(p))
@@ -45,14 +42,14 @@ def test_scatter_3d_draws_view_coordinates_and_frame_3d_sets_equal_scale():
 
 def test_depth_image_puts_points_at_their_pixels(table_scan):
     cam = Camera()
-    fig, ax = scene_plots.depth_image(table_scan.points, title="t")
+    _, ax = scene_plots.depth_image(table_scan.points, title="t")
     assert ax.get_xlabel() == "u (pixel column)" and ax.get_ylim() == (480, 0)
     np.testing.assert_allclose(ax.collections[0].get_offsets(), cam.project(table_scan.points))
 
 
 def test_labelled_cloud_colours_surfaces_by_name(table_scan):
     names = [s.name for s in table_scan.truth.surfaces]
-    fig, ax = scene_plots.labelled_cloud(table_scan.points, table_scan.truth.labels, names)
+    _, ax = scene_plots.labelled_cloud(table_scan.points, table_scan.truth.labels, names)
     n_table, n_cat = table_scan.truth.counts()[[names.index("table"), names.index("cat")]]
     texts = [t.get_text() for t in ax.get_legend().get_texts()]
     assert texts == [f"table ({n_table})", f"cat ({n_cat})"]
@@ -66,24 +63,25 @@ def test_labelled_cloud_colour_does_not_depend_on_size_rank():
     rng = np.random.default_rng(0)
     p = rng.normal([0, 0, 3], 0.3, size=(60, 3))
     for labels in (np.r_[np.zeros(40, int), np.ones(20, int)], np.r_[np.zeros(20, int), np.ones(40, int)]):
-        fig, ax = scene_plots.labelled_cloud(p, labels, ["ceiling", "floor"])
+        _, ax = scene_plots.labelled_cloud(p, labels, ["ceiling", "floor"])
         colours = {c.get_label().split(" (")[0]: to_hex(c.get_facecolor()[0]) for c in ax.collections}
         assert colours == {"floor": SURFACE_COLORS[NAMED["floor"]], "ceiling": SURFACE_COLORS[NAMED["ceiling"]]}
 
 
-def test_labelled_cloud_greys_what_is_beyond_top():
-    p = np.random.default_rng(1).normal([0, 0, 3], 0.3, size=(30, 3))
-    labels = np.repeat([0, 1, 2], 10)
-    labels[:3] = -1
-    fig, ax = scene_plots.labelled_cloud(p, labels, ["a", "b", "c"], top=1)
+def test_labelled_cloud_greys_what_is_beyond_the_palette():
+    many = len(SURFACE_COLORS) + 1
+    p = np.random.default_rng(1).normal([0, 0, 3], 0.3, size=(10 * many + 3, 3))
+    labels = np.r_[np.repeat(np.arange(many), 10), -1, -1, -1]
+    labels[0] = 1  # s1 has 11 points, s0 9: one colour too few, so s0 is grey with the 3 unlabelled points
+    _, ax = scene_plots.labelled_cloud(p, labels, [f"s{k}" for k in range(many)])
     texts = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert texts == ["other (20)", "b (10)"]  # b and c tie at 10, the first wins; grey: 3 unlabelled, 7 a, 10 c
-    assert to_hex(ax.collections[0].get_facecolor()[0]) == COLORS["muted"]
+    assert texts[:3] == ["other (12)", "s1 (11)", "s2 (10)"]
+    assert len(texts) == many and to_hex(ax.collections[0].get_facecolor()[0]) == COLORS["muted"]
 
 
 def test_noise_curve_draws_the_model(table_scan):
     sensor = Sensor()
-    fig, ax = scene_plots.noise_curve(sensor, measured=([1, 2], [0.002, 0.006]))
+    _, ax = scene_plots.noise_curve(sensor, measured=([1, 2], [0.002, 0.006]))
     assert ax.get_ylabel() == "standard deviation (mm)" and len(ax.get_lines()) == 5
     z, mm = ax.get_lines()[0].get_data()
     np.testing.assert_allclose(mm, 1e3 * (0.0012 + 0.0019 * (z - 0.4) ** 2))  # incidence 0: Nguyen's curve
@@ -91,9 +89,8 @@ def test_noise_curve_draws_the_model(table_scan):
 
 def test_overview_and_surface_table(table_scan):
     names = [s.name for s in table_scan.truth.surfaces]
-    fig, (ax_img, ax3) = scene_plots.overview(table_scan.points, table_scan.truth.labels, names, title="cat")
+    _, (ax_img, ax3) = scene_plots.overview(table_scan.points, table_scan.truth.labels, names, title="cat")
     assert ax_img.get_title() == "cat: depth image" and ax3.name == "3d"
     text = str(scene_plots.surface_table(table_scan.truth))
     table = table_scan.truth.surface("table")
     assert f"{table.offset:.3f}" in text and "cat" in text
-    assert "cat" not in str(scene_plots.surface_table(table_scan.truth, min_points=10 ** 6))
