@@ -1,10 +1,8 @@
-"""The candidate functions for identifying a function from samples (the "atoms"), and how sums of them print.
+"""The candidate functions ("atoms") for identifying a function from samples, and how sums of them print.
 
-For samples spanning [a, b] the candidates are the powers ``1, x, x**2, ..., x**D`` and the sinusoids
-``cos(k*pi*(x - a)/(b - a))``, ``sin(k*pi*(x - a)/(b - a))`` for ``k = 1..K`` (on [0, 1]: the course's
-hint basis 1, x, x**2, ..., cos(pi x), sin(pi x), cos(2 pi x), ...).  Each function is an :class:`Atom`.
-A :class:`Piece` is such a sum on an interval; it prints as plain text or LaTeX, with coefficients
-written as simple fractions when they are one (``-37.5`` prints as ``-75/2``).
+For samples spanning [a, b]: the powers 1, x, ..., x**D and cos, sin of k*pi*(x - a)/(b - a), k = 1..K (on [0, 1]
+the course's hint basis).  A :class:`Piece` is a sum of atoms on an interval; it prints as text or LaTeX, with
+coefficients that are simple fractions written as such (-37.5 prints as -75/2).
 """
 
 from __future__ import annotations
@@ -49,18 +47,10 @@ class Atom:
         return 0.0 if self.kind == "power" else self.k * math.pi / (self.b - self.a)
 
     def __call__(self, x: np.ndarray | float) -> np.ndarray:
-        return self.derivative(x, 0)
-
-    def derivative(self, x: np.ndarray | float, order: int = 1) -> np.ndarray:
-        """The ``order``-th derivative at x: k!/(k-m)! x**(k-m) for a power, omega**m cos/sin(phase + m pi/2)."""
-        checks.integer(order, "order", minimum=0)  # a negative order would silently scale a sinusoid
         x = np.asarray(x, dtype=float)
         if self.kind == "power":
-            if order > self.k:
-                return np.zeros_like(x)
-            return math.perm(self.k, order) * x ** (self.k - order)
-        phase = self.omega * (x - self.a) + order * math.pi / 2
-        return self.omega**order * (np.cos(phase) if self.kind == "cos" else np.sin(phase))
+            return x**self.k
+        return (np.cos if self.kind == "cos" else np.sin)(self.omega * (x - self.a))
 
     def _argument(self, latex: bool) -> str:
         """The sinusoid's argument omega*(x - a) with omega/pi = p/q in lowest terms when simple:
@@ -172,12 +162,7 @@ def _magnitude(c: float, tol: float | None, latex: bool) -> tuple[str, bool]:
     if f is not None:
         if f.denominator == 1:
             return str(f.numerator), f == 1
-        q = f.denominator
-        while q % 2 == 0:
-            q //= 2
-        while q % 5 == 0:
-            q //= 5
-        if f.denominator <= SHOWN_DENOMINATOR or q != 1:
+        if f.denominator <= SHOWN_DENOMINATOR or 10**20 % f.denominator:  # q <= 1e6: a decimal if q divides 10^20
             return (rf"\frac{{{f.numerator}}}{{{f.denominator}}}" if latex
                     else f"{f.numerator}/{f.denominator}"), False
         return format(float(f), ".15g"), False  # a terminating decimal such as 0.1369
@@ -232,37 +217,23 @@ class Piece:
     last: int
     uncertainties: tuple[float, ...] = ()  # of the coefficients (units of each), from the data's error level
 
-    def __post_init__(self) -> None:
-        for a in self.atoms:
-            checks.instance(a, Atom, "atoms", "a tuple of Atom")
-        checks.length(self.coefficients, "coefficients", len(self.atoms), "coefficients (one per atom)")
-        if self.uncertainties:
-            checks.length(self.uncertainties, "uncertainties", len(self.atoms), "uncertainties (one per coefficient)")
-
     @property
     def terms(self) -> Mapping[str, float]:
         """Term label -> coefficient, e.g. {'x': 10.0, 'x^2': -1.0}."""
         return MappingProxyType({a.label: c for a, c in zip(self.atoms, self.coefficients)})
 
     def __call__(self, x: np.ndarray | float) -> np.ndarray:
-        return self.derivative(x, 0)
-
-    def derivative(self, x: np.ndarray | float, order: int = 1) -> np.ndarray:
-        """The ``order``-th derivative of the piece's formula at x (also outside [lo, hi])."""
+        """The piece's formula at x (also outside [lo, hi])."""
         x = np.asarray(x, dtype=float)
-        return sum((c * a.derivative(x, order) for a, c in zip(self.atoms, self.coefficients)), np.zeros_like(x))
-
-    def _uncertainties(self) -> tuple[float, ...] | None:
-        return self.uncertainties if len(self.uncertainties) == len(self.coefficients) else None
+        return sum((c * a(x) for a, c in zip(self.atoms, self.coefficients)), np.zeros_like(x))
 
     def exact_coefficient(self, j: int) -> Fraction | None:
         """Coefficient j as the simple fraction it is within its uncertainty, or None."""
-        u = self._uncertainties()
         c = self.coefficients[j]
-        return as_fraction(c, tol=None if u is None else max(u[j], 1e-15 * abs(c)))
+        return as_fraction(c, tol=max(self.uncertainties[j], 1e-15 * abs(c)) if self.uncertainties else None)
 
     def __str__(self) -> str:
-        return format_sum(self.atoms, self.coefficients, uncertainties=self._uncertainties())
+        return format_sum(self.atoms, self.coefficients, uncertainties=self.uncertainties or None)
 
     def latex(self) -> str:
-        return format_sum(self.atoms, self.coefficients, latex=True, uncertainties=self._uncertainties())
+        return format_sum(self.atoms, self.coefficients, latex=True, uncertainties=self.uncertainties or None)

@@ -1,9 +1,8 @@
 """Identify the simplest analytic description of samples: breakpoints, then a sparse fit per piece.
 
-``identify(x, y)`` finds where a low-order finite difference of the samples jumps (a breakpoint), and on
-each piece picks the fewest functions of :func:`helpers.candidates.candidates` (powers and sinusoids)
-whose least-squares combination reproduces the samples to the data's precision
-(:func:`helpers.sparse_fit.sparse_fit`).  Reading the samples: :mod:`helpers.samples`.
+``identify(x, y)`` splits where a finite difference of the samples jumps (a breakpoint) and on each piece picks
+the fewest candidate functions (:mod:`helpers.candidates`) that reproduce the samples to their rounding
+(:func:`helpers.sparse_fit.sparse_fit`).
 """
 
 from __future__ import annotations
@@ -22,14 +21,13 @@ from helpers.samples import MIN_SAMPLES as MIN_PIECE, check_samples
 from helpers.sparse_fit import MAX_LIMIT, rounding_noise, sparse_fit
 
 MIN_CONTRAST = 10.0  # a break must stand out this much above the differences' background
+MAX_MATRIX = 4_000_000  # largest design matrix (samples x candidates, 32 MB) the search may build
 
 
 @dataclass(frozen=True)
 class BreakEstimate:
-    """Where the samples' finite differences jump most: the stencil y[index..index+order] straddles a break.
-
-    ``contrast`` = |D^m y| there / (its largest value on the flanks + noise of D^m y), at the best order m.
-    """
+    """Where the finite differences jump most: the stencil y[index..index+order] straddles a break.
+    ``contrast`` = |D^m y| there / (its largest value on the flanks + noise of D^m y), at the best order m."""
 
     index: int
     order: int
@@ -37,14 +35,12 @@ class BreakEstimate:
 
 
 def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8, noise: float | None = None) -> BreakEstimate:
-    """The most isolated jump of the m-th differences D^m y_i = sum_k (-1)^(m-k) C(m, k) y_(i+k), m = 1..max_order.
+    """The most isolated jump of the differences D^m y_i = sum_k (-1)^(m-k) C(m, k) y_(i+k), m = 1..max_order.
 
-    A smooth piece sampled at spacing h has D^m y ~ (omega h)^m, shrinking with m when omega h < 1, while a
-    jump of the j-th derivative gives D^m y ~ 2^m h^j at the m stencils that straddle it.  Each |D^m y_i| is
-    compared with the largest |D^m y| on its flanks -- the 2(m + 1) values on each side beyond the m + 1
-    nearest (the smooth background; other breaks further away do not interfere) -- plus the rounding noise
-    sqrt(C(2m, m)) * max sigma_i (:func:`helpers.sparse_fit.rounding_noise`; or ``noise``, when given, for
-    max sigma_i, units of y).  The largest ratio wins.
+    A smooth piece at spacing h has D^m y ~ (omega h)^m, while a jump of the j-th derivative gives D^m y ~ 2^m h^j
+    at the stencils straddling it.  Each |D^m y_i| is compared with the largest |D^m y| on its flanks (the 2(m + 1)
+    values on each side beyond the m + 1 nearest) plus sqrt(C(2m, m)) * noise, where noise is max sigma_i
+    (:func:`helpers.sparse_fit.rounding_noise`, or ``noise`` when given, units of y).  The largest ratio wins.
     """
     y = checks.real_array(y, "y", ndim=1, min_rows=4)
     checks.integer(max_order, "max_order", minimum=1)
@@ -65,9 +61,8 @@ def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8, noise: 
 
 
 def vanishing_order(y: np.ndarray, sigma: np.ndarray, max_order: int = 8) -> int:
-    """The lowest order k whose differences D^k y are all zero to rounding, |D^k y_i| <= 100 * 2^k * max sigma_i
-    (a difference of order k of values rounded to +-sigma is uncertain by up to 2^k sigma): the degree of a
-    polynomial piece plus one.  ValueError when no order up to ``max_order`` vanishes (not a polynomial piece)."""
+    """The lowest order k with every |D^k y_i| <= 100 * 2^k * max sigma_i (zero to rounding): the degree of a
+    polynomial piece plus one.  ValueError when no order up to ``max_order`` vanishes."""
     y = checks.real_array(y, "y", ndim=1)
     for k in range(1, min(max_order, y.size - 2) + 1):
         if np.max(np.abs(np.diff(y, k))) <= 100 * 2**k * float(np.max(sigma)):
@@ -79,63 +74,41 @@ def vanishing_order(y: np.ndarray, sigma: np.ndarray, max_order: int = 8) -> int
 @dataclass(frozen=True)
 class IdentifiedFunction:
     """A piecewise sum of candidate functions; piece k covers (lo_k, hi_k], the first also its lo.
-
-    ``resolution[k]`` (units of x) is how well the data pin down breakpoint k: 0 at a shared sample,
-    else the half width of the range where the two pieces agree to the data's error level.
-    """
+    ``resolution[k]`` (units of x): how well the data pin down breakpoint k (0 at a shared sample)."""
 
     pieces: tuple[Piece, ...]
     resolution: tuple[float, ...] = ()
 
     @property
     def breakpoints(self) -> tuple[float, ...]:
-        """The x where one piece hands over to the next (units of x)."""
         return tuple(p.hi for p in self.pieces[:-1])
 
-    @property
-    def n_terms(self) -> int:
-        return sum(len(p.atoms) for p in self.pieces)
-
-    def piece_index(self, x: np.ndarray | float) -> np.ndarray:
-        """Which piece covers each x; x beyond the samples goes to the first or last piece."""
-        return np.searchsorted(np.array(self.breakpoints), np.asarray(x, dtype=float), side="left")
-
-    def derivative(self, x: np.ndarray | float, order: int = 1) -> np.ndarray:
-        """The ``order``-th derivative of the piece covering each x (at a breakpoint: the left piece's)."""
-        x = np.asarray(x, dtype=float)
-        k = self.piece_index(x)
-        out = np.zeros_like(x)
-        for i, piece in enumerate(self.pieces):
-            out = np.where(k == i, piece.derivative(x, order), out)
-        return out
-
     def __call__(self, x: np.ndarray | float) -> np.ndarray:
-        return self.derivative(x, 0)
+        """The piece covering each x (at a breakpoint the left one; beyond the samples the first or last)."""
+        x = np.asarray(x, dtype=float)
+        k = np.searchsorted(np.array(self.breakpoints), x, side="left")
+        return np.select([k == i for i in range(len(self.pieces))], [p(x) for p in self.pieces])
 
     def _point(self, v: float, k: int) -> str:
         """End point or breakpoint k - 1, with the digits its resolution supports."""
         r = self.resolution[k - 1] if 0 < k < len(self.pieces) and self.resolution else 0.0
         return format(float(v), ".12g") if r == 0 or v == 0 else ("-" if v < 0 else "") + significant(v, r)
 
-    def _interval(self, i: int, latex: bool) -> str:
+    def interval_latex(self, i: int, latex: bool = True) -> str:
+        """Piece i's interval in LaTeX (``0 \\le x \\le 5``, ``5 < x \\le 10``) or plain text."""
         p, le = self.pieces[i], (r"\le" if latex else "<=")
-        lo, hi = self._point(p.lo, i), self._point(p.hi, i + 1)
-        return f"{lo} {le if i == 0 else '<'} x {le} {hi}"
+        return f"{self._point(p.lo, i)} {le if i == 0 else '<'} x {le} {self._point(p.hi, i + 1)}"
 
     def __str__(self) -> str:
         formulas = [str(p) for p in self.pieces]
         width = max(len(f) for f in formulas)
-        return "\n".join(f"{f.ljust(width)}   for {self._interval(i, False)}" for i, f in enumerate(formulas))
-
-    def interval_latex(self, i: int) -> str:
-        """Piece i's interval in LaTeX: ``0 \\le x \\le 5``, ``5 < x \\le 10``."""
-        return self._interval(i, True)
+        return "\n".join(f"{f.ljust(width)}   for {self.interval_latex(i, False)}" for i, f in enumerate(formulas))
 
     def latex(self) -> str:
         """``f(x) = ...`` in LaTeX, a ``cases`` environment when there are several pieces."""
         if len(self.pieces) == 1:
-            return rf"f(x) = {self.pieces[0].latex()}, \quad {self._interval(0, True)}"
-        rows = r" \\ ".join(f"{p.latex()} & {self._interval(i, True)}" for i, p in enumerate(self.pieces))
+            return rf"f(x) = {self.pieces[0].latex()}, \quad {self.interval_latex(0)}"
+        rows = r" \\ ".join(f"{p.latex()} & {self.interval_latex(i)}" for i, p in enumerate(self.pieces))
         return rf"f(x) = \begin{{cases}} {rows} \end{{cases}}"
 
     def _repr_latex_(self) -> str:
@@ -149,7 +122,7 @@ class IdentifiedFunction:
             if f is not None:
                 return sympy.Rational(f.numerator, f.denominator)
             c = p.coefficients[j]
-            tol = p.uncertainties[j] if len(p.uncertainties) == len(p.coefficients) else 1e-12 * abs(c)
+            tol = p.uncertainties[j] if p.uncertainties else 1e-12 * abs(c)
             return sympy.Float(("-" if c < 0 else "") + significant(c, max(tol, 1e-15 * abs(c))))
 
         return [sum((coef(p, j) * a.sympy(x) for j, a in enumerate(p.atoms)), sympy.Integer(0)) for p in self.pieces]
@@ -170,13 +143,9 @@ def piece_candidates(x0: float, xn: float, lo: float, hi: float, max_degree: int
     return atoms + tuple(w for w in candidates(lo, hi, 0, max_frequency)[1:] if not known(w))
 
 
-MAX_MATRIX = 4_000_000  # largest design matrix (samples x candidates, 32 MB) the search may build; its beam holds 8
-
-
 @dataclass
 class _Search:
-    """The search of :func:`identify` over the samples y (scaled to magnitude about 1) with error levels sigma:
-    sparse fits of samples i..j and their best splits, each remembered (the recursion meets them many times)."""
+    """The search of :func:`identify`: sparse fits of samples i..j and their best splits, each remembered."""
 
     x: np.ndarray
     y: np.ndarray
@@ -187,7 +156,7 @@ class _Search:
     max_pieces: int
     fits: dict = field(default_factory=dict)
     found: dict = field(default_factory=dict)
-    contrast: dict = field(default_factory=dict)  # (i, j) -> the clearest jump's contrast, where none was enough
+    contrast: dict = field(default_factory=dict)  # (i, j) -> the clearest jump's contrast, where none sufficed
 
     def fit(self, i: int, j: int) -> Piece | None:
         """The sparse fit of samples i..j (inclusive) by :func:`piece_candidates`, or None."""
@@ -208,9 +177,8 @@ class _Search:
         return self.found[i, j]
 
     def locate(self, i: int, j: int) -> tuple[int, int] | None:
-        """The samples start..stop that may hold the break in i..j, from the differences of every s-th sample
-        (s = 1, 2, 4, ...: a coarser step lifts a derivative's jump above the rounding noise, so that the break
-        is found whatever the number of samples); None when no jump stands out by MIN_CONTRAST."""
+        """The samples start..stop that may hold the break in i..j, from the differences of every s-th sample,
+        s = 1, 2, 4, ... (a coarser step lifts a derivative's jump above the noise); None if none stands out."""
         _require_uniform(self.x[i:j + 1])
         noise = float(np.max(self.sigma[i:j + 1]))
         stride, clearest = 1, 0.0
@@ -225,9 +193,8 @@ class _Search:
         return None
 
     def shortlist(self, i: int, j: int, window: tuple[int, int]) -> range:
-        """The samples p in the window where the break may sit: when the samples left and right of the window
-        each fit one piece, only those p that the left formula reproduces up to and the right one beyond
-        (|r| <= 10 MAX_LIMIT sigma: a filter; the fits of the split judge).  Else the whole window."""
+        """The samples p of the window where the break may sit: when the samples either side of it fit one
+        piece each, those that the left formula reproduces up to and the right one beyond (to 10 MAX_LIMIT sigma)."""
         lo, hi = window[0] - 1, window[1]
         left = self.fit(i, lo - 1) if lo - i >= MIN_PIECE else None
         right = self.fit(hi + 1, j) if j - hi >= MIN_PIECE else None
@@ -241,8 +208,7 @@ class _Search:
         return range(first, min(last, hi))
 
     def split(self, i: int, j: int) -> tuple[Piece, ...] | None:
-        """The best split of samples i..j near the located break: a shared sample p (a continuous f) or a gap
-        p, p + 1 (a jump); fewest pieces, then fewest terms, then shared samples, then smallest residual."""
+        """The best split of samples i..j at a shared sample p or a gap p, p + 1 near the located break."""
         window = self.locate(i, j)
         if window is None:
             return None
@@ -265,75 +231,61 @@ class _Search:
         return best
 
 
-def _scaled_samples(y: np.ndarray, digits: int) -> tuple[np.ndarray, np.ndarray, int]:
-    """(y 2**-E, sigma 2**-E, E) with 2**E about max|y|: exact scaling, so that samples of any size (1e-300,
-    1e300) neither underflow nor overflow in the weights 1/sigma; the result is scaled back at the end."""
-    if np.max(np.abs(y)) < np.finfo(float).tiny:
-        raise ValueError(f"y: every sample is subnormal (|y| < {np.finfo(float).tiny:.3g}), so none holds {digits} "
-                         f"significant digits; multiply y by a power of ten first")
-    E = int(np.frexp(np.max(np.abs(y)))[1])
-    return np.ldexp(y, -E), rounding_noise(y, digits, exponent=E), E
-
-
-def _check_search(x: np.ndarray, max_degree: int, max_frequency: int, max_terms: int, max_pieces: int) -> None:
-    """Refuse at once a search that cannot finish or would overflow (before any candidate is built)."""
+def _check_search(x: np.ndarray, y: np.ndarray, max_degree: int, max_frequency: int, max_terms: int,
+                  max_pieces: int) -> None:
+    """Refuse at once a search that cannot finish, overflows, or has no digits to work with."""
     for value, name in ((max_degree, "max_degree"), (max_frequency, "max_frequency"), (max_pieces, "max_pieces")):
         checks.integer(value, name, minimum=1 if name == "max_pieces" else 0)
     checks.integer(max_terms, "max_terms", minimum=1)
     size = x.size * (max_degree + 1 + 4 * max_frequency)  # powers, then sinusoids of the span and of a piece
     if size > MAX_MATRIX:
         raise ValueError(f"max_degree, max_frequency: {max_degree} and {max_frequency} on {x.size} samples need a "
-                         f"design matrix of {size:,} numbers (more than {MAX_MATRIX:,}); a sparse description has "
-                         f"at most {max_terms} terms: lower them")
-    if max_degree * math.log10(max(float(np.max(np.abs(x))), 1.0)) > 300:  # the design matrix would overflow
+                         f"design matrix of {size:,} numbers (more than {MAX_MATRIX:,}): lower them")
+    if max_degree * math.log10(max(float(np.max(np.abs(x))), 1.0)) > 300:
         raise ValueError(f"x: |x| up to {np.max(np.abs(x)):.3g} overflows x^{max_degree} in double precision; "
                          f"rescale x (to [0, 1], say) or lower max_degree")
+    if 0 < np.max(np.abs(y)) < np.finfo(float).tiny:
+        raise ValueError(f"y: every sample is subnormal (|y| < {np.finfo(float).tiny:.3g}), so none holds its "
+                         f"significant digits; multiply y by a power of ten first")
 
 
 def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_degree: int = 8,
              max_frequency: int = 10, max_terms: int = 10, max_pieces: int = 4) -> IdentifiedFunction:
-    """The simplest piecewise description of samples (x_i, y_i) by candidate functions.
+    """The simplest piecewise description of samples (x_i, y_i) given to ``digits`` significant digits.
 
-    Try one sparse fit on all samples; if no subset of <= max_terms atoms is exact, split where the finite
-    differences jump (:func:`locate_break`), trying the break at each sample near the jump (both pieces
-    share it: the function is continuous there) and in each gap between samples (a jump in value), and
-    recurse on both sides.  The best split has the fewest pieces, then the fewest terms, then shared samples.
-    Each piece uses :func:`piece_candidates`; "exact" is judged against each sample's rounding to ``digits``
-    significant digits (:func:`helpers.sparse_fit.rounding_noise`).  Raises ValueError when no description
-    exists, saying so when it is the break that could not be located.
+    One sparse fit on all samples (:func:`piece_candidates`); failing that, a split where the finite
+    differences jump (:func:`locate_break`), trying each sample near the jump as a shared end point (f
+    continuous) and each gap as a jump, recursively: fewest pieces, then fewest terms, then shared samples.
+    The samples are scaled by 2**-E (exactly) so that the weights 1/sigma neither underflow nor overflow.
+    ValueError when no description exists, saying so when it is the break that could not be located.
     """
     x, y = check_samples(x, y)
     checks.integer(digits, "digits", minimum=1, maximum=17)
-    _check_search(x, max_degree, max_frequency, max_terms, max_pieces)
+    _check_search(x, y, max_degree, max_frequency, max_terms, max_pieces)
     if not np.any(y):
         return IdentifiedFunction((Piece(float(x[0]), float(x[-1]), (), (), 0.0, 0, x.size - 1, ()),))  # f = 0
-    scaled, sigma, E = _scaled_samples(y, digits)
-    search = _Search(x, scaled, sigma, max_degree, max_frequency, max_terms, max_pieces)
+    E = int(np.frexp(np.max(np.abs(y)))[1])
+    sigma = np.ldexp(rounding_noise(y, digits), -E)
+    search = _Search(x, np.ldexp(y, -E), sigma, max_degree, max_frequency, max_terms, max_pieces)
     pieces = search.solve(0, x.size - 1)
+    if pieces is None and (0, x.size - 1) in search.contrast:  # the break, not the candidates, is what failed
+        raise ValueError(f"y: no sparse description found on one piece, and no break could be located to split at "
+                         f"(the largest jump of the differences stands {search.contrast[0, x.size - 1]:.2g} times "
+                         f"above its background at every step tried, below {MIN_CONTRAST:g}): f is no sparse "
+                         f"combination of the candidates, or its break is too faint for {digits} digits")
     if pieces is None:
-        faint = (0, x.size - 1) in search.contrast  # the break, not the candidates, is what failed
-        raise ValueError(
-            f"y: no sparse description found on one piece, and no break could be located to split at (the "
-            f"differences' largest jump stands {search.contrast[0, x.size - 1]:.2g} times above its background, "
-            f"below the {MIN_CONTRAST:g} needed, at every step tried): either f is no sparse combination of the "
-            f"candidates, or its break is too faint for {digits} digits" if faint else
-            f"y: no sparse description found: no combination of <= {max_terms} candidate functions "
-            f"(powers up to x^{max_degree}, sin/cos up to k = {max_frequency}) on <= {max_pieces} pieces "
-            f"reproduces the samples to {digits} significant digits, or several do equally well "
-            f"(too few digits to tell them apart, or a term from zero)")
-    joined = _join(pieces, x, sigma)
-    return replace(joined, pieces=tuple(_scaled(p, E) for p in joined.pieces))
-
-
-def _scaled(piece: Piece, exponent: int) -> Piece:
-    """``piece`` with its coefficients, their uncertainties and its RMS residual times 2**exponent (exact)."""
-    up = lambda v: tuple(float(np.ldexp(t, exponent)) for t in v)  # noqa: E731
-    return replace(piece, coefficients=up(piece.coefficients), uncertainties=up(piece.uncertainties),
-                   rms_residual=float(np.ldexp(piece.rms_residual, exponent)))
+        raise ValueError(f"y: no sparse description found: no combination of <= {max_terms} candidate functions "
+                         f"(powers up to x^{max_degree}, sin/cos up to k = {max_frequency}) on <= {max_pieces} "
+                         f"pieces reproduces the samples to {digits} significant digits, or several do equally well "
+                         f"(too few digits to tell them apart, or a term from zero)")
+    up = lambda v: tuple(float(np.ldexp(t, E)) for t in v)  # noqa: E731
+    pieces = tuple(replace(p, coefficients=up(p.coefficients), uncertainties=up(p.uncertainties),
+                           rms_residual=float(np.ldexp(p.rms_residual, E))) for p in pieces)
+    return _join(pieces, x, np.ldexp(sigma, E))
 
 
 def _require_uniform(x: np.ndarray, rtol: float = 1e-6) -> None:
-    """Finite differences need equal spacing: raise ValueError when steps differ by more than rtol*mean step."""
+    """Finite differences need equal spacing: ValueError when steps differ by more than rtol * mean step."""
     steps = np.diff(x)
     if np.max(np.abs(steps - steps.mean())) > rtol * steps.mean():
         raise ValueError(f"x: samples must be uniformly spaced to locate a breakpoint by finite differences, "
@@ -341,23 +293,18 @@ def _require_uniform(x: np.ndarray, rtol: float = 1e-6) -> None:
 
 
 def _handover(left: Piece, right: Piece, a: float, b: float, tol: float) -> tuple[float, float]:
-    """(breakpoint, resolution) in the gap (a, b) between two pieces' samples.
-
-    Where the pieces agree to tol over a range (they join smoothly), the middle of that range; else where
-    they cross (brentq), resolved to tol/|slope|; else, with no crossing, the middle of the gap.
-    """
+    """(breakpoint, resolution) in the gap (a, b) between two pieces' samples: the middle of the range where
+    they agree to tol (a smooth join), else where they cross (brentq, resolved to tol/|slope|), else the middle."""
     t = np.linspace(a, b, 2001)
     gap = left(t) - right(t)
     flat = np.flatnonzero(np.abs(gap) <= tol)
     if flat.size >= 3:
-        lo, hi = t[flat[0]], t[flat[-1]]
-        return 0.5 * (lo + hi), 0.5 * (hi - lo) + (t[1] - t[0])
-    g = lambda v: float(left(v) - right(v))  # noqa: E731
-    if g(a) * g(b) < 0:
-        at = brentq(g, a, b, xtol=1e-15 * max(1.0, abs(a), abs(b)))
-        slope = abs(float(left.derivative(at) - right.derivative(at)))
-        return at, min(0.5 * (b - a), max(tol / slope if slope > 0 else math.inf, 1e-15 * max(1.0, abs(at))))
-    return 0.5 * (a + b), 0.5 * (b - a)
+        return 0.5 * (t[flat[0]] + t[flat[-1]]), 0.5 * (t[flat[-1]] - t[flat[0]]) + (t[1] - t[0])
+    if gap[0] * gap[-1] >= 0:
+        return 0.5 * (a + b), 0.5 * (b - a)
+    at = brentq(lambda v: float(left(v) - right(v)), a, b, xtol=1e-15 * max(1.0, abs(a), abs(b)))
+    slope = abs(float(np.interp(at, t, np.gradient(gap, t))))
+    return at, min(0.5 * (b - a), max(tol / slope if slope > 0 else math.inf, 1e-15 * max(1.0, abs(at))))
 
 
 def _join(pieces: tuple[Piece, ...], x: np.ndarray, sigma: np.ndarray) -> IdentifiedFunction:
@@ -365,9 +312,8 @@ def _join(pieces: tuple[Piece, ...], x: np.ndarray, sigma: np.ndarray) -> Identi
     out, resolution = list(pieces), []
     for k in range(len(out) - 1):
         left, right = out[k], out[k + 1]
-        if right.first == left.last:
-            at, r = float(x[left.last]), 0.0
-        else:
+        at, r = float(x[left.last]), 0.0
+        if right.first != left.last:
             tol = MAX_LIMIT * float(max(sigma[left.last], sigma[right.first]))
             at, r = _handover(left, right, float(x[left.last]), float(x[right.first]), tol)
         out[k], out[k + 1] = replace(left, hi=at), replace(right, lo=at)

@@ -4,7 +4,6 @@ from fractions import Fraction
 import numpy as np
 import pytest
 from rejections import each_rejection, rejects
-import sympy
 
 from helpers.candidates import Atom, Piece, as_fraction, design_matrix, candidates, format_sum, significant
 
@@ -15,16 +14,6 @@ def test_atoms_evaluate_their_closed_forms():
     np.testing.assert_allclose(Atom("sin", 2, 5, 10)(x), np.sin(2 * np.pi * (x - 5) / 5), atol=1e-15)
     np.testing.assert_allclose(Atom("cos", 3, 5, 10)(x), np.cos(3 * np.pi * (x - 5) / 5), atol=1e-15)
     assert Atom("cos", 1, 0, 2).omega == pytest.approx(np.pi / 2)
-
-
-@pytest.mark.parametrize("atom", [Atom("power", 4), Atom("power", 1), Atom("sin", 3, -1, 2), Atom("cos", 2, 5, 10)])
-def test_derivatives_match_sympy(atom):
-    X = sympy.Symbol("x")
-    x = np.linspace(-1, 10, 23)
-    for order in range(5):
-        expected = sympy.lambdify(X, sympy.diff(atom.sympy(X), X, order), "numpy")(x)
-        np.testing.assert_allclose(atom.derivative(x, order), np.broadcast_to(expected, x.shape),
-                                   rtol=1e-12, atol=1e-9)
 
 
 def test_labels_and_latex():
@@ -97,31 +86,17 @@ def test_piece_maps_labels_to_coefficients_and_evaluates():
     p = Piece(0.0, 1.0, atoms, (2.0, -0.5), 0.0, 0, 10)
     assert dict(p.terms) == {"x": 2.0, "cos(pi*x)": -0.5}
     assert p(0.5) == pytest.approx(1.0)
-    assert p.derivative(0.5) == pytest.approx(2 + 0.5 * np.pi)
     assert str(p) == "2*x - 1/2*cos(pi*x)"
     with pytest.raises(TypeError):
         p.terms["x"] = 3.0  # read-only
 
 
-X1 = (Atom("power", 1),)
-
 #: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
 REJECTED = {
-    "coefficients for atoms": (lambda: Piece(0.0, 1.0, X1, (1.0, 2.0), 0.0, 0, 10), ValueError,
-                               "coefficients: need 1 coefficients (one per atom), got 2"),
-    "uncertainties of a piece": (lambda: Piece(0.0, 1.0, X1, (1.0,), 0.0, 0, 10, (1e-3, 1e-3)), ValueError,
-                                 "uncertainties: need 1 uncertainties (one per coefficient), got 2"),
     "kind": (lambda: Atom("tan", 1), ValueError, "kind: must be one of"),
-    "power k negative": (lambda: Atom("power", -1), ValueError, "k: need an integer >= 0"),
     "sinusoid k 0": (lambda: Atom("sin", 0), ValueError, "k: need an integer >= 1"),
-    "max_degree": (lambda: candidates(0, 1, max_degree=-1), ValueError, "max_degree: need an integer >= 0"),
-    "design on 2-D x": (lambda: design_matrix(candidates(0, 1), np.zeros((2, 2))), ValueError,
-                        "x: need a 1-d array"),
-    "order negative": (lambda: Atom("sin", 2).derivative(1.0, -1), ValueError, "order: need an integer >= 0"),
     "coefficients per atom": (lambda: format_sum(candidates(0, 1, 1, 0), [1.0]), ValueError,
                               "coefficients: need 2 coefficients (one per atom), got 1"),
-    "uncertainties per coefficient": (lambda: format_sum(candidates(0, 1, 1, 0), [1.0, 2.0], uncertainties=[1e-3]),
-                                      ValueError, "uncertainties: need 2 uncertainties (one per coefficient), got 1"),
 }
 
 

@@ -97,8 +97,7 @@ def test_the_2015_answer_is_smooth_at_the_break(answer):
     left, right = answer.sympy(X)
     assert sympy.expand(left - (10 * X - X**2)) == 0
     assert sympy.expand(right - (25 + (X - 5) ** 3 / 2)) == 0  # value 25, slope 0, curvature 0 at x = 5
-    assert answer.derivative(5.0 - 1e-12, 2) == pytest.approx(-2)
-    assert answer.derivative(5.0 + 1e-12, 2) == pytest.approx(0, abs=1e-9)
+    assert sympy.diff(left, X, 2) == -2 and sympy.diff(right, X, 2).subs(X, 5) == 0
 
 
 def test_the_2015_answer_between_and_beyond_the_samples(answer):
@@ -312,7 +311,7 @@ def test_all_zero_samples_are_the_zero_function_and_subnormal_ones_are_refused()
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no overflow warnings on the way
         zero = identify(x, np.zeros(20))
-    assert zero.n_terms == 0 and str(zero).startswith("0 ") and np.all(zero(x) == 0)
+    assert zero.pieces[0].atoms == () and str(zero).startswith("0 ") and np.all(zero(x) == 0)
     with pytest.raises(ValueError, match="^y: every sample is subnormal"):
         identify(x, np.full(20, 1e-320))
 

@@ -1,8 +1,9 @@
 import numpy as np
 import pytest
+from rejections import each_rejection, rejects
 
 from helpers.candidates import Atom, design_matrix, candidates
-from helpers.sparse_fit import dense_fit, least_squares, rounding_noise, sparse_fit
+from helpers.sparse_fit import dense_fit, rounding_noise, sparse_fit
 
 
 def rounded(v, digits=15):
@@ -114,56 +115,34 @@ def test_coefficient_uncertainties_cover_the_error():
             assert abs(c - truth[name]) <= u < 1e4 * 10.0 ** -digits * 10
 
 
-def test_dense_fit_reports_rank_and_evaluates():
+def test_dense_fit_reports_rank_and_fits():
     x = np.linspace(0, 10, 101)
     atoms = candidates(0, 10, 9, 10)
     fit = dense_fit(x, np.sin(x), atoms)
     assert fit.fit.rank < len(atoms)  # 30 nearly dependent columns: numerically rank deficient
-    assert fit.fit.condition_number > 0.01 / np.finfo(float).eps
-    np.testing.assert_allclose(fit(x), design_matrix(atoms, x) @ fit.coefficients)
-    np.testing.assert_allclose(fit(x), np.sin(x), atol=1e-6)
-
-
-def test_least_squares_matches_the_svd():
-    rng = np.random.default_rng(1)
-    A = rng.normal(size=(30, 4))
-    c_true = np.array([1.0, -2.0, 0.5, 3.0])
-    fit = least_squares(A, A @ c_true)
-    np.testing.assert_allclose(fit.coefficients, c_true, rtol=1e-12)
-    np.testing.assert_allclose(fit.singular_values, np.linalg.svd(A, compute_uv=False), rtol=1e-12)
-    assert fit.condition_number == pytest.approx(np.linalg.cond(A), rel=1e-10)
-    assert fit.rank == 4 and fit.rms_residual < 1e-13
-    # a residual orthogonal to range(A) is left alone
-    r = rng.normal(size=30)
-    r -= A @ np.linalg.pinv(A) @ r
-    assert least_squares(A, A @ c_true + r).rms_residual == pytest.approx(np.sqrt(np.mean(r**2)))
-
-
-def test_rank_deficient_design_reports_its_rank_and_a_huge_condition_number():
-    A = np.column_stack([np.ones(5), np.ones(5)])
-    fit = least_squares(A, np.ones(5))
-    assert fit.rank == 1
-    assert fit.condition_number > 1e15
-    np.testing.assert_allclose(fit.coefficients, [0.5, 0.5])  # the minimum-norm one of many solutions
+    scale = np.linalg.norm(design_matrix(atoms, x), axis=0)
+    np.testing.assert_allclose(fit.fit.singular_values, np.linalg.svd(design_matrix(atoms, x) / scale, compute_uv=False),
+                               rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(design_matrix(atoms, x) @ fit.coefficients, np.sin(x), atol=1e-6)
+    twice = dense_fit(np.arange(5.0), np.ones(5), candidates(0, 1, 0, 0) * 2)  # two equal columns
+    assert twice.fit.rank == 1 and twice.coefficients == pytest.approx([0.5, 0.5])  # the minimum-norm solution
 
 
 X11 = np.linspace(0, 1, 11)
 ATOMS = candidates(0, 1)
 
-#: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
+#: One row per refusal that guards a wrong answer (call, exception, start of the message).
 REJECTED = {
-    "digits 18": (lambda: rounding_noise(X11, 18), ValueError, "digits: need an integer <= 17"),
-    "lengths differ": (lambda: sparse_fit(X11, X11[:-1], ATOMS, noise=1e-12), ValueError, r"y: need 11 values \(one per x\), got 10"),
-    "y infinite": (lambda: sparse_fit(X11, np.full(11, np.inf), ATOMS, noise=1e-12), ValueError, "y: need finite"),
-    "noise negative": (lambda: sparse_fit(X11, X11, ATOMS, noise=-1.0), ValueError, "noise: need positive numbers, got -1.0"),
-    "noise per sample": (lambda: sparse_fit(X11, X11, ATOMS, noise=np.ones(3)), ValueError, "noise: need 11 values"),
+    "lengths differ": (lambda: sparse_fit(X11, X11[:-1], ATOMS, noise=1e-12), ValueError,
+                       "y: need 11 values (one per x), got 10"),
+    "noise negative": (lambda: sparse_fit(X11, X11, ATOMS, noise=-1.0), ValueError,
+                       "noise: need positive numbers, got -1.0"),
 }
 
 
-@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
-def test_rejects_bad_input(call, error, match):
-    with pytest.raises(error, match="^" + match):
-        call()
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)
 
 
 def test_design_matrix_has_one_column_per_atom():
