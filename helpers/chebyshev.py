@@ -1,28 +1,16 @@
 """Chebyshev polynomials of the first kind, derived from Tₙ(cos θ) = cos(nθ), and their inner product.
 
-Derivation used here (de Moivre and the binomial theorem)::
-
-    cos(nθ) = Re (cos θ + i sin θ)ⁿ = Σⱼ C(n, 2j) (−1)ʲ cosⁿ⁻²ʲθ sin²ʲθ,
-
-and sin²θ = 1 − cos²θ turns the right side into a polynomial in x = cos θ::
-
-    Tₙ(x) = Σⱼ C(n, 2j) (−1)ʲ xⁿ⁻²ʲ (1 − x²)ʲ,   j = 0 … ⌊n/2⌋.
-
-A second, independent route is the three-term recurrence Tₙ₊₁ = 2x Tₙ − Tₙ₋₁, which follows from
-cos((n+1)θ) + cos((n−1)θ) = 2 cos θ cos(nθ).
-
-The inner product is ⟨g, h⟩ = ∫₋₁¹ g(x) h(x) (1 − x²)^(−1/2) dx (dimensionless).  With x = cos θ it becomes
-∫₀^π g(cos θ) h(cos θ) dθ; for polynomials it is evaluated exactly from the moments
-∫₋₁¹ x²ᵏ (1 − x²)^(−1/2) dx = π (2k−1)!!/(2k)!! = π C(2k, k)/4ᵏ (odd moments vanish).
-
-Degrees: a degree is a non-negative Python/numpy/sympy *integer* (:func:`helpers.checks.integer`): ``bool``
-and every float (even ``2.0``) are a ``TypeError`` -- a float degree is almost always a bug upstream, and
-silently truncating it would hide it -- and a negative degree a ``ValueError``.
+De Moivre and the binomial theorem give cos(nθ) = Re (cos θ + i sin θ)ⁿ = Σⱼ C(n, 2j) (−1)ʲ cosⁿ⁻²ʲθ sin²ʲθ, and
+sin²θ = 1 − cos²θ makes it a polynomial in x = cos θ:  Tₙ(x) = Σⱼ C(n, 2j) (−1)ʲ xⁿ⁻²ʲ (1 − x²)ʲ.  The inner product
+⟨g, h⟩ = ∫₋₁¹ g h (1 − x²)^(−1/2) dx (dimensionless) of polynomials is exact, from the moments
+∫₋₁¹ x²ᵏ (1 − x²)^(−1/2) dx = π C(2k, k)/4ᵏ (odd moments vanish).  A degree is a non-negative integer (a float,
+even 2.0, is a TypeError: truncating it would hide a bug upstream).
 """
 
 from __future__ import annotations
 
 import numbers
+from itertools import combinations_with_replacement
 from math import comb
 from dataclasses import dataclass
 from typing import Sequence
@@ -35,9 +23,7 @@ from helpers import checks
 
 #: The default variable of the polynomials.
 X = sp.Symbol("x")
-#: The largest degree expanded symbolically: the work grows as n² big-integer products (T₁₀₀₀ about 1.5 s,
-#: T₂₀₀₀ about 20 s), so larger degrees are refused at once: evaluate at a number x (any degree), or use
-#: numpy.polynomial.Chebyshev.basis(n).
+#: The largest degree expanded symbolically (the work grows as n²: T₁₀₀₀ about 1.5 s, T₂₀₀₀ about 20 s).
 MAX_SYMBOLIC_DEGREE = 1000
 
 
@@ -47,8 +33,6 @@ def _degree(n: object, minimum: int = 0) -> int:
 
 
 def _is_float(x: object) -> bool:
-    """Whether x is an inexact number or an array of them (evaluated numerically: expanding in powers of x
-    would add terms of up to 2^n that cancel to |Tₙ(x)| <= 1)."""
     return isinstance(x, (float, np.floating, np.ndarray, sp.Float)) and not isinstance(x, bool)
 
 
@@ -66,18 +50,15 @@ def _symbol(x: object, name: str = "x") -> sp.Symbol:
 def _as_expr(poly: sp.Poly, x: object) -> sp.Expr:
     """The integer polynomial ``poly`` (in X) as an expression in ``x`` (a symbol or any sympy expression)."""
     x = _expr(x, "x")
-    if x == X:
-        return poly.as_expr()
     return sp.Add(*(int(c) * x**k for (k,), c in poly.terms()))
 
 
 def chebyshev_T(n: int, x: sp.Expr = X) -> sp.Expr:
     """Tₙ(x) = Σⱼ C(n, 2j) (−1)ʲ xⁿ⁻²ʲ (1 − x²)ʲ — cos(nθ) by de Moivre with sin²θ = 1 − cos²θ, x = cos θ.
 
-    ``x`` may be a symbol (default ``x``), any sympy expression (e.g. ``cos(theta)``) or an exact number:
-    integer arithmetic on exact coefficients, n <= MAX_SYMBOLIC_DEGREE.  A float, a numpy array or a sympy
-    Float is evaluated by Clenshaw's recurrence on the Chebyshev series (``numpy.polynomial.chebyshev.chebval``),
-    stable for any n: the expanded power form would lose every digit (T₁₀₀(0.5) = -0.5, not -2248).
+    ``x``: a symbol, any sympy expression (``cos(theta)``) or an exact number, n <= MAX_SYMBOLIC_DEGREE; a float,
+    numpy array or sympy Float is evaluated by Clenshaw's recurrence (``chebval``), stable for any n where the
+    expanded power form would lose every digit (T₁₀₀(0.5) = -0.5, not -2248).
     """
     if _is_float(x):
         n = checks.integer(n, "n", minimum=0)
@@ -113,12 +94,8 @@ def monic_chebyshev(n: int, x: sp.Expr = X) -> sp.Expr:
 
 @dataclass(frozen=True)
 class DeMoivreDerivation:
-    """The steps from cos(nθ) to Tₙ, with ``c`` standing for cos θ and ``s`` for sin θ.
-
-    ``binomial``: Re (c + i s)ⁿ, the real terms of the binomial expansion (in c and s);
-    ``substituted``: the same with s² replaced by 1 − c² (unexpanded, in c only);
-    ``polynomial``: Tₙ(c), expanded.
-    """
+    """The steps from cos(nθ) to Tₙ, with c for cos θ and s for sin θ: ``binomial`` Re (c + i s)ⁿ (in c and s),
+    ``substituted`` the same with s² = 1 − c² (unexpanded), ``polynomial`` Tₙ(c) expanded."""
 
     n: int
     binomial: sp.Expr
@@ -146,58 +123,33 @@ def _moment(k: int) -> sp.Expr:
 
 
 def inner_product(g: sp.Expr, h: sp.Expr, x: sp.Symbol = X) -> sp.Expr:
-    """⟨g, h⟩ = ∫₋₁¹ g(x) h(x) (1 − x²)^(−1/2) dx, exactly.  Any symbol named like ``x`` is the variable.
-
-    Polynomial g·h (coefficients may be symbolic): the sum of its coefficients times the exact moments.
-    Algebraic g·h (powers and roots of polynomials in x, |·|): sympy's ∫₀^π g(cos θ) h(cos θ) dθ (the
-    substitution x = cos θ), else sympy's integral in x; ValueError if sympy cannot evaluate it or it diverges.
-    A product containing a transcendental function of x (eˣ, sin x, log x, x^x, ...) is rejected at once with
-    ValueError: sympy's integrator spends many seconds on such integrals and then fails (eˣ: about 13 s,
-    although the value is π I₀(1)), so use numerical quadrature for them.
-    """
+    """⟨g, h⟩ = ∫₋₁¹ g(x) h(x) (1 − x²)^(−1/2) dx, exactly, for polynomials g, h in x (coefficients may be
+    symbolic): the sum of the coefficients of g·h times the exact moments.  Any symbol named like ``x`` is the
+    variable.  ValueError for a product that is not a polynomial in x (use numerical quadrature for it)."""
     x = _symbol(x)
     g, h = _expr(g, "g"), _expr(h, "h")
-    # x is recognised by its name: a symbol "x" with other assumptions (parse_function's is real) is the same
-    # variable, not a constant (which would give 16πx⁶ − 24πx⁴ + 9πx² for ⟨T₃, T₃⟩ instead of π/2)
+    # a symbol "x" with other assumptions (parse_function's is real) is the same variable, not a constant
     namesakes = {v: x for v in (g.free_symbols | h.free_symbols) if v.name == x.name and v != x}
     g, h = g.xreplace(namesakes), h.xreplace(namesakes)
-    if g.is_polynomial(x) and h.is_polynomial(x):
-        poly = sp.Poly(g, x) * sp.Poly(h, x)
-        return sp.expand(sp.Add(*(coeff * _moment(k) for (k,), coeff in poly.terms())))
-    product = sp.expand(g * h)
-    transcendental = [a for a in product.atoms(sp.Function) if a.has(x) and not isinstance(a, sp.Abs)] + \
-        [a for a in product.atoms(sp.Pow) if a.exp.has(x)]
-    if transcendental:
-        raise ValueError(f"g, h: {transcendental[0]} is not an algebraic function of {x} (transcendental or "
-                         f"undefined); only polynomial and algebraic products are integrated exactly (use "
-                         f"numerical quadrature for {product})")
-    theta = sp.Dummy("theta", real=True)
-    value = sp.simplify(sp.integrate(product.subs(x, sp.cos(theta)), (theta, 0, sp.pi)))
-    if value.has(sp.Integral):  # e.g. √(1 − cos²θ) = |sin θ| defeats sympy: try the x form
-        value = sp.simplify(sp.integrate(product / sp.sqrt(1 - x**2), (x, -1, 1)))
-    if value.has(sp.Integral) or value.has(sp.oo, -sp.oo, sp.zoo, sp.nan):
-        raise ValueError(f"g, h: sympy cannot evaluate the weighted integral of {product} (or it diverges)")
-    return value
+    if not (g.is_polynomial(x) and h.is_polynomial(x)):
+        raise ValueError(f"g, h: {g * h} is not a polynomial in {x}; only polynomials are integrated exactly "
+                         f"(use numerical quadrature)")
+    poly = sp.Poly(g, x) * sp.Poly(h, x)
+    return sp.expand(sp.Add(*(coeff * _moment(k) for (k,), coeff in poly.terms())))
 
 
 def gram_matrix(functions: Sequence[sp.Expr], x: sp.Symbol = X) -> sp.Matrix:
     """The symmetric matrix Gᵢⱼ = ⟨fᵢ, fⱼ⟩ of the Chebyshev inner product."""
     functions = list(functions)
-    m = len(functions)
-    entries = {}
-    for i in range(m):
-        for j in range(i, m):
-            entries[i, j] = entries[j, i] = inner_product(functions[i], functions[j], x)
-    return sp.Matrix(m, m, lambda i, j: entries[i, j])
+    G = sp.zeros(len(functions))
+    for i, j in combinations_with_replacement(range(len(functions)), 2):
+        G[i, j] = G[j, i] = inner_product(functions[i], functions[j], x)
+    return G
 
 
 def chebyshev_length(n: int | sp.Expr) -> sp.Expr:
-    """‖Tₙ‖ = √⟨Tₙ, Tₙ⟩: √π for n = 0, √(π/2) for n ≥ 1.
-
-    Integer n: the exact inner product of the derived polynomial with itself.  Symbolic n (a sympy
-    expression known to be a positive integer, e.g. ``Symbol('n', integer=True, positive=True)``):
-    sympy's ∫₀^π cos²(nθ) dθ, the inner product after x = cos θ.
-    """
+    """‖Tₙ‖ = √⟨Tₙ, Tₙ⟩ (√π for n = 0, √(π/2) for n ≥ 1): for an integer n the exact inner product of Tₙ with
+    itself; for a sympy expression declared a positive integer, sympy's ∫₀^π cos²(nθ) dθ (x = cos θ)."""
     if isinstance(n, sp.Basic) and not n.is_number:
         if not isinstance(n, sp.Expr) or not (n.is_integer and n.is_positive):
             raise ValueError(f"n: a symbolic degree must be declared a positive integer, got {n!r}")

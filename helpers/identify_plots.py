@@ -1,8 +1,4 @@
-"""Figures for notebook 02 (identifying a function from samples), in the companion's style.
-
-Each function draws one figure and returns it; the notebook ends the cell with ``plt.show()``.  The inputs
-are not checked here: the notebook passes the arrays it has just computed, and matplotlib reports the rest.
-"""
+"""Figures for notebook 02 (identifying a function from samples): each returns its figure, unchecked inputs."""
 
 from __future__ import annotations
 
@@ -16,10 +12,9 @@ from helpers.plotting import COLORS, figure, label
 Curve = Callable[[np.ndarray], np.ndarray]
 
 
-def _legend_below(ax, ncols: int = 3) -> None:
+def _legend_below(ax, ncols: int) -> None:
     """The legend under the axes, off the curves (samples and fits fill the whole panel)."""
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=ncols)
+    ax.legend(frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=ncols)
 
 
 def _mark_breaks(ax, breaks: Sequence[float]) -> None:
@@ -37,12 +32,8 @@ def plot_samples(x: np.ndarray, y: np.ndarray, *, title: str = "The samples") ->
 
 def plot_differences(x: np.ndarray, y: np.ndarray, orders: Sequence[int] = (1, 2, 3), *,
                      breaks: Sequence[float] = (), shade: tuple[float, float] | None = None) -> Figure:
-    """The m-th differences D^m y_i, one panel per order, drawn at the stencil centres x_i + m h / 2.
-
-    ``shade`` = (x_lo, x_hi) highlights a range, e.g. the stencils that straddle a break.  One legend for the
-    figure, under the panels.
-    """
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    """The m-th differences D^m y_i, one panel per order, at the stencil centres x_i + m h / 2, one legend below;
+    ``shade`` = (x_lo, x_hi) highlights a range, e.g. the stencils that straddle a break."""
     fig, axes = figure(1, len(orders), size=(7.0, 2.3 * len(orders)))
     axes = axes if len(orders) > 1 else [axes]
     h = x[1] - x[0]
@@ -72,7 +63,6 @@ def plot_singular_values(spectra: dict[str, np.ndarray]) -> Figure:
 def plot_identified(x: np.ndarray, y: np.ndarray, model: Curve, *, breaks: Sequence[float] = (),
                     title: str = "Samples and the identified function") -> Figure:
     """Top: samples and the identified function on a dense grid.  Bottom: residual at the samples."""
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     fig, (top, bottom) = figure(1, 2, size=(7.0, 6.0))
     t = np.linspace(x[0], x[-1], 2001)
     top.plot(x, y, ".", color=COLORS["data"], label="samples")

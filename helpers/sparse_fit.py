@@ -40,36 +40,28 @@ def rounding_noise(y: np.ndarray, digits: int = 15) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class LeastSquares:
-    """Least-squares solution of A c ~ y by the SVD: coefficients, RMS residual, singular values and rank of A."""
+class DenseFit:
+    """Least squares with every atom at once, by the SVD on unit-norm columns: coefficients of the atoms, RMS
+    residual (units of y), singular values and numerical rank of the scaled design matrix.  When ``rank`` <
+    len(atoms) the data do not determine the coefficients: lstsq returns the minimum-norm solution of many."""
 
+    atoms: tuple[Atom, ...]
     coefficients: np.ndarray
     rms_residual: float
     singular_values: np.ndarray
     rank: int
 
 
-@dataclass(frozen=True)
-class DenseFit:
-    """Least squares with every atom at once.  When ``fit.rank`` < len(atoms) the coefficients are not determined
-    by the data: lstsq returns the minimum-norm solution among infinitely many that fit equally well."""
-
-    atoms: tuple[Atom, ...]
-    coefficients: np.ndarray  # of the unscaled atoms
-    fit: LeastSquares  # of the system with unit-norm columns (RMS residual in units of y)
-
-
 def dense_fit(x: np.ndarray, y: np.ndarray, atoms: Sequence[Atom]) -> DenseFit:
-    """min ||A c - y||_2 over all ``atoms`` together, A[i, j] = atoms[j](x_i), by the SVD on unit-norm columns
-    (``numpy.linalg.lstsq``: singular values below eps*max(n, N)*s_max count as zero)."""
+    """min ||A c - y||_2 over all ``atoms`` together, A[i, j] = atoms[j](x_i), by ``numpy.linalg.lstsq`` on
+    unit-norm columns (singular values below eps*max(n, N)*s_max count as zero)."""
     x, y = checks.real_array(x, "x", ndim=1), checks.real_array(y, "y", ndim=1)
     A = design_matrix(atoms, x)
     scale = np.linalg.norm(A, axis=0)
     if np.any(scale == 0):
         raise ValueError(f"atoms: {atoms[int(np.argmin(scale))].label} vanishes at every sample")
     c, _, rank, s = np.linalg.lstsq(A / scale, y, rcond=None)
-    fit = LeastSquares(c, _rms(A / scale @ c - y), s, int(rank))
-    return DenseFit(tuple(atoms), c / scale, fit)
+    return DenseFit(tuple(atoms), c / scale, _rms(A / scale @ c - y), s, int(rank))
 
 
 def _rms(r: np.ndarray) -> float:
@@ -213,10 +205,10 @@ def _rival(s: _System, support: tuple[int, ...]) -> bool:
     single out one description of this size (e.g. samples given to too few digits)."""
     others = np.array([j for j in s.powers + list(s.others) if j not in support], dtype=int)
     for i in range(len(support) if others.size else 0):
-        rest = list(support[:i] + support[i + 1:])
-        Q = np.linalg.qr(s.A[:, rest])[0]
+        rest = support[:i] + support[i + 1:]
+        Q = np.linalg.qr(s.A[:, list(rest)])[0]
         R = _extend(s.A[:, others], Q[None], (s.b - Q @ (Q.T @ s.b))[None])[1][0]
-        if any(_exact(*_fit(s.A, s.b, rest + [int(j)])[1:]) for j in others[_screen(R, s.screen)]):
+        if any(_exact(*_fit(s.A, s.b, rest + (int(j),))[1:]) for j in others[_screen(R, s.screen)]):
             return True
     return False
 

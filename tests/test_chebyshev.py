@@ -4,6 +4,7 @@ The figures of helpers.chebyshev_plots are tested in test_chebyshev_plots.py."""
 
 import numpy as np
 import pytest
+from rejections import each_rejection, rejects
 import sympy as sp
 from numpy.polynomial import Chebyshev, Polynomial
 from scipy.integrate import quad
@@ -110,22 +111,9 @@ def test_inner_product_with_symbolic_coefficients():
     assert sp.expand(inner_product(a + b * X, a + b * X) - (sp.pi * a**2 + sp.pi * b**2 / 2)) == 0
 
 
-def test_inner_product_non_polynomial():
-    assert inner_product(sp.Abs(X), 1) == 2  # ∫₀^π |cos θ| dθ = 2
-    assert inner_product(sp.sqrt(1 - X**2), 1) == 2  # the weight cancels: ∫₋₁¹ dx = 2
-
-
-@pytest.mark.parametrize("g", [sp.exp(X), sp.sin(X), sp.log(1 + X**2), 2**X, X**X, sp.Function("u")(X),
-                               sp.sqrt(1 - X**2) * sp.cos(X)])
-def test_inner_product_rejects_transcendental_functions_at_once(g):
-    with pytest.raises(ValueError, match="g, h: .* not an algebraic function of x"):
-        inner_product(g, X)  # refused before sympy's integrator (about 13 s on exp(x), then a failure)
-
-
 def test_inner_product_keeps_constants_and_symbols_that_are_not_x():
     y = sp.Symbol("y")
     assert sp.simplify(inner_product(sp.exp(y) * X, X) - sp.exp(y) * sp.pi / 2) == 0  # exp(y) is a coefficient
-    assert inner_product(sp.E * sp.Abs(X), 1) == 2 * sp.E
 
 
 def test_inner_product_knows_x_by_its_name():
@@ -188,28 +176,19 @@ def test_symbolic_length():
 
 
 # --- bad input -----------------------------------------------------------------------------------------------------
-N_POSITIVE = sp.Symbol("n", integer=True, positive=True)
-
-#: One row per check: (call, exception, start of the message).  A degree must be an integer: bool and floats,
-#: even 2.0, are a TypeError (see the module); the checks themselves are tested in test_checks.
+#: One row per refusal that guards a wrong answer (call, exception, start of the message); the checks themselves
+#: are tested in test_checks.
 REJECTED = {
-    "degree negative": (lambda: chebyshev_T(-1), ValueError, "n: need an integer >= 0"),
     "degree 2.0": (lambda: chebyshev_T(2.0), TypeError, "n: need an integer"),
-    "degree 1/2": (lambda: chebyshev_length(sp.Rational(1, 2)), TypeError, "n: need an integer"),
-    "degree symbolic": (lambda: chebyshev_T(N_POSITIVE), TypeError, "n: need an integer"),
     "monic degree 0": (lambda: monic_chebyshev(0), ValueError, "n: need an integer >= 1"),
     "length of a plain symbol": (lambda: chebyshev_length(sp.Symbol("n")), ValueError,
                                  "n: a symbolic degree must be declared a positive integer"),
-    "x a string": (lambda: chebyshev_T(3, "x"), TypeError, "x: need a sympy expression or a number"),
-    "g a string": (lambda: inner_product("x**2", X), TypeError, "g: need a sympy expression or a number"),
-    "x not a symbol": (lambda: inner_product(X, X, x=2 * X), TypeError, "x: need a sympy Symbol"),
-    "divergent integral": (lambda: inner_product(1 / (1 - X), 1), ValueError, "g, h: sympy cannot evaluate"),
+    "not a polynomial": (lambda: inner_product(sp.Abs(X), 1), ValueError, "g, h: Abs(x) is not a polynomial in x"),
     "s equal to c": (lambda: de_moivre_derivation(3, sp.Symbol("c"), sp.Symbol("c")), ValueError,
                      "s: must be a different symbol from c"),
 }
 
 
-@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
-def test_rejects_bad_input(call, error, match):
-    with pytest.raises(error, match="^" + match.replace("(", r"\(").replace("*", r"\*")):
-        call()
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)

@@ -119,13 +119,13 @@ def test_dense_fit_reports_rank_and_fits():
     x = np.linspace(0, 10, 101)
     atoms = candidates(0, 10, 9, 10)
     fit = dense_fit(x, np.sin(x), atoms)
-    assert fit.fit.rank < len(atoms)  # 30 nearly dependent columns: numerically rank deficient
+    assert fit.rank < len(atoms)  # 30 nearly dependent columns: numerically rank deficient
     scale = np.linalg.norm(design_matrix(atoms, x), axis=0)
-    np.testing.assert_allclose(fit.fit.singular_values, np.linalg.svd(design_matrix(atoms, x) / scale, compute_uv=False),
+    np.testing.assert_allclose(fit.singular_values, np.linalg.svd(design_matrix(atoms, x) / scale, compute_uv=False),
                                rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(design_matrix(atoms, x) @ fit.coefficients, np.sin(x), atol=1e-6)
     twice = dense_fit(np.arange(5.0), np.ones(5), candidates(0, 1, 0, 0) * 2)  # two equal columns
-    assert twice.fit.rank == 1 and twice.coefficients == pytest.approx([0.5, 0.5])  # the minimum-norm solution
+    assert twice.rank == 1 and twice.coefficients == pytest.approx([0.5, 0.5])  # the minimum-norm solution
 
 
 X11 = np.linspace(0, 1, 11)
