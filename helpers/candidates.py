@@ -175,16 +175,14 @@ def _magnitude(c: float, tol: float | None, latex: bool) -> tuple[str, bool]:
 
 def format_sum(atoms: Sequence[Atom], coefficients: Sequence[float], *, latex: bool = False,
                uncertainties: Sequence[float] | None = None) -> str:
-    """sum_j c_j atom_j as text (``10*x - x^2``) or LaTeX (``10 x - x^{2}``), in dictionary order.
-
-    ``uncertainties`` (one per coefficient) decide which fractions are recognised and how many digits show.
-    """
+    """sum_j c_j atom_j as text (``10*x - x^2``) or LaTeX (``10 x - x^{2}``), in dictionary order; the
+    ``uncertainties`` (one per coefficient) decide which fractions are recognised and how many digits show."""
     checks.length(coefficients, "coefficients", len(atoms), "coefficients (one per atom)")
     if uncertainties is not None:
         checks.length(uncertainties, "uncertainties", len(atoms), "uncertainties (one per coefficient)")
     tols = [None] * len(atoms) if uncertainties is None else [max(float(u), 1e-15 * abs(c))
                                                                for u, c in zip(uncertainties, coefficients)]
-    parts = []
+    text = ""
     for atom, c, tol in zip(atoms, coefficients, tols):
         if c == 0:
             continue
@@ -192,16 +190,10 @@ def format_sum(atoms: Sequence[Atom], coefficients: Sequence[float], *, latex: b
         name = atom.latex() if latex else atom.label
         if atom.kind == "power" and atom.k == 0:
             body = mag
-        elif is_one:
-            body = name
         else:
-            body = f"{mag} {name}" if latex else f"{mag}*{name}"
-        sign = "-" if c < 0 else "+"
-        parts.append((sign, body))
-    if not parts:
-        return "0"
-    head = ("-" if parts[0][0] == "-" else "") + parts[0][1]
-    return " ".join([head] + [f"{s} {b}" for s, b in parts[1:]])
+            body = name if is_one else (f"{mag} {name}" if latex else f"{mag}*{name}")
+        text += f" {'-' if c < 0 else '+'} {body}"
+    return "0" if not text else text[3:] if text.startswith(" + ") else "-" + text[3:]
 
 
 @dataclass(frozen=True)

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from rejections import each_rejection, rejects
 import sympy
 
 from helpers.candidates import Atom, candidates
@@ -330,27 +331,20 @@ def test_samples_of_any_magnitude_give_the_same_terms(scale):
 # --- bad input ----------------------------------------------------------------------------------------------------
 X20 = np.linspace(0, 1, 20)
 
-#: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
-#: Loader errors (file and line) are tested above, with real files.
+#: One row per refusal that guards a wrong answer (call, exception, start of the message); the checks themselves
+#: are tested in test_checks.
 REJECTED = {
-    "lengths differ": (lambda: identify(X20, np.zeros(19)), ValueError, r"y: need 20 values \(one per x\), got 19"),
+    "lengths differ": (lambda: identify(X20, np.zeros(19)), ValueError, "y: need 20 values (one per x), got 19"),
     "too few samples": (lambda: check_samples(X20[:9], np.zeros(9)), ValueError, "x: need at least 10 values"),
-    "y NaN": (lambda: identify(X20, np.r_[np.zeros(19), np.nan]), ValueError,
-              r"y: need finite numbers, got nan at index 19"),
     "x not increasing": (lambda: identify(np.r_[X20[:19], 0.5], np.zeros(20)), ValueError,
-                         r"x: must be strictly increasing"),
-    "y complex": (lambda: identify(X20, np.zeros(20) + 1j), TypeError, "y: need real numbers, got complex"),
-    "digits 0": (lambda: identify(X20, X20 + 1, digits=0), ValueError, "digits: need an integer >= 1"),
-    "max_degree negative": (lambda: identify(X20, X20 + 1, max_degree=-1), ValueError, "max_degree: need"),
-    "x overflowing x^8": (lambda: identify(1e40 * X20, X20), ValueError,
-                          r"x: \|x\| up to 1e\+40 overflows x\^8 in double"),
+                         "x: must be strictly increasing"),
+    "x overflowing x^8": (lambda: identify(1e40 * X20, X20), ValueError, "x: |x| up to 1e+40 overflows x^8 in double"),
 }
 
 
-@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
-def test_rejects_bad_input(call, error, match):
-    with pytest.raises(error, match="^" + match):
-        call()
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)
 
 
 def test_a_break_too_faint_at_the_sample_step_is_found_at_a_coarser_one():

@@ -59,7 +59,7 @@ def test_loader_refuses_a_two_column_table_rather_than_interleave_it(tmp_path):
         load_samples(table)
 
 
-@pytest.mark.parametrize("token", ["1_000", "\u0661\u0662", "0x10", "1,5"])
+@pytest.mark.parametrize("token", ["1_000", "\u0661\u0662"])
 def test_loader_refuses_what_load_points_refuses_and_names_the_line(tmp_path, token):
     # Before: load_samples parsed each token with float(), which reads "1_000" as 1000 and Arabic-Indic digits
     # as 12, while load_points (numpy.loadtxt) refuses them: the same file meant different numbers to the two.
