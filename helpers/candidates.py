@@ -8,10 +8,10 @@ coefficients that are simple fractions written as such (-37.5 prints as -75/2).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from types import MappingProxyType
-from typing import Mapping, Sequence
 
 import numpy as np
 import sympy

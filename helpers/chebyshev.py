@@ -10,10 +10,10 @@ even 2.0, is a TypeError: truncating it would hide a bug upstream).
 from __future__ import annotations
 
 import numbers
+from collections.abc import Sequence
+from dataclasses import dataclass
 from itertools import combinations_with_replacement
 from math import comb
-from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 import sympy as sp

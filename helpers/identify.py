@@ -8,8 +8,8 @@ the fewest candidate functions (:mod:`helpers.candidates`) that reproduce the sa
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from typing import Sequence
 
 import numpy as np
 import sympy
@@ -17,7 +17,8 @@ from scipy.optimize import brentq
 
 from helpers import checks
 from helpers.candidates import Atom, Piece, candidates, significant
-from helpers.samples import MIN_SAMPLES as MIN_PIECE, check_samples
+from helpers.samples import MIN_SAMPLES as MIN_PIECE
+from helpers.samples import check_samples
 from helpers.sparse_fit import MAX_LIMIT, rounding_noise, sparse_fit
 
 MIN_CONTRAST = 10.0  # a break must stand out this much above the differences' background
@@ -201,7 +202,7 @@ class _Search:
         if left is None or right is None:
             return range(lo, hi)
         t = np.arange(lo, hi + 1)
-        fits = lambda piece: np.abs(self.y[t] - piece(self.x[t])) <= 10 * MAX_LIMIT * self.sigma[t]  # noqa: E731
+        fits = lambda piece: np.abs(self.y[t] - piece(self.x[t])) <= 10 * MAX_LIMIT * self.sigma[t]
         left_fails, right_fails = np.flatnonzero(~fits(left)), np.flatnonzero(~fits(right))
         first = lo + int(right_fails[-1]) if right_fails.size else lo
         last = lo + int(left_fails[0]) if left_fails.size else hi
@@ -278,7 +279,7 @@ def identify(x: Sequence[float], y: Sequence[float], *, digits: int = 15, max_de
                          f"(powers up to x^{max_degree}, sin/cos up to k = {max_frequency}) on <= {max_pieces} "
                          f"pieces reproduces the samples to {digits} significant digits, or several do equally well "
                          f"(too few digits to tell them apart, or a term from zero)")
-    up = lambda v: tuple(float(np.ldexp(t, E)) for t in v)  # noqa: E731
+    up = lambda v: tuple(float(np.ldexp(t, E)) for t in v)
     pieces = tuple(replace(p, coefficients=up(p.coefficients), uncertainties=up(p.uncertainties),
                            rms_residual=float(np.ldexp(p.rms_residual, E))) for p in pieces)
     return _join(pieces, x, np.ldexp(sigma, E))

@@ -9,8 +9,8 @@ combination, ROUNDOFF_ULPS * eps * sum_j |c_j a_j(x_i)| (its terms may cancel: -
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 

@@ -5,7 +5,15 @@ import numpy as np
 import pytest
 from rejections import each_rejection, rejects
 
-from helpers.candidates import Atom, Piece, as_fraction, design_matrix, candidates, format_sum, significant
+from helpers.candidates import (
+    Atom,
+    Piece,
+    as_fraction,
+    candidates,
+    design_matrix,
+    format_sum,
+    significant,
+)
 
 
 def test_atoms_evaluate_their_closed_forms():

@@ -4,13 +4,21 @@ The figures of helpers.chebyshev_plots are tested in test_chebyshev_plots.py."""
 
 import numpy as np
 import pytest
-from rejections import each_rejection, rejects
 import sympy as sp
 from numpy.polynomial import Chebyshev, Polynomial
+from rejections import each_rejection, rejects
 from scipy.integrate import quad
 
-from helpers.chebyshev import (X, chebyshev_length, chebyshev_T, chebyshev_T_by_recurrence, de_moivre_derivation,
-                               gram_matrix, inner_product, monic_chebyshev)
+from helpers.chebyshev import (
+    X,
+    chebyshev_length,
+    chebyshev_T,
+    chebyshev_T_by_recurrence,
+    de_moivre_derivation,
+    gram_matrix,
+    inner_product,
+    monic_chebyshev,
+)
 
 THETA = sp.Symbol("theta", real=True)
 
@@ -53,7 +61,7 @@ def test_matches_numpy_chebyshev_coefficients():
     for n in range(16):
         ours = sp.Poly(chebyshev_T(n), X).all_coeffs()[::-1]
         theirs = Chebyshev.basis(n).convert(kind=Polynomial).coef
-        assert [int(c) for c in ours] == [int(round(c)) for c in theirs]
+        assert [int(c) for c in ours] == [round(c) for c in theirs]
 
 
 def test_de_moivre_derivation_steps():
@@ -101,7 +109,7 @@ def test_inner_product_matches_quadrature_for_non_orthogonal_pairs():
         g = sum(int(c) * X**k for k, c in enumerate(a))
         h = sum(int(c) * X**k for k, c in enumerate(b))
         exact = float(inner_product(g, h))
-        numeric = weighted_quad(lambda t: np.polyval(a[::-1], t) * np.polyval(b[::-1], t))
+        numeric = weighted_quad(lambda t, a=a, b=b: np.polyval(a[::-1], t) * np.polyval(b[::-1], t))
         assert exact == pytest.approx(numeric, rel=1e-10, abs=1e-10)
 
 
@@ -165,7 +173,7 @@ def test_lengths_0_to_15():
 def test_lengths_against_quadrature_on_theta():
     # ⟨Tₙ, Tₙ⟩ = ∫₀^π cos²(nθ) dθ, computed numerically
     for n in (0, 1, 4, 9):
-        numeric, _ = quad(lambda t: np.cos(n * t) ** 2, 0, np.pi, epsabs=1e-13, limit=200)
+        numeric, _ = quad(lambda t, n=n: np.cos(n * t) ** 2, 0, np.pi, epsabs=1e-13, limit=200)
         assert float(chebyshev_length(n)) ** 2 == pytest.approx(numeric, rel=1e-12)
 
 

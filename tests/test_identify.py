@@ -5,13 +5,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from rejections import each_rejection, rejects
 import sympy
+from rejections import each_rejection, rejects
 
 from helpers.candidates import Atom, candidates
 from helpers.identify import identify, locate_break, vanishing_order
-from helpers.sparse_fit import rounding_noise
 from helpers.samples import check_samples, load_samples, sample_points
+from helpers.sparse_fit import rounding_noise
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "data" / "problem2.txt"

@@ -2,11 +2,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
 
-from helpers import identify_plots as plots  # noqa: E402
+from helpers import identify_plots as plots
 
 x = np.linspace(0, 10, 101)
 y = np.where(x <= 5, 10 * x - x**2, 25 + (x - 5) ** 3 / 2)

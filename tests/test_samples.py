@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from helpers.pointcloud import load_points
-from helpers.samples import check_samples, load_samples, sample_points
+from helpers.samples import load_samples, sample_points
 
 
 def test_loader_errors_name_file_and_line(tmp_path):

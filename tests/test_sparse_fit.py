@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 from rejections import each_rejection, rejects
 
-from helpers.candidates import Atom, design_matrix, candidates
+from helpers.candidates import Atom, candidates, design_matrix
 from helpers.sparse_fit import dense_fit, rounding_noise, sparse_fit
 
 
