@@ -111,35 +111,30 @@ MAX_DENOMINATOR = 10**6
 SHOWN_DENOMINATOR = 10  # fractions with larger q print as their decimal when it terminates: 1.86, not 93/50
 
 
-def _convergents(c: Fraction):
-    """The continued-fraction convergents p/q of c >= 0, in order of growing q."""
-    h0, h1, k0, k1 = 0, 1, 1, 0
-    while True:
-        a = c.numerator // c.denominator
-        h0, h1, k0, k1 = h1, a * h1 + h0, k1, a * k1 + k0
-        yield Fraction(h1, k1)
-        if c == a:
-            return
-        c = 1 / (c - a)
-
-
 def as_fraction(c: float, *, tol: float | None = None, max_denominator: int | None = None) -> Fraction | None:
-    """The simplest fraction p/q with |c - p/q| <= tol and q <= max_denominator, if any; else None.
+    """The fraction p/q of least q <= max_denominator with |c - p/q| <= tol, if any; else None.
 
     ``tol`` is the uncertainty of c (default 1e-12*max(1, |c|)).  Fractions with q <= Q lie about
     1/(0.6 Q^2) apart, so a number with no simple form is within tol of one with chance ~0.6 Q^2 tol; the
     default max_denominator Q = sqrt(FALSE_MATCH/(0.6 tol)) keeps that chance <= FALSE_MATCH (capped at 1e6).
+    The error of ``Fraction.limit_denominator(q)`` (the best p/q' with q' <= q) falls with q: bisect on q.
     """
     tol = 1e-12 * max(1.0, abs(c)) if tol is None else checks.real(tol, "tol", positive=True)
     if max_denominator is None:
         max_denominator = int(min(MAX_DENOMINATOR, max(1.0, math.sqrt(FALSE_MATCH / (0.6 * tol)))))
     checks.integer(max_denominator, "max_denominator", minimum=1)
-    for f in _convergents(Fraction(abs(c))):
-        if f.denominator > max_denominator:
-            return None
-        if abs(abs(c) - float(f)) <= tol:
-            return f if c >= 0 else -f
-    return None
+    exact = Fraction(abs(c))
+    close = lambda q: abs(abs(c) - float(exact.limit_denominator(q))) <= tol
+    if not close(max_denominator):
+        return None
+    lo, hi = 1, max_denominator
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if close(mid):
+            hi = mid
+        else:
+            lo = mid + 1
+    return exact.limit_denominator(lo) * (1 if c >= 0 else -1)
 
 
 def significant(c: float, tol: float) -> str:
