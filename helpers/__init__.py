@@ -10,10 +10,11 @@ Problem 1 — approximation
 - ``helpers.approx_plots``    the figures of notebook 01
 
 Problem 2 — identifying a function from samples
-- ``helpers.candidates``      the candidate functions (powers, sines, cosines) on an interval
-- ``helpers.sparse_fit``          SVD least squares and the search for the sparsest exact combination
-- ``helpers.identify``         breakpoints, the piecewise model, the samples loader
-- ``helpers.identify_plots``   the figures of notebook 02
+- ``helpers.candidates``      the candidate functions (powers, sines, cosines) on an interval, how sums print
+- ``helpers.sparse_fit``      SVD least squares and the search for the sparsest exact combination
+- ``helpers.samples``         reading a samples file, the sample grid, checking (x, y)
+- ``helpers.identify``        breakpoints and the piecewise model
+- ``helpers.identify_plots``  the figures of notebook 02
 
 Problem 3 — Chebyshev polynomials
 - ``helpers.chebyshev``       Tₙ derived from cos nθ (numbers by Clenshaw), the weighted inner product, lengths
