@@ -200,7 +200,7 @@ def test_no_sparse_description_found():
     with pytest.raises(ValueError, match="no sparse description found"):
         identify(x, np.exp(x))
     with pytest.raises(ValueError, match="no sparse description found"):
-        identify(x, np.random.default_rng(0).normal(size=101))
+        identify(x[:40], np.random.default_rng(0).normal(size=40))  # noise: no sparse formula, on any pieces
 
 
 def test_non_uniform_spacing_is_refused_when_a_break_is_needed():
