@@ -1,19 +1,17 @@
-"""The candidate functions for identifying a function from samples (the "atoms"), and how sums of them print.
+"""The candidate functions ("atoms") for identifying a function from samples, and how sums of them print.
 
-For samples spanning [a, b] the candidates are the powers ``1, x, x**2, ..., x**D`` and the sinusoids
-``cos(k*pi*(x - a)/(b - a))``, ``sin(k*pi*(x - a)/(b - a))`` for ``k = 1..K`` (on [0, 1]: the course's
-hint basis 1, x, x**2, ..., cos(pi x), sin(pi x), cos(2 pi x), ...).  Each function is an :class:`Atom`.
-A :class:`Piece` is such a sum on an interval; it prints as plain text or LaTeX, with coefficients
-written as simple fractions when they are one (``-37.5`` prints as ``-75/2``).
+For samples spanning [a, b]: the powers 1, x, ..., x**D and cos, sin of k*pi*(x - a)/(b - a), k = 1..K (on [0, 1]
+the course's hint basis).  A :class:`Piece` is a sum of atoms on an interval; it prints as text or LaTeX, with
+coefficients that are simple fractions written as such (-37.5 prints as -75/2).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from types import MappingProxyType
-from typing import Mapping, Sequence
 
 import numpy as np
 import sympy
@@ -49,18 +47,10 @@ class Atom:
         return 0.0 if self.kind == "power" else self.k * math.pi / (self.b - self.a)
 
     def __call__(self, x: np.ndarray | float) -> np.ndarray:
-        return self.derivative(x, 0)
-
-    def derivative(self, x: np.ndarray | float, order: int = 1) -> np.ndarray:
-        """The ``order``-th derivative at x: k!/(k-m)! x**(k-m) for a power, omega**m cos/sin(phase + m pi/2)."""
-        checks.integer(order, "order", minimum=0)  # a negative order would silently scale a sinusoid
         x = np.asarray(x, dtype=float)
         if self.kind == "power":
-            if order > self.k:
-                return np.zeros_like(x)
-            return math.perm(self.k, order) * x ** (self.k - order)
-        phase = self.omega * (x - self.a) + order * math.pi / 2
-        return self.omega**order * (np.cos(phase) if self.kind == "cos" else np.sin(phase))
+            return x**self.k
+        return (np.cos if self.kind == "cos" else np.sin)(self.omega * (x - self.a))
 
     def _argument(self, latex: bool) -> str:
         """The sinusoid's argument omega*(x - a) with omega/pi = p/q in lowest terms when simple:
@@ -121,35 +111,30 @@ MAX_DENOMINATOR = 10**6
 SHOWN_DENOMINATOR = 10  # fractions with larger q print as their decimal when it terminates: 1.86, not 93/50
 
 
-def _convergents(c: Fraction):
-    """The continued-fraction convergents p/q of c >= 0, in order of growing q."""
-    h0, h1, k0, k1 = 0, 1, 1, 0
-    while True:
-        a = c.numerator // c.denominator
-        h0, h1, k0, k1 = h1, a * h1 + h0, k1, a * k1 + k0
-        yield Fraction(h1, k1)
-        if c == a:
-            return
-        c = 1 / (c - a)
-
-
 def as_fraction(c: float, *, tol: float | None = None, max_denominator: int | None = None) -> Fraction | None:
-    """The simplest fraction p/q with |c - p/q| <= tol and q <= max_denominator, if any; else None.
+    """The fraction p/q of least q <= max_denominator with |c - p/q| <= tol, if any; else None.
 
     ``tol`` is the uncertainty of c (default 1e-12*max(1, |c|)).  Fractions with q <= Q lie about
     1/(0.6 Q^2) apart, so a number with no simple form is within tol of one with chance ~0.6 Q^2 tol; the
     default max_denominator Q = sqrt(FALSE_MATCH/(0.6 tol)) keeps that chance <= FALSE_MATCH (capped at 1e6).
+    The error of ``Fraction.limit_denominator(q)`` (the best p/q' with q' <= q) falls with q: bisect on q.
     """
     tol = 1e-12 * max(1.0, abs(c)) if tol is None else checks.real(tol, "tol", positive=True)
     if max_denominator is None:
         max_denominator = int(min(MAX_DENOMINATOR, max(1.0, math.sqrt(FALSE_MATCH / (0.6 * tol)))))
     checks.integer(max_denominator, "max_denominator", minimum=1)
-    for f in _convergents(Fraction(abs(c))):
-        if f.denominator > max_denominator:
-            return None
-        if abs(abs(c) - float(f)) <= tol:
-            return f if c >= 0 else -f
-    return None
+    exact = Fraction(abs(c))
+    close = lambda q: abs(abs(c) - float(exact.limit_denominator(q))) <= tol
+    if not close(max_denominator):
+        return None
+    lo, hi = 1, max_denominator
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if close(mid):
+            hi = mid
+        else:
+            lo = mid + 1
+    return exact.limit_denominator(lo) * (1 if c >= 0 else -1)
 
 
 def significant(c: float, tol: float) -> str:
@@ -172,12 +157,7 @@ def _magnitude(c: float, tol: float | None, latex: bool) -> tuple[str, bool]:
     if f is not None:
         if f.denominator == 1:
             return str(f.numerator), f == 1
-        q = f.denominator
-        while q % 2 == 0:
-            q //= 2
-        while q % 5 == 0:
-            q //= 5
-        if f.denominator <= SHOWN_DENOMINATOR or q != 1:
+        if f.denominator <= SHOWN_DENOMINATOR or 10**20 % f.denominator:  # q <= 1e6: a decimal if q divides 10^20
             return (rf"\frac{{{f.numerator}}}{{{f.denominator}}}" if latex
                     else f"{f.numerator}/{f.denominator}"), False
         return format(float(f), ".15g"), False  # a terminating decimal such as 0.1369
@@ -190,16 +170,14 @@ def _magnitude(c: float, tol: float | None, latex: bool) -> tuple[str, bool]:
 
 def format_sum(atoms: Sequence[Atom], coefficients: Sequence[float], *, latex: bool = False,
                uncertainties: Sequence[float] | None = None) -> str:
-    """sum_j c_j atom_j as text (``10*x - x^2``) or LaTeX (``10 x - x^{2}``), in dictionary order.
-
-    ``uncertainties`` (one per coefficient) decide which fractions are recognised and how many digits show.
-    """
+    """sum_j c_j atom_j as text (``10*x - x^2``) or LaTeX (``10 x - x^{2}``), in dictionary order; the
+    ``uncertainties`` (one per coefficient) decide which fractions are recognised and how many digits show."""
     checks.length(coefficients, "coefficients", len(atoms), "coefficients (one per atom)")
     if uncertainties is not None:
         checks.length(uncertainties, "uncertainties", len(atoms), "uncertainties (one per coefficient)")
     tols = [None] * len(atoms) if uncertainties is None else [max(float(u), 1e-15 * abs(c))
                                                                for u, c in zip(uncertainties, coefficients)]
-    parts = []
+    text = ""
     for atom, c, tol in zip(atoms, coefficients, tols):
         if c == 0:
             continue
@@ -207,16 +185,10 @@ def format_sum(atoms: Sequence[Atom], coefficients: Sequence[float], *, latex: b
         name = atom.latex() if latex else atom.label
         if atom.kind == "power" and atom.k == 0:
             body = mag
-        elif is_one:
-            body = name
         else:
-            body = f"{mag} {name}" if latex else f"{mag}*{name}"
-        sign = "-" if c < 0 else "+"
-        parts.append((sign, body))
-    if not parts:
-        return "0"
-    head = ("-" if parts[0][0] == "-" else "") + parts[0][1]
-    return " ".join([head] + [f"{s} {b}" for s, b in parts[1:]])
+            body = name if is_one else (f"{mag} {name}" if latex else f"{mag}*{name}")
+        text += f" {'-' if c < 0 else '+'} {body}"
+    return "0" if not text else text[3:] if text.startswith(" + ") else "-" + text[3:]
 
 
 @dataclass(frozen=True)
@@ -232,37 +204,23 @@ class Piece:
     last: int
     uncertainties: tuple[float, ...] = ()  # of the coefficients (units of each), from the data's error level
 
-    def __post_init__(self) -> None:
-        for a in self.atoms:
-            checks.instance(a, Atom, "atoms", "a tuple of Atom")
-        checks.length(self.coefficients, "coefficients", len(self.atoms), "coefficients (one per atom)")
-        if self.uncertainties:
-            checks.length(self.uncertainties, "uncertainties", len(self.atoms), "uncertainties (one per coefficient)")
-
     @property
     def terms(self) -> Mapping[str, float]:
         """Term label -> coefficient, e.g. {'x': 10.0, 'x^2': -1.0}."""
         return MappingProxyType({a.label: c for a, c in zip(self.atoms, self.coefficients)})
 
     def __call__(self, x: np.ndarray | float) -> np.ndarray:
-        return self.derivative(x, 0)
-
-    def derivative(self, x: np.ndarray | float, order: int = 1) -> np.ndarray:
-        """The ``order``-th derivative of the piece's formula at x (also outside [lo, hi])."""
+        """The piece's formula at x (also outside [lo, hi])."""
         x = np.asarray(x, dtype=float)
-        return sum((c * a.derivative(x, order) for a, c in zip(self.atoms, self.coefficients)), np.zeros_like(x))
-
-    def _uncertainties(self) -> tuple[float, ...] | None:
-        return self.uncertainties if len(self.uncertainties) == len(self.coefficients) else None
+        return sum((c * a(x) for a, c in zip(self.atoms, self.coefficients)), np.zeros_like(x))
 
     def exact_coefficient(self, j: int) -> Fraction | None:
         """Coefficient j as the simple fraction it is within its uncertainty, or None."""
-        u = self._uncertainties()
         c = self.coefficients[j]
-        return as_fraction(c, tol=None if u is None else max(u[j], 1e-15 * abs(c)))
+        return as_fraction(c, tol=max(self.uncertainties[j], 1e-15 * abs(c)) if self.uncertainties else None)
 
     def __str__(self) -> str:
-        return format_sum(self.atoms, self.coefficients, uncertainties=self._uncertainties())
+        return format_sum(self.atoms, self.coefficients, uncertainties=self.uncertainties or None)
 
     def latex(self) -> str:
-        return format_sum(self.atoms, self.coefficients, latex=True, uncertainties=self._uncertainties())
+        return format_sum(self.atoms, self.coefficients, latex=True, uncertainties=self.uncertainties or None)

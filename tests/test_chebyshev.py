@@ -6,10 +6,19 @@ import numpy as np
 import pytest
 import sympy as sp
 from numpy.polynomial import Chebyshev, Polynomial
+from rejections import each_rejection, rejects
 from scipy.integrate import quad
 
-from helpers.chebyshev import (X, chebyshev_length, chebyshev_T, chebyshev_T_by_recurrence, de_moivre_derivation,
-                               gram_matrix, inner_product, monic_chebyshev)
+from helpers.chebyshev import (
+    X,
+    chebyshev_length,
+    chebyshev_T,
+    chebyshev_T_by_recurrence,
+    de_moivre_derivation,
+    gram_matrix,
+    inner_product,
+    monic_chebyshev,
+)
 
 THETA = sp.Symbol("theta", real=True)
 
@@ -52,7 +61,7 @@ def test_matches_numpy_chebyshev_coefficients():
     for n in range(16):
         ours = sp.Poly(chebyshev_T(n), X).all_coeffs()[::-1]
         theirs = Chebyshev.basis(n).convert(kind=Polynomial).coef
-        assert [int(c) for c in ours] == [int(round(c)) for c in theirs]
+        assert [int(c) for c in ours] == [round(c) for c in theirs]
 
 
 def test_de_moivre_derivation_steps():
@@ -100,7 +109,7 @@ def test_inner_product_matches_quadrature_for_non_orthogonal_pairs():
         g = sum(int(c) * X**k for k, c in enumerate(a))
         h = sum(int(c) * X**k for k, c in enumerate(b))
         exact = float(inner_product(g, h))
-        numeric = weighted_quad(lambda t: np.polyval(a[::-1], t) * np.polyval(b[::-1], t))
+        numeric = weighted_quad(lambda t, a=a, b=b: np.polyval(a[::-1], t) * np.polyval(b[::-1], t))
         assert exact == pytest.approx(numeric, rel=1e-10, abs=1e-10)
 
 
@@ -110,22 +119,9 @@ def test_inner_product_with_symbolic_coefficients():
     assert sp.expand(inner_product(a + b * X, a + b * X) - (sp.pi * a**2 + sp.pi * b**2 / 2)) == 0
 
 
-def test_inner_product_non_polynomial():
-    assert inner_product(sp.Abs(X), 1) == 2  # ∫₀^π |cos θ| dθ = 2
-    assert inner_product(sp.sqrt(1 - X**2), 1) == 2  # the weight cancels: ∫₋₁¹ dx = 2
-
-
-@pytest.mark.parametrize("g", [sp.exp(X), sp.sin(X), sp.log(1 + X**2), 2**X, X**X, sp.Function("u")(X),
-                               sp.sqrt(1 - X**2) * sp.cos(X)])
-def test_inner_product_rejects_transcendental_functions_at_once(g):
-    with pytest.raises(ValueError, match="g, h: .* not an algebraic function of x"):
-        inner_product(g, X)  # refused before sympy's integrator (about 13 s on exp(x), then a failure)
-
-
 def test_inner_product_keeps_constants_and_symbols_that_are_not_x():
     y = sp.Symbol("y")
     assert sp.simplify(inner_product(sp.exp(y) * X, X) - sp.exp(y) * sp.pi / 2) == 0  # exp(y) is a coefficient
-    assert inner_product(sp.E * sp.Abs(X), 1) == 2 * sp.E
 
 
 def test_inner_product_knows_x_by_its_name():
@@ -177,7 +173,7 @@ def test_lengths_0_to_15():
 def test_lengths_against_quadrature_on_theta():
     # ⟨Tₙ, Tₙ⟩ = ∫₀^π cos²(nθ) dθ, computed numerically
     for n in (0, 1, 4, 9):
-        numeric, _ = quad(lambda t: np.cos(n * t) ** 2, 0, np.pi, epsabs=1e-13, limit=200)
+        numeric, _ = quad(lambda t, n=n: np.cos(n * t) ** 2, 0, np.pi, epsabs=1e-13, limit=200)
         assert float(chebyshev_length(n)) ** 2 == pytest.approx(numeric, rel=1e-12)
 
 
@@ -188,28 +184,19 @@ def test_symbolic_length():
 
 
 # --- bad input -----------------------------------------------------------------------------------------------------
-N_POSITIVE = sp.Symbol("n", integer=True, positive=True)
-
-#: One row per check: (call, exception, start of the message).  A degree must be an integer: bool and floats,
-#: even 2.0, are a TypeError (see the module); the checks themselves are tested in test_checks.
+#: One row per refusal that guards a wrong answer (call, exception, start of the message); the checks themselves
+#: are tested in test_checks.
 REJECTED = {
-    "degree negative": (lambda: chebyshev_T(-1), ValueError, "n: need an integer >= 0"),
     "degree 2.0": (lambda: chebyshev_T(2.0), TypeError, "n: need an integer"),
-    "degree 1/2": (lambda: chebyshev_length(sp.Rational(1, 2)), TypeError, "n: need an integer"),
-    "degree symbolic": (lambda: chebyshev_T(N_POSITIVE), TypeError, "n: need an integer"),
     "monic degree 0": (lambda: monic_chebyshev(0), ValueError, "n: need an integer >= 1"),
     "length of a plain symbol": (lambda: chebyshev_length(sp.Symbol("n")), ValueError,
                                  "n: a symbolic degree must be declared a positive integer"),
-    "x a string": (lambda: chebyshev_T(3, "x"), TypeError, "x: need a sympy expression or a number"),
-    "g a string": (lambda: inner_product("x**2", X), TypeError, "g: need a sympy expression or a number"),
-    "x not a symbol": (lambda: inner_product(X, X, x=2 * X), TypeError, "x: need a sympy Symbol"),
-    "divergent integral": (lambda: inner_product(1 / (1 - X), 1), ValueError, "g, h: sympy cannot evaluate"),
+    "not a polynomial": (lambda: inner_product(sp.Abs(X), 1), ValueError, "g, h: Abs(x) is not a polynomial in x"),
     "s equal to c": (lambda: de_moivre_derivation(3, sp.Symbol("c"), sp.Symbol("c")), ValueError,
                      "s: must be a different symbol from c"),
 }
 
 
-@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
-def test_rejects_bad_input(call, error, match):
-    with pytest.raises(error, match="^" + match.replace("(", r"\(").replace("*", r"\*")):
-        call()
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)
