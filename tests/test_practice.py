@@ -1,15 +1,20 @@
-"""Tests of docs/practice.py on small synthetic notebooks: solution regions blanked, the answers cell and every
+"""Tests of docs/practice.py on small synthetic notebooks (solution regions blanked, the answers cell and every
 output gone, the rest kept, unbalanced markers refused, atomic writes keeping the mode, and an unfilled practice
-notebook that runs until its first NotImplementedError."""
+notebook that runs until its first NotImplementedError), and on the chapters, whose execution strict nbval proves:
+their practice editions hide the answers and stop at the first region, and with the solutions put back they are
+the chapters less the answers cell, whose stored self-checks show ✓ only."""
 
+import ast
 import importlib.util
 import os
 import stat
+import symtable
 import sys
 from pathlib import Path
 
 import nbformat
 import pytest
+from IPython.core.inputtransformer2 import TransformerManager
 from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook, new_output
@@ -162,24 +167,52 @@ def execute_beside_the_chapters(nb: nbformat.NotebookNode) -> None:
                    resources={"metadata": {"path": str(ROOT / "notebooks")}}).execute()
 
 
+def top_level_names(source: str) -> tuple[set, set]:
+    """The names a code cell binds at top level, and those it reads before binding them (statement by statement,
+    in functions and comprehensions too)."""
+    bound, read_first = set(), set()
+    for statement in ast.parse(TransformerManager().transform_cell(source)).body:
+        scope = symtable.symtable(ast.unparse(statement), "cell", "exec")
+        symbols = scope.get_symbols() + [s for child in scope.get_children() for s in child.get_symbols() if s.is_global()]
+        read_first |= {s.get_name() for s in symbols if s.is_referenced()} - bound
+        bound |= {s.get_name() for s in scope.get_symbols() if s.is_assigned() or s.is_imported()}
+    return bound, read_first
+
+
 @pytest.mark.parametrize("name", sorted(ANSWERS))
-def test_chapter_practice_edition_hides_the_answers_and_stops_at_the_first_region(tmp_path, name):
+def test_chapter_practice_edition_hides_the_answers_and_stops_at_the_first_region(name):
+    # Up to its first region the edition is the chapter less its answers cell (which binds nothing another cell
+    # reads: the test below), and strict nbval runs the chapter. So a first filler at the top level of its cell is
+    # reached, and raises; one inside a block is reached only if the block runs: that chapter is run.
     edition = practice.practice(marked_chapter(name), name)
     text = "\n".join(cell.source for cell in edition.cells)
     assert [a for a in ANSWERS[name] if a in text] == []
-    with pytest.raises(CellExecutionError) as stopped:
-        execute_beside_the_chapters(edition)
-    assert stopped.value.ename == "NotImplementedError"  # not a NameError for something the answers cell defined
+    code = [cell.source for cell in edition.cells if cell.cell_type == "code"]
+    for source in code:  # every cell a student runs is Python, each filler indented to fit
+        compile(TransformerManager().transform_cell(source), name, "exec")
+    first = next(source for source in code if "raise NotImplementedError" in source)
+    if "raise NotImplementedError" not in first.splitlines():
+        with pytest.raises(CellExecutionError) as stopped:
+            execute_beside_the_chapters(edition)
+        assert stopped.value.ename == "NotImplementedError"  # not a NameError for something the answers cell defined
 
 
 @pytest.mark.parametrize("name", sorted(ANSWERS))
-def test_chapter_with_its_solutions_put_back_runs_through_and_passes_every_self_check(tmp_path, name):
+def test_chapter_with_its_solutions_put_back_is_the_chapter_without_its_answers_and_passes_every_self_check(name):
+    # Strict nbval executes each chapter and proves its stored outputs current; the solutions put back give the
+    # chapter's own cells less the answers cell, which binds nothing another cell reads: so they run as the chapter
+    # does, and the chapter's stored self-check verdicts are theirs.
     nb = marked_chapter(name)
     for cell in nb.cells:  # the official solution code put back: the markers dropped, the code kept
         cell.source = "\n".join(line for line in cell.source.splitlines() if not practice.MARKER.match(line))
     filled = practice.practice(nb, name)  # without the answers cell, as a student's notebook is
-    execute_beside_the_chapters(filled)
-    shown = [o.get("text", "") + str(o.get("data", {}).get("text/plain", "")) for c in filled.cells
-             if c.cell_type == "code" for o in c.outputs]
-    assert any(text.startswith("✓ ") for text in shown)  # the self-checks ran
-    assert [text for text in shown if "✗ " in text] == []
+    answers, = [c for c in nb.cells if "answers" in c.metadata.get("tags", [])]
+    assert [c.source for c in filled.cells] == [c.source for c in nb.cells if c is not answers]
+    answers_binds = top_level_names(answers.source)[0]
+    for cell in filled.cells:
+        if cell.cell_type == "code":
+            assert top_level_names(cell.source)[1] & answers_binds == set(), cell.source
+    checked = [c for c in nb.cells if c.cell_type == "code" and "self_checks." in c.source]
+    shown = [[o.get("text", "") + str(o.get("data", {}).get("text/plain", "")) for o in c.outputs] for c in checked]
+    assert len(checked) >= 2 and all(any("✓ " in text for text in texts) for texts in shown)  # a ✓ in each
+    assert [text for texts in shown for text in texts if "✗ " in text] == []

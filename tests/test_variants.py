@@ -21,8 +21,15 @@ NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 
 
 def run(name: str, tmp_path: Path, monkeypatch, **parameters) -> list:
-    """Execute notebooks/<name>.ipynb with ``parameters`` in a kernel of this interpreter; its code cells."""
+    """Execute notebooks/<name>.ipynb with ``parameters`` in a kernel of this interpreter; its code cells.
+
+    Every cell runs and every figure is drawn, but none is rasterised: the kernel's IPython profile asks the
+    inline backend for no image format (what is checked here is printed, and PNGs take most of a run's time)."""
     monkeypatch.setenv("PATH", str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", ""))
+    profile = tmp_path / "ipython" / "profile_default"
+    profile.mkdir(parents=True, exist_ok=True)
+    (profile / "ipython_kernel_config.py").write_text("c.InlineBackend.figure_formats = set()\n")
+    monkeypatch.setenv("IPYTHONDIR", str(profile.parent))
     out = papermill.execute_notebook(NOTEBOOKS / f"{name}.ipynb", tmp_path / f"{name}.ipynb", parameters=parameters,
                                      cwd=str(NOTEBOOKS), progress_bar=False, log_output=False)
     return [c for c in out.cells if c.cell_type == "code"]
@@ -188,44 +195,36 @@ def test_04_on_a_hallway_seen_from_outside_its_box(tmp_path, monkeypatch):
         assert count > 2500, (name, count)
 
 
-def test_04_on_scans_turned_upside_down_about_the_view_axis_and_moved(tmp_path, monkeypatch):
-    # Every bundled scan turned 160 degrees about the camera's z axis (nearly upside down) and moved 3 m sideways,
-    # with UP and RIGHT turned alike: the depths are unchanged, so every threshold is too, and the surfaces, their
-    # names, counts, smoothness scores, obstacle-free areas and the safest surface are those of the bundled scans,
-    # as their stored outputs show (nbval keeps those true), up to the files' 5 significant digits.  With UP and
-    # RIGHT left at their defaults the floor would be named the ceiling and the walls swapped.  (The roughness
-    # beyond the sensor is not compared: the sensor's share needs the points in the camera's frame, which a moved
-    # scan has left.)
+def test_04_on_the_course_scans_turned_upside_down_about_the_view_axis_and_moved(tmp_path, monkeypatch):
+    # The course's folder layout (data/course/), holding every bundled scan turned 160 degrees about the camera's
+    # z axis (nearly upside down) and moved 3 m sideways, with UP and RIGHT turned alike. The notebook says it
+    # read the course's scans and prints no truth beside them (a course scan has none). The depths are unchanged,
+    # so every threshold is too, and the surfaces, their names, counts, smoothness scores, obstacle-free areas and
+    # the safest surface are those of the bundled scans, as their stored outputs show (nbval keeps those true), up
+    # to the files' 5 significant digits; with UP and RIGHT left at their defaults the floor would be named the
+    # ceiling and the walls swapped. (The roughness beyond the sensor is not compared: the sensor's share needs the
+    # points in the camera's frame, which a moved scan has left.) The verdict names the surface its rule picks,
+    # with a reason for each of the four surfaces.
     turn = rotation(roll_deg=160.0)
     turned = {name: load_points(DATA_DIR / f"{name}.txt") @ turn.T + [3, 0, 0] for name in SCENE_NAMES}
     moved = run("04_planes_in_point_clouds", tmp_path, monkeypatch, DATA_DIR=course_folder(tmp_path, turned),
                 **directions(turn @ [0, -1, 0], turn @ [1, 0, 0]))
+    printed = "\n".join(text(c) for c in moved)
+    assert "Using the course's own scan" in printed and "round 1:" not in printed  # no truth beside them
+    assert len(next(text(c) for c in moved if text(c).startswith("truth / ours")).strip().splitlines()) == 3
     bundled = [c for c in nbformat.read(NOTEBOOKS / "04_planes_in_point_clouds.ipynb", as_version=4).cells
                if c.cell_type == "code"]  # its stored outputs, which nbval keeps true to the bundled scans
     for part in ("(c) robust fit", "(d) clean hallway", "(e) safest surface"):
         theirs, ours = answer(bundled, part)[1], answer(moved, part)[1]
         assert words(ours) == words(theirs), (part, ours, theirs)
         assert np.allclose(numbers(ours), numbers(theirs), rtol=0.02, atol=0.01), (part, ours, theirs)
-    assert answer(moved, "(e) safest surface")[1].startswith("ceiling")  # the verdict of the bundled scan
     ours, theirs = answer(moved, "(e) smoothness")[1], answer(bundled, "(e) smoothness")[1]
     assert np.allclose(numbers(ours), numbers(theirs), rtol=0.01)
-
-
-def test_04_verdict_on_the_course_scans_reads_coherently(tmp_path, monkeypatch):
-    # The course's folder layout (data/course/) with scans the simulator made from other seeds: the notebook
-    # says which scans it read, prints no truth, and its verdict names the surface its rule picks, with a reason
-    # for each of the four surfaces.
-    from helpers.pointcloud import simulate
-    scans = {name: simulate(name, seed=7).points for name in SCENE_NAMES}
-    cells = run("04_planes_in_point_clouds", tmp_path, monkeypatch, DATA_DIR=course_folder(tmp_path, scans))
-    printed = "\n".join(text(c) for c in cells)
-    assert "Using the course's own scan" in printed and "round 1:" not in printed  # no truth beside them
-    assert len(next(text(c) for c in cells if text(c).startswith("truth / ours")).strip().splitlines()) == 3
-    verdict = next(text(c) for c in cells if text(c).startswith("rule:"))
+    verdict = next(text(c) for c in moved if text(c).startswith("rule:"))
     safest = re.search(r"^safest: the (.+)$", verdict, re.M)[1]
     reasons = dict(re.findall(r"^  (floor|ceiling|left wall|right wall): (.+)$", verdict, re.M))
-    assert sorted(reasons) == ["ceiling", "floor", "left wall", "right wall"]
+    assert safest == "ceiling" and sorted(reasons) == ["ceiling", "floor", "left wall", "right wall"]  # the bundled
     assert "most obstacle-free area" in reasons[safest]
     assert all(not why.startswith("smooth enough") or "less free area" in why for nm, why in reasons.items()
                if nm != safest)
-    assert answer(cells, "(e) safest surface")[1].startswith(safest)
+    assert answer(moved, "(e) safest surface")[1].startswith(safest)
