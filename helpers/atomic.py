@@ -11,9 +11,8 @@ __all__ = ["write_atomic"]
 
 
 def write_atomic(path: str | os.PathLike, data: str | bytes) -> None:
-    """Write ``data`` (str: UTF-8, its line ends as given; or bytes) to ``path`` through a temporary file in
-    the same folder and ``os.replace``.  The file keeps the mode of the one it replaces, or gets the umask's
-    (``0o666 & ~umask``) if new, rather than the temporary file's owner-only 0600."""
+    """Write ``data`` (str as UTF-8, or bytes) to ``path`` through a temporary file in its folder and ``os.replace``,
+    keeping the mode of the file replaced, or giving a new one the umask's (not the temporary file's 0600)."""
     path = Path(path)
     blob = data.encode("utf-8") if isinstance(data, str) else bytes(data)
     try:

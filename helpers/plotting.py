@@ -1,9 +1,5 @@
-"""The companion's figure style, shared by every notebook.
-
-Every figure is made by :func:`figure`, so all notebooks share one size, font,
-colour cycle and grid.  The style is applied through ``matplotlib.rc_context``
-around figure creation and through explicit artist settings, so importing this
-module changes no global style.
+"""The companion's one figure style: every figure is made by :func:`figure` (one size, font, colour cycle and grid),
+applied through ``matplotlib.rc_context`` and the artists' own settings, so importing this changes no global style.
 """
 
 from __future__ import annotations
@@ -13,8 +9,6 @@ import itertools
 import matplotlib.pyplot as plt
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
-
-from helpers import checks
 
 #: Colours by role, so the same quantity has the same colour in every notebook.
 COLORS = {
@@ -37,9 +31,8 @@ NAMED = {"floor": 0, "table": 0, "ceiling": 1, "left wall": 2, "right wall": 3, 
 
 
 def surface_colors(names) -> list[str]:
-    """Colours of the surfaces ``names`` of one figure: a name in NAMED has its fixed colour; the others take,
-    in order, the colours of SURFACE_COLORS that no named surface of the figure uses (again from the first,
-    when there are more surfaces than colours)."""
+    """Colours of the surfaces ``names`` of one figure: a name in NAMED has its fixed colour; the others take, in
+    order, the colours of SURFACE_COLORS that no named surface of the figure uses (round again past the last)."""
     names = list(names)
     fixed = {NAMED[n] for n in names if n in NAMED}
     free = itertools.cycle([k for k in range(len(SURFACE_COLORS)) if k not in fixed])
@@ -67,12 +60,8 @@ SIZE = (7.0, 4.2)
 
 def figure(ncols: int = 1, nrows: int = 1, *, size: tuple[float, float] | None = None,
            projection: str | None = None) -> tuple[Figure, Axes | list[Axes]]:
-    """Create a figure in the companion style.
-
-    Returns ``(fig, ax)`` for a single panel, else ``(fig, axes)`` with ``axes``
-    a flat list.  ``projection="3d"`` gives 3D axes.
-    """
-    ncols, nrows = checks.integer(ncols, "ncols", minimum=1), checks.integer(nrows, "nrows", minimum=1)
+    """A figure in the companion style: ``(fig, ax)`` for one panel, else ``(fig, axes)`` with ``axes`` a flat list;
+    ``projection="3d"`` gives 3D axes."""
     if size is None:
         size = (SIZE[0], SIZE[1] * nrows) if ncols == 1 else (SIZE[0] * min(ncols, 2) * 0.75, SIZE[1] * nrows)
     with plt.rc_context(STYLE):
@@ -80,15 +69,11 @@ def figure(ncols: int = 1, nrows: int = 1, *, size: tuple[float, float] | None =
         fig, axes = plt.subplots(nrows, ncols, figsize=size, layout="constrained", squeeze=False, **kw)
     flat = [ax for row in axes for ax in row]
     for ax in flat:
-        _style_axes(ax)
+        ax.set_prop_cycle(STYLE["axes.prop_cycle"])
+        if ax.name != "3d":
+            ax.grid(True, alpha=0.3)
+            ax.spines[["top", "right"]].set_visible(False)
     return fig, (flat[0] if len(flat) == 1 else flat)
-
-
-def _style_axes(ax: Axes) -> None:
-    ax.set_prop_cycle(STYLE["axes.prop_cycle"])
-    if ax.name != "3d":
-        ax.grid(True, alpha=0.3)
-        ax.spines[["top", "right"]].set_visible(False)
 
 
 def label(ax: Axes, title: str, xlabel: str, ylabel: str, *, zlabel: str | None = None,

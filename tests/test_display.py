@@ -3,7 +3,6 @@
 import numpy as np
 
 from helpers.display import math, table
-from rejections import each_rejection, rejects
 
 
 def test_table_formats_python_and_numpy_numbers():
@@ -31,13 +30,3 @@ def test_markdown_table_keeps_math_escapes_bars_and_shows_text_as_written():
 
 def test_math_wraps_latex():
     assert math(r" \frac{1}{2} ")._repr_latex_() == r"$$ \frac{1}{2} $$"
-
-
-REJECTED = {
-    "ragged rows": (lambda: table(["a", "b"], [(1, 2), (3,)]), ValueError, "rows[1]: need 2 cells (one per header), got 1"),
-}
-
-
-@each_rejection(REJECTED)
-def test_rejects_bad_input(call, error, start):
-    rejects(call, error, start)

@@ -4,7 +4,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from helpers import plotting  # noqa: E402
-from rejections import each_rejection, rejects  # noqa: E402
 
 
 def test_figure_single_and_grid():
@@ -33,17 +32,6 @@ def test_surface_colors_fixed_by_name_and_distinct():
     assert colours[3] == plotting.SURFACE_COLORS[plotting.NAMED["floor"]]
     assert len(set(colours)) == len(names)  # unnamed surfaces avoid the named ones' colours
     assert plotting.surface_colors(["ceiling"]) == [colours[1]]  # the same in every figure
-
-
-REJECTED = {
-    "no columns": (lambda: plotting.figure(0), ValueError, "ncols: need an integer >= 1"),
-    "rows a float": (lambda: plotting.figure(1, 2.0), TypeError, "nrows: need an integer"),
-}
-
-
-@each_rejection(REJECTED)
-def test_rejects_bad_input(call, error, start):
-    rejects(call, error, start)
 
 
 def test_curve_colors_are_the_roles_then_distinct_extras():

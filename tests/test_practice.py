@@ -173,7 +173,8 @@ def top_level_names(source: str) -> tuple[set, set]:
     bound, read_first = set(), set()
     for statement in ast.parse(TransformerManager().transform_cell(source)).body:
         scope = symtable.symtable(ast.unparse(statement), "cell", "exec")
-        symbols = scope.get_symbols() + [s for child in scope.get_children() for s in child.get_symbols() if s.is_global()]
+        inner = [s for child in scope.get_children() for s in child.get_symbols() if s.is_global()]
+        symbols = scope.get_symbols() + inner
         read_first |= {s.get_name() for s in symbols if s.is_referenced()} - bound
         bound |= {s.get_name() for s in scope.get_symbols() if s.is_assigned() or s.is_imported()}
     return bound, read_first

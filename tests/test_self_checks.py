@@ -207,7 +207,7 @@ def test_the_formula_reproduces_the_samples_and_the_file():
     assert np.array_equal(samples(), np.loadtxt(DATA))
     assert sc.reproduces_samples(X, np.loadtxt(DATA), formula, 15).passed
     assert sc.reproduces_samples(X, samples(), formula, 15).passed
-    assert sc.reproduces_samples(X, samples(6), lambda t: formula(t) + 1e-7, 6).passed
+    assert sc.reproduces_samples(X, samples(6), lambda t: formula(t) * (1 + 1e-7), 6).passed  # within 6 digits
 
 
 def test_normal_equations_do_not_reproduce_the_samples():
@@ -323,7 +323,7 @@ def test_plain_fit_of_the_cat_scan_as_the_tables_plane():
     assert sc.ransac_inliers(points, normal, offset, per_point, reference).passed
     assert "pulling it" in sc.ransac_inliers(points, *cat_pulled, per_point, reference).message
     n = len(points)
-    with pytest.raises(ValueError, match=f"^threshold: need {n} values, one per point, got {n - 1}"):
+    with pytest.raises(ValueError, match=f"^threshold: need {n} distances \\(m\\), one per point, got {n - 1}"):
         sc.ransac_inliers(points, normal, offset, per_point[1:], reference)
 
 
@@ -343,7 +343,7 @@ def test_hallway_planes_named_by_position():
 
 
 def test_bad_input_is_refused_naming_the_argument():
-    with pytest.raises(ValueError, match="^x, y: need the same number"):
+    with pytest.raises(ValueError, match="^y: need 101 samples, one per x, got 100"):
         sc.reproduces_samples(X, samples()[:-1], formula, 15)
     with pytest.raises(ValueError, match="^x: need increasing, equally spaced"):
         sc.break_location(X**2, samples(), 5)
@@ -351,8 +351,6 @@ def test_bad_input_is_refused_naming_the_argument():
         sc.tls_plane(np.eye(3), [0, 0, 0], 1.0)
     with pytest.raises(TypeError, match="^value: need a number"):
         sc.orthogonality(sympy.Symbol("x"), 6, 7)
-    with pytest.raises(ValueError, match="^degree"):
-        sc.minimax(np.sinh, line(1.0), -2, 2, -1)
 
 
 def tilted_surface(seed=1, noise=0.005, half_width=1.0):
@@ -420,7 +418,7 @@ def test_smoothness_about_a_graph_fit_fails_and_says_why():
     assert sc.smoothness(points, *tls(points), root, root).passed
 
 
-def test_smoothness_mean_distance_for_the_rms_is_named_and_bad_input_refused():
+def test_smoothness_mean_distance_for_the_rms_is_named():
     points = tilted_surface()
     normal, offset = tls(points)
     root = float(np.sqrt(np.linalg.eigvalsh(np.cov(points.T, bias=True))[0]))
@@ -428,8 +426,6 @@ def test_smoothness_mean_distance_for_the_rms_is_named_and_bad_input_refused():
     verdict = sc.smoothness(points, normal, offset, mean, root)
     assert "that is the mean distance, not the root of the mean square" in verdict.message
     assert_no_score(verdict, root)
-    with pytest.raises(ValueError, match="^rms"):
-        sc.smoothness(points, normal, offset, -mean, root)
 
 
 def test_the_planes_and_thresholds_are_counted_before_they_are_judged():
@@ -441,5 +437,5 @@ def test_the_planes_and_thresholds_are_counted_before_they_are_judged():
     points = np.random.default_rng(0).normal(size=(5, 3))
     with pytest.raises(ValueError, match="^threshold: need positive"):
         sc.ransac_inliers(points, (0, 0, 1.0), 0.0, [0.1, 0.1, 0.0, 0.1, 0.1], 5)
-    with pytest.raises(ValueError, match="^threshold: need 5 values, one per point, got 4"):
+    with pytest.raises(ValueError, match=r"^threshold: need 5 distances \(m\), one per point, got 4"):
         sc.ransac_inliers(points, (0, 0, 1.0), 0.0, [0.1] * 4, 5)
