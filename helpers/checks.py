@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["integer", "real", "interval", "real_array", "function", "seed", "existing_file", "at_line", "vector",
-           "instance", "one_of", "in_range", "length", "rotation"]
+__all__ = ["at_line", "existing_file", "function", "in_range", "instance", "integer", "interval", "length", "one_of",
+           "real", "real_array", "rotation", "seed", "vector"]
 
 
 def _is_bool(value: object) -> bool:

@@ -16,9 +16,9 @@ from scipy import integrate
 from helpers import checks
 from helpers.chebyshev import chebyshev_T
 from helpers.norms import EPS, evaluate, interval, l2_norm, local_extrema, sup_norm, values
-from helpers.pointcloud.planes import Plane, as_points, as_thresholds, fit_graph_plane, fit_plane, rms_distance
-from helpers.pointcloud.planes import mean_distance as plane_mean_distance
-from helpers.pointcloud.planes import unit_vector
+from helpers.pointcloud import Plane, fit_graph_plane, fit_plane, rms_distance
+from helpers.pointcloud import mean_distance as plane_mean_distance
+from helpers.pointcloud.planes import as_points, as_thresholds, unit_vector
 from helpers.sparse_fit import rounding_noise
 from helpers.taylor import taylor_coefficients
 
@@ -147,7 +147,7 @@ def least_squares(f, p, a, b, degree, *, tolerance: float = 1e-3) -> Verdict:
     norm, moments = l2_norm(e, a, b, noise=noise), np.zeros(n + 1)
     for k in range(n + 1 if norm > 0 else 0):
         bound = norm * np.sqrt((b ** (2 * k + 1) - a ** (2 * k + 1)) / (2 * k + 1))  # Cauchy-Schwarz
-        moments[k] = integrate.quad(lambda t: e(t) * t**k, a, b, limit=200, epsabs=1e-9 * bound)[0] / bound
+        moments[k] = integrate.quad(lambda t, k=k: e(t) * t**k, a, b, limit=200, epsabs=1e-9 * bound)[0] / bound
     if np.all(np.abs(moments) <= tol):
         return Verdict(True, f"your residual f - p is orthogonal to 1, ..., x^{n} on [{_x(a)}, {_x(b)}]: "
                              f"p is the continuous least-squares polynomial")
@@ -381,12 +381,12 @@ def smoothness(points, normal, offset, rms, root_lambda_min, *, tolerance: float
     given_root = checks.real(root_lambda_min, "root_lambda_min", nonnegative=True)
     best, graph = fit_plane(p), fit_graph_plane(p)
     own_rms, lambda_min = rms_distance(p, plane), rms_distance(p, best) ** 2
-    near = lambda given, value: abs(given - value) <= tolerance * value  # noqa: E731
+    near = lambda given, value: abs(given - value) <= tolerance * value
     problems = []
     if not near(given_rms, own_rms):
         hints = ((plane_mean_distance(p, plane), "that is the mean distance, not the root of the mean square"),
-                 (rms_distance(p, graph) / abs(graph.normal[2]), "that is the RMS of the depth residuals of a "
-                  "z = ax + by + c fit, which measures vertical distances, not distances to the plane"))
+                 (rms_distance(p, graph) / abs(graph.normal[2]), ("that is the RMS of the depth residuals of a "
+                  "z = ax + by + c fit, which measures vertical distances, not distances to the plane")))
         hint = next((text for value, text in hints if near(given_rms, value)), "recompute it")
         problems.append(f"your RMS {_g(given_rms)} m is not that of the distances |n . p + d| of these points to "
                         f"your plane: {hint}")

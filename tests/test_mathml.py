@@ -13,8 +13,8 @@ from xml.etree import ElementTree
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "docs" / "_ext"))
-from companion_site import fold_cells, tex_to_mathml  # noqa: E402
-from rejections import rejects  # noqa: E402
+from companion_site import fold_cells, tex_to_mathml
+from rejections import rejects
 
 M = "{http://www.w3.org/1998/Math/MathML}"
 
@@ -22,7 +22,7 @@ M = "{http://www.w3.org/1998/Math/MathML}"
 def test_a_fraction_becomes_a_mathml_fraction_inline_or_displayed():
     root = ElementTree.fromstring(tex_to_mathml(r"\frac{x^{2k+1}}{(2k+1)!}", display=True))
     assert root.tag == M + "math" and root.get("display") == "block"
-    numerator, denominator = list(root.iter(M + "mfrac"))[0]
+    numerator, denominator = next(root.iter(M + "mfrac"))
     assert [e.text for e in numerator.iter(M + "mi")] == ["x", "k"]
     assert "".join(e.text or "" for e in denominator.iter()).replace(" ", "") == "(2k+1)!"
     assert ElementTree.fromstring(tex_to_mathml("x")).get("display") == "inline"

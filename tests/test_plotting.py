@@ -1,16 +1,16 @@
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-from helpers import plotting  # noqa: E402
+from helpers import plotting
 
 
 def test_figure_single_and_grid():
     before = dict(matplotlib.rcParams)
-    fig, ax = plotting.figure()
+    fig, _ = plotting.figure()
     assert tuple(fig.get_size_inches()) == plotting.SIZE
-    fig2, axes = plotting.figure(2, 2)
+    _, axes = plotting.figure(2, 2)
     assert len(axes) == 4
     assert dict(matplotlib.rcParams) == before  # no global state changed
     plt.close("all")

@@ -87,7 +87,8 @@ def test_markdown_regions_may_hide_in_html_comments(tmp_path):
 
 def test_the_site_links_a_chapter_to_its_practice_edition_only_if_it_has_regions():
     sys.path.insert(0, str(ROOT / "docs" / "_ext"))
-    from companion_site import link_practice  # the site's extension (docs/_ext/companion_site.py)
+    # the site's extension (docs/_ext/companion_site.py)
+    from companion_site import link_practice
 
     linked = link_practice(nbformat.from_dict(chapter()), "../practice/01_demo.ipynb")
     title, blank, link, *_ = linked.cells[0].source.split("\n")

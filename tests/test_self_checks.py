@@ -216,7 +216,7 @@ def test_normal_equations_do_not_reproduce_the_samples():
     for mask, degree in ((left, 2), (~left, 3)):
         v = np.vander(X[mask], degree + 1, increasing=True)
         coefficients.append(np.linalg.solve(v.T @ v, v.T @ y[mask]))  # the normal equations
-    fit = lambda t: np.where(t <= 5, Polynomial(coefficients[0])(t), Polynomial(coefficients[1])(t))  # noqa: E731
+    fit = lambda t: np.where(t <= 5, Polynomial(coefficients[0])(t), Polynomial(coefficients[1])(t))
     verdict = sc.reproduces_samples(X, y, fit, 15)
     assert not verdict.passed and "by more than the data's rounding" in verdict.message
     assert "the largest misfit is" in verdict.message

@@ -13,7 +13,7 @@ import numpy as np
 import papermill
 import sympy as sp
 
-from helpers.pointcloud import SCENE_NAMES, DATA_DIR, load_points
+from helpers.pointcloud import DATA_DIR, SCENE_NAMES, load_points
 from helpers.pointcloud.camera import Camera, Sensor, rotation
 from helpers.pointcloud.files import format_points
 
@@ -221,8 +221,8 @@ def test_04_on_the_course_scans_turned_upside_down_about_the_view_axis_and_moved
     ours, theirs = answer(moved, "(e) smoothness")[1], answer(bundled, "(e) smoothness")[1]
     assert np.allclose(numbers(ours), numbers(theirs), rtol=0.01)
     verdict = next(text(c) for c in moved if text(c).startswith("rule:"))
-    safest = re.search(r"^safest: the (.+)$", verdict, re.M)[1]
-    reasons = dict(re.findall(r"^  (floor|ceiling|left wall|right wall): (.+)$", verdict, re.M))
+    safest = re.search(r"^safest: the (.+)$", verdict, re.MULTILINE)[1]
+    reasons = dict(re.findall(r"^  (floor|ceiling|left wall|right wall): (.+)$", verdict, re.MULTILINE))
     assert safest == "ceiling" and sorted(reasons) == ["ceiling", "floor", "left wall", "right wall"]  # the bundled
     assert "most obstacle-free area" in reasons[safest]
     assert all(not why.startswith("smooth enough") or "less free area" in why for nm, why in reasons.items()
