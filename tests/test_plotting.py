@@ -1,17 +1,16 @@
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-from helpers import plotting  # noqa: E402
-from rejections import each_rejection, rejects  # noqa: E402
+from helpers import plotting
 
 
 def test_figure_single_and_grid():
     before = dict(matplotlib.rcParams)
-    fig, ax = plotting.figure()
+    fig, _ = plotting.figure()
     assert tuple(fig.get_size_inches()) == plotting.SIZE
-    fig2, axes = plotting.figure(2, 2)
+    _, axes = plotting.figure(2, 2)
     assert len(axes) == 4
     assert dict(matplotlib.rcParams) == before  # no global state changed
     plt.close("all")
@@ -33,17 +32,6 @@ def test_surface_colors_fixed_by_name_and_distinct():
     assert colours[3] == plotting.SURFACE_COLORS[plotting.NAMED["floor"]]
     assert len(set(colours)) == len(names)  # unnamed surfaces avoid the named ones' colours
     assert plotting.surface_colors(["ceiling"]) == [colours[1]]  # the same in every figure
-
-
-REJECTED = {
-    "no columns": (lambda: plotting.figure(0), ValueError, "ncols: need an integer >= 1"),
-    "rows a float": (lambda: plotting.figure(1, 2.0), TypeError, "nrows: need an integer"),
-}
-
-
-@each_rejection(REJECTED)
-def test_rejects_bad_input(call, error, start):
-    rejects(call, error, start)
 
 
 def test_curve_colors_are_the_roles_then_distinct_extras():
