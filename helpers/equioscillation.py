@@ -1,15 +1,6 @@
-"""Certificates for a best uniform approximation: alternation and the de la Vallée Poussin bounds.
-
-Let p have degree <= n and let the error e = f - p take nonzero values of alternating sign at n + 2 points
-x_0 < ... < x_{n+1} of [a, b]. Then (de la Vallée Poussin) no polynomial of degree <= n does better than the
-smallest of those values:
-
-    min_k |e(x_k)|  <=  E_n(f) = min_q max_[a,b] |f - q|  <=  max_[a,b] |e|.
-
-When the two bounds meet, p is the best approximation (Chebyshev's equioscillation theorem); otherwise their
-ratio says how far p can be from it. Proof of the lower bound: if some q had max |f - q| < min_k |e(x_k)|,
-then q - p = e - (f - q) would take the sign of e at the n + 2 points, so it would have n + 1 zeros while
-having degree <= n, hence vanish, which is absurd.
+"""Certificates for a best uniform approximation.  If e = f - p, p of degree <= n, takes nonzero values of
+alternating sign at n + 2 points, then min_k |e(x_k)| <= E_n(f) <= max |e| (de la Vallée Poussin); when the bounds
+meet, p is best (Chebyshev's equioscillation theorem).
 """
 
 from __future__ import annotations
@@ -21,8 +12,6 @@ import sympy as sp
 
 from helpers import checks
 from helpers.norms import Function, evaluate, sup_norm
-
-__all__ = ["ErrorBounds", "vallee_poussin", "RouteConditions", "route_conditions"]
 
 
 @dataclass(frozen=True)
@@ -39,11 +28,10 @@ class ErrorBounds:
 
 
 def vallee_poussin(error: Function, points: object, a: float, b: float, degree: int) -> ErrorBounds:
-    """The de la Vallée Poussin bounds for a candidate with error ``error`` = f - p on [a, b].
+    """The bounds min_k |e(x_k)| and max |e| on [a, b] (:func:`helpers.norms.sup_norm`) for ``error`` e = f - p.
 
-    ``points``: n + 2 increasing points of [a, b] (n = ``degree``) where the error alternates in sign. The lower
-    bound is min_k |e(x_k)|; the upper is max |e| on [a, b] by :func:`helpers.norms.sup_norm`.
-    ValueError if the points are not n + 2 increasing points of [a, b] or the error does not alternate on them.
+    ValueError unless ``points`` are n + 2 increasing points of [a, b] where e alternates in sign (the lower bound
+    would not hold).
     """
     n = checks.integer(degree, "degree", minimum=0)
     a, b = checks.interval(a, b)
@@ -59,11 +47,10 @@ def vallee_poussin(error: Function, points: object, a: float, b: float, degree: 
 
 @dataclass(frozen=True)
 class RouteConditions:
-    """When the best uniform p of degree 1 or 2 is f(c) + beta (x - c), with alternation points a, 2c - x2, x2, b.
+    """When the best uniform p of degree 1 or 2 is f(c) + beta (x - c), alternating at a, 2c - x2, x2, b.
 
-    odd: f - f(c) is odd about the centre c (then so is the best p - f(c), by uniqueness).
-    third_keeps_sign: the third derivative of f is an ordinary function of one sign inside (a, b) (sampled at
-        1999 points), so e' has at most two zeros and both ends are alternation points.
+    odd: f - f(c) is odd about the centre c (then so is p - f(c)).  third_keeps_sign: f''' is an ordinary
+    function of one sign on 1999 points inside (a, b), so e' has at most two zeros and both ends alternate.
     """
 
     centre: sp.Expr

@@ -1,19 +1,11 @@
-"""Norms of a function on an interval [a, b], and the evaluation every approximation helper shares.
-
-- :func:`sup_norm` -- max |g| on [a, b], sampled and refined at every local extremum;
-- :func:`l2_norm` -- sqrt(integral_a^b g^2 dx), by adaptive quadrature told where g peaks;
-- :func:`local_extrema` -- all local extrema of g over a grid, endpoints and kinks included;
-- :func:`evaluate` -- the checked evaluation of a function on a grid (at entry points), :func:`values` the
-  unchecked one (on hot paths, once the function has passed :func:`evaluate`).
-
-Functions are *vectorised* callables: ``f(x)`` for a float ndarray ``x`` returns a real array of the same shape.
-A 0-d (scalar) result is broadcast, so constants such as ``lambda x: 1.0`` are accepted; any other shape, a
-non-real or a non-finite value is rejected by :func:`evaluate` with a ``ValueError`` naming the argument.
+"""The sup and L2 norms of a vectorised callable on [a, b], its local extrema, and its evaluation: checked by
+:func:`evaluate` at entry points (one real, finite value per point; a 0-d result is broadcast), unchecked by
+:func:`values` on hot paths.
 """
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 from scipy import integrate
@@ -26,7 +18,6 @@ _GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0  # 0.618..., the golden-section shrink fact
 Function = Callable[[np.ndarray], np.ndarray]
 
 
-# --------------------------------------------------------------------------------------------- input checks
 def interval(a: object, b: object) -> tuple[float, float]:
     """:func:`helpers.checks.interval`, and ValueError for an end or a width b - a beyond the float range."""
     try:
@@ -57,18 +48,16 @@ def evaluate(f: Function, x: np.ndarray, name: str = "f") -> np.ndarray:
 
 
 def values(f: Function, x: np.ndarray, y: object = None) -> np.ndarray:
-    """``f(x)`` (or the given ``y``) as a float array of ``x``'s shape, unchecked: for hot paths."""
+    """``f(x)`` (or the given ``y``) as a float array of ``x``'s shape, unchecked."""
     x = np.asarray(x, dtype=float)
     return np.broadcast_to(np.asarray(f(x) if y is None else y, dtype=float), x.shape)
 
 
-# ------------------------------------------------------------------------------------- extrema of a function
 def chebyshev_grid(a: float, b: float, m: int) -> np.ndarray:
     """The ``m`` >= 2 Chebyshev extreme points (a + b)/2 - (b - a)/2 cos(pi k/(m - 1)) of [a, b], increasing.
 
-    Computed as sines of symmetric angles, so exactly symmetric about the centre and accurate near the ends.
-    Not numpy's ``chebpts2`` (cosines): its points are off by ulps, which on an ill-conditioned exchange (floor(4x)
-    at degree 10) sends the Remez iteration to a singular reference instead of the answer.
+    As sines of symmetric angles: exactly symmetric, unlike ``chebpts2``, whose ulp asymmetry sends the exchange
+    for floor(4x) at degree 10 to a singular reference.
     """
     t = np.sin(np.pi * np.arange(-(m - 1), m, 2) / (2 * (m - 1)))
     return (a + b) / 2 + (b - a) / 2 * t
@@ -76,14 +65,9 @@ def chebyshev_grid(a: float, b: float, m: int) -> np.ndarray:
 
 def _golden_maximise(h: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.ndarray, hi: np.ndarray,
                      hlo: np.ndarray, hhi: np.ndarray, xtol: float, ytol: float) -> tuple[np.ndarray, np.ndarray]:
-    """Maximise a function on every bracket [lo_i, hi_i] at once by golden-section search.
-
-    ``h(t, i)`` is the objective of bracket ``i`` (an index array) at the points ``t``; ``hlo``, ``hhi`` are its
-    values at the bracket ends.  Each step shrinks every active bracket by 0.618 with one vectorised call; the
-    search needs no derivative, so it tolerates kinks.  A bracket is done when narrower than ``xtol`` or flat to
-    ``ytol`` (its four values within ``ytol`` of each other: a smooth maximum, found to round-off).
-    Returns (x, objective at x) for the best interior point of each bracket.
-    """
+    """Maximise ``h(t, i)`` on every bracket [lo_i, hi_i] at once by golden-section search (no derivative, so
+    kinks are fine), ``hlo``, ``hhi`` its values at the ends; a bracket is done when narrower than ``xtol`` or
+    flat to ``ytol``.  Returns (x, h at x) for the best interior point of each bracket."""
     lo, hi, hlo, hhi = lo.copy(), hi.copy(), hlo.copy(), hhi.copy()
     c = hi - _GOLDEN * (hi - lo)
     d = lo + _GOLDEN * (hi - lo)
@@ -109,16 +93,11 @@ def _golden_maximise(h: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.n
 
 
 def local_extrema(g: Function, grid: np.ndarray, ytol: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """All local extrema of g on the interval spanned by the sorted ``grid``, endpoints and kinks included.
+    """All local extrema of g on the sorted ``grid``'s span, ends and kinks included: (points, values of g).
 
-    A grid value is a candidate when it is a local maximum of s g, s = sign(g) (a maximum where g > 0, a
-    minimum where g < 0; the two ends count when not beaten by their one neighbour).  Each interior candidate
-    is refined by golden-section search for the maximum of s g between its two neighbours (to round-off in x,
-    or until the bracket is flat to ``ytol``, the round-off level of g), keeping the better of the grid point
-    and the refined point.  Returns the points (increasing) and the values of g there (signed).
-
-    Unchecked (it runs inside the Remez loop): ``grid`` is a 1-D float array of at least 3 strictly increasing
-    points, ``g`` a vectorised callable returning finite floats (see :func:`evaluate`), ``ytol`` >= 0 (units of g).
+    A grid point is a candidate where s g, s = sign(g), is not beaten by its neighbours; an interior one is
+    refined by golden-section search between them, to round-off in x or flat to ``ytol`` (units of g).
+    Unchecked (a hot path): at least 3 increasing points, g vectorised and finite.
     """
     y = values(g, grid)
     s = np.where(y < 0, -1.0, 1.0)
@@ -138,29 +117,20 @@ def local_extrema(g: Function, grid: np.ndarray, ytol: float = 0.0) -> tuple[np.
     return x, values(g, x)
 
 
-# ------------------------------------------------------------------------------------------------- norms
-def sup_norm(g: Function, a: float, b: float, *, samples: int = 2049) -> float:
-    """The sup norm max_{a<=x<=b} |g(x)| of a vectorised callable g.
-
-    |g| is sampled on ``samples`` Chebyshev points of [a, b] and every local maximum is refined by golden-section
-    search, so the result is accurate to round-off provided no two extrema of g fall between neighbouring samples.
-    """
+def sup_norm(g: Function, a: float, b: float) -> float:
+    """max |g| on [a, b]: sampled on 2049 Chebyshev points, every local maximum refined (:func:`local_extrema`),
+    so exact to round-off unless two extrema of g fall between neighbouring samples."""
     a, b = interval(a, b)
-    grid = chebyshev_grid(a, b, checks.integer(samples, "samples", minimum=3))
+    grid = chebyshev_grid(a, b, 2049)
     _, vals = local_extrema(g, grid, EPS * float(np.max(np.abs(evaluate(g, grid, "g")))))
     return float(np.max(np.abs(vals)))
 
 
 def l2_norm(g: Function, a: float, b: float, *, noise: float = 0.0) -> float:
-    """The L2 norm sqrt(integral_a^b g(x)^2 dx) of a vectorised callable g (units: those of g times sqrt(x)).
-
-    Adaptive Gauss-Kronrod quadrature (``scipy.integrate.quad``) to a relative accuracy of about 1e-13 on the
-    squared norm, told as break points the local extrema of g on 2049 Chebyshev points of [a, b] (so that it
-    does not step over a peak narrower than its first panels, as exp(-1e6 x^2) would be); kinks are handled by
-    its adaptive bisection.  ``noise`` is the absolute round-off level of the values of g (units of g; e.g.
-    c eps max|f| when g = f - p is a small difference).  The quadrature's error estimate is accepted when below
-    1e-10 of the integral or below the floor that this noise and the round-off of g^2 impose on any quadrature,
-    (b - a) (2 max|g| + noise) (noise + 8 eps max|g|).  RuntimeError only when the estimate exceeds both.
+    """sqrt(integral_a^b g^2 dx) (units of g times sqrt(x)), by ``scipy.integrate.quad`` told the local extrema
+    of g on 2049 points (so it sees narrow peaks).  ``noise``: the round-off of g's values (units of g); the
+    error estimate is accepted below 1e-10 of the integral or (b - a)(2 max|g| + noise)(noise + 8 eps max|g|),
+    the floor that round-off sets; RuntimeError above both.
     """
     a, b = interval(a, b)
     noise = checks.real(noise, "noise", nonnegative=True)
@@ -168,7 +138,7 @@ def l2_norm(g: Function, a: float, b: float, *, noise: float = 0.0) -> float:
     probe = evaluate(g, grid, "g")  # g must be vectorised (quad calls it point by point)
     peaks = local_extrema(g, grid)[0]
     peaks = peaks[(peaks > a) & (peaks < b)]
-    floor = lambda top: (b - a) * (2 * top + noise) * (noise + 8 * EPS * top)  # noqa: E731  (units of g^2 x)
+    floor = lambda top: (b - a) * (2 * top + noise) * (noise + 8 * EPS * top)
     out = integrate.quad(lambda t: float(values(g, np.array([t]))[0] ** 2), a, b, points=peaks if len(peaks) else None,
                          epsabs=floor(float(np.max(np.abs(probe)))), epsrel=1e-13, limit=1000 + 2 * len(peaks),
                          full_output=1)  # no refining below the floor: there it would chase round-off

@@ -1,25 +1,19 @@
-"""Read a notebook's ``parameters`` cell: literal values (papermill's convention) into exact sympy objects.
-
-The first code cell of a notebook holds literals only, so ``papermill -p NAME VALUE`` can set them: a function
-as a sympy-readable string (``"sinh(x)"``, ``"Abs(x)"``, ``"1/2 + sin(x)"``), interval ends as numbers or
-strings (``-2``, ``"-pi/2"``), a data path relative to the notebook. The functions here turn them into what
-the notebook computes with, and say which parameter is at fault when one cannot be used.
+"""A notebook's ``parameters`` cell (literals, so that papermill can set them) read into what the notebook
+computes with: a sympy-readable function, exact interval ends, a data path; a bad one is named.
 """
 
 from __future__ import annotations
 
 import numbers
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 import sympy as sp
 from sympy.parsing.sympy_parser import parse_expr
 
 from helpers import checks
-
-__all__ = ["ParsedFunction", "parse_function", "exact_number", "exact_interval", "data_path"]
 
 
 @dataclass(frozen=True)
@@ -46,13 +40,11 @@ def _too_large(expr: sp.Expr) -> bool:
 
 
 def parse_function(text: object, name: str = "FUNCTION", variable: str = "x") -> ParsedFunction:
-    """``text`` (e.g. ``"sinh(x)"``) as a sympy expression in the real symbol ``variable``, and vectorised.
+    """``text`` (``"sinh(x)"``) as a sympy expression in the real symbol ``variable`` and, by ``lambdify`` with
+    scipy before numpy (``gamma``, ``besselj`` work on arrays), vectorised.
 
-    The numeric version is sympy's ``lambdify`` with scipy before numpy (so ``gamma``, ``besselj``, ``erf``
-    work on arrays).  TypeError unless ``text`` is a string; ValueError if sympy cannot read it, it contains
-    another symbol, a number of more than MAX_DIGITS digits, an infinity (``"1/0"``), or something numpy and
-    scipy cannot evaluate (``"Integral(x, x)"``; tried on one point at parse time).  A constant is allowed
-    (its numeric version broadcasts).
+    TypeError unless a string; ValueError if sympy cannot read it, or it holds another symbol, a number of more
+    than MAX_DIGITS digits, an infinity (``"1/0"``) or what numpy cannot evaluate (tried on one point).
     """
     checks.instance(text, str, name, 'a sympy-readable string such as "sinh(x)"')
     x = sp.Symbol(variable, real=True)
@@ -66,27 +58,19 @@ def parse_function(text: object, name: str = "FUNCTION", variable: str = "x") ->
         numeric = sp.lambdify(x, expr, ["scipy", "numpy"])
         with np.errstate(all="ignore"):
             numeric(np.array([0.5]))  # an unknown function fails here, not in the first use
-    except Exception as exc:  # sympy's and the printer's many exception types: all mean "cannot use this"
+    except Exception as exc:  # noqa: BLE001  sympy's and the printer's many exception types: all mean "cannot use this"
         raise ValueError(f"{name}: cannot use {text!r} as a function of {variable} ({exc})") from None
     return ParsedFunction(expr, x, numeric)
 
 
 def exact_number(value: object, name: str) -> sp.Expr:
-    """A finite real number as an exact sympy number: ``2`` -> 2, ``0.5`` -> 1/2, ``"-pi/2"`` -> -pi/2,
-    ``Fraction(1, 3)`` -> 1/3, ``sympy.Float(0.5)`` -> 1/2.
-
-    Floats become the rational they print as (0.1 -> 1/10). TypeError for a bool or a non-number non-string,
-    ValueError for a string sympy cannot read or a value that is not a finite real number.
-    """
+    """A finite real number as an exact sympy number: ``0.1`` -> 1/10 (floats as they print), ``"-pi/2"`` -> -pi/2,
+    ``Fraction(1, 3)`` -> 1/3.  TypeError for a bool or a non-number non-string, ValueError otherwise."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (str, numbers.Real, sp.Expr)):
         raise TypeError(f"{name}: need a number or a string such as \"-pi/2\", got {type(value).__name__}")
+    exact = isinstance(value, (str, sp.Basic, numbers.Rational))  # numbers.Rational: int, numpy integers, Fraction
     try:
-        if isinstance(value, (str, sp.Basic)):
-            v = sp.sympify(value)
-        elif isinstance(value, numbers.Rational):  # int, numpy integers, Fraction
-            v = sp.Rational(int(value.numerator), int(value.denominator))
-        else:
-            v = sp.sympify(repr(float(value)))
+        v = sp.sympify(value if exact else repr(float(value)))
     except (sp.SympifyError, SyntaxError, TypeError, OverflowError) as exc:
         raise ValueError(f"{name}: sympy cannot read {value!r} ({exc})") from exc
     if not (isinstance(v, sp.Expr) and v.is_number and v.is_real and v.is_finite):

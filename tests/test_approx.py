@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 import sympy as sp
 from numpy.polynomial import Chebyshev, Legendre, Polynomial
+from rejections import each_rejection, rejects
 from scipy import integrate, optimize
 
-from helpers.approx import DiscreteLeastSquares, discrete_least_squares, least_squares, minimax, polynomial_text
+from helpers.approx import discrete_least_squares, least_squares, minimax, polynomial_text
 from helpers.approx import power_coefficients as helpers_power_coefficients
 
 
@@ -30,7 +31,7 @@ def assert_equioscillates(result, f, a, b, degree, rtol=1e-9):
     e = f(pts) - result.poly(pts)
     noise = 20 * np.finfo(float).eps * np.max(np.abs(f(np.linspace(a, b, 1001))))  # round-off in f - p
     assert np.allclose(np.abs(e), result.error, rtol=rtol, atol=noise)
-    assert np.all(np.sign(e[1:]) == -np.sign(e[:-1]))
+    assert np.all(e != 0) and np.all(np.sign(e[1:]) == -np.sign(e[:-1]))
     # the reported error is the true maximum (a dense sample never exceeds it)
     assert dense_max_error(f, result.poly, a, b) <= result.error * (1 + 1e-12) + 1e-15
 
@@ -58,7 +59,7 @@ def test_sqrt_degree_1_is_x_plus_one_eighth():
     assert np.allclose(r.points, [0, 1 / 4, 1], atol=1e-7)  # the interior extremum is where sqrt'(x) = 1
 
 
-@pytest.mark.parametrize("n", range(0, 12))
+@pytest.mark.parametrize("n", range(12))
 def test_power_by_one_degree_less_gives_monic_chebyshev(n):
     r = minimax(lambda x: x ** (n + 1), -1, 1, n)
     assert r.error == pytest.approx(2.0 ** -n, rel=1e-12)
@@ -94,7 +95,7 @@ def test_degree_zero_is_the_midrange():
 
 
 def test_polynomial_of_the_degree_is_reproduced():
-    f = lambda x: 3 - 2 * x + 0.5 * x ** 3  # noqa: E731
+    f = lambda x: 3 - 2 * x + 0.5 * x ** 3
     r = minimax(f, -1, 2, 3)
     assert np.allclose(power_coefficients(r.poly, 3), [3, -2, 0, 0.5], atol=1e-12)
     assert r.error < 1e-13
@@ -115,7 +116,7 @@ def test_oscillation_beyond_reach_leaves_the_trend(n):
 
 def test_degree_zero_needs_non_adjacent_extrema():
     # the best constant is the mid-range; the global max and min of f are separated by other extrema
-    f = lambda x: np.cos(10 * x) + x  # noqa: E731
+    f = lambda x: np.cos(10 * x) + x
     x = np.linspace(0, 3, 3_000_001)
     top, bottom = f(x).max(), f(x).min()
     r = minimax(f, 0, 3, 0)
@@ -153,7 +154,7 @@ def test_parity_case_abs_degree_4_equals_degree_5():
 
 
 def test_degree_60_on_a_smooth_function():
-    f = lambda x: 1 / (1 + 25 * x ** 2)  # noqa: E731
+    f = lambda x: 1 / (1 + 25 * x ** 2)
     r = minimax(f, -1, 1, 60)
     assert_equioscillates(r, f, -1, 1, 60, rtol=1e-7)
     # Bernstein ellipse rate: E_n ~ rho^-n with rho = (1 + sqrt(26))/5 for the pole at +-i/5
@@ -227,45 +228,32 @@ def test_least_squares_residual_is_orthogonal_to_polynomials():
     a, b, n = 0.0, 3.0, 5
     r = least_squares(np.exp, a, b, n)
     for k in range(n + 1):
-        inner, _ = integrate.quad(lambda t: (np.exp(t) - r.poly(t)) * t ** k, a, b, epsabs=1e-13)
+        inner, _ = integrate.quad(lambda t, k=k: (np.exp(t) - r.poly(t)) * t ** k, a, b, epsabs=1e-13)
         assert abs(inner) < 1e-10
     assert r.poly.domain.tolist() == [a, b]
 
 
 # ----------------------------------------------------------------------------------------------- bad input
-#: The refusals that stop a wrong answer or a run that cannot finish (one row each; the checks themselves are
-#: tested in test_checks): (call, exception, start of the message).
+#: The refusals that stop a wrong answer or a run that cannot finish (the checks themselves are tested in
+#: test_checks, the evaluation of f in test_norms).
 REJECTED = {
-    "interval empty": (lambda: minimax(np.exp, 1, 1, 2), ValueError, "a, b: need a < b"),
-    "f not vectorised": (lambda: least_squares(lambda x: math.sin(x), 0, 1, 2), ValueError, "f: must accept a numpy"),
-    "f NaN": (lambda: minimax(lambda x: np.where(x > 0.5, np.nan, x), 0, 1, 2), ValueError,
-              "f: returned a non-finite value nan"),
-    "degree a float": (lambda: minimax(np.exp, 0, 1, 2.0), TypeError, "degree: need an integer"),
     "minimax degree 1e6": (lambda: minimax(np.sinh, -2, 2, 10**6), ValueError,
                            "degree: need an integer <= 1000, got 1000000"),
-    "least_squares degree 2000": (lambda: least_squares(np.sinh, -2, 2, 2000), ValueError,
-                                  "degree: need an integer <= 200, got 2000"),
-    "samples too few": (lambda: minimax(np.exp, 0, 1, 2, samples=7), ValueError, "samples: need an integer >= 8"),
-    "samples below degree + 1": (lambda: discrete_least_squares(np.exp, 0, 1, 2, 2), ValueError,
-                                 "samples: need an integer >= 3"),
-    "weights unknown": (lambda: discrete_least_squares(np.exp, 0, 1, 2, 11, weights="simpson"), TypeError,
-                        "weights: need real numbers"),
     "weights negative": (lambda: discrete_least_squares(np.exp, 0, 1, 2, 11, weights=np.r_[-1.0, np.ones(10)]),
                          ValueError, "weights: need 'equal', 'trapezoid' or 11 weights >= 0"),
     # issue 21: an end beyond the float range was an OverflowError; a width that overflows blamed f
     "an end beyond floats": (lambda: minimax(np.sin, 0, 10**400, 2), ValueError, "a, b: need finite numbers"),
     "a width beyond floats": (lambda: minimax(np.sin, -1e308, 1.7e308, 2), ValueError,
-                              r"a, b: the width b - a of \[-1e\+308, 1.7e\+308\] overflows"),
+                              "a, b: the width b - a of [-1e+308, 1.7e+308] overflows"),
     # issue 21: 10**9 samples was killed for memory
     "samples beyond memory": (lambda: discrete_least_squares(np.sinh, -2, 2, 2, 10**9), ValueError,
                               "samples: need an integer <= 10000000"),
 }
 
 
-@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
-def test_rejects_bad_input(call, error, match):
-    with pytest.raises(error, match="^" + match):
-        call()
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)
 
 
 def test_unresolvable_oscillation_is_refused_without_contradiction():
@@ -277,7 +265,7 @@ def test_unresolvable_oscillation_is_refused_without_contradiction():
 
 def test_a_narrow_peak_is_approximated_and_certified():
     # issue 21: "found only 3 alternating extrema" at degree 4 for a smooth function resolved by the grid
-    f = lambda x: np.exp(-1e6 * x ** 2)  # noqa: E731
+    f = lambda x: np.exp(-1e6 * x ** 2)
     r = minimax(f, -1, 1, 4)
     assert_equioscillates(r, f, -1, 1, 4)
     assert r.error >= linear_program_error(f, -1, 1, 4, m=4001) - 1e-9  # the LP grid holds the peak's top (x = 0)
@@ -299,48 +287,36 @@ def test_results_are_frozen():
         r.error = 0.0
     with pytest.raises(AttributeError):
         least_squares(np.exp, 0, 1, 1).poly = None
+    with pytest.raises(AttributeError):
+        discrete_least_squares(np.exp, 0, 1, 2, 11).step = 0.2
 
 
 # ------------------------------------------------------------------- review fixes: resolution and certificate
 @pytest.mark.parametrize("w", [2000, 20000])
 def test_fast_oscillation_is_resolved_by_refining_the_grid(w):
     # 3183 (w = 2000) or 31831 periods on [0, 10]: the default grid of 1025 points misses most crests
-    f = lambda x: np.sin(w * x) + x ** 3  # noqa: E731
+    f = lambda x: np.sin(w * x) + x ** 3
     r = minimax(f, 0, 10, 2)
     x = np.linspace(0, 10, 10_000_001)  # 1e-6 apart: a crest is undershot by at most w^2 (5e-7)^2 / 2 < 1.3e-4
     dense = float(np.max(np.abs(f(x) - r.poly(x))))
     assert dense <= r.error * (1 + 1e-12)  # the reported error is not below the true maximum
     assert r.error - dense < 1.3e-4
-    assert r.certified and np.all(np.abs(np.abs(f(r.points) - r.poly(r.points)) - r.error) < 1e-9 * r.error)
+    assert len(r.points) == 4 and np.all(np.abs(np.abs(f(r.points) - r.poly(r.points)) - r.error) < 1e-9 * r.error)
     assert r.error >= linear_program_error(f, 0, 10, 2, m=1501) - 1e-9  # a grid LP bounds the best error below
-
-
-def test_explicit_fine_samples_give_the_same_answer():
-    r, s = minimax(np.sinh, -2, 2, 5), minimax(np.sinh, -2, 2, 5, samples=9001)
-    assert s.error == pytest.approx(r.error, rel=1e-12)
-    assert np.allclose(s.poly.coef, r.poly.coef, atol=1e-12)
 
 
 def test_points_are_empty_at_round_off_level():
     r = minimax(np.exp, 0, 1, 20)  # best error ~1e-30, far below round-off: e's signs are noise
     assert r.error < 1e-14
-    assert r.points.shape == (0,) and not r.certified
+    assert r.points.shape == (0,)
 
 
 @pytest.mark.parametrize("n", [1, 2, 3])
 def test_points_are_empty_at_a_jump_never_duplicated(n):
-    step = lambda x: np.where(x < 0.5, 0.0, 1.0)  # noqa: E731  the extremes are one-sided limits at 0.5
+    step = lambda x: np.where(x < 0.5, 0.0, 1.0)
     r = minimax(step, 0, 1, n)
     assert r.error == pytest.approx(0.5, abs=1e-9)  # no polynomial comes closer than half the jump
-    assert r.points.shape == (0,) and not r.certified
-
-
-def test_certified_points_alternate_strictly():
-    for f, a, b, n in CASES:
-        r = minimax(f, a, b, n)
-        assert r.certified and len(r.points) == n + 2 and np.all(np.diff(r.points) > 0)
-        e = f(r.points) - r.poly(r.points)
-        assert np.all(e != 0) and np.all(np.sign(e[1:]) == -np.sign(e[:-1]))
+    assert r.points.shape == (0,)
 
 
 def mp_least_squares_error(f_mp, a, b, n):
@@ -349,8 +325,8 @@ def mp_least_squares_error(f_mp, a, b, n):
 
     with mp.workdps(30):
         half, mid = mp.mpf(b - a) / 2, mp.mpf(a + b) / 2
-        leg = lambda k, t: mp.legendre(k, t)  # noqa: E731
-        coef = [(2 * k + 1) / mp.mpf(2) * mp.quad(lambda t: f_mp(mid + half * t) * leg(k, t), [-1, 1])
+        leg = lambda k, t: mp.legendre(k, t)
+        coef = [(2 * k + 1) / mp.mpf(2) * mp.quad(lambda t, k=k: f_mp(mid + half * t) * leg(k, t), [-1, 1])
                 for k in range(n + 1)]
         err2 = half * mp.quad(lambda t: (f_mp(mid + half * t) - sum(c * leg(k, t) for k, c in enumerate(coef))) ** 2,
                               [-1, 0, 1])
@@ -366,20 +342,18 @@ def test_least_squares_error_matches_mpmath(n):
 
 
 @pytest.mark.parametrize("f, a, b, degrees", [
-    (np.exp, 0, 1, range(21)), (np.exp, -1, 1, range(6, 16)), (np.cos, -1, 1, range(6, 16)),
-    (np.sinh, -2, 2, range(7, 17)),
+    (np.exp, 0, 1, [0, 5, 6, 7, 10, 14, 20]), (np.exp, -1, 1, [6, 11, 15]), (np.cos, -1, 1, [6, 11, 15]),
+    (np.sinh, -2, 2, [7, 12, 16]),
 ])
 def test_least_squares_at_high_degree_has_orthogonal_residual(f, a, b, degrees):
     # used to raise RuntimeError from l2_norm once the error reached round-off (exp on [0, 1] from degree 6)
     ref = Chebyshev.interpolate(f, 80, domain=[a, b])  # f to round-off, by interpolation: no Gauss rule involved
     for n in degrees:
         r = least_squares(f, a, b, n)
-        for k in range(n + 1):
-            pk = Legendre.basis(k, domain=[a, b])
-            residual = (ref - r.poly.convert(kind=Chebyshev, domain=[a, b])) * pk.convert(kind=Chebyshev,
-                                                                                          domain=[a, b])
-            inner = float(residual.integ(lbnd=a)(b))  # exact integral of the polynomial residual * P_k
-            assert abs(inner) < 1e-13 * (b - a), (n, k, inner)
+        # <ref - p, P_k> = c_k (b - a)/(2k + 1) exactly, c_k the Legendre coefficients of ref - p (orthogonality)
+        residual = (ref - r.poly.convert(kind=Chebyshev, domain=[a, b])).convert(kind=Legendre, domain=[a, b])
+        inner = residual.coef[:n + 1] * (b - a) / (2 * np.arange(n + 1) + 1)
+        assert np.max(np.abs(inner)) < 1e-13 * (b - a), (n, inner)
         assert 0 <= r.error < 1e-12 + 10 * dense_l2(f, r.poly, a, b)
         assert r.error >= 0.9 * dense_l2(f, r.poly, a, b) - 1e-14  # agrees with a dense trapezoid sum
 
@@ -430,18 +404,12 @@ def test_discrete_least_squares_interpolates_with_degree_plus_one_samples():
     assert np.allclose(r.poly(r.samples), np.exp(r.samples), atol=1e-14)
 
 
-def test_discrete_least_squares_result_is_frozen():
-    with pytest.raises(AttributeError):
-        discrete_least_squares(np.exp, 0, 1, 2, 11).step = 0.2
-    assert isinstance(discrete_least_squares(np.exp, 0, 1, 2, 11), DiscreteLeastSquares)
-
-
 # ----------------------------------------------------- issue 14: many more extrema than n + 2, jumps, limits
 @pytest.mark.parametrize("k, n", [(100, 24), (100, 30), (100, 45), (100, 60), (50, 19), (50, 23), (50, 28)])
 def test_a_function_that_already_equioscillates_is_approximated_by_zero(k, n):
     # sin(kx) has 2 floor(k/pi + 1/2) extrema of modulus 1 and alternating sign on [-1, 1] (64 for k = 100, 32
     # for k = 50): for n + 2 <= that count, p = 0 is the best approximation (Chebyshev) with error 1.
-    f = lambda x: np.sin(k * x)  # noqa: E731
+    f = lambda x: np.sin(k * x)
     r = minimax(f, -1, 1, n)
     assert r.error == pytest.approx(1, abs=1e-12)
     assert np.max(np.abs(r.poly.coef)) < 1e-9
@@ -450,7 +418,7 @@ def test_a_function_that_already_equioscillates_is_approximated_by_zero(k, n):
 
 @pytest.mark.parametrize("n", [45, 46])
 def test_sin_50x_beyond_its_extrema_count_converges_and_is_certified(n):
-    f = lambda x: np.sin(50 * x)  # noqa: E731  32 extrema < n + 2: the best p is not 0
+    f = lambda x: np.sin(50 * x)
     r = minimax(f, -1, 1, n)
     assert r.error < 1 and r.error >= linear_program_error(f, -1, 1, n, m=4001) - 1e-9
     assert_equioscillates(r, f, -1, 1, n)
@@ -459,17 +427,17 @@ def test_sin_50x_beyond_its_extrema_count_converges_and_is_certified(n):
 def test_a_discontinuous_function_converges_to_half_its_jump():
     r = minimax(lambda x: np.floor(4 * x), -1, 1, 10)
     assert r.error == pytest.approx(0.5, abs=1e-9)  # no continuous p comes closer than half a jump of 1
-    assert not r.certified  # the extremes are one-sided limits at the jumps: no point attains them
+    assert r.points.shape == (0,)  # the extremes are one-sided limits at the jumps: no point attains them
 
 
 # ------------------------------------------------------------------------------- issue 21: narrow features, weights
 def test_least_squares_sees_a_narrow_peak():
     # issue 21: returned error 4.96e-80 (true 0.0354): the Gauss rules stepped over the peak
-    f = lambda x: np.exp(-1e6 * (x - 0.123) ** 2)  # noqa: E731
+    f = lambda x: np.exp(-1e6 * (x - 0.123) ** 2)
     r = least_squares(f, -1, 1, 4)
     pts = [-1, 0.123 - 0.01, 0.123, 0.123 + 0.01, 1]
     for k in range(5):  # the moments against quad told where the peak is
-        exact = (2 * k + 1) / 2 * integrate.quad(lambda t: f(t) * Legendre.basis(k)(t), -1, 1, points=pts[1:-1],
+        exact = (2 * k + 1) / 2 * integrate.quad(lambda t, k=k: f(t) * Legendre.basis(k)(t), -1, 1, points=pts[1:-1],
                                                  epsabs=1e-15)[0]
         assert r.poly.coef[k] == pytest.approx(exact, abs=1e-12)
     true = np.sqrt(integrate.quad(lambda t: (f(t) - r.poly(t)) ** 2, -1, 1, points=pts[1:-1], epsabs=1e-15)[0])

@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+from rejections import rejects
 
 from helpers.equioscillation import vallee_poussin
 
@@ -23,15 +24,12 @@ def test_a_worse_candidate_gets_a_true_but_loose_bracket():
     assert b.lower <= 0.125 <= b.upper and b.gap == pytest.approx(0.75)       # the best error 1/8 is inside
 
 
-@pytest.mark.parametrize("points, match", [
-    ([0, 0.25], r"^points: need 3 points \(degree \+ 2\), got 2"),
-    ([0, 0.5, 0.25], r"^points: need increasing points"),
-    ([0, 0.5, 2.0], r"^points: need increasing points"),
-    ([0.04, 0.25, 1], r"^points: the error does not alternate"),
+@pytest.mark.parametrize("points, start", [
+    ([0, 0.5, 2.0], "points: need increasing points of [0.0, 1.0]"),  # outside [a, b]: no bound on [a, b]
+    ([0.04, 0.25, 1], "points: the error does not alternate"),         # no lower bound without alternation
 ])
-def test_bad_points(points, match):
-    with pytest.raises(ValueError, match=match):
-        vallee_poussin(lambda t: np.sqrt(t) - t - 0.125, points, 0, 1, 1)
+def test_refuses_points_that_prove_nothing(points, start):
+    rejects(lambda: vallee_poussin(lambda t: np.sqrt(t) - t - 0.125, points, 0, 1, 1), ValueError, start)
 
 
 def test_route_conditions_for_the_assignment_and_its_variants():

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 from numpy.polynomial import Chebyshev
+from rejections import each_rejection, rejects
 from scipy import integrate
 
 from helpers.norms import l2_norm, local_extrema, sup_norm
@@ -21,13 +22,13 @@ def test_sup_norm_values():
     assert sup_norm(lambda x: x * (1 - x), 0, 1) == pytest.approx(0.25, abs=1e-14)
     assert sup_norm(lambda x: x - 1 / 3, 0, 1) == pytest.approx(2 / 3, abs=1e-15)  # at an endpoint
     assert sup_norm(lambda x: 1 - np.abs(x - 0.3141592), 0, 1) == pytest.approx(1, abs=1e-13)  # a kink
-    peak = lambda x: np.exp(-((x - 0.123456) / 1e-3) ** 2)  # noqa: E731  narrower than most sample gaps
+    peak = lambda x: np.exp(-((x - 0.123456) / 1e-3) ** 2)
     assert sup_norm(peak, -5, 5) == pytest.approx(1, abs=1e-12)
 
 
 def test_sup_norm_beats_sampling():
-    g = lambda x: np.abs(x - 0.1234567)  # noqa: E731  kink minimum of -g is a maximum of |1 - g|
-    h = lambda x: 1 - g(x)  # noqa: E731
+    g = lambda x: np.abs(x - 0.1234567)
+    h = lambda x: 1 - g(x)
     sampled = np.max(np.abs(h(np.linspace(0, 1, 1001))))
     assert sampled < 1 - 1e-5
     assert sup_norm(h, 0, 1) == pytest.approx(1, abs=1e-13)
@@ -41,25 +42,23 @@ def test_l2_norm_values():
 
 
 # ----------------------------------------------------------------------------------------------- bad input
-#: The refusals that stop a wrong answer (the checks themselves are tested in test_checks).
+#: The refusals of evaluate, which every entry point of norms, approx and equioscillation calls (the checks
+#: themselves are tested in test_checks).
 REJECTED = {
-    "interval empty": (lambda: sup_norm(np.exp, 1, 0), ValueError, "a, b: need a < b"),
     "g not vectorised": (lambda: l2_norm(lambda x: math.sin(x), 0, 1), ValueError, "g: must accept a numpy array"),
     "g NaN": (lambda: sup_norm(lambda x: np.where(x > 0.5, np.nan, x), 0, 1), ValueError, "g: returned a non-finite"),
-    "noise negative": (lambda: l2_norm(np.exp, 0, 1, noise=-1e-16), ValueError, "noise: need a number >= 0"),
 }
 
 
-@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
-def test_rejects_bad_input(call, error, match):
-    with pytest.raises(error, match="^" + match):
-        call()
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)
 
 
 def test_l2_norm_sees_a_narrow_peak():
     # issue 21: returned 0.0; the closed form of integral exp(-2 w (x - c)^2) over the line is sqrt(pi / (2 w))
     for w in (1e5, 1e6):
-        value = l2_norm(lambda x: np.exp(-w * (x - 0.123) ** 2), -1, 1)
+        value = l2_norm(lambda x, w=w: np.exp(-w * (x - 0.123) ** 2), -1, 1)
         assert value == pytest.approx((np.pi / (2 * w)) ** 0.25, rel=1e-9)
 
 
@@ -74,6 +73,6 @@ def test_l2_norm_accepts_a_tiny_round_off_limited_integrand():
     # e = exp - (its degree-14 interpolant) is ~1e-15, at the round-off of exp: quad's relative error estimate is
     # large, but the absolute one is at the floor the noise allows
     p = Chebyshev.interpolate(np.exp, 14, domain=[0, 1])
-    e = lambda x: np.exp(x) - p(x)  # noqa: E731
+    e = lambda x: np.exp(x) - p(x)
     value = l2_norm(e, 0, 1, noise=4 * 16 * np.finfo(float).eps * np.e)
     assert value == pytest.approx(dense_l2(np.exp, p, 0, 1), rel=0.2)

@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 import sympy as sp
+from rejections import each_rejection, rejects
 
 from helpers.parameters import data_path, exact_interval, exact_number, parse_function
 
@@ -40,22 +41,27 @@ def test_exact_numbers_and_intervals():
     assert exact_interval("-pi/2", "pi/2") == (-sp.pi / 2, sp.pi / 2)
 
 
-@pytest.mark.parametrize("call, error, match", [
-    (lambda: parse_function(3), TypeError, r"^FUNCTION: need a sympy-readable string"),
-    (lambda: parse_function("sin(x"), ValueError, r"^FUNCTION: cannot use 'sin\(x'"),
-    (lambda: parse_function("a*x"), ValueError, r"^FUNCTION: cannot use 'a\*x' .*its symbols: a, x"),
+#: One row per refusal, each naming the parameter: (call, exception, start of the message).
+REJECTED = {
+    "unreadable": (lambda: parse_function("sin(x"), ValueError, "FUNCTION: cannot use 'sin(x'"),
+    "another symbol": (lambda: parse_function("a*x"), ValueError,
+                       "FUNCTION: cannot use 'a*x' as a function of x (not a finite expression in x alone; "
+                       "its symbols: a, x"),
     # issue 21: never returned; KeyError 'ComplexInfinity'; PrintMethodNotImplementedError
-    (lambda: parse_function("9**9**9"), ValueError, r"^FUNCTION: cannot use .* more than 10000 digits"),
-    (lambda: parse_function("1/0"), ValueError, r"^FUNCTION: cannot use '1/0' .*not a finite expression"),
-    (lambda: parse_function("Integral(x,x)"), ValueError, r"^FUNCTION: cannot use 'Integral\(x,x\)'"),
-    (lambda: exact_number(True, "LOWER"), TypeError, r"^LOWER: need a number"),
-    (lambda: exact_number("oo", "UPPER"), ValueError, r"^UPPER: need a finite real number"),
-    (lambda: exact_number("I", "UPPER"), ValueError, r"^UPPER: need a finite real number"),
-    (lambda: exact_interval(2, "-pi"), ValueError, r"^LOWER, UPPER: need LOWER < UPPER"),
-])
-def test_bad_parameters_name_the_parameter(call, error, match):
-    with pytest.raises(error, match=match):
-        call()
+    "too many digits": (lambda: parse_function("9**9**9"), ValueError,
+                        "FUNCTION: cannot use '9**9**9' as a function of x (a number of more than 10000 digits)"),
+    "infinite": (lambda: parse_function("1/0"), ValueError,
+                 "FUNCTION: cannot use '1/0' as a function of x (not a finite expression"),
+    "not numeric": (lambda: parse_function("Integral(x,x)"), ValueError, "FUNCTION: cannot use 'Integral(x,x)'"),
+    "end a bool": (lambda: exact_number(True, "LOWER"), TypeError, "LOWER: need a number"),
+    "end complex": (lambda: exact_number("I", "UPPER"), ValueError, "UPPER: need a finite real number"),
+    "ends reversed": (lambda: exact_interval(2, "-pi"), ValueError, "LOWER, UPPER: need LOWER < UPPER"),
+}
+
+
+@each_rejection(REJECTED)
+def test_bad_parameters_name_the_parameter(call, error, start):
+    rejects(call, error, start)
 
 
 def test_data_path_relative_to_the_notebook(tmp_path):

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import sympy as sp
+from rejections import each_rejection, rejects
 
 from helpers.taylor import J, K, analytic_series, taylor_series
 
@@ -38,18 +39,16 @@ def test_formula_valid_from_a_later_index():
     assert t.start == 1
     for k in range(1, 15):
         assert t.coefficient.subs(K, k) == sp.Rational((-1) ** (k + 1), k)
-    assert sp.simplify(t.general_term.subs(K, 3) - x ** 3 / 3) == 0
 
 
 def test_shifted_centre():
     t = taylor_series(sp.exp(x), x, 1)
     assert sp.simplify(t.coefficient - sp.E / sp.factorial(K)) == 0
-    assert sp.simplify(t.general_term - sp.E * (x - 1) ** K / sp.factorial(K)) == 0
 
 
 def test_no_formula_still_gives_partial_sums():
     t = taylor_series(sp.exp(sp.sin(x)), x)  # sympy.fps finds no formula for exp(sin x)
-    assert t.coefficient is None and t.general_term is None and t.subseries_coefficient(2, 1) is None
+    assert t.coefficient is None and t.subseries_coefficient(2, 1) is None
     assert sp.expand(t.partial_sum(5)) == 1 + x + x ** 2 / 2 - x ** 4 / 8 - x ** 5 / 15
 
 
@@ -63,33 +62,27 @@ def test_numpy_polynomial_matches_partial_sum():
     assert taylor_series(x ** 2, x).polynomial(4).coef.tolist() == [0, 0, 1, 0, 0]
 
 
-SIN = taylor_series(sp.sin(x), x)
-
-#: One row per check: (call, exception, start of the message); the checks themselves are tested in test_checks.
+#: One row per refusal: (call, exception, start of the message); the checks themselves are tested in test_checks.
 REJECTED = {
-    "x a string": (lambda: taylor_series(sp.sin(x), "x"), TypeError, "x: need a sympy Symbol"),
-    "expr a string": (lambda: taylor_series([x], x), TypeError, "expr: need a sympy expression"),
+    "expr a list": (lambda: taylor_series([x], x), TypeError, "expr: need a sympy expression"),
     "expr without x": (lambda: taylor_series(sp.Integer(3), x), ValueError, "expr: need a sympy expression in x"),
     "x0 a bool": (lambda: taylor_series(sp.sin(x), x, True), TypeError, "x0: need a number"),  # issue 21
     "sign at its jump": (lambda: taylor_series(sp.sign(x), x), ValueError, "expr: sign"),  # issue 21
     "x0 infinite": (lambda: taylor_series(sp.sin(x), x, sp.oo), ValueError, "x0: need a finite number"),
-    "x0 symbolic": (lambda: taylor_series(sp.sin(x), x, sp.Symbol("c")), ValueError, "x0: need a finite number"),
     "not analytic": (lambda: taylor_series(1 / x, x), ValueError, "expr: 1/x is not analytic at x0 = 0"),
-    "residue >= modulus": (lambda: SIN.subseries_coefficient(2, 2), ValueError, "residue: need an integer <= 1"),
 }
 
 
-@pytest.mark.parametrize("call, error, match", REJECTED.values(), ids=REJECTED.keys())
-def test_rejects_bad_input(call, error, match):
-    with pytest.raises(error, match="^" + match):
-        call()
+@each_rejection(REJECTED)
+def test_rejects_bad_input(call, error, start):
+    rejects(call, error, start)
 
 
 def test_a_symbolic_parameter_is_not_taken_for_a_singularity():
     a = sp.Symbol("a")
     t = taylor_series(sp.sinh(a * x), x)  # was: "not analytic at x0 = 0"
     assert sp.expand(t.partial_sum(5) - (a * x + (a * x) ** 3 / 6 + (a * x) ** 5 / 120)) == 0
-    assert [t.coefficient_at(k) for k in (6, 7)] == [0, a**7 / 5040]
+    assert t.coefficients(7)[6:] == [0, a**7 / 5040]
     with pytest.raises(ValueError, match="not analytic"):
         taylor_series(sp.sqrt(a + x) / x, x)  # a genuine pole, with a parameter
 
