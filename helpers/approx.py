@@ -5,7 +5,6 @@ samples (:func:`discrete_least_squares`); polynomials are numpy series with ``do
 
 from __future__ import annotations
 
-import functools
 import heapq
 from dataclasses import dataclass
 
@@ -29,7 +28,7 @@ from helpers.norms import (
 )
 
 #: The highest degrees refused at once as unable to finish: a Remez step costs O(n^3) and a search of 16 (n + 2)
-#: points; the Gauss-Legendre rules of least_squares, of up to 8 (2n + 8) points, cost O(points^3) each.
+#: points; least_squares takes about 15 s at degree 200, its integrand being n + 1 Legendre polynomials.
 MAX_DEGREE = {"minimax": 1000, "least_squares": 200}
 
 
@@ -246,62 +245,27 @@ class LeastSquares:
     error: float
 
 
-_leggauss = functools.lru_cache(maxsize=8)(L.leggauss)  # the same few rules serve every degree
-
-
-def _gauss_moments(ft: Function, n: int, scale: float) -> tuple[np.ndarray | None, np.ndarray]:
-    """The moments integral_{-1}^{1} f(x(t)) P_k(t) dt, k = 0..n, by Gauss-Legendre rules of max(64, 2n + 8)
-    points doubled until two agree to 1e-14 ``scale`` (None if they never do); and integral f^2 by the last."""
-    previous = None
-    for m in max(64, 2 * n + 8) * 2 ** np.arange(4):
-        t, w = _leggauss(int(m))
-        v = ft(t)
-        current = (L.legvander(t, n) * (w * v)[:, None]).sum(axis=0)
-        if previous is not None and np.max(np.abs(current - previous)) <= 1e-14 * scale:
-            break
-        previous = current
-    else:
-        current = None
-    return current, np.sum(w * v ** 2)
-
-
 def least_squares(f: Function, a: float, b: float, degree: int) -> LeastSquares:
     """Continuous L2-best polynomial of degree <= ``degree`` to ``f`` on [a, b], by Legendre projection.
 
-    With x = (a + b)/2 + (b - a)/2 t, c_k = (2k + 1)/2 integral_{-1}^{1} f(x(t)) P_k(t) dt: by Gauss-Legendre
-    rules when two agree and the larger gives integral f^2 as adaptive quadrature does (told where f peaks on
-    2049 points); else by ``scipy.integrate.quad_vec`` told the same peaks (kinks, narrow features).  The error
-    by :func:`l2_norm`, told the round-off 4 (n + 2) eps max|f| of e.
+    With x = (a + b)/2 + (b - a)/2 t, c_k = (2k + 1)/2 integral_{-1}^{1} f(x(t)) P_k(t) dt for all k at once by
+    ``scipy.integrate.quad_vec``, told where f peaks on 2049 points (so that it sees narrow features); the error by
+    :func:`l2_norm`, told the round-off 4 (n + 2) eps max|f| of e = f - p.
     """
     checks.function(f)
     a, b = interval(a, b)
     n = checks.integer(degree, "degree", minimum=0, maximum=MAX_DEGREE["least_squares"])
     half, mid = (b - a) / 2, (a + b) / 2
     ft = lambda t: values(f, mid + half * np.asarray(t, dtype=float))
-    scale = max(1.0, float(np.max(np.abs(evaluate(f, mid + half * chebyshev_grid(-1, 1, 2049))))))
-    moments, gauss_square = _gauss_moments(ft, n, scale)
-    peaks = local_extrema(ft, chebyshev_grid(-1, 1, 2049))[0]
+    grid = chebyshev_grid(-1, 1, 2049)
+    scale = max(1.0, float(np.max(np.abs(evaluate(f, mid + half * grid)))))
+    peaks = local_extrema(ft, grid)[0]
     peaks = peaks[(peaks > -1) & (peaks < 1)]
-    square = integrate.quad(lambda t: ft(t) ** 2, -1, 1, points=peaks if len(peaks) else None, epsrel=1e-12,
-                            limit=1000 + 2 * len(peaks))[0]
-    if moments is None or abs(gauss_square - square) > 1e-10 * square:  # a kink, or a peak between the nodes
-        moments, _ = integrate.quad_vec(lambda t: ft(np.array([t]))[0] * L.legvander(np.array([t]), n)[0],
-                                        -1.0, 1.0, epsabs=1e-14 * scale, epsrel=1e-13, norm="max", limit=2000,
-                                        points=peaks if len(peaks) else None)
+    moments, _ = integrate.quad_vec(lambda t: ft([t])[0] * L.legvander([t], n)[0], -1.0, 1.0, epsabs=1e-13 * scale,
+                                    epsrel=1e-13, norm="max", limit=2000, points=peaks if len(peaks) else None)
     poly = Legendre((2 * np.arange(n + 1) + 1.0) / 2 * moments, domain=[a, b])
-    noise = 4 * (n + 2) * EPS * scale  # the round-off of e = f - p
+    noise = 4 * (n + 2) * EPS * scale
     return LeastSquares(poly, l2_norm(lambda x: values(f, x) - poly(x), a, b, noise=noise))
-
-
-@dataclass(frozen=True)
-class DiscreteLeastSquares:
-    """The weighted least-squares polynomial p (a Legendre series) through N equispaced ``samples`` of f on
-    [a, b], their spacing ``step`` = (b - a)/(N - 1) (units of x) and the ``weights`` of the squares."""
-
-    poly: Legendre
-    samples: np.ndarray
-    step: float
-    weights: np.ndarray
 
 
 #: The most samples discrete_least_squares takes (its design matrix has samples x (degree + 1) floats).
@@ -309,8 +273,9 @@ MAX_SAMPLES = 10 ** 7
 
 
 def discrete_least_squares(f: Function, a: float, b: float, degree: int, samples: int, *,
-                           weights: str | np.ndarray = "equal") -> DiscreteLeastSquares:
-    """Minimise sum_i w_i (f(x_i) - p(x_i))^2 over p of degree <= ``degree``, x_i = a + i (b - a)/(N - 1).
+                           weights: str | np.ndarray = "equal") -> Legendre:
+    """The Legendre series p of degree <= ``degree`` minimising sum_i w_i (f(x_i) - p(x_i))^2 over N = ``samples``
+    equispaced points x_i = a + i (b - a)/(N - 1).
 
     ``weights``: ``"equal"`` (all 1, as ``Legendre.fit``), ``"trapezoid"`` (ends 1/2) or N weights >= 0, at least
     degree + 1 of them positive.  Solved by Householder QR, rows in decreasing weight, in the Legendre basis: an
@@ -331,7 +296,7 @@ def discrete_least_squares(f: Function, a: float, b: float, degree: int, samples
     root = np.sqrt(w[order])
     q, r = np.linalg.qr(root[:, None] * L.legvander((2 * x[order] - a - b) / (b - a), n))
     coef = linalg.solve_triangular(r, q.T @ (root * evaluate(f, x)[order]))
-    return DiscreteLeastSquares(Legendre(coef, domain=[a, b]), x, (b - a) / (samples - 1), w)
+    return Legendre(coef, domain=[a, b])
 
 
 def power_coefficients(poly, degree: int) -> np.ndarray:

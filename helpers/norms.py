@@ -40,17 +40,17 @@ def evaluate(f: Function, x: np.ndarray, name: str = "f") -> np.ndarray:
     if y.dtype.kind not in "biuf" or y.shape not in ((), x.shape):
         raise ValueError(f"{name}: must return one real number per input point (be vectorised), got dtype "
                          f"{y.dtype} and shape {y.shape} for input of shape {x.shape}")
-    y = values(f, x, y)
+    y = np.broadcast_to(y.astype(float), x.shape)
     bad = ~np.isfinite(y)
     if bad.any():
         raise ValueError(f"{name}: returned a non-finite value {y[bad][0]} at x = {float(x[bad][0])!r}")
     return y
 
 
-def values(f: Function, x: np.ndarray, y: object = None) -> np.ndarray:
-    """``f(x)`` (or the given ``y``) as a float array of ``x``'s shape, unchecked."""
+def values(f: Function, x: np.ndarray) -> np.ndarray:
+    """``f(x)`` as a float array of ``x``'s shape, unchecked."""
     x = np.asarray(x, dtype=float)
-    return np.broadcast_to(np.asarray(f(x) if y is None else y, dtype=float), x.shape)
+    return np.broadcast_to(np.asarray(f(x), dtype=float), x.shape)
 
 
 def chebyshev_grid(a: float, b: float, m: int) -> np.ndarray:
@@ -75,8 +75,7 @@ def _golden_maximise(h: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.n
     fc, fd = h(c, active), h(d, active)
     for _ in range(200):
         k = active
-        spread = np.maximum(np.maximum(hlo[k], hhi[k]), np.maximum(fc[k], fd[k])) - \
-            np.minimum(np.minimum(hlo[k], hhi[k]), np.minimum(fc[k], fd[k]))
+        spread = np.ptp([hlo[k], hhi[k], fc[k], fd[k]], axis=0)
         active = k = k[(hi[k] - lo[k] > xtol) & (spread > ytol)]
         if not len(k):
             break
@@ -128,16 +127,16 @@ def sup_norm(g: Function, a: float, b: float) -> float:
 
 def l2_norm(g: Function, a: float, b: float, *, noise: float = 0.0) -> float:
     """sqrt(integral_a^b g^2 dx) (units of g times sqrt(x)), by ``scipy.integrate.quad`` told the local extrema
-    of g on 2049 points (so it sees narrow peaks).  ``noise``: the round-off of g's values (units of g); the
-    error estimate is accepted below 1e-10 of the integral or (b - a)(2 max|g| + noise)(noise + 8 eps max|g|),
-    the floor that round-off sets; RuntimeError above both.
+    of g on 2049 points above ``noise``, the round-off of g's values (units of g).  Its error estimate is accepted
+    below 1e-10 of the integral or the floor (b - a)(2 max|g| + noise)(noise + 8 eps max|g|) that round-off sets;
+    RuntimeError above both.
     """
     a, b = interval(a, b)
     noise = checks.real(noise, "noise", nonnegative=True)
     grid = chebyshev_grid(a, b, 2049)
     probe = evaluate(g, grid, "g")  # g must be vectorised (quad calls it point by point)
-    peaks = local_extrema(g, grid)[0]
-    peaks = peaks[(peaks > a) & (peaks < b)]
+    peaks, tops = local_extrema(g, grid)
+    peaks = peaks[(peaks > a) & (peaks < b) & (np.abs(tops) > noise)]  # an extremum within the noise is no feature
     floor = lambda top: (b - a) * (2 * top + noise) * (noise + 8 * EPS * top)
     out = integrate.quad(lambda t: float(values(g, np.array([t]))[0] ** 2), a, b, points=peaks if len(peaks) else None,
                          epsabs=floor(float(np.max(np.abs(probe)))), epsrel=1e-13, limit=1000 + 2 * len(peaks),

@@ -78,12 +78,11 @@ def exact_number(value: object, name: str) -> sp.Expr:
     return sp.nsimplify(v, rational=True) if v.has(sp.Float) else v
 
 
-def exact_interval(lower: object, upper: object,
-                   names: tuple[str, str] = ("LOWER", "UPPER")) -> tuple[sp.Expr, sp.Expr]:
-    """The interval ends as exact sympy numbers, checked: ``lower < upper`` (ValueError otherwise)."""
-    a, b = exact_number(lower, names[0]), exact_number(upper, names[1])
+def exact_interval(lower: object, upper: object) -> tuple[sp.Expr, sp.Expr]:
+    """The ends LOWER < UPPER as exact sympy numbers (ValueError unless LOWER < UPPER)."""
+    a, b = exact_number(lower, "LOWER"), exact_number(upper, "UPPER")
     if not bool(a < b):
-        raise ValueError(f"{names[0]}, {names[1]}: need {names[0]} < {names[1]}, got {a} and {b}")
+        raise ValueError(f"LOWER, UPPER: need LOWER < UPPER, got {a} and {b}")
     return a, b
 
 

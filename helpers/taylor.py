@@ -37,8 +37,7 @@ class TaylorSeries:
 
     def partial_sum(self, order: int) -> sp.Expr:
         """The Taylor polynomial sum_{k=0}^{order} a_k (x - x0)^k, exact."""
-        x, x0 = self.variable, self.center
-        return sp.Add(*[c * (x - x0) ** k for k, c in enumerate(self.coefficients(order))])
+        return sp.Add(*[c * (self.variable - self.center) ** k for k, c in enumerate(self.coefficients(order))])
 
     def subseries_coefficient(self, modulus: int, residue: int) -> sp.Expr | None:
         """a_{m j + r} simplified, in :data:`J` (m = 2, r = 1: the odd terms); None without a formula."""

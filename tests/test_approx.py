@@ -287,8 +287,6 @@ def test_results_are_frozen():
         r.error = 0.0
     with pytest.raises(AttributeError):
         least_squares(np.exp, 0, 1, 1).poly = None
-    with pytest.raises(AttributeError):
-        discrete_least_squares(np.exp, 0, 1, 2, 11).step = 0.2
 
 
 # ------------------------------------------------------------------- review fixes: resolution and certificate
@@ -366,42 +364,35 @@ def dense_l2(f, poly, a, b, m=20_001):
 # ------------------------------------------------------------------------------------- discrete least squares
 def test_discrete_least_squares_equal_weights_is_numpy_fit():
     x = np.linspace(-2, 2, 41)
-    r = discrete_least_squares(np.sinh, -2, 2, 2, 41)
+    p = discrete_least_squares(np.sinh, -2, 2, 2, 41)
     theirs = np.polynomial.Legendre.fit(x, np.sinh(x), 2, domain=[-2, 2])
-    assert np.allclose(r.poly.coef, theirs.coef, atol=1e-13) and r.poly.domain.tolist() == [-2, 2]
-    assert np.array_equal(r.samples, x) and r.step == pytest.approx(0.1, rel=1e-15)
-    assert power_coefficients(r.poly, 2)[1] == pytest.approx(1.487633, abs=1e-6)  # notebook 01, step 0.1
+    assert np.allclose(p.coef, theirs.coef, atol=1e-13) and p.domain.tolist() == [-2, 2]
+    assert power_coefficients(p, 2)[1] == pytest.approx(1.487633, abs=1e-6)  # notebook 01, step 0.1
 
 
 def test_discrete_least_squares_weights_are_applied():
     x = np.linspace(0, 3, 31)
     w = np.r_[0.5, np.ones(29), 0.5]
-    r = discrete_least_squares(np.exp, 0, 3, 4, 31, weights="trapezoid")
+    p = discrete_least_squares(np.exp, 0, 3, 4, 31, weights="trapezoid")
     theirs = np.polyfit(x, np.exp(x), 4, w=np.sqrt(w))[::-1]  # polyfit's w multiplies the residuals
-    assert np.allclose(power_coefficients(r.poly, 4), theirs, rtol=1e-10) and np.array_equal(r.weights, w)
+    assert np.allclose(power_coefficients(p, 4), theirs, rtol=1e-10)
     custom = discrete_least_squares(np.exp, 0, 3, 4, 31, weights=w)
-    assert np.allclose(custom.poly.coef, r.poly.coef, atol=1e-14)
-
-
-def test_discrete_least_squares_step_is_the_actual_spacing():
-    r = discrete_least_squares(lambda x: 0.5 + np.sin(x), -np.pi / 2, np.pi / 2, 2, 32)
-    assert r.step == pytest.approx(np.pi / 31, rel=1e-15) and r.step != 0.1
-    assert np.allclose(np.diff(r.samples), r.step, rtol=1e-12)
+    assert np.allclose(custom.coef, p.coef, atol=1e-14)
 
 
 def test_discrete_least_squares_converges_to_the_projection():
     exact = least_squares(np.sinh, -2, 2, 2).poly.coef
     dev = {}
     for kind in ("equal", "trapezoid"):
-        dev[kind] = [np.max(np.abs(discrete_least_squares(np.sinh, -2, 2, 2, m, weights=kind).poly.coef - exact))
+        dev[kind] = [np.max(np.abs(discrete_least_squares(np.sinh, -2, 2, 2, m, weights=kind).coef - exact))
                      for m in (41, 401, 4001)]
     assert np.allclose(np.log10(np.array(dev["equal"][:-1]) / dev["equal"][1:]), 1, atol=0.05)  # order 1 in the step
     assert np.allclose(np.log10(np.array(dev["trapezoid"][:-1]) / dev["trapezoid"][1:]), 2, atol=0.05)  # order 2
 
 
 def test_discrete_least_squares_interpolates_with_degree_plus_one_samples():
-    r = discrete_least_squares(np.exp, 0, 1, 3, 4)
-    assert np.allclose(r.poly(r.samples), np.exp(r.samples), atol=1e-14)
+    p, x = discrete_least_squares(np.exp, 0, 1, 3, 4), np.linspace(0, 1, 4)
+    assert np.allclose(p(x), np.exp(x), atol=1e-14)
 
 
 # ----------------------------------------------------- issue 14: many more extrema than n + 2, jumps, limits
@@ -453,8 +444,8 @@ def test_discrete_least_squares_keeps_tiny_weights():
     shape = np.polynomial.Polynomial([2, 3, 1])  # (x + 2)(x + 1)
     c = np.linalg.lstsq(shape(x[2:])[:, None], np.sinh(x[2:]) - line(x[2:]), rcond=None)[0][0]
     expected = power_coefficients(line + c * shape, 2)
-    r = discrete_least_squares(np.sinh, -2, 2, 2, 5, weights=[1, 1, 1e-30, 1e-30, 1e-30])
-    assert np.allclose(power_coefficients(r.poly, 2), expected, atol=1e-12)
+    p = discrete_least_squares(np.sinh, -2, 2, 2, 5, weights=[1, 1, 1e-30, 1e-30, 1e-30])
+    assert np.allclose(power_coefficients(p, 2), expected, atol=1e-12)
     assert np.allclose(expected, [0.749, 1.661, -0.264], atol=1e-3)  # the issue's figures
 
 
