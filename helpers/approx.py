@@ -1,7 +1,6 @@
 """Best polynomial approximation of a vectorised callable f on [a, b]: uniform (:func:`minimax`, Remez exchange),
 continuous least squares (:func:`least_squares`, Legendre projection) and discrete least squares through equispaced
-samples (:func:`discrete_least_squares`); polynomials are numpy series with ``domain=[a, b]``.
-"""
+samples (:func:`discrete_least_squares`); polynomials are numpy series with ``domain=[a, b]``."""
 
 from __future__ import annotations
 
@@ -15,17 +14,7 @@ from numpy.polynomial import legendre as L
 from scipy import integrate, linalg
 
 from helpers import checks
-from helpers.norms import (
-    EPS,
-    Function,
-    chebyshev_grid,
-    evaluate,
-    interval,
-    l2_norm,
-    local_extrema,
-    sup_norm,  # noqa: F401  re-exported: helpers.approx is where the notebooks find the norms
-    values,
-)
+from helpers.norms import EPS, Function, chebyshev_grid, evaluate, interval, l2_norm, local_extrema, values
 
 #: The highest degrees refused at once as unable to finish: a Remez step costs O(n^3) and a search of 16 (n + 2)
 #: points; least_squares takes about 15 s at degree 200, its integrand being n + 1 Legendre polynomials.
@@ -34,13 +23,10 @@ MAX_DEGREE = {"minimax": 1000, "least_squares": 200}
 
 @dataclass(frozen=True)
 class Minimax:
-    """The best uniform approximation p of degree <= n to f on [a, b].
-
-    poly: p as a Chebyshev series.  error: max |f - p| on [a, b] (units of f).
-    points: n + 2 increasing points where f - p = +-error with alternating signs (Chebyshev's certificate,
-        checked); empty when the error is at round-off level or its extremes are one-sided limits at a jump.
-    iterations: the Remez steps taken.
-    """
+    """The best uniform approximation ``poly`` (a Chebyshev series) of degree <= n to f on [a, b], its ``error``
+    max |f - p| (units of f), the Remez ``iterations`` and ``points``: n + 2 increasing points where f - p = +-error
+    with alternating signs (Chebyshev's certificate, checked), or none when the error is at round-off level or its
+    extremes are one-sided limits at a jump."""
 
     poly: Chebyshev
     error: float
@@ -49,35 +35,27 @@ class Minimax:
 
 
 def _alternating(x: np.ndarray, e: np.ndarray, tiny: float) -> tuple[np.ndarray, np.ndarray]:
-    """Collapse every run of consecutive same-sign values to its largest |e|, so that signs alternate.
-
-    A value with |e| <= ``tiny`` is a zero of the error and counts with whichever sign alternates (so that the
-    exchange can leave a reference as symmetric as f, where the level h is 0).
-    """
+    """Collapse every run of consecutive same-sign values to its largest |e|, so that signs alternate; a zero
+    (|e| <= ``tiny``) takes whichever sign alternates, so that a reference as symmetric as f (level 0) is left."""
     sign = np.sign(e)
     if np.all(np.abs(e) <= tiny):
         return x[:1], e[:1]
     first = int(np.flatnonzero(np.abs(e) > tiny)[0])
-    sign[:first + 1] = sign[first] * (-1.0) ** np.arange(first, -1, -1)
+    sign[0] = sign[first] * (-1.0) ** first
     keep = [0]
     for i in range(1, len(x)):
-        s = -sign[keep[-1]] if abs(e[i]) <= tiny else sign[i]
-        sign[i] = s
-        if s == sign[keep[-1]]:
-            if abs(e[i]) > abs(e[keep[-1]]):
-                keep[-1] = i
-        else:
+        sign[i] = -sign[keep[-1]] if abs(e[i]) <= tiny else sign[i]
+        if sign[i] != sign[keep[-1]]:
             keep.append(i)
+        elif abs(e[i]) > abs(e[keep[-1]]):
+            keep[-1] = i
     return x[keep], e[keep]
 
 
 def _exchange(x: np.ndarray, e: np.ndarray, m: int, tiny: float) -> tuple[np.ndarray, np.ndarray]:
-    """Choose ``m`` alternating extrema that contain the global max of |e| (multi-point exchange).
-
-    Surplus points are dropped smallest |e| first: an end point alone, an interior one with its smaller
-    neighbour (which keeps the signs alternating), the smaller end when one too many is left; never the global
-    maximum.  A linked list and a heap make K extrema cost O(K log K).
-    """
+    """``m`` alternating extrema holding the global max of |e|: the others dropped smallest |e| first, an end alone,
+    an interior one with its smaller neighbour (signs keep alternating), the smaller end when one too many is left.
+    A linked list and a heap make K extrema cost O(K log K)."""
     x, e = _alternating(x, e, tiny)
     k = len(x)
     if k <= m:
@@ -143,11 +121,8 @@ def _extrema(err: Function, grid: np.ndarray, ref: np.ndarray, floor: float) -> 
 
 def _new_reference(err: Function, grid: np.ndarray, ref: np.ndarray, level: float, m: int,
                    floor: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The extrema of e and the exchange over them: (xs, es, new reference).
-
-    Too few alternations before convergence (an early p can oscillate between grid points): sought again on grids
-    4 times finer; if still too few, the old reference, where e = +-h alternates, joins them.
-    """
+    """The extrema of e and the exchange over them (xs, es, new reference); with too few alternations before
+    convergence, sought on grids 4 times finer, and then joined by the old reference, where e = +-h alternates."""
     for size in _grid_sizes(len(grid)):
         xs, es = _extrema(err, chebyshev_grid(-1, 1, size), ref, floor)
         new_ref, _ = _exchange(xs, es, m, floor)
@@ -194,22 +169,12 @@ def _grid_sizes(samples: int) -> list[int]:
     return [4 ** k * (samples - 1) + 1 for k in range(10) if 4 ** k * (samples - 1) + 1 <= _MAX_GRID]
 
 
-def _resolved(fx: Function, coef: np.ndarray, size: int, norm: float, floor: float) -> bool:
-    """True when max |e| on the finer grid of ``size`` points does not exceed ``norm`` (to 1e-10 norm + floor)."""
-    err = lambda t: fx(t) - C.chebval(t, coef)
-    _, es = local_extrema(err, chebyshev_grid(-1, 1, size), max(floor / (2 * len(coef) + 2), 1e-12 * norm))
-    return norm <= floor or float(np.max(np.abs(es))) <= norm * (1 + 1e-10) + floor
-
-
 def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int = 100) -> Minimax:
-    """Best uniform polynomial approximation of degree <= ``degree`` to ``f`` on [a, b], by the Remez exchange.
-
-    From n + 2 Chebyshev extreme points, each step solves p(x_k) + (-1)^k h = f(x_k) for p and the level h, finds
-    every local extremum of e = f - p on max(16 (n + 2), 1025) Chebyshev points and exchanges n + 2 alternating
-    ones holding max |e|.  It stops when max |e| - |h| < 1e-12 max |e| + 2 (n + 2) eps max |f|, then measures
-    max |e| on a grid 4 times finer and, if larger, goes on there, up to 2^17 + 1 points (a check by sampling).
-    RuntimeError if the exchange does not converge or no grid resolves f.
-    """
+    """Best uniform polynomial of degree <= n = ``degree`` to ``f`` on [a, b], by the Remez exchange: from n + 2
+    Chebyshev points, solve p(x_k) + (-1)^k h = f(x_k), exchange n + 2 alternating extrema of e = f - p (found on
+    max(16 (n + 2), 1025) Chebyshev points) holding max |e|, until max |e| - |h| < 1e-12 max |e| + 2 (n + 2) eps
+    max |f|; then go on, on grids 4 times finer up to 2^17 + 1 points, while a finer grid finds a larger max |e|.
+    RuntimeError if the exchange does not converge or no grid resolves f."""
     checks.function(f)
     a, b = interval(a, b)
     n = checks.integer(degree, "degree", minimum=0, maximum=MAX_DEGREE["minimax"])
@@ -224,34 +189,32 @@ def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int
         floor = 2 * m * EPS * fnorm  # round-off level of e = f - p (measured: 1-10 eps max|f|)
         coef, norm, candidates, steps = _remez(fx, n, chebyshev_grid(-1, 1, size), ref, floor, max_iterations)
         total += steps
-        if _resolved(fx, coef, finer, norm, floor):
+        err = lambda t, coef=coef: fx(t) - C.chebval(t, coef)
+        _, es = local_extrema(err, chebyshev_grid(-1, 1, finer), max(floor / (2 * m), 1e-12 * norm))
+        if norm <= floor or float(np.max(np.abs(es))) <= norm * (1 + 1e-10) + floor:  # the finer grid sees no more
             break
         ref = next((c for c in candidates if len(c) == m), ref)
     else:
         raise RuntimeError(f"minimax: max |f - p| on the finest grid ({sizes[-1]} points) is exceeded on one 4 "
                            f"times finer (degree {n}): f oscillates too fast for any grid minimax uses to resolve")
-    points = _certificate(lambda t: fx(t) - C.chebval(t, coef), candidates, m, norm, floor)
+    points = _certificate(err, candidates, m, norm, floor)
     return Minimax(Chebyshev(coef, domain=[a, b]), norm, to_x(points), total)
 
 
 @dataclass(frozen=True)
 class LeastSquares:
-    """The best continuous least-squares polynomial p of degree <= n to f on [a, b].
-
-    poly: p as a Legendre series, c_k = <f, P_k> / <P_k, P_k>.  error: ||f - p||_2 (units of f times sqrt(x)).
-    """
+    """The best L2 polynomial ``poly`` of degree <= n to f on [a, b], a Legendre series c_k = <f, P_k> / <P_k, P_k>,
+    and its ``error`` ||f - p||_2 (units of f times sqrt(x))."""
 
     poly: Legendre
     error: float
 
 
 def least_squares(f: Function, a: float, b: float, degree: int) -> LeastSquares:
-    """Continuous L2-best polynomial of degree <= ``degree`` to ``f`` on [a, b], by Legendre projection.
-
-    With x = (a + b)/2 + (b - a)/2 t, c_k = (2k + 1)/2 integral_{-1}^{1} f(x(t)) P_k(t) dt for all k at once by
-    ``scipy.integrate.quad_vec``, told where f peaks on 2049 points (so that it sees narrow features); the error by
-    :func:`l2_norm`, told the round-off 4 (n + 2) eps max|f| of e = f - p.
-    """
+    """Continuous L2-best polynomial of degree <= ``degree`` to ``f`` on [a, b]: with x = (a + b)/2 + (b - a)/2 t,
+    c_k = (2k + 1)/2 integral_{-1}^{1} f(x(t)) P_k(t) dt by ``scipy.integrate.quad_vec`` told where f peaks on
+    2049 points (so that it sees narrow features); the error by :func:`l2_norm`, told the round-off 4 (n + 2) eps
+    max|f| of e = f - p."""
     checks.function(f)
     a, b = interval(a, b)
     n = checks.integer(degree, "degree", minimum=0, maximum=MAX_DEGREE["least_squares"])
@@ -275,12 +238,9 @@ MAX_SAMPLES = 10 ** 7
 def discrete_least_squares(f: Function, a: float, b: float, degree: int, samples: int, *,
                            weights: str | np.ndarray = "equal") -> Legendre:
     """The Legendre series p of degree <= ``degree`` minimising sum_i w_i (f(x_i) - p(x_i))^2 over N = ``samples``
-    equispaced points x_i = a + i (b - a)/(N - 1).
-
-    ``weights``: ``"equal"`` (all 1, as ``Legendre.fit``), ``"trapezoid"`` (ends 1/2) or N weights >= 0, at least
-    degree + 1 of them positive.  Solved by Householder QR, rows in decreasing weight, in the Legendre basis: an
-    SVD with a cut-off would drop rows of tiny weight (Cox and Higham, 1999).
-    """
+    points x_i = a + i (b - a)/(N - 1); ``weights`` ``"equal"`` (all 1, as ``Legendre.fit``), ``"trapezoid"`` (ends
+    1/2) or N weights >= 0, degree + 1 of them positive.  By Householder QR with rows in decreasing weight: an SVD
+    with a cut-off would drop rows of tiny weight (Cox and Higham, 1999)."""
     checks.function(f)
     a, b = interval(a, b)
     n = checks.integer(degree, "degree", minimum=0)
@@ -300,19 +260,17 @@ def discrete_least_squares(f: Function, a: float, b: float, degree: int, samples
 
 
 def power_coefficients(poly, degree: int) -> np.ndarray:
-    """The coefficients c_0..c_degree of any numpy series ``poly`` in powers of x, zero-padded; ValueError when
-    ``poly`` has a nonzero coefficient above ``degree``."""
-    coef = np.asarray(poly.convert(kind=Polynomial).coef, dtype=float)
-    if np.any(coef[checks.integer(degree, "degree", minimum=0) + 1:] != 0):
-        raise ValueError(f"degree: the polynomial has degree {len(coef) - 1} > {degree}")
-    return np.r_[coef, np.zeros(max(0, degree + 1 - len(coef)))][:degree + 1]
+    """The coefficients c_0..c_degree in powers of x of a numpy series ``poly`` of degree <= ``degree``, zero-padded
+    (``convert`` drops zero leading terms)."""
+    coef = poly.convert(kind=Polynomial).coef
+    return np.r_[coef, np.zeros(degree + 1 - len(coef))]
 
 
 def polynomial_text(poly, digits: int = 4, var: str = "x", *, latex: bool = False) -> str:
     """The polynomial in powers of x as text, ``1.6002 x`` (``1.6002\\,x`` with ``latex``); coefficients below
     1e-12 of the largest, or that round to 0, are left out, so round-off never changes the text."""
-    coef = np.asarray(poly.convert(kind=Polynomial).coef, dtype=float)
-    scale = float(np.max(np.abs(coef))) if coef.size else 0.0
+    coef = poly.convert(kind=Polynomial).coef
+    scale = float(np.max(np.abs(coef)))
     space, power = (r"\,", "^{%d}") if latex else (" ", "^%d")
     terms = [(c, ("" if k == 0 else space + var + ("" if k == 1 else power % k))) for k, c in enumerate(coef)
              if abs(c) > 1e-12 * scale and round(c, digits) != 0]

@@ -1,6 +1,5 @@
-"""Figures for notebook 01: each returns ``(fig, ax)`` from :func:`helpers.plotting.figure`; curves are vectorised
-callables (a scalar result is broadcast); x and the values are dimensionless, so the labels carry no units.
-"""
+"""Figures for notebook 01, each ``(fig, ax)`` from :func:`helpers.plotting.figure`: curves are vectorised callables
+(a scalar result broadcast); x and the values are dimensionless, so the labels carry no units."""
 
 from __future__ import annotations
 

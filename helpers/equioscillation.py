@@ -1,7 +1,5 @@
-"""Certificates for a best uniform approximation.  If e = f - p, p of degree <= n, takes nonzero values of
-alternating sign at n + 2 points, then min_k |e(x_k)| <= E_n(f) <= max |e| (de la Vallée Poussin); when the bounds
-meet, p is best (Chebyshev's equioscillation theorem).
-"""
+"""Certificates of a best uniform approximation: if e = f - p, p of degree <= n, alternates in sign at n + 2 points,
+min_k |e(x_k)| <= E_n(f) <= max |e| (de la Vallée Poussin); when the bounds meet, p is best (Chebyshev)."""
 
 from __future__ import annotations
 

@@ -1,7 +1,5 @@
-"""The sup and L2 norms of a vectorised callable on [a, b], its local extrema, and its evaluation: checked by
-:func:`evaluate` at entry points (one real, finite value per point; a 0-d result is broadcast), unchecked by
-:func:`values` on hot paths.
-"""
+"""Sup and L2 norms of a vectorised callable on [a, b], its local extrema, and its evaluation: checked by
+:func:`evaluate` at entry points (one real, finite value per point; 0-d broadcast), by :func:`values` on hot paths."""
 
 from __future__ import annotations
 
@@ -54,11 +52,8 @@ def values(f: Function, x: np.ndarray) -> np.ndarray:
 
 
 def chebyshev_grid(a: float, b: float, m: int) -> np.ndarray:
-    """The ``m`` >= 2 Chebyshev extreme points (a + b)/2 - (b - a)/2 cos(pi k/(m - 1)) of [a, b], increasing.
-
-    As sines of symmetric angles: exactly symmetric, unlike ``chebpts2``, whose ulp asymmetry sends the exchange
-    for floor(4x) at degree 10 to a singular reference.
-    """
+    """The ``m`` >= 2 Chebyshev extreme points (a + b)/2 - (b - a)/2 cos(pi k/(m - 1)), increasing, as sines of
+    symmetric angles: exactly symmetric, unlike ``chebpts2`` (its ulp asymmetry derails the exchange for floor(4x))."""
     t = np.sin(np.pi * np.arange(-(m - 1), m, 2) / (2 * (m - 1)))
     return (a + b) / 2 + (b - a) / 2 * t
 

@@ -1,6 +1,5 @@
 """A notebook's ``parameters`` cell (literals, so that papermill can set them) read into what the notebook
-computes with: a sympy-readable function, exact interval ends, a data path; a bad one is named.
-"""
+computes with: a sympy-readable function, exact interval ends, a data path; a bad one is named."""
 
 from __future__ import annotations
 

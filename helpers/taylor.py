@@ -1,6 +1,5 @@
 """Taylor series f(x) = sum_k a_k (x - x0)^k, a_k = f^(k)(x0)/k!, of a sympy expression: exact coefficients and
-partial sums, and a general term a_k from ``sympy.fps``, kept only where it matches the coefficients.
-"""
+partial sums, and a general term a_k from ``sympy.fps``, kept only where it matches the coefficients."""
 
 from __future__ import annotations
 

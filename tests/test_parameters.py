@@ -42,11 +42,10 @@ def test_exact_numbers_and_intervals():
 
 
 #: One row per refusal, each naming the parameter: (call, exception, start of the message).
+OTHER_SYMBOL = "FUNCTION: cannot use 'a*x' as a function of x (not a finite expression in x alone; its symbols: a, x"
 REJECTED = {
     "unreadable": (lambda: parse_function("sin(x"), ValueError, "FUNCTION: cannot use 'sin(x'"),
-    "another symbol": (lambda: parse_function("a*x"), ValueError,
-                       "FUNCTION: cannot use 'a*x' as a function of x (not a finite expression in x alone; "
-                       "its symbols: a, x"),
+    "another symbol": (lambda: parse_function("a*x"), ValueError, OTHER_SYMBOL),
     # issue 21: never returned; KeyError 'ComplexInfinity'; PrintMethodNotImplementedError
     "too many digits": (lambda: parse_function("9**9**9"), ValueError,
                         "FUNCTION: cannot use '9**9**9' as a function of x (a number of more than 10000 digits)"),
