@@ -26,11 +26,8 @@ class ErrorBounds:
 
 
 def vallee_poussin(error: Function, points: object, a: float, b: float, degree: int) -> ErrorBounds:
-    """The bounds min_k |e(x_k)| and max |e| on [a, b] (:func:`helpers.norms.sup_norm`) for ``error`` e = f - p.
-
-    ValueError unless ``points`` are n + 2 increasing points of [a, b] where e alternates in sign (the lower bound
-    would not hold).
-    """
+    """The bounds min_k |e(x_k)| and max |e| on [a, b] for ``error`` e = f - p; ValueError unless ``points`` are
+    n + 2 increasing points of [a, b] where e alternates in sign (else the lower bound does not hold)."""
     n = checks.integer(degree, "degree", minimum=0)
     a, b = checks.interval(a, b)
     x = checks.real_array(points, "points", ndim=1)
@@ -45,11 +42,9 @@ def vallee_poussin(error: Function, points: object, a: float, b: float, degree: 
 
 @dataclass(frozen=True)
 class RouteConditions:
-    """When the best uniform p of degree 1 or 2 is f(c) + beta (x - c), alternating at a, 2c - x2, x2, b.
-
-    odd: f - f(c) is odd about the centre c (then so is p - f(c)).  third_keeps_sign: f''' is an ordinary
-    function of one sign on 1999 points inside (a, b), so e' has at most two zeros and both ends alternate.
-    """
+    """When the best uniform p of degree 1 or 2 is f(c) + beta (x - c), alternating at a, 2c - x2, x2, b: f - f(c)
+    ``odd`` about the centre c (then so is p - f(c)), and f''' an ordinary function of one sign on 1999 points inside
+    (a, b) (``third_keeps_sign``: e' has at most two zeros, so both ends alternate)."""
 
     centre: sp.Expr
     third: sp.Expr

@@ -87,12 +87,9 @@ def _golden_maximise(h: Callable[[np.ndarray, np.ndarray], np.ndarray], lo: np.n
 
 
 def local_extrema(g: Function, grid: np.ndarray, ytol: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """All local extrema of g on the sorted ``grid``'s span, ends and kinks included: (points, values of g).
-
-    A grid point is a candidate where s g, s = sign(g), is not beaten by its neighbours; an interior one is
-    refined by golden-section search between them, to round-off in x or flat to ``ytol`` (units of g).
-    Unchecked (a hot path): at least 3 increasing points, g vectorised and finite.
-    """
+    """All local extrema of g on the sorted ``grid``'s span, ends and kinks included: (points, values of g).  A grid
+    point where s g, s = sign(g), is not beaten by its neighbours is refined by golden-section search between them,
+    to round-off in x or flat to ``ytol`` (units of g).  Unchecked (a hot path): 3 or more increasing points."""
     y = values(g, grid)
     s = np.where(y < 0, -1.0, 1.0)
     sy = s * y
@@ -124,8 +121,7 @@ def l2_norm(g: Function, a: float, b: float, *, noise: float = 0.0) -> float:
     """sqrt(integral_a^b g^2 dx) (units of g times sqrt(x)), by ``scipy.integrate.quad`` told the local extrema
     of g on 2049 points above ``noise``, the round-off of g's values (units of g).  Its error estimate is accepted
     below 1e-10 of the integral or the floor (b - a)(2 max|g| + noise)(noise + 8 eps max|g|) that round-off sets;
-    RuntimeError above both.
-    """
+    RuntimeError above both."""
     a, b = interval(a, b)
     noise = checks.real(noise, "noise", nonnegative=True)
     grid = chebyshev_grid(a, b, 2049)

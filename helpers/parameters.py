@@ -40,11 +40,9 @@ def _too_large(expr: sp.Expr) -> bool:
 
 def parse_function(text: object, name: str = "FUNCTION", variable: str = "x") -> ParsedFunction:
     """``text`` (``"sinh(x)"``) as a sympy expression in the real symbol ``variable`` and, by ``lambdify`` with
-    scipy before numpy (``gamma``, ``besselj`` work on arrays), vectorised.
-
-    TypeError unless a string; ValueError if sympy cannot read it, or it holds another symbol, a number of more
-    than MAX_DIGITS digits, an infinity (``"1/0"``) or what numpy cannot evaluate (tried on one point).
-    """
+    scipy before numpy (``gamma``, ``besselj`` work on arrays), vectorised.  TypeError unless a string; ValueError
+    if sympy cannot read it, or it holds another symbol, a number of more than MAX_DIGITS digits, an infinity
+    (``"1/0"``) or what numpy cannot evaluate (tried on one point)."""
     checks.instance(text, str, name, 'a sympy-readable string such as "sinh(x)"')
     x = sp.Symbol(variable, real=True)
     try:

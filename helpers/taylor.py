@@ -18,11 +18,8 @@ J = sp.Symbol("j", integer=True, nonnegative=True)  # the index of a sub-series 
 
 @dataclass(frozen=True)
 class TaylorSeries:
-    """The Taylor series of ``expr`` in ``variable`` about ``center``.
-
-    coefficient: a_k in the index :data:`K`, valid for k >= ``start`` (checked on finitely many k); None when
-    sympy finds no formula.
-    """
+    """The Taylor series of ``expr`` in ``variable`` about ``center``; ``coefficient``: a_k in the index :data:`K`,
+    valid for k >= ``start`` (checked on finitely many k), None when sympy finds no formula."""
 
     expr: sp.Expr
     variable: sp.Symbol
@@ -78,12 +75,9 @@ def _finite_number(c: sp.Expr, x: sp.Symbol) -> bool:
 
 
 def taylor_coefficients(expr: sp.Expr, x: sp.Symbol, x0: sp.Expr, order: int) -> list[sp.Expr]:
-    """The exact a_k = f^(k)(x0)/k!, k = 0..order, of expr in x about x0.
-
-    By differentiation; where that gives no finite value (0/0 as sin(x)/x at 0, an unevaluated derivative as
-    sign(x) at 0), from sympy's series from the right and from the left, which must agree and be a power series.
-    ValueError (not analytic at x0) otherwise: a pole, a branch point, a kink or a jump.
-    """
+    """The exact a_k = f^(k)(x0)/k!, k = 0..order, by differentiation; where that gives no finite value (0/0 as
+    sin(x)/x at 0, an unevaluated derivative as sign(x) at 0), from sympy's series from the right and from the left,
+    which must agree and be a power series: else ValueError, not analytic at x0 (a pole, branch point, kink, jump)."""
     out, derivative = [], expr
     for k in range(order + 1):
         out.append(derivative.subs(x, x0) / sp.factorial(k))
@@ -118,11 +112,9 @@ def _expand_coeff(formula: sp.Expr, k: sp.Symbol) -> sp.Expr:
 
 def taylor_series(expr: sp.Expr, x: sp.Symbol, x0: sp.Expr = 0, *, check_terms: int = 12) -> TaylorSeries:
     """The Taylor series of ``expr`` in ``x`` about ``x0``, with ``sympy.fps``'s general term where it equals a_k
-    for every k = ``start`` .. ``check_terms`` (``start`` below check_terms / 2).
-
-    TypeError unless ``x`` is a Symbol, ``expr`` an expression and ``x0`` a number; ValueError when expr does not
-    contain x, x0 is not finite, or expr has no power series at x0 (see :func:`taylor_coefficients`).
-    """
+    for every k = ``start`` .. ``check_terms`` (``start`` below check_terms / 2).  TypeError unless ``x`` is a
+    Symbol, ``expr`` an expression and ``x0`` a number; ValueError when expr does not contain x, x0 is not finite,
+    or expr has no power series at x0 (see :func:`taylor_coefficients`)."""
     checks.instance(x, sp.Symbol, "x", "a sympy Symbol")
     if isinstance(x0, (bool, np.bool_)):
         raise TypeError(f"x0: need a number, got {x0!r}")
