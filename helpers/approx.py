@@ -100,7 +100,8 @@ def _certificate(err: Function, candidates: list[np.ndarray], m: int, norm: floa
         if len(pts) != m or not np.all(np.diff(pts) > 1e-12):
             continue
         e = err(pts)
-        if np.all(np.sign(e[1:]) * np.sign(e[:-1]) < 0) and np.all(np.abs(np.abs(e) - norm) <= 1e-9 * norm + floor):
+        alternates = np.all(np.sign(e[1:]) * np.sign(e[:-1]) < 0)  # and no zero
+        if alternates and np.all(np.abs(np.abs(e) - norm) <= 1e-9 * norm + floor):
             return pts
     return np.empty(0)
 
