@@ -6,9 +6,9 @@ modules.  ``python -m helpers.pointcloud --out DIR`` rewrites the bundled scans.
 
 from helpers.pointcloud.camera import Camera, Capsule, Ellipsoid, Rectangle, Sensor, Triangle, cast, rotation
 from helpers.pointcloud.files import (DATA_DIR, ScanSource, data_folder, format_points, load_points, load_truth,
-                                      locate_scan, truth_json, write_atomic, write_scan)
+                                      locate_scan, truth_json, write_scan)
 from helpers.pointcloud.hallway import HALLWAY_SIGMAS, candidate_planes, chosen_planes, find_planes, hallway_names
-from helpers.pointcloud.planes import (Plane, fit_graph_plane, fit_plane, fit_plane_weighted,
+from helpers.pointcloud.planes import (Plane, fit_graph_plane, fit_plane,
                                        mean_distance, rms_distance, rotation_between, smoothness)
 from helpers.pointcloud.ransac import (BATCH, FIRST_BATCH, PlaneResult, local_optimisation, ransac_plane,
                                        required_iterations)
@@ -25,8 +25,8 @@ __all__ = ["BATCH", "CELL", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ell
            "Rectangle", "Roughness", "SCENE_NAMES", "SafestSurface", "Scan", "ScanSource", "Scene", "Sensor", "Surface",
            "SurfaceReport", "Triangle", "Truth", "TruthRow", "against_truth", "box_faces",
            "candidate_planes", "cast", "cat", "chosen_planes", "data_folder", "find_planes", "fit_graph_plane", "fit_plane",
-           "fit_plane_weighted", "flat_wall", "footprint", "format_points", "hallway_names", "kinect_sigma",
+           "flat_wall", "footprint", "format_points", "hallway_names", "kinect_sigma",
            "load_points", "load_truth", "local_optimisation", "locate_scan", "mean_distance", "noise_threshold",
            "occupied_share", "own_roughness", "ransac_plane", "required_iterations",
            "rms_distance", "rotation", "rotation_between", "scene", "sensor_rms", "sequential_ransac", "simulate",
-           "smoothness", "standing", "survey", "truth_json", "verdict", "write_atomic", "write_scan"]
+           "smoothness", "standing", "survey", "truth_json", "verdict", "write_scan"]

@@ -126,16 +126,6 @@ def fit_plane(points) -> Plane:
     return tls_plane(as_points(points))
 
 
-def fit_plane_weighted(points, weights) -> Plane:
-    """Weighted TLS plane, minimising ``sum w_i (n . p_i + d)^2`` for weights ``w_i >= 0``, not all zero."""
-    p = as_points(points)
-    w = checks.real_array(weights, "weights", ndim=1)
-    if w.shape != (len(p),) or np.any(w < 0) or not w.max() > 0:
-        raise ValueError(f"weights: need {len(p)} non-negative weights, not all zero")
-    keep = w > 0
-    return tls_plane(p[keep], w[keep] / w.max())
-
-
 def fit_graph_plane(points) -> Plane:
     """The plane ``z = a x + b y + c`` minimising the squared *depth* residuals, as ``a x + b y - z + c = 0``
     (it cannot represent a wall, a plane containing the z direction)."""

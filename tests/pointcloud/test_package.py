@@ -12,7 +12,7 @@ MODULES = Path(pointcloud.__file__).parent
 def test_the_public_api_is_exported():
     for name in pointcloud.__all__:
         assert getattr(pointcloud, name) is not None, name
-    for name in ("Plane", "fit_plane", "fit_plane_weighted", "fit_graph_plane", "mean_distance", "rms_distance",
+    for name in ("Plane", "fit_plane", "fit_graph_plane", "mean_distance", "rms_distance",
                  "smoothness", "data_folder", "ransac_plane", "PlaneResult", "required_iterations",
                  "local_optimisation", "find_planes", "candidate_planes", "hallway_names", "kinect_sigma",
                  "noise_threshold", "load_points", "locate_scan", "load_truth", "simulate", "scene", "flat_wall"):

@@ -5,7 +5,7 @@ import pytest
 
 from _clouds import plane_points, true_plane
 from helpers.pointcloud.files import load_truth
-from helpers.pointcloud.planes import (Plane, fit_graph_plane, fit_plane, fit_plane_weighted, mean_distance,
+from helpers.pointcloud.planes import (Plane, fit_graph_plane, fit_plane, mean_distance, tls_plane,
                                        rms_distance, rotation_between, smoothness)
 from rejections import each_rejection, rejects
 
@@ -120,14 +120,12 @@ def test_smoothness_equals_sqrt_lambda_min_only_for_the_tls_plane():
 # ---------------------------------------------------------------- small tools
 
 
-def test_weighted_fit():
+def test_weighted_tls_plane_is_the_plane_of_repeated_points():
+    # the refits' weighted TLS: weights 1/3, 2/3, 1 weigh as points repeated once, twice, three times
     rng = np.random.default_rng(12)
     pts = np.vstack([plane_points(rng, [0.3, -1, 0.2], 1.4, 200, sigma=0.003), rng.uniform(-1, 1, (50, 3))])
-    chosen = np.arange(250) < 200
-    assert fit_plane_weighted(pts, chosen.astype(float)).angle_to(fit_plane(pts[chosen])) < 1e-9
-    # integer weights are repeated points
-    w = rng.integers(1, 4, 250).astype(float)
-    assert fit_plane_weighted(pts, w).angle_to(fit_plane(np.repeat(pts, w.astype(int), axis=0))) < 1e-9
+    w = rng.integers(1, 4, 250)
+    assert tls_plane(pts, w / 3).angle_to(fit_plane(np.repeat(pts, w, axis=0))) < 1e-9
 
 
 def test_graph_plane_is_the_depth_regression():
@@ -175,22 +173,11 @@ def test_a_huge_normal_is_scaled_not_overflowed():
     assert Plane([1e-300, 0, 0], 0.0).normal[0] == 1.0
 
 
-def test_fit_plane_weighted_refuses_collinear_points_like_fit_plane():
+def test_collinear_points_are_refused_weighted_or_not():
     line = np.c_[np.linspace(0, 1, 10), 2 * np.linspace(0, 1, 10), np.ones(10)]
-    for fit in (fit_plane, lambda p: fit_plane_weighted(p, np.linspace(1, 2, 10))):
+    for fit in (fit_plane, lambda p: tls_plane(p, np.linspace(0.5, 1, 10))):
         with pytest.raises(ValueError, match="collinear"):
             fit(line)
-    # collinear among the points of positive weight: the zero-weight points do not count
-    weights = np.r_[np.ones(10), 0.0]
-    with pytest.raises(ValueError, match="collinear"):
-        fit_plane_weighted(np.vstack([line, [5.0, 0, 0]]), weights)
-
-
-def test_huge_weights_give_the_plane_of_unit_weights():
-    # issue 21: weights of 1e308 overflowed their sum ("SVD did not converge"); scaling them changes nothing
-    rng = np.random.default_rng(15)
-    pts = plane_points(rng, [0.2, -1, 0.4], 1.1, 100, sigma=0.004)
-    assert fit_plane_weighted(pts, np.full(100, 1e308)).angle_to(fit_plane(pts)) < 1e-9
 
 
 def test_one_far_row_is_named_when_the_points_look_like_a_line():
@@ -203,7 +190,6 @@ def test_one_far_row_is_named_when_the_points_look_like_a_line():
 REJECTED = {
     "a zero normal": (lambda: Plane([0, 0, 0], 1), ValueError, "normal: must not be the zero vector"),
     "boolean points": (lambda: fit_plane(np.ones((5, 3), dtype=bool)), TypeError, "points: need real numbers"),
-    "a negative weight": (lambda: fit_plane_weighted(np.eye(3), [1, -1, 1]), ValueError, "weights: need 3"),
 }
 
 

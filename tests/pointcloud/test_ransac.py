@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from _clouds import image_of, plane_points, random_rotation, true_plane
-from helpers.pointcloud.planes import Plane, fit_plane, fit_plane_weighted
+from helpers.pointcloud.planes import Plane, fit_plane, tls_plane
 from helpers.pointcloud.surface_noise import noise_threshold
 from helpers.pointcloud.ransac import (BATCH, FIRST_BATCH, SCORED, PlaneResult, _hypotheses, local_optimisation,
                                        ransac_plane, required_iterations)
@@ -158,7 +158,7 @@ def test_ransac_ends_on_a_weighted_tls_refit_and_a_reselection():
     result = ransac_plane(pts, t)
     assert np.array_equal(result.inliers, np.abs(result.plane.distance(pts)) <= t)
     weights = (t.min() / t[result.inliers]) ** 2
-    assert fit_plane_weighted(pts[result.inliers], weights).angle_to(result.plane) < 0.1
+    assert tls_plane(pts[result.inliers], weights).angle_to(result.plane) < 0.1
     single = ransac_plane(pts, 0.01)  # one threshold: the plain TLS plane of (nearly) its inliers
     assert fit_plane(pts[single.inliers]).angle_to(single.plane) < 0.01
 
