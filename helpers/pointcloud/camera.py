@@ -36,7 +36,8 @@ def _facing(normal: np.ndarray, d: np.ndarray) -> np.ndarray:
 def rotation(yaw_deg: float = 0.0, pitch_deg: float = 0.0, roll_deg: float = 0.0) -> np.ndarray:
     """Camera-to-world rotation R = R_y(yaw) R_x(pitch) R_z(roll) (degrees): turned right by yaw, tilted down
     by pitch, rolled clockwise as the camera sees it by roll.  R @ [0, 0, 1] is the optical axis."""
-    y, p, r = np.radians([yaw_deg, pitch_deg, roll_deg])
+    y, p, r = np.radians([checks.real(yaw_deg, "yaw_deg"), checks.real(pitch_deg, "pitch_deg"),
+                          checks.real(roll_deg, "roll_deg")])
     yaw = np.array([[np.cos(y), 0, np.sin(y)], [0, 1, 0], [-np.sin(y), 0, np.cos(y)]])
     pitch = np.array([[1, 0, 0], [0, np.cos(p), np.sin(p)], [0, -np.sin(p), np.cos(p)]])
     roll = np.array([[np.cos(r), -np.sin(r), 0], [np.sin(r), np.cos(r), 0], [0, 0, 1]])
@@ -230,7 +231,7 @@ class Camera:
     def project(self, points: np.ndarray) -> np.ndarray:
         """Pixel coordinates (u, v) = (fx x/z + W/2, fy y/z + H/2) of camera-frame points (N, 3); ValueError
         unless every z > 0 (a point behind the camera would land on a mirrored pixel)."""
-        p = np.asarray(points, dtype=float)
+        p = checks.real_array(points, "points", ndim=2, columns=3)
         if not np.all(p[:, 2] > 0):
             raise ValueError("points: need z > 0 (in front of the camera) to project")
         fx, fy = self.focal

@@ -26,6 +26,7 @@ from helpers.pointcloud.scenes import SCENE_NAMES, Scan, Surface, Truth, simulat
 DATA_DIR = Path(__file__).resolve().parents[2] / "data"
 _NAME = re.compile(r"^[A-Za-z0-9_\-]+$")
 _ROW = re.compile(r"(.*) at row (\d+)")  # the end of numpy's message for a bad row
+_COLUMNS = re.compile(r"the number of columns changed from (\d+) to (\d+)")
 
 
 def data_folder() -> Path:
@@ -74,10 +75,13 @@ def load_points(path: str | os.PathLike) -> np.ndarray:
         found = _ROW.match(str(exc))
         if found is None:
             raise ValueError(f"{path}: {exc}") from None
-        row = int(found.group(2))
-        if "number of columns changed" in found.group(1):  # numpy counts these rows from 1; the first row may be bad
-            row = row - 1 if "changed from 3 to" in found.group(1) else 0
-        raise checks.at_line(path, _line_of_row(path, row), found.group(1)) from None
+        row, problem = int(found.group(2)), found.group(1)
+        columns = _COLUMNS.match(problem)
+        if columns:  # numpy counts these rows from 1; the first row may be the bad one
+            first, later = map(int, columns.groups())
+            row, problem = (row - 1, later) if first == 3 else (0, first)
+            problem = f"need 3 numbers (x y z) a line, found {problem}"
+        raise checks.at_line(path, _line_of_row(path, row), problem) from None
     if points.size and points.shape[1] != 3:
         raise checks.at_line(path, _line_of_row(path, 0), f"need 3 numbers (x y z) a line, found {points.shape[1]}")
     if not np.isfinite(points).all():

@@ -196,6 +196,10 @@ REJECTED = {
                                                "fov_deg: need a number in (0, 180), got 190.0"),
     "no depth range": (lambda: Sensor(min_depth=3.0, max_depth=2.0), ValueError,
                        "min_depth, max_depth: need min_depth < max_depth"),
+    # a flag is not an angle (True would turn the camera by 1 degree)
+    "a boolean angle": (lambda: rotation(True), TypeError, "yaw_deg: need a real number"),
+    # one point, not a (1, 3) array: named, not numpy's IndexError
+    "one point to project": (lambda: Camera().project([0.1, 0.2, 2.0]), ValueError, "points: need"),
 }
 
 

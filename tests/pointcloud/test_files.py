@@ -107,9 +107,9 @@ def test_line_numbers_count_newlines_only(tmp_path):
 
 @pytest.mark.parametrize("content, start", [
     ("1 2 3\n4 5 6\n", ": only 2 point(s); a plane needs at least 3"),
-    ("1 2 3\n4 5\n7 8 9\n", ", line 2: the number of columns changed from 3 to 2"),
+    ("1 2 3\n4 5\n7 8 9\n", ", line 2: need 3 numbers (x y z) a line, found 2"),
     ("1 2\n3 4\n5 6\n", ", line 1: need 3 numbers (x y z) a line, found 2"),
-    ("# x y\n1 2\n3 4 5\n", ", line 2: the number of columns changed from 2 to 3"),  # the first row is wrong
+    ("# x y\n1 2\n3 4 5\n", ", line 2: need 3 numbers (x y z) a line, found 2"),  # the first row is wrong
     ("1 2 3\r\n4 5 6\r\n7 8 inf\r\n", ", line 3: a coordinate is not finite"),
     (b"1 2 3\n\xff\xfe 5 6\n", ": not a UTF-8 text file"),
     ("1 2 3\n\n# a comment\n4 5 6\n1_000 2 3\n", ", line 5: could not convert string '1_000'"),  # issue 21
