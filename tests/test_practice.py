@@ -201,9 +201,10 @@ def test_chapter_practice_edition_hides_the_answers_and_stops_at_the_first_regio
 
 @pytest.mark.parametrize("name", sorted(ANSWERS))
 def test_chapter_with_its_solutions_put_back_is_the_chapter_without_its_answers_and_passes_every_self_check(name):
-    # Strict nbval executes each chapter and proves its stored outputs current; the solutions put back give the
-    # chapter's own cells less the answers cell, which binds nothing another cell reads: so they run as the chapter
-    # does, and the chapter's stored self-check verdicts are theirs.
+    # Strict nbval executes each chapter and proves its stored outputs current (in the same `python -m pytest`; run
+    # alone, this test trusts the stored outputs); the solutions put back give the chapter's own cells less the
+    # answers cell, which binds nothing another cell reads: so they run as the chapter does, and the chapter's
+    # stored self-check verdicts are theirs.
     nb = marked_chapter(name)
     for cell in nb.cells:  # the official solution code put back: the markers dropped, the code kept
         cell.source = "\n".join(line for line in cell.source.splitlines() if not practice.MARKER.match(line))
@@ -213,6 +214,7 @@ def test_chapter_with_its_solutions_put_back_is_the_chapter_without_its_answers_
     answers_binds = top_level_names(answers.source)[0]
     for cell in filled.cells:
         if cell.cell_type == "code":
+            compile(TransformerManager().transform_cell(cell.source), name, "exec")  # no block left empty
             assert top_level_names(cell.source)[1] & answers_binds == set(), cell.source
     checked = [c for c in nb.cells if c.cell_type == "code" and "self_checks." in c.source]
     shown = [[o.get("text", "") + str(o.get("data", {}).get("text/plain", "")) for o in c.outputs] for c in checked]

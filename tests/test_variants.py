@@ -23,8 +23,8 @@ NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 def run(name: str, tmp_path: Path, monkeypatch, **parameters) -> list:
     """Execute notebooks/<name>.ipynb with ``parameters`` in a kernel of this interpreter; its code cells.
 
-    Every cell runs and every figure is drawn, but none is rasterised: the kernel's IPython profile asks the
-    inline backend for no image format (what is checked is printed; rendering the PNGs is about half of a run of 04)."""
+    Every cell runs and every figure is built, but none is rendered: the kernel's IPython profile asks the inline
+    backend for no image format (what is checked is printed; rendering the PNGs is about half of a run of 04)."""
     monkeypatch.setenv("PATH", str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", ""))
     profile = tmp_path / "ipython" / "profile_default"
     profile.mkdir(parents=True, exist_ok=True)
