@@ -84,6 +84,7 @@ def exact_interval(lower: object, upper: object) -> tuple[sp.Expr, sp.Expr]:
 
 
 def data_path(path: object, name: str = "DATA", *, base: str | Path = ".") -> Path:
-    """``path`` as an existing file: absolute as given, relative to ``base`` (the notebook's folder) otherwise."""
+    """``path`` as an existing file: absolute as given, else relative to ``base``, by default the working folder
+    (a kernel's is the folder it was started in: the notebook's for Jupyter and nbval, papermill's ``--cwd``)."""
     p = Path(checks.instance(path, (str, Path), name, "a file path (str or Path)"))
     return checks.existing_file(p if p.is_absolute() else Path(base) / p, name, what="data file")

@@ -17,6 +17,8 @@ import numpy as np
 from helpers import checks
 
 MIN_SAMPLES = 10  # fewest samples the data (and each piece of an identified function) may have
+#: The reconstructed 2015 file, found through the package (a source checkout or editable install), not the cwd.
+PROBLEM2_FILE = Path(__file__).resolve().parents[1] / "data" / "problem2.txt"
 
 
 def _value(path: Path, line: int, token: str) -> float:

@@ -63,9 +63,11 @@ def test_bad_parameters_name_the_parameter(call, error, start):
     rejects(call, error, start)
 
 
-def test_data_path_relative_to_the_notebook(tmp_path):
+def test_data_path_relative_to_the_working_folder(tmp_path, monkeypatch):
     (tmp_path / "data").mkdir()
     (tmp_path / "data" / "s.txt").write_text("1 2 3\n")
+    monkeypatch.chdir(tmp_path / "data")
+    assert data_path("s.txt").resolve() == tmp_path / "data" / "s.txt"
     assert data_path("data/s.txt", base=tmp_path) == tmp_path / "data" / "s.txt"
     assert data_path(str(tmp_path / "data" / "s.txt"), base="/nonexistent") == tmp_path / "data" / "s.txt"
     with pytest.raises(FileNotFoundError, match="no such data file"):

@@ -1,10 +1,18 @@
 """Reading a samples file, the sample grid and the checks on (x, y): against numpy.loadtxt and hand-written files."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from helpers.pointcloud import load_points
-from helpers.samples import load_samples, sample_points
+from helpers.samples import PROBLEM2_FILE, load_samples, sample_points
+
+
+def test_the_bundled_file_is_found_from_any_working_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # as nbconvert runs a copied notebook: in its own folder, away from the repository
+    assert PROBLEM2_FILE == Path(__file__).resolve().parents[1] / "data" / "problem2.txt"
+    assert load_samples(PROBLEM2_FILE).size == 101
 
 
 def test_loader_errors_name_file_and_line(tmp_path):
