@@ -35,13 +35,15 @@ class BreakEstimate:
     contrast: float
 
 
-def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8, noise: float | None = None) -> BreakEstimate:
+def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8, noise: float | None = None,
+                 min_contrast: float = MIN_CONTRAST) -> BreakEstimate:
     """The most isolated jump of the differences D^m y_i = sum_k (-1)^(m-k) C(m, k) y_(i+k), m = 1..max_order.
 
     A smooth piece at spacing h has D^m y ~ (omega h)^m, while a jump of the j-th derivative gives D^m y ~ 2^m h^j
     at the stencils straddling it.  Each |D^m y_i| is compared with the largest |D^m y| on its flanks (the 2(m + 1)
     values on each side beyond the m + 1 nearest) plus sqrt(C(2m, m)) * noise, where noise is max sigma_i
     (:func:`helpers.sparse_fit.rounding_noise`, or ``noise`` when given, units of y).  The largest ratio wins.
+    ValueError when it is below ``min_contrast``: no stencil stands out, so there is no break to locate.
     """
     y = checks.real_array(y, "y", ndim=1, min_rows=4)
     checks.integer(max_order, "max_order", minimum=1)
@@ -58,6 +60,10 @@ def locate_break(y: np.ndarray, *, digits: int = 15, max_order: int = 8, noise: 
         i = int(np.argmax(ratio))
         if ratio[i] > best.contrast:
             best = BreakEstimate(i, m, float(ratio[i]))
+    if best.contrast < min_contrast:
+        raise ValueError(f"y: no stencil stands out, so no break is located: the most isolated jump of the "
+                         f"differences (order {best.order}) is {best.contrast:.2g} times its surroundings, below "
+                         f"{min_contrast:g} (a smooth function, or a break too faint for the rounding)")
     return best
 
 
@@ -184,7 +190,7 @@ class _Search:
         noise = float(np.max(self.sigma[i:j + 1]))
         stride, clearest = 1, 0.0
         while (j - i) // stride + 1 >= 2 * MIN_PIECE - 1:
-            est = locate_break(self.y[i:j + 1:stride], noise=noise)
+            est = locate_break(self.y[i:j + 1:stride], noise=noise, min_contrast=0.0)
             if est.contrast >= MIN_CONTRAST:
                 start = i + stride * est.index
                 return start, start + stride * (est.order + 1)

@@ -112,7 +112,10 @@ def test_locate_break_points_at_x_5():
     y = load_samples(DATA)
     est = locate_break(y)
     assert est.index <= 50 <= est.index + est.order and est.contrast > 1e6
-    assert locate_break(np.sin(np.linspace(0, 1, 101))).contrast < 10  # smooth: no isolated jump
+    with pytest.raises(ValueError, match="^y: no stencil stands out"):
+        locate_break(np.sin(np.linspace(0, 1, 101)))  # smooth: no isolated jump, so no break (not a made-up one)
+    with pytest.raises(ValueError, match="^y: no stencil stands out"):
+        locate_break(rounded(y, 5), digits=5)  # at 5 digits the burst hides in the rounding (identify steps wider)
 
 
 # --- generality --------------------------------------------------------------------------------------
