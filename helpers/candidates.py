@@ -204,6 +204,11 @@ class Piece:
     last: int
     uncertainties: tuple[float, ...] = ()  # of the coefficients (units of each), from the data's error level
 
+    def __post_init__(self):  # a coefficient short would drop its atom's term from every evaluation
+        checks.length(self.coefficients, "coefficients", len(self.atoms), "coefficients (one per atom)")
+        if self.uncertainties:
+            checks.length(self.uncertainties, "uncertainties", len(self.atoms), "uncertainties (one per atom)")
+
     @property
     def terms(self) -> Mapping[str, float]:
         """Term label -> coefficient, e.g. {'x': 10.0, 'x^2': -1.0}."""

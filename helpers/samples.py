@@ -47,8 +47,14 @@ def load_samples(path: str | Path) -> np.ndarray:
     except UnicodeDecodeError as err:
         bad = err.start + (len(codecs.BOM_UTF8) if raw.startswith(codecs.BOM_UTF8) else 0)
         raise checks.at_line(path, raw[:bad].count(b"\n") + 1, f"not UTF-8 text (byte {raw[bad]:#04x})") from None
-    rows = [[_value(path, number, t) for t in line.split("#")[0].split()]
-            for number, line in enumerate(text.split("\n"), start=1)]
+    rows = [line.split("#")[0].split() for line in text.split("\n")]
+    tokens = [t for r in rows for t in r]
+    try:  # one numpy.loadtxt call for all the tokens; token by token only to name a bad one's line
+        values = np.loadtxt(tokens, dtype=np.float64, ndmin=1) if tokens else np.empty(0)
+    except ValueError:
+        values = np.array([])
+    if values.size != len(tokens) or not np.isfinite(values).all():
+        values = np.array([_value(path, number, t) for number, r in enumerate(rows, start=1) for t in r])
     per_line = [len(r) for r in rows if r]
     if not per_line:
         raise ValueError(f"{path}: the file holds no numbers")
@@ -56,7 +62,7 @@ def load_samples(path: str | Path) -> np.ndarray:
         raise ValueError(f"{path}: every one of its {len(per_line)} lines holds two numbers, like an x y table; "
                          f"load_samples reads one series of values separated by white space, so it does not "
                          f"guess: read the columns with numpy.loadtxt(path, unpack=True)")
-    return np.array([v for r in rows for v in r])
+    return values
 
 
 def sample_points(n: int, x0: float, step: float) -> np.ndarray:

@@ -31,12 +31,13 @@ PROJECTION_ULPS = 64.0  # round-off of a projection residual y - Q Q^T y, in uni
 def rounding_noise(y: np.ndarray, digits: int = 15) -> np.ndarray:
     """Each sample's error level sigma_i (units of y) when y is given to ``digits`` significant digits:
     sigma_i = sqrt(u_i^2 + (FLOAT_ULPS*eps*max|y|)^2), u_i = 0.5 * 10**(floor(log10|y_i|) + 1 - digits)
-    the rounding half unit (0 for y_i = 0)."""
+    the rounding half unit (0 for y_i = 0), and at least the smallest normal float."""
     checks.integer(digits, "digits", minimum=1, maximum=17)
     a = np.abs(checks.real_array(y, "y", ndim=1, min_rows=1))
     u = np.zeros_like(a)
     u[a > 0] = 0.5 * 10.0 ** (np.floor(np.log10(a[a > 0])) + 1 - digits)
-    return np.hypot(u, FLOAT_ULPS * EPS * float(np.max(a)))  # no overflow for y near 1e300
+    # hypot: no overflow for y near 1e300; the floor: all-zero samples still have an error level
+    return np.maximum(np.hypot(u, FLOAT_ULPS * EPS * float(np.max(a))), np.finfo(float).tiny)
 
 
 @dataclass(frozen=True)

@@ -105,6 +105,9 @@ REJECTED = {
     "sinusoid k 0": (lambda: Atom("sin", 0), ValueError, "k: need an integer >= 1"),
     "coefficients per atom": (lambda: format_sum(candidates(0, 1, 1, 0), [1.0]), ValueError,
                               "coefficients: need 2 coefficients (one per atom), got 1"),
+    # evaluated, a piece one coefficient short would drop the last atom's term
+    "piece coefficients per atom": (lambda: Piece(0, 1, candidates(0, 1, 1, 0), (2.0,), 0.0, 0, 10), ValueError,
+                                    "coefficients: need 2 coefficients (one per atom), got 1"),
 }
 
 

@@ -98,7 +98,8 @@ def test_the_2015_answer_is_smooth_at_the_break(answer):
     left, right = answer.sympy(X)
     assert sympy.expand(left - (10 * X - X**2)) == 0
     assert sympy.expand(right - (25 + (X - 5) ** 3 / 2)) == 0  # value 25, slope 0, curvature 0 at x = 5
-    assert sympy.diff(left, X, 2) == -2 and sympy.diff(right, X, 2).subs(X, 5) == 0
+    near = answer(np.array([5 - 1e-9, 5.0, 5 + 1e-9]))  # the evaluated model joins at 25 as its formulas do
+    assert near == pytest.approx(25.0, abs=1e-7)
 
 
 def test_the_2015_answer_between_and_beyond_the_samples(answer):

@@ -147,3 +147,9 @@ def test_rejects_bad_input(call, error, start):
 
 def test_design_matrix_has_one_column_per_atom():
     assert design_matrix(ATOMS, X11).shape == (11, len(ATOMS))
+
+
+def test_all_zero_samples_have_a_positive_error_level():
+    # a floor of the smallest normal float: with sigma = 0 a check of a misfit against it divides 0 by 0
+    sigma = rounding_noise(np.zeros(5))
+    assert np.all(sigma > 0) and np.all(sigma <= np.finfo(float).tiny)
