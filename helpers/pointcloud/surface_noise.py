@@ -68,6 +68,11 @@ class Roughness:
     sensor: float
     core: int
 
+    @property
+    def bound(self) -> float:
+        """The most roughness (m) the data do not rule out: ``sqrt(rms^2 + resolution^2)``, two SE above ``rms^2``."""
+        return float(np.hypot(self.rms, self.resolution))
+
 
 def own_roughness(points, plane: Plane) -> Roughness:
     """Maximum-likelihood roughness ``rho`` of a surface from its points' distances ``r_i`` to ``plane``.

@@ -161,12 +161,13 @@ class SafestSurface:
 
 def _reason(s: SurfaceReport, best: SurfaceReport | None, max_roughness: float) -> str:
     r = s.roughness
-    rough = f"{1e3 * r.rms:.1f} mm beyond the sensor"
-    if r.rms < r.resolution:  # no evidence of roughness: say how much the scan could miss
-        rough += f", below the {1e3 * r.resolution:.1f} mm this scan resolves there"
+    rough = f"{1e3 * r.rms:.1f} mm beyond the sensor, up to {1e3 * r.bound:.1f} mm not ruled out"
     free = f"{s.free_area:.1f} m² free ({100 * s.occupied:.1f} % occupied)"
     if r.rms > max_roughness:
-        return f"too rough: {rough} (over {1e3 * max_roughness:g} mm); {free}"
+        return f"too rough: {1e3 * r.rms:.1f} mm beyond the sensor (over {1e3 * max_roughness:g} mm); {free}"
+    if r.bound > max_roughness:  # no one can vouch for it: the scan does not resolve the limit there
+        return (f"cannot tell: this scan resolves only {1e3 * r.resolution:.1f} mm there ({rough}, over "
+                f"{1e3 * max_roughness:g} mm); {free}")
     if best is None:
         return f"smooth enough ({rough}), but no free area: {free}"
     if s is best:
@@ -175,12 +176,13 @@ def _reason(s: SurfaceReport, best: SurfaceReport | None, max_roughness: float) 
 
 
 def verdict(reports, *, max_roughness: float = MAX_ROUGHNESS) -> SafestSurface:
-    """The rule: a surface is fit for suction when its roughness beyond the sensor is at most ``max_roughness``
-    (m); of the fit surfaces, the safest has the most free area (none is safe without any)."""
+    """The rule: a surface is fit for suction when the scan rules out a roughness beyond the sensor over
+    ``max_roughness`` (m): :attr:`Roughness.bound` at most that; of the fit surfaces, the safest has the most free
+    area (none is safe without any)."""
     max_roughness = checks.real(max_roughness, "max_roughness", positive=True)
-    fit = [s for s in reports if s.roughness.rms <= max_roughness and s.free_area > 0]
+    fit = [s for s in reports if s.roughness.bound <= max_roughness and s.free_area > 0]
     best = max(fit, key=lambda s: s.free_area, default=None)
-    rule = (f"fit for suction: at most {1e3 * max_roughness:g} mm rough beyond the sensor; "
+    rule = (f"fit for suction: the scan rules out over {1e3 * max_roughness:g} mm of roughness beyond the sensor; "
             "of those, the most obstacle-free area")
     return SafestSurface(None if best is None else best.name, rule,
                          tuple((s.name, _reason(s, best, max_roughness)) for s in reports))

@@ -145,14 +145,19 @@ def test_the_verdict_rule_in_every_case():
         assert v.safest is None and "safest: none" in str(v) and "floor" in dict(v.reasons)
 
 
-def test_a_roughness_below_the_scans_resolution_is_said_to_be_no_evidence():
+def test_a_surface_the_scan_cannot_vouch_for_is_not_fit_for_suction():
     """0 mm beyond the sensor on a far wall (its sensor share above its RMS) means the scan cannot tell, not that
-    the wall is perfectly smooth: the reason gives the resolution; one above it reads plainly."""
-    far = SurfaceReport("right wall", 100, 0.013, 0.013, Roughness(0.0, 0.005, 0.014, 100), np.zeros(1, bool),
-                        2.5, 0.0)
-    reasons = dict(verdict([far, report("floor", 0.002, 8.0, 0.05)]).reasons)
-    assert "0.0 mm beyond the sensor, below the 5.0 mm this scan resolves there" in reasons["right wall"]
-    assert "(2.0 mm beyond the sensor)" in reasons["floor"]
+    the wall is perfectly smooth: with a resolution over the limit it is no candidate, even with the most free area
+    (it was chosen: its 0 mm passed the limit); a roughness and resolution well under the limit pass."""
+    far = SurfaceReport("right wall", 100, 0.013, 0.013, Roughness(0.0, 0.006, 0.014, 100), np.zeros(1, bool),
+                        10.0, 0.0)
+    floor = SurfaceReport("floor", 100, 0.008, 0.008, Roughness(0.002, 0.001, 0.006, 100), np.zeros(1, bool),
+                          8.0, 0.05)
+    v = verdict([far, floor])
+    assert v.safest == "floor"
+    assert dict(v.reasons)["right wall"].startswith("cannot tell: this scan resolves only 6.0 mm there")
+    assert "(2.0 mm beyond the sensor, up to 2.2 mm not ruled out)" in dict(v.reasons)["floor"]
+    assert verdict([far, floor], max_roughness=0.002).safest is None  # the floor's 2 mm could be 2.2: not shown
 
 
 def test_sequential_ransac_stops_at_a_quarter_of_the_points():
