@@ -309,7 +309,7 @@ def tls_plane(points, normal, offset, mean_distance=None, *, angle_tolerance: fl
     tilt = plane.angle_to(fit_plane(p))
     if tilt > angle_tolerance:
         problems.append(f"your normal is {tilt:.2g}° from the eigenvector of the smallest eigenvalue of the "
-                        f"scatter matrix (a fit of z = ax + by + c minimises vertical distances, not orthogonal ones)")
+                        f"covariance (a fit of z = ax + by + c minimises vertical distances, not orthogonal ones)")
     if mean_distance is not None:
         mean, rms = plane_mean_distance(p, plane), rms_distance(p, plane)
         given = checks.real(mean_distance, "mean_distance", nonnegative=True)
