@@ -163,7 +163,7 @@ def _reason(s: SurfaceReport, best: SurfaceReport | None, max_roughness: float) 
     r = s.roughness
     rough = f"{1e3 * r.rms:.1f} mm beyond the sensor, up to {1e3 * r.bound:.1f} mm not ruled out"
     free = f"{s.free_area:.1f} m² free ({100 * s.occupied:.1f} % occupied)"
-    if r.rms > max_roughness:
+    if r.rms ** 2 - r.resolution ** 2 > max_roughness ** 2:  # rougher than the limit even two SE below rms^2
         return f"too rough: {1e3 * r.rms:.1f} mm beyond the sensor (over {1e3 * max_roughness:g} mm); {free}"
     if r.bound > max_roughness:  # no one can vouch for it: the scan does not resolve the limit there
         return (f"cannot tell: this scan resolves only {1e3 * r.resolution:.1f} mm there ({rough}, over "
@@ -177,8 +177,8 @@ def _reason(s: SurfaceReport, best: SurfaceReport | None, max_roughness: float) 
 
 def verdict(reports, *, max_roughness: float = MAX_ROUGHNESS) -> SafestSurface:
     """The rule: a surface is fit for suction when the scan rules out a roughness beyond the sensor over
-    ``max_roughness`` (m): :attr:`Roughness.bound` at most that; of the fit surfaces, the safest has the most free
-    area (none is safe without any)."""
+    ``max_roughness`` (m): :attr:`Roughness.bound` at most that; too rough when ``rms^2 - resolution^2`` exceeds
+    its square; else the scan cannot tell.  Of the fit surfaces, the safest has the most free area (none without)."""
     max_roughness = checks.real(max_roughness, "max_roughness", positive=True)
     fit = [s for s in reports if s.roughness.bound <= max_roughness and s.free_area > 0]
     best = max(fit, key=lambda s: s.free_area, default=None)

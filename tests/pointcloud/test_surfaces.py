@@ -148,7 +148,8 @@ def test_the_verdict_rule_in_every_case():
 def test_a_surface_the_scan_cannot_vouch_for_is_not_fit_for_suction():
     """0 mm beyond the sensor on a far wall (its sensor share above its RMS) means the scan cannot tell, not that
     the wall is perfectly smooth: with a resolution over the limit it is no candidate, even with the most free area
-    (it was chosen: its 0 mm passed the limit); a roughness and resolution well under the limit pass."""
+    (it was chosen: its 0 mm passed the limit); a roughness and resolution well under the limit pass, and a
+    roughness just over the limit is "too rough" only when two standard errors below it are over it too."""
     far = SurfaceReport("right wall", 100, 0.013, 0.013, Roughness(0.0, 0.006, 0.014, 100), np.zeros(1, bool),
                         10.0, 0.0)
     floor = SurfaceReport("floor", 100, 0.008, 0.008, Roughness(0.002, 0.001, 0.006, 100), np.zeros(1, bool),
@@ -157,7 +158,9 @@ def test_a_surface_the_scan_cannot_vouch_for_is_not_fit_for_suction():
     assert v.safest == "floor"
     assert dict(v.reasons)["right wall"].startswith("cannot tell: this scan resolves only 6.0 mm there")
     assert "(2.0 mm beyond the sensor, up to 2.2 mm not ruled out)" in dict(v.reasons)["floor"]
-    assert verdict([far, floor], max_roughness=0.002).safest is None  # the floor's 2 mm could be 2.2: not shown
+    v = verdict([far, floor], max_roughness=0.0019)  # the floor's 2 mm could be 2.2, or 1.7: the scan cannot tell
+    assert v.safest is None and dict(v.reasons)["floor"].startswith("cannot tell")
+    assert dict(verdict([floor], max_roughness=0.0015).reasons)["floor"].startswith("too rough")  # over 1.7 mm
 
 
 def test_sequential_ransac_stops_at_a_quarter_of_the_points():
