@@ -24,9 +24,9 @@ MAX_DEGREE = {"minimax": 1000, "least_squares": 200}
 @dataclass(frozen=True)
 class Minimax:
     """The best uniform approximation ``poly`` (a Chebyshev series) of degree <= n to f on [a, b], its ``error``
-    max |f - p| (units of f), the Remez ``iterations`` and ``points``: n + 2 increasing points where f - p = +-error
-    with alternating signs (Chebyshev's certificate, checked), or none when the error is at round-off level or its
-    extremes are one-sided limits at a jump."""
+    max |f - p| (units of f), the Remez ``iterations`` and ``points``: all the increasing points, n + 2 or more, where
+    f - p = +-error with alternating signs (Chebyshev's certificate), or none when the error is at round-off level or
+    its extremes are one-sided limits at a jump."""
 
     poly: Chebyshev
     error: float
@@ -91,19 +91,11 @@ def _exchange(x: np.ndarray, e: np.ndarray, m: int, tiny: float) -> tuple[np.nda
 _MAX_GRID = 2 ** 17 + 1  # the finest sampling grid minimax tries before giving up
 
 
-def _certificate(err: Function, candidates: list[np.ndarray], m: int, norm: float, floor: float) -> np.ndarray:
-    """The first candidate of ``m`` points of [-1, 1], at least 1e-12 apart (neighbouring floats at a jump are
-    one point), where e alternates in sign with modulus ``norm`` (to 1e-9 norm + ``floor``); else empty."""
-    if norm <= floor:
-        return np.empty(0)
-    for pts in candidates:
-        if len(pts) != m or not np.all(np.diff(pts) > 1e-12):
-            continue
-        e = err(pts)
-        alternates = np.all(np.sign(e[1:]) * np.sign(e[:-1]) < 0)  # and no zero
-        if alternates and np.all(np.abs(np.abs(e) - norm) <= 1e-9 * norm + floor):
-            return pts
-    return np.empty(0)
+def _certificate(xs: np.ndarray, es: np.ndarray, m: int, norm: float, floor: float) -> np.ndarray:
+    """Every extremum (``xs``, ``es``) where e alternates in sign with modulus ``norm`` (to 1e-9 norm + ``floor``),
+    if there are ``m`` or more, at least 1e-12 apart (neighbouring floats at a jump are one point); else empty."""
+    points = _top_alternation(xs, es, norm, 1e-9 * norm + floor) if norm > floor else np.empty(0)
+    return points if len(points) >= m and np.all(np.diff(points) > 1e-12) else np.empty(0)
 
 
 def _top_alternation(x: np.ndarray, e: np.ndarray, norm: float, tol: float) -> np.ndarray:
@@ -198,7 +190,8 @@ def minimax(f: Function, a: float, b: float, degree: int, *, max_iterations: int
     else:
         raise RuntimeError(f"minimax: max |f - p| on the finest grid ({sizes[-1]} points) is exceeded on one 4 "
                            f"times finer (degree {n}): f oscillates too fast for any grid minimax uses to resolve")
-    points = _certificate(err, candidates, m, norm, floor)
+    xs, es = _extrema(err, chebyshev_grid(-1, 1, size), np.concatenate(candidates), floor)
+    points = _certificate(xs, es, m, norm, floor)
     return Minimax(Chebyshev(coef, domain=[a, b]), norm, to_x(points), total)
 
 

@@ -24,9 +24,9 @@ def dense_max_error(f, poly, a, b, m=200_001):
 
 
 def assert_equioscillates(result, f, a, b, degree, rtol=1e-9):
-    """Chebyshev's theorem: n + 2 alternating points with |e| = max |e| certify the best approximation."""
+    """Chebyshev's theorem: n + 2 or more alternating points with |e| = max |e| certify the best approximation."""
     pts = result.points
-    assert len(pts) == degree + 2
+    assert len(pts) >= degree + 2
     assert np.all(np.diff(pts) > 0) and pts[0] >= a and pts[-1] <= b
     e = f(pts) - result.poly(pts)
     noise = 20 * np.finfo(float).eps * np.max(np.abs(f(np.linspace(a, b, 1001))))  # round-off in f - p
@@ -74,6 +74,7 @@ def test_abs_degree_2_is_x_squared_plus_one_eighth():
     assert np.allclose(power_coefficients(r.poly, 2), [1 / 8, 0, 1], atol=1e-12)
     assert r.error == pytest.approx(1 / 8, abs=1e-13)
     assert_equioscillates(r, np.abs, -1, 1, 2)
+    assert np.allclose(r.points, [-1, -1 / 2, 0, 1 / 2, 1], atol=1e-7)  # every point at the level: n + 3, symmetric
 
 
 def test_sinh_quadratic_is_b_x_with_the_reference_equation():
@@ -85,6 +86,8 @@ def test_sinh_quadratic_is_b_x_with_the_reference_equation():
     assert r.error == pytest.approx(np.sinh(2) - 2 * b, rel=1e-12)
     assert np.allclose(r.points, [-2, -x2, x2, 2], atol=1e-7)
     assert r.error == pytest.approx(0.4263935032220100, abs=1e-13)  # REFERENCE.md
+    line = minimax(np.sinh, -2, 2, 1)  # the same b x is the best line, at all four points, one more than n + 2
+    assert np.allclose(line.points, [-2, -x2, x2, 2], atol=1e-7)
 
 
 def test_degree_zero_is_the_midrange():
