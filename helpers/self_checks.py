@@ -121,7 +121,7 @@ def minimax(f, p, a, b, degree, *, tolerance: float = 1e-3) -> Verdict:
         return Verdict(True, "your p equals f on the whole interval: no polynomial does better")
     count = _alternations(es, (1 - tol) * peak)
     if count >= n + 2:
-        return Verdict(True, f"your error reaches its maximum modulus {_g(peak)} with alternating signs at "
+        return Verdict(True, f"your error reaches its maximum modulus {peak:#.4g} with alternating signs at "
                              f"{count} points (at least {n + 2} needed): equioscillating, so p is the best")
     level = next((v for v in sorted(set(np.abs(es)), reverse=True) if _alternations(es, v) >= n + 2), None)
     at = xs[np.abs(es) >= (1 - tol) * peak]
@@ -185,7 +185,7 @@ def error_norms(f, p, a, b, sup, l2, *, tolerance: float = 1e-3) -> Verdict:
         problems.append(f"your L2 error {_g(l2)} is not (∫ (f - p)² dx)^(1/2): {what}")
     if problems:
         return Verdict(False, "; ".join(problems))
-    return Verdict(True, f"your L∞ error {_g(sup)} and L2 error {_g(l2)} are those of your p")
+    return Verdict(True, f"your L∞ error {sup:#.4g} and L2 error {l2:#.4g} are those of your p")
 
 
 # ----------------------------------------------------------------------------------------------- problem 2

@@ -90,7 +90,7 @@ def test_taylor_terms_where_f_has_no_series():
 # ------------------------------------------------------------------------------------------------ 1(c)
 def test_minimax_slope_equioscillates():
     verdict = sc.minimax(np.sinh, line(MINIMAX_SLOPE), -2, 2, 2)
-    assert verdict.passed and "4 points" in verdict.message
+    assert verdict.passed and "4 points" in verdict.message and "modulus 0.4264 " in verdict.message  # the table's
 
 
 def test_minimax_of_a_polynomial_by_itself():
@@ -168,7 +168,8 @@ def test_error_norms_of_the_minimax_line():
     l2 = np.sqrt(sum(  # integral of (sinh x - b x)^2 over [-2, 2], term by term in closed form
         [(np.sinh(4) / 2 - 2), -2 * MINIMAX_SLOPE * 2 * (2 * np.cosh(2) - np.sinh(2)), MINIMAX_SLOPE**2 * 16 / 3]))
     assert l2 == pytest.approx(0.5953475365, rel=1e-9)
-    assert sc.error_norms(np.sinh, line(MINIMAX_SLOPE), -2, 2, MINIMAX_ERROR, l2).passed
+    right = sc.error_norms(np.sinh, line(MINIMAX_SLOPE), -2, 2, MINIMAX_ERROR, l2)
+    assert right.passed and "L∞ error 0.4264 and L2 error 0.5953 " in right.message  # the answers table's digits
     slips = sc.error_norms(np.sinh, line(MINIMAX_SLOPE), -2, 2, 0.3, l2**2 / 4)
     assert "below max |f - p| (it is reached at an end of the interval)" in slips.message
     assert "that is the mean-square error" in slips.message
