@@ -71,10 +71,10 @@ def taylor_terms(f_expr, x, x0, coefficients) -> Verdict:
     try:
         exact = taylor_coefficients(f_expr, x, x0, max(len(coefficients) - 1, ANALYTIC_ORDER))
     except ValueError:  # not analytic at x0
+        why = f"f has no Taylor series about {x0}: it is not analytic there (a kink, a jump, a pole or a branch point)"
         if not coefficients:
-            return Verdict(True, f"f has no Taylor series about {x0}, and you give no terms")
-        return Verdict(False, f"f has no Taylor series about {x0}: it is not analytic there (a kink, a jump, a pole "
-                              f"or a branch point), so no coefficients are right; differentiating there misleads")
+            return Verdict(True, f"{why}, where differentiating misleads; you rightly give no terms")
+        return Verdict(False, f"{why}, so no coefficients are right; differentiating there misleads")
     if not coefficients:
         return Verdict(False, f"you give no terms, but f has a Taylor series about {x0}")
     for k, given in enumerate(coefficients):

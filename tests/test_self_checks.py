@@ -84,7 +84,8 @@ def test_taylor_terms_where_f_has_no_series():
     naive = [sympy.diff(sympy.Abs(x), x, k).subs(x, 0) / sympy.factorial(k) for k in range(4)]
     wrong = sc.taylor_terms(sympy.Abs(x), x, 0, naive)
     assert not wrong.passed and wrong.message.startswith("f has no Taylor series about 0: it is not analytic")
-    assert sc.taylor_terms(sympy.Abs(x), x, 0, []).passed
+    right = sc.taylor_terms(sympy.Abs(x), x, 0, [])
+    assert right.passed and "not analytic" in right.message and "differentiating misleads" in right.message
     assert not sc.taylor_terms(sympy.Abs(x), x, 1, []).passed  # analytic at 1: terms are expected
 
 # ------------------------------------------------------------------------------------------------ 1(c)
