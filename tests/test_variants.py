@@ -67,6 +67,22 @@ def test_01_on_sqrt_over_0_1_degree_1(tmp_path, monkeypatch):
     lower, upper = map(float, re.match(r"([\d.]+) <= E_1\(f\) <= ([\d.]+)", text(tagged(cells, "check")[1])).groups())
     assert abs(lower - 0.125) < 1e-11 and abs(upper - 0.125) < 1e-11       # de la Vallée Poussin bounds meet at 1/8
     assert "the route p = f(c) + beta (x - c) applies: False" in "\n".join(text(c) for c in cells)
+    assert "self-checks of minimax's p for f(x) = sqrt(x) on [0, 1], degree 1" in text(tagged(cells, "check")[1])
+    assert "at 3 points (at least 3 needed)" in text(tagged(cells, "check")[1])  # this problem's, not sinh's
+
+
+def test_01_on_abs_over_minus_1_1_degree_2(tmp_path, monkeypatch):
+    # Closed forms: |x| has no Taylor series at 0; its best quadratic on [-1, 1] is x^2 + 1/8, error 1/8, reached
+    # with alternating signs at -1, -1/2, 0, 1/2, 1; the Legendre projection is 3/16 + 15/16 x^2.
+    cells = run("01_approximating_sinh", tmp_path, monkeypatch, FUNCTION="Abs(x)", LOWER=-1, UPPER=1, DEGREE=2)
+    assert answer(cells, "(c) best uniform p(x)") == ("—", "0.1250 + 1.0000 x^{2}")
+    assert answer(cells, "(c) alternation points") == ("—", "-1.0000, -0.5000, 0.0000, 0.5000, 1.0000")
+    assert answer(cells, "(d) least-squares p(x)") == ("—", "0.1875 + 0.9375 x^{2}")
+    part_a = text(next(c for c in cells if "coefficients = " in c.source)) + text(tagged(cells, "check")[0])
+    assert "DiracDelta" not in part_a and r"\delta" not in part_a and "0 values of k" not in part_a
+    assert "no general term to check: f has no Taylor series about c" in part_a
+    assert "self-checks of minimax's p for f(x) = Abs(x) on [-1, 1], degree 2" in text(tagged(cells, "check")[1])
+    assert "at 5 points (at least 4 needed)" in text(tagged(cells, "check")[1])
 
 
 def exact_samples(f, xs, digits: int = 15) -> str:
