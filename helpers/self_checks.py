@@ -71,10 +71,10 @@ def taylor_terms(f_expr, x, x0, coefficients) -> Verdict:
     try:
         exact = taylor_coefficients(f_expr, x, x0, max(len(coefficients) - 1, ANALYTIC_ORDER))
     except ValueError:  # not analytic at x0
+        why = f"f has no Taylor series about {x0}: it is not analytic there (a kink, a jump, a pole or a branch point)"
         if not coefficients:
-            return Verdict(True, f"f has no Taylor series about {x0}, and you give no terms")
-        return Verdict(False, f"f has no Taylor series about {x0}: it is not analytic there (a kink, a jump, a pole "
-                              f"or a branch point), so no coefficients are right; differentiating there misleads")
+            return Verdict(True, f"{why}, where differentiating misleads; you rightly give no terms")
+        return Verdict(False, f"{why}, so no coefficients are right; differentiating there misleads")
     if not coefficients:
         return Verdict(False, f"you give no terms, but f has a Taylor series about {x0}")
     for k, given in enumerate(coefficients):
@@ -121,7 +121,7 @@ def minimax(f, p, a, b, degree, *, tolerance: float = 1e-3) -> Verdict:
         return Verdict(True, "your p equals f on the whole interval: no polynomial does better")
     count = _alternations(es, (1 - tol) * peak)
     if count >= n + 2:
-        return Verdict(True, f"your error reaches its maximum modulus {_g(peak)} with alternating signs at "
+        return Verdict(True, f"your error reaches its maximum modulus {peak:#.4g} with alternating signs at "
                              f"{count} points (at least {n + 2} needed): equioscillating, so p is the best")
     level = next((v for v in sorted(set(np.abs(es)), reverse=True) if _alternations(es, v) >= n + 2), None)
     at = xs[np.abs(es) >= (1 - tol) * peak]
@@ -185,7 +185,7 @@ def error_norms(f, p, a, b, sup, l2, *, tolerance: float = 1e-3) -> Verdict:
         problems.append(f"your L2 error {_g(l2)} is not (∫ (f - p)² dx)^(1/2): {what}")
     if problems:
         return Verdict(False, "; ".join(problems))
-    return Verdict(True, f"your L∞ error {_g(sup)} and L2 error {_g(l2)} are those of your p")
+    return Verdict(True, f"your L∞ error {sup:#.4g} and L2 error {l2:#.4g} are those of your p")
 
 
 # ----------------------------------------------------------------------------------------------- problem 2

@@ -84,13 +84,14 @@ def test_taylor_terms_where_f_has_no_series():
     naive = [sympy.diff(sympy.Abs(x), x, k).subs(x, 0) / sympy.factorial(k) for k in range(4)]
     wrong = sc.taylor_terms(sympy.Abs(x), x, 0, naive)
     assert not wrong.passed and wrong.message.startswith("f has no Taylor series about 0: it is not analytic")
-    assert sc.taylor_terms(sympy.Abs(x), x, 0, []).passed
+    right = sc.taylor_terms(sympy.Abs(x), x, 0, [])
+    assert right.passed and "not analytic" in right.message and "differentiating misleads" in right.message
     assert not sc.taylor_terms(sympy.Abs(x), x, 1, []).passed  # analytic at 1: terms are expected
 
 # ------------------------------------------------------------------------------------------------ 1(c)
 def test_minimax_slope_equioscillates():
     verdict = sc.minimax(np.sinh, line(MINIMAX_SLOPE), -2, 2, 2)
-    assert verdict.passed and "4 points" in verdict.message
+    assert verdict.passed and "4 points" in verdict.message and "modulus 0.4264 " in verdict.message  # the table's
 
 
 def test_minimax_of_a_polynomial_by_itself():
@@ -168,7 +169,8 @@ def test_error_norms_of_the_minimax_line():
     l2 = np.sqrt(sum(  # integral of (sinh x - b x)^2 over [-2, 2], term by term in closed form
         [(np.sinh(4) / 2 - 2), -2 * MINIMAX_SLOPE * 2 * (2 * np.cosh(2) - np.sinh(2)), MINIMAX_SLOPE**2 * 16 / 3]))
     assert l2 == pytest.approx(0.5953475365, rel=1e-9)
-    assert sc.error_norms(np.sinh, line(MINIMAX_SLOPE), -2, 2, MINIMAX_ERROR, l2).passed
+    right = sc.error_norms(np.sinh, line(MINIMAX_SLOPE), -2, 2, MINIMAX_ERROR, l2)
+    assert right.passed and "L∞ error 0.4264 and L2 error 0.5953 " in right.message  # the answers table's digits
     slips = sc.error_norms(np.sinh, line(MINIMAX_SLOPE), -2, 2, 0.3, l2**2 / 4)
     assert "below max |f - p| (it is reached at an end of the interval)" in slips.message
     assert "that is the mean-square error" in slips.message
