@@ -257,6 +257,7 @@ def power_coefficients(poly, degree: int) -> np.ndarray:
     """The coefficients c_0..c_degree in powers of x of a numpy series ``poly`` of degree <= ``degree``, zero-padded
     (``convert`` drops zero leading terms)."""
     coef = poly.convert(kind=Polynomial).coef
+    degree = checks.integer(degree, "degree", minimum=len(coef) - 1)  # fewer would drop its leading terms
     return np.r_[coef, np.zeros(degree + 1 - len(coef))]
 
 

@@ -36,7 +36,9 @@ class TaylorSeries:
         return sp.Add(*[c * (self.variable - self.center) ** k for k, c in enumerate(self.coefficients(order))])
 
     def subseries_coefficient(self, modulus: int, residue: int) -> sp.Expr | None:
-        """a_{m j + r} simplified, in :data:`J` (m = 2, r = 1: the odd terms); None without a formula."""
+        """a_{m j + r} simplified, in :data:`J` (m = 2, r = 1: the odd terms; 0 <= r < m); None without a formula."""
+        modulus = checks.integer(modulus, "modulus", minimum=1)
+        residue = checks.integer(residue, "residue", minimum=0, maximum=modulus - 1)
         if self.coefficient is None:
             return None
         a = sp.piecewise_fold(self.coefficient.subs(K, modulus * J + residue))

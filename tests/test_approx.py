@@ -240,6 +240,9 @@ def test_least_squares_residual_is_orthogonal_to_polynomials():
 #: The refusals that stop a wrong answer or a run that cannot finish (the checks themselves are tested in
 #: test_checks, the evaluation of f in test_norms).
 REJECTED = {
+    # fewer powers than the polynomial has would drop its leading terms (numpy: "negative dimensions")
+    "power coefficients cut short": (lambda: helpers_power_coefficients(Legendre([1, 2, 3]), 1), ValueError,
+                                     "degree: need an integer >= 2, got 1"),
     "minimax degree 1e6": (lambda: minimax(np.sinh, -2, 2, 10**6), ValueError,
                            "degree: need an integer <= 1000, got 1000000"),
     "weights negative": (lambda: discrete_least_squares(np.exp, 0, 1, 2, 11, weights=np.r_[-1.0, np.ones(10)]),

@@ -44,6 +44,7 @@ def test_formula_valid_from_a_later_index():
 def test_shifted_centre():
     t = taylor_series(sp.exp(x), x, 1)
     assert sp.simplify(t.coefficient - sp.E / sp.factorial(K)) == 0
+    assert sp.expand(t.partial_sum(3) - sp.E * sum((x - 1) ** k / sp.factorial(k) for k in range(4))) == 0
 
 
 def test_no_formula_still_gives_partial_sums():
@@ -64,6 +65,9 @@ def test_numpy_polynomial_matches_partial_sum():
 
 #: One row per refusal: (call, exception, start of the message); the checks themselves are tested in test_checks.
 REJECTED = {
+    # a modulus or residue out of range gave a formula for terms that are not there
+    "residue of the modulus": (lambda: taylor_series(sp.sinh(x), x).subseries_coefficient(2, 3), ValueError,
+                               "residue: need an integer <= 1, got 3"),
     "expr a list": (lambda: taylor_series([x], x), TypeError, "expr: need a sympy expression"),
     "expr without x": (lambda: taylor_series(sp.Integer(3), x), ValueError, "expr: need a sympy expression in x"),
     "x0 a bool": (lambda: taylor_series(sp.sin(x), x, True), TypeError, "x0: need a number"),  # issue 21
