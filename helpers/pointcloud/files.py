@@ -106,7 +106,8 @@ class ScanSource:
     def __str__(self) -> str:
         if self.origin == "course":
             return f"Using the course's own scan {self.shown}."
-        return (f"Using the bundled simulated scan {self.shown} "
+        kind = "bundled simulated scan" if self.path.parent == DATA_DIR.resolve() else "scan"  # else a student's own
+        return (f"Using the {kind} {self.shown} "
                 f"(put the course's file at {self.shown.rsplit('/', 1)[0]}/course/{self.name}.txt to use it).")
 
 

@@ -72,6 +72,8 @@ def test_locate_scan_prefers_the_course_file(tmp_path):
     assert str(course) == "Using the course's own scan data/course/clear_table.txt."
     assert str(tmp_path) not in str(bundled) and "data/clear_table.txt" in str(bundled)
     assert "data/course/clear_table.txt" in str(bundled)  # tells the student where the course file goes
+    assert "bundled" not in str(bundled)  # a folder of the student's own: not called the bundled scans
+    assert "bundled simulated scan data/clear_table.txt" in str(locate_scan("clear_table"))
 
 
 def test_locate_scan_default_folder_finds_the_bundled_scans():
