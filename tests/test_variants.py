@@ -244,3 +244,20 @@ def test_04_on_the_course_scans_turned_upside_down_about_the_view_axis_and_moved
     assert all(not why.startswith("smooth enough") or "less free area" in why for nm, why in reasons.items()
                if nm != safest)
     assert answer(moved, "(e) safest surface")[1].startswith(safest)
+
+
+def test_04_on_scans_the_simulator_made_from_another_seed(tmp_path, monkeypatch):
+    # The course's folder layout (data/course/) holding scans of other data, simulated from seed 7: the notebook
+    # says which scans it read and prints no truth beside them, and its verdict names the surface its rule picks,
+    # with a reason for each of the four surfaces.
+    from helpers.pointcloud import simulate
+    scans = {name: simulate(name, seed=7).points for name in SCENE_NAMES}
+    cells = run("04_planes_in_point_clouds", tmp_path, monkeypatch, DATA_DIR=course_folder(tmp_path, scans))
+    printed = "\n".join(text(c) for c in cells)
+    assert "Using the course's own scan" in printed and "round 1:" not in printed  # no truth beside them
+    verdict = next(text(c) for c in cells if text(c).startswith("rule:"))
+    safest = re.search(r"^safest: the (.+)$", verdict, re.MULTILINE)[1]
+    reasons = dict(re.findall(r"^  (floor|ceiling|left wall|right wall): (.+)$", verdict, re.MULTILINE))
+    assert sorted(reasons) == ["ceiling", "floor", "left wall", "right wall"]
+    assert "most obstacle-free area" in reasons[safest]
+    assert answer(cells, "(e) safest surface")[1].startswith(safest)
