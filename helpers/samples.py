@@ -25,9 +25,10 @@ def _value(path: Path, line: int, token: str) -> float:
     try:
         value = float(np.loadtxt([token], dtype=np.float64))
     except ValueError:
-        raise checks.at_line(path, line, f"{token!r} is not a number") from None
-    if not math.isfinite(value):
-        raise checks.at_line(path, line, f"{token!r} is not a finite number")
+        value = None
+    if value is None or not math.isfinite(value):
+        kind = "a number" if value is None else "a finite number"
+        raise checks.at_line(path, line, f"{token!r} is not {kind}")
     return value
 
 
