@@ -227,7 +227,7 @@ def test_04_on_the_course_scans_turned_upside_down_about_the_view_axis_and_moved
                 **directions(turn @ [0, -1, 0], turn @ [1, 0, 0]))
     printed = "\n".join(text(c) for c in moved)
     assert "Using the course's own scan" in printed and "round 1:" not in printed  # no truth beside them
-    assert len(next(text(c) for c in moved if text(c).startswith("truth / ours")).strip().splitlines()) == 3
+    assert not any(text(c).startswith("truth / ours") for c in moved)  # not even an empty table
     bundled = [c for c in nbformat.read(NOTEBOOKS / "04_planes_in_point_clouds.ipynb", as_version=4).cells
                if c.cell_type == "code"]  # its stored outputs, which nbval keeps true to the bundled scans
     for part in ("(c) robust fit", "(d) clean hallway", "(e) safest surface"):

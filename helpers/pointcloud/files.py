@@ -95,8 +95,8 @@ def load_points(path: str | os.PathLike) -> np.ndarray:
 
 @dataclass(frozen=True)
 class ScanSource:
-    """The file a notebook reads for scan ``name``: ``origin`` "course" or "bundled"; ``shown``, such as
-    "data/clear_table.txt", is its path from the data folder's parent."""
+    """The file a notebook reads for scan ``name``: ``origin`` "course", "bundled" or "own" (in a folder of the
+    student's own); ``shown``, such as "data/clear_table.txt", is its path from the data folder's parent."""
 
     name: str
     path: Path
@@ -106,20 +106,30 @@ class ScanSource:
     def __str__(self) -> str:
         if self.origin == "course":
             return f"Using the course's own scan {self.shown}."
-        kind = "bundled simulated scan" if self.path.parent == DATA_DIR.resolve() else "scan"  # else a student's own
-        return (f"Using the {kind} {self.shown} "
+        if self.origin == "own":
+            return f"Using your own scan {self.shown}."
+        return (f"Using the bundled simulated scan {self.shown} "
                 f"(put the course's file at {self.shown.rsplit('/', 1)[0]}/course/{self.name}.txt to use it).")
+
+
+def _bundled_folder() -> Path | None:
+    try:
+        return data_folder().resolve()
+    except FileNotFoundError:
+        return None
 
 
 def locate_scan(name: str, data_dir: str | os.PathLike | None = None) -> ScanSource:
     """Scan ``name`` (a plain name, no path): ``<data_dir>/course/<name>.txt``, a student's copy of the course's
-    file, if present, else the bundled ``<data_dir>/<name>.txt``.  ``data_dir`` (default :func:`data_folder`)
-    is resolved first, so ``"data/sub/.."`` is shown as ``data/...``.  FileNotFoundError if neither exists."""
+    file, if present, else ``<data_dir>/<name>.txt`` (origin "bundled" in :func:`data_folder`, else "own").
+    ``data_dir`` (default :func:`data_folder`) is resolved first, so ``"data/sub/.."`` is shown as ``data/...``.
+    FileNotFoundError if neither exists."""
     if not _NAME.match(checks.instance(name, str, "name", "a scan name (str)")):
         raise ValueError(f"name: need a plain scan name such as 'clear_table', got {name!r}")
     data = (data_folder() if data_dir is None else Path(data_dir)).resolve()
     folder = data.name or str(data)
-    for origin, rel in (("course", f"course/{name}.txt"), ("bundled", f"{name}.txt")):
+    plain = "bundled" if data_dir is None or data == _bundled_folder() else "own"  # own: a folder of the student's
+    for origin, rel in (("course", f"course/{name}.txt"), (plain, f"{name}.txt")):
         if (data / rel).is_file():
             return ScanSource(name, data / rel, origin, f"{folder}/{rel}")
     raise FileNotFoundError(f"name: no scan {name!r}: neither {folder}/course/{name}.txt "

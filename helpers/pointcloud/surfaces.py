@@ -166,8 +166,8 @@ def _reason(s: SurfaceReport, best: SurfaceReport | None, max_roughness: float) 
     if r.rms ** 2 - r.resolution ** 2 > max_roughness ** 2:  # rougher than the limit even two SE below rms^2
         return f"too rough: {1e3 * r.rms:.1f} mm beyond the sensor (over {1e3 * max_roughness:g} mm); {free}"
     if r.bound > max_roughness:  # no one can vouch for it: the scan does not resolve the limit there
-        return (f"cannot tell: this scan resolves only {1e3 * r.resolution:.1f} mm there ({rough}, over "
-                f"{1e3 * max_roughness:g} mm); {free}")
+        return (f"cannot tell: this scan resolves only {1e3 * r.resolution:.1f} mm there ({rough}: over the "
+                f"{1e3 * max_roughness:g} mm limit); {free}")
     if best is None:
         return f"smooth enough ({rough}), but no free area: {free}"
     if s is best:

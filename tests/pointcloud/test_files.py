@@ -64,16 +64,16 @@ def test_locate_scan_prefers_the_course_file(tmp_path):
     data = tmp_path / "data"
     (data / "course").mkdir(parents=True)
     write(data, "1 2 3\n", "clear_table.txt")
-    bundled = locate_scan("clear_table", data)
-    assert bundled == ScanSource("clear_table", (data / "clear_table.txt").resolve(), "bundled", "data/clear_table.txt")
+    bundled = locate_scan("clear_table", data)  # a folder of the student's own
+    assert bundled == ScanSource("clear_table", (data / "clear_table.txt").resolve(), "own", "data/clear_table.txt")
     write(data / "course", "1 2 3\n", "clear_table.txt")
     course = locate_scan("clear_table", data)
     assert (course.origin, course.path) == ("course", (data / "course" / "clear_table.txt").resolve())
     assert str(course) == "Using the course's own scan data/course/clear_table.txt."
-    assert str(tmp_path) not in str(bundled) and "data/clear_table.txt" in str(bundled)
-    assert "data/course/clear_table.txt" in str(bundled)  # tells the student where the course file goes
-    assert "bundled" not in str(bundled)  # a folder of the student's own: not called the bundled scans
-    assert "bundled simulated scan data/clear_table.txt" in str(locate_scan("clear_table"))
+    assert str(bundled) == "Using your own scan data/clear_table.txt."  # not called the bundled simulated scan
+    shipped = locate_scan("clear_table", DATA_DIR)
+    assert shipped.origin == "bundled" and str(shipped).startswith("Using the bundled simulated scan data/clear_table")
+    assert "data/course/clear_table.txt" in str(shipped)  # tells the student where the course file goes
 
 
 def test_locate_scan_default_folder_finds_the_bundled_scans():
