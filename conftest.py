@@ -6,9 +6,15 @@
 - On pytest-xdist's workers (``--dist loadgroup`` in pyproject.toml) the cells of one notebook stay together,
   in order, on one worker, as nbval needs (they share its kernel); every other test goes wherever a worker
   is free.
+- Numerical libraries use one thread per test worker (OpenBLAS, unless the shell sets it): two workers on a
+  two-core machine, each with its own threads, would fight over the cores (measured: 75 s -> 68-71 s).
 """
 
-import matplotlib
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy is first imported, here or in a kernel
+
+import matplotlib  # noqa: E402
 import pytest
 
 matplotlib.use("Agg")
