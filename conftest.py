@@ -1,8 +1,8 @@
 """Test-session settings.
 
-- The unit tests draw off-screen with Agg, never in a window.  The notebooks' kernels choose their own
-  backend: each notebook's imports cell says ``%matplotlib inline``, which holds whatever ``MPLBACKEND`` the
-  shell sets (``.ci/run`` sets ``Agg``, as headless servers do).
+- The unit tests draw off-screen with Agg, never in a window, and every figure is closed after each test.  The
+  notebooks' kernels choose their own backend: each notebook's imports cell says ``%matplotlib inline``, which
+  holds whatever ``MPLBACKEND`` the shell sets (``.ci/run`` sets ``Agg``, as headless servers do).
 - On pytest-xdist's workers (``--dist loadgroup`` in pyproject.toml) the cells of one notebook stay together,
   in order, on one worker, as nbval needs (they share its kernel); every other test goes wherever a worker
   is free.
@@ -18,6 +18,14 @@ import matplotlib  # noqa: E402
 import pytest
 
 matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+@pytest.fixture(autouse=True)
+def close_figures():
+    yield
+    plt.close("all")
 
 
 @pytest.hookimpl(tryfirst=True)

@@ -3,17 +3,14 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from helpers.norms import values
+from helpers.norms import Function, values
 from helpers.plotting import COLORS, CURVE_COLORS, figure, label
-
-Function = Callable[[np.ndarray], np.ndarray]
-
 
 def plot_functions(curves: Mapping[str, Function], a: float, b: float, *, title: str,
                    ylabel: str) -> tuple[Figure, Axes]:

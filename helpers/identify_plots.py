@@ -7,7 +7,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from helpers.plotting import COLORS, figure, label
+from helpers.plotting import COLORS, CURVE_COLORS, figure, label
 
 Curve = Callable[[np.ndarray], np.ndarray]
 
@@ -52,7 +52,7 @@ def plot_differences(x: np.ndarray, y: np.ndarray, orders: Sequence[int] = (1, 2
 def plot_singular_values(spectra: dict[str, np.ndarray]) -> Figure:
     """Singular values sigma_k / sigma_1 of design matrices (log scale), with the float64 round-off level."""
     fig, ax = figure()
-    for (name, s), color in zip(spectra.items(), (COLORS["fit"], COLORS["alt"], COLORS["extra"])):
+    for (name, s), color in zip(spectra.items(), CURVE_COLORS[1:4]):
         ax.semilogy(np.arange(1, len(s) + 1), s / s[0], "o-", ms=3, color=color, label=name)
     ax.axhline(np.finfo(float).eps, color=COLORS["muted"], ls=":", label="machine epsilon")
     label(ax, "Singular values of the design matrix", "index k", r"$\sigma_k / \sigma_1$", legend=False)
@@ -83,7 +83,7 @@ def plot_coefficient_errors(labels: Sequence[str], errors: dict[str, np.ndarray]
     fig, ax = figure()
     k = np.arange(len(labels))
     width = 0.8 / len(errors)
-    for i, ((name, e), color) in enumerate(zip(errors.items(), (COLORS["fit"], COLORS["alt"], COLORS["extra"]))):
+    for i, ((name, e), color) in enumerate(zip(errors.items(), CURVE_COLORS[1:4])):
         ax.bar(k + (i - (len(errors) - 1) / 2) * width, np.maximum(np.abs(e), 1e-17), width, color=color, label=name)
     ax.set_yscale("log")
     ax.set_xticks(k, [f"${s}$" for s in labels])

@@ -4,18 +4,10 @@ inputs are not checked: matplotlib reports what it cannot draw)."""
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
-import pytest
 
 from helpers.approx_plots import plot_error_vs_degree, plot_errors, plot_functions
 from helpers.plotting import CURVE_COLORS
-
-
-@pytest.fixture(autouse=True)
-def close_figures():
-    yield
-    plt.close("all")
 
 
 def test_plot_functions_draws_the_values():

@@ -4,21 +4,13 @@
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
-import pytest
 import sympy as sp
 from numpy.polynomial import Polynomial
 
 from helpers.chebyshev import monic_chebyshev
 from helpers.chebyshev_plots import plot_chebyshev_by_parity, plot_equioscillation
 from helpers.plotting import CURVE_COLORS
-
-
-@pytest.fixture(autouse=True)
-def close_figures():
-    yield
-    plt.close("all")
 
 
 def test_plot_chebyshev_by_parity_draws_cos_n_arccos():

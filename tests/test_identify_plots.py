@@ -2,9 +2,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt
 import numpy as np
-import pytest
 
 from helpers import identify_plots as plots
 
@@ -14,12 +12,6 @@ y = np.where(x <= 5, 10 * x - x**2, 25 + (x - 5) ** 3 / 2)
 
 def labelled(ax):
     return ax.get_title() and ax.get_xlabel() and ax.get_ylabel()
-
-
-@pytest.fixture(autouse=True)
-def close_figures():
-    yield
-    plt.close("all")
 
 
 def test_samples_and_differences():

@@ -13,7 +13,6 @@ def test_figure_single_and_grid():
     _, axes = plotting.figure(2, 2)
     assert len(axes) == 4
     assert dict(matplotlib.rcParams) == before  # no global state changed
-    plt.close("all")
 
 
 def test_label_sets_everything_and_legend():

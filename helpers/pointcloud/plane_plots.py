@@ -9,7 +9,7 @@ import numpy as np
 
 from helpers.pointcloud.planes import Plane, unit_vector
 from helpers.pointcloud.scene_plots import VIEW_LABELS, frame_3d, scatter_3d, view_coordinates
-from helpers.plotting import COLORS, figure, label, surface_colors
+from helpers.plotting import COLORS, CURVE_COLORS, figure, label, surface_colors
 
 #: Camera-frame column, sign and label of each projection axis name.
 _AXES = {"x": (0, 1.0, VIEW_LABELS[0]), "z": (2, 1.0, VIEW_LABELS[1]), "y": (1, -1.0, VIEW_LABELS[2])}
@@ -99,7 +99,7 @@ def residual_histogram(residuals, *, title: str, gaussians: dict[str, float]):
     _, edges, _ = ax.hist(mm, bins=60, color=COLORS["data"], alpha=0.7, label="signed distance to the plane")
     x = np.linspace(edges[0], edges[-1], 300)
     width = edges[1] - edges[0]
-    for (name, sigma), colour in zip(gaussians.items(), (COLORS["fit"], COLORS["alt"], COLORS["extra"])):
+    for (name, sigma), colour in zip(gaussians.items(), CURVE_COLORS[1:4]):
         s = 1e3 * sigma
         ax.plot(x, len(mm) * width * np.exp(-0.5 * (x / s) ** 2) / (s * np.sqrt(2 * np.pi)), color=colour,
                 label=f"{name}: Gaussian, sigma = {s:.2f} mm")
@@ -138,8 +138,7 @@ def side_view(points, planes, names, *, title: str, reference: int = 0, masks=()
     for m, name, colour in zip(masks, mask_names, surface_colors(mask_names)):
         ax.scatter(s[m], h[m], s=1, color=colour, alpha=0.5, label=name)
     line = np.linspace(s.min(), s.max(), 2)
-    for pl, name, colour in zip(planes, names, (COLORS["data"], COLORS["fit"], COLORS["alt"], COLORS["extra"],
-                                                COLORS["accent"], COLORS["muted"])):
+    for pl, name, colour in zip(planes, names, CURVE_COLORS[:6]):
         height = -(pl.normal @ c + pl.offset + line * (pl.normal @ u)) / (pl.normal @ ref.normal)
         tilt = "reference" if pl is ref else f"tilted {pl.angle_to(ref):.2f}°"
         ax.plot(line, height, color=colour, label=f"{name} ({tilt})")

@@ -11,7 +11,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, Delaunay, cKDTree
 
 from helpers import checks
-from helpers.pointcloud.planes import Plane, as_points, as_thresholds, fit_plane, unit_vector
+from helpers.pointcloud.planes import Plane, as_points, as_thresholds, fit_plane, rms_distance, unit_vector
 from helpers.pointcloud.ransac import PlaneResult, ransac_plane
 from helpers.pointcloud.surface_noise import Roughness, own_roughness
 
@@ -139,7 +139,7 @@ def survey(points, results, names, *, reach: float = REACH, cell: float = CELL) 
     reports = []
     for name, r, mask, area in zip(names, results, masks, areas):
         own = p[r.inliers]
-        rms = float(np.sqrt(np.mean(fit_plane(own).distance(own) ** 2)))
+        rms = rms_distance(own, fit_plane(own))
         eigen = float(np.sqrt(max(np.linalg.eigvalsh(np.cov(own.T, bias=True))[0], 0.0)))
         reports.append(SurfaceReport(str(name), r.count, rms, eigen, own_roughness(own, r.plane), mask,
                                      area.area, occupied_share(p, mask, area)))

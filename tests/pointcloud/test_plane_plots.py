@@ -3,7 +3,6 @@
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.colors import to_hex  # noqa: E402
@@ -37,7 +36,6 @@ def test_cloud_3d_colours_points_and_planes(scene):
     # the view is (x, z, -y): the points of masks[0] (on y = 1) are drawn at height -1, those of the wall x = -1
     first, second = ax.collections[1]._offsets3d, ax.collections[3]._offsets3d
     assert np.allclose(first[2], -1.0) and np.allclose(first[1], pts[:200, 2]) and np.allclose(second[0], -1.0)
-    plt.close("all")
 
 
 def test_outliers_are_grey_in_every_view(scene):
@@ -51,7 +49,6 @@ def test_outliers_are_grey_in_every_view(scene):
     for ax in axes:
         assert to_hex(ax.collections[-1].get_facecolor()[0], keep_alpha=False) == COLORS["muted"]
         assert len(ax.collections[-1].get_offsets()) == 30  # the points on no surface, drawn last
-    plt.close("all")
 
 
 def test_plane_patch_lies_on_the_plane(scene):
@@ -68,7 +65,6 @@ def test_projections_draw_the_other_points_below_when_asked(scene):
     _, axes = plane_plots.projections(pts, masks, ["floor", "wall"], title="T", others_below=True, size=4)
     floor, _, rest = axes[0].collections
     assert rest.get_zorder() < floor.get_zorder() and np.all(floor.get_sizes() == 4)
-    plt.close("all")
 
 
 def test_projections_and_histogram(scene):
@@ -86,7 +82,6 @@ def test_projections_and_histogram(scene):
     # each curve is the Gaussian density times count and bin width: its area is about the count
     x, y = ax.lines[0].get_data()
     assert np.sum(np.diff(x) * y[1:]) / (ax.patches[0].get_width()) == pytest.approx(100 * 0.98, rel=0.03)
-    plt.close("all")
 
 
 def test_side_view_draws_each_plane_edge_on_at_its_true_tilt():
@@ -110,7 +105,6 @@ def test_side_view_draws_each_plane_edge_on_at_its_true_tilt():
     assert np.allclose(ax.collections[0].get_offsets()[:, 1], flat.distance(pts[~mask]))  # outliers: true heights
     texts = [t.get_text() for t in ax.get_legend().get_texts()]
     assert texts[0] == "outliers" and texts[1] == "inliers" and texts[-2:] == ["table (reference)", "fit (tilted 5.00°)"]
-    plt.close("all")
 
 
 def test_patch_map_gives_each_point_to_its_first_patch(scene):
@@ -123,4 +117,3 @@ def test_patch_map_gives_each_point_to_its_first_patch(scene):
     assert [to_hex(c.get_facecolor()[0], keep_alpha=False) for c in top.collections[:2]] == \
         plane_plots.PATCH_COLORS[:2]
     assert len(top.collections[1].get_offsets()) == 100 and len(top.collections[2].get_offsets()) == 30
-    plt.close("all")

@@ -1,6 +1,5 @@
 """Tests for helpers.pointcloud.scene_plots (drawn with Agg, which conftest.py selects)."""
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from matplotlib.colors import to_hex
@@ -12,12 +11,6 @@ from helpers.pointcloud import Camera, Sensor, scene_plots, scenes
 @pytest.fixture(scope="module")
 def table_scan():
     return scenes.simulate("cluttered_table")
-
-
-@pytest.fixture(autouse=True)
-def close_figures():
-    yield
-    plt.close("all")
 
 
 def test_view_coordinates_put_up_up():
