@@ -10,7 +10,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from helpers.norms import Function, values
-from helpers.plotting import COLORS, CURVE_COLORS, figure, label
+from helpers.plotting import COLORS, CURVE_COLORS, figure, label, legend_below
 
 def plot_functions(curves: Mapping[str, Function], a: float, b: float, *, title: str,
                    ylabel: str) -> tuple[Figure, Axes]:
@@ -43,8 +43,7 @@ def plot_errors(errors: Mapping[str, Function], a: float, b: float, *, title: st
                     label=f"alternation points ({len(p)})")
     ax.axhline(0, color=COLORS["muted"], linewidth=0.7)
     label(ax, title, "x", "error f(x) - p(x)", legend=False)
-    ax.legend(frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncols=3)  # below: the curve
-    # reaches the top and bottom of the axes at the alternation points
+    legend_below(ax, 3, y=-0.14)  # the curve reaches the top and bottom of the axes at the alternation points
     return fig, ax
 
 

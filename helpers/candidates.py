@@ -168,6 +168,11 @@ def _magnitude(c: float, tol: float | None, latex: bool) -> tuple[str, bool]:
     return text, False
 
 
+def tolerance(uncertainty: float, c: float) -> float:
+    """The tolerance a coefficient ``c`` is read to: its uncertainty, but at least 1e-15 |c| (float round-off)."""
+    return max(float(uncertainty), 1e-15 * abs(c))
+
+
 def format_sum(atoms: Sequence[Atom], coefficients: Sequence[float], *, latex: bool = False,
                uncertainties: Sequence[float] | None = None) -> str:
     """sum_j c_j atom_j as text (``10*x - x^2``) or LaTeX (``10 x - x^{2}``), in dictionary order; the
@@ -175,7 +180,7 @@ def format_sum(atoms: Sequence[Atom], coefficients: Sequence[float], *, latex: b
     checks.length(coefficients, "coefficients", len(atoms), "coefficients (one per atom)")
     if uncertainties is not None:
         checks.length(uncertainties, "uncertainties", len(atoms), "uncertainties (one per coefficient)")
-    tols = [None] * len(atoms) if uncertainties is None else [max(float(u), 1e-15 * abs(c))
+    tols = [None] * len(atoms) if uncertainties is None else [tolerance(u, c)
                                                                for u, c in zip(uncertainties, coefficients)]
     text = ""
     for atom, c, tol in zip(atoms, coefficients, tols):
@@ -222,7 +227,7 @@ class Piece:
     def exact_coefficient(self, j: int) -> Fraction | None:
         """Coefficient j as the simple fraction it is within its uncertainty, or None."""
         c = self.coefficients[j]
-        return as_fraction(c, tol=max(self.uncertainties[j], 1e-15 * abs(c)) if self.uncertainties else None)
+        return as_fraction(c, tol=tolerance(self.uncertainties[j], c) if self.uncertainties else None)
 
     def __str__(self) -> str:
         return format_sum(self.atoms, self.coefficients, uncertainties=self.uncertainties or None)

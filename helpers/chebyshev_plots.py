@@ -10,7 +10,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from helpers.chebyshev import X, chebyshev_T
-from helpers.plotting import COLORS, CURVE_COLORS, figure, label
+from helpers.plotting import COLORS, CURVE_COLORS, figure, label, legend_below
 
 
 def _numeric(f: object) -> Callable[[np.ndarray], np.ndarray]:
@@ -21,11 +21,11 @@ def _numeric(f: object) -> Callable[[np.ndarray], np.ndarray]:
     return lambda t: np.broadcast_to(np.asarray(func(t), dtype=float), np.shape(t))
 
 
-def _finish(ax: Axes, title: str, ylabel: str, ncols: int) -> None:
+def _finish(ax: Axes, title: str, ylabel: str) -> None:
     """Title and labels, x limited to the curves, the legend under the axes."""
     ax.set_xlim(-1, 1)
     label(ax, title, "x", ylabel, legend=False)
-    ax.legend(frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=ncols)
+    legend_below(ax, 4)
 
 
 def plot_chebyshev_by_parity(degrees: Sequence[int]) -> tuple[Figure, list[Axes]]:
@@ -41,7 +41,7 @@ def plot_chebyshev_by_parity(degrees: Sequence[int]) -> tuple[Figure, list[Axes]
             ax.plot(t, chebyshev_T(n, t), color=CURVE_COLORS[i % len(CURVE_COLORS)], label=f"$T_{{{n}}}$")
         for level in (-1.0, 1.0):
             ax.axhline(level, color=COLORS["muted"], linewidth=0.8, linestyle=":")
-        _finish(ax, f"{name} degrees: $T_n(-x) = {'' if parity == 0 else '-'}T_n(x)$", "$T_n(x)$", 4)
+        _finish(ax, f"{name} degrees: $T_n(-x) = {'' if parity == 0 else '-'}T_n(x)$", "$T_n(x)$")
     return fig, axes
 
 
@@ -60,5 +60,5 @@ def plot_equioscillation(error: object, reference: object, level: float, points:
     if points is not None:
         p = np.asarray(points, dtype=float)
         ax.plot(p, err(p), "o", color=COLORS["accent"], label="alternation points", clip_on=False, zorder=3)
-    _finish(ax, title, "error", 4)
+    _finish(ax, title, "error")
     return fig, ax

@@ -16,7 +16,7 @@ import sympy
 from scipy.optimize import brentq
 
 from helpers import checks
-from helpers.candidates import Atom, Piece, candidates, significant
+from helpers.candidates import Atom, Piece, candidates, significant, tolerance
 from helpers.samples import MIN_SAMPLES as MIN_PIECE
 from helpers.samples import check_samples
 from helpers.sparse_fit import MAX_LIMIT, rounding_noise, sparse_fit
@@ -129,8 +129,8 @@ class IdentifiedFunction:
             if f is not None:
                 return sympy.Rational(f.numerator, f.denominator)
             c = p.coefficients[j]
-            tol = p.uncertainties[j] if p.uncertainties else 1e-12 * abs(c)
-            return sympy.Float(("-" if c < 0 else "") + significant(c, max(tol, 1e-15 * abs(c))))
+            tol = tolerance(p.uncertainties[j] if p.uncertainties else 1e-12 * abs(c), c)
+            return sympy.Float(("-" if c < 0 else "") + significant(c, tol))
 
         return [sum((coef(p, j) * a.sympy(x) for j, a in enumerate(p.atoms)), sympy.Integer(0)) for p in self.pieces]
 
@@ -241,8 +241,9 @@ class _Search:
 def _check_search(x: np.ndarray, y: np.ndarray, max_degree: int, max_frequency: int, max_terms: int,
                   max_pieces: int) -> None:
     """Refuse at once a search that cannot finish, overflows, or has no digits to work with."""
-    for value, name in ((max_degree, "max_degree"), (max_frequency, "max_frequency"), (max_pieces, "max_pieces")):
-        checks.integer(value, name, minimum=1 if name == "max_pieces" else 0)
+    checks.integer(max_degree, "max_degree", minimum=0)
+    checks.integer(max_frequency, "max_frequency", minimum=0)
+    checks.integer(max_pieces, "max_pieces", minimum=1)
     checks.integer(max_terms, "max_terms", minimum=1)
     size = x.size * (max_degree + 1 + 4 * max_frequency)  # powers, then sinusoids of the span and of a piece
     if size > MAX_MATRIX:

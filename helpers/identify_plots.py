@@ -7,14 +7,9 @@ from collections.abc import Callable, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from helpers.plotting import COLORS, CURVE_COLORS, figure, label
+from helpers.plotting import COLORS, CURVE_COLORS, figure, label, legend_below
 
 Curve = Callable[[np.ndarray], np.ndarray]
-
-
-def _legend_below(ax, ncols: int) -> None:
-    """The legend under the axes, off the curves (samples and fits fill the whole panel)."""
-    ax.legend(frameon=False, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=ncols)
 
 
 def _mark_breaks(ax, breaks: Sequence[float]) -> None:
@@ -56,7 +51,7 @@ def plot_singular_values(spectra: dict[str, np.ndarray]) -> Figure:
         ax.semilogy(np.arange(1, len(s) + 1), s / s[0], "o-", ms=3, color=color, label=name)
     ax.axhline(np.finfo(float).eps, color=COLORS["muted"], ls=":", label="machine epsilon")
     label(ax, "Singular values of the design matrix", "index k", r"$\sigma_k / \sigma_1$", legend=False)
-    _legend_below(ax, 2)
+    legend_below(ax, 2)
     return fig
 
 
@@ -69,7 +64,7 @@ def plot_identified(x: np.ndarray, y: np.ndarray, model: Curve, *, breaks: Seque
     top.plot(t, model(t), color=COLORS["fit"], lw=1.2, label="identified f(x)")
     _mark_breaks(top, breaks)
     label(top, title, "x", "f(x)", legend=False)
-    _legend_below(top, 3)
+    legend_below(top, 3)
     r = y - model(x)
     bottom.plot(x, r, ".", color=COLORS["fit"])
     _mark_breaks(bottom, breaks)
@@ -89,5 +84,5 @@ def plot_coefficient_errors(labels: Sequence[str], errors: dict[str, np.ndarray]
     ax.set_xticks(k, [f"${s}$" for s in labels])
     label(ax, "Coefficient errors: SVD least squares vs normal equations", "term",
           "|computed - exact coefficient|", legend=False)
-    _legend_below(ax, 2)
+    legend_below(ax, 2)
     return fig

@@ -76,6 +76,11 @@ def figure(ncols: int = 1, nrows: int = 1, *, size: tuple[float, float] | None =
     return fig, (flat[0] if len(flat) == 1 else flat)
 
 
+def legend_below(ax: Axes, ncols: int, y: float = -0.16) -> None:
+    """The legend under the axes (at ``y``, in axes units), off curves that fill the whole panel."""
+    ax.legend(frameon=False, loc="upper center", bbox_to_anchor=(0.5, y), ncols=ncols)
+
+
 def label(ax: Axes, title: str, xlabel: str, ylabel: str, *, zlabel: str | None = None,
           legend: bool = True) -> Axes:
     """Set the title and axis labels (give units in the label, e.g. ``"x (m)"``) and draw the legend."""

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import sympy as sp
 from numpy.polynomial import Chebyshev, Legendre, Polynomial
+from builders import dense_l2
 from rejections import each_rejection, rejects
 from scipy import integrate, optimize
 
@@ -360,11 +361,6 @@ def test_least_squares_at_high_degree_has_orthogonal_residual(f, a, b, degrees):
         assert np.max(np.abs(inner)) < 1e-13 * (b - a), (n, inner)
         assert 0 <= r.error < 1e-12 + 10 * dense_l2(f, r.poly, a, b)
         assert r.error >= 0.9 * dense_l2(f, r.poly, a, b) - 1e-14  # agrees with a dense trapezoid sum
-
-
-def dense_l2(f, poly, a, b, m=20_001):
-    x = np.linspace(a, b, m)
-    return float(np.sqrt(integrate.trapezoid((f(x) - poly(x)) ** 2, x)))
 
 
 # ------------------------------------------------------------------------------------- discrete least squares

@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sympy
+from builders import random_sparse, rounded
 from rejections import each_rejection, rejects
 
 from helpers.candidates import Atom, candidates
@@ -17,21 +18,15 @@ ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "data" / "problem2.txt"
 
 
-def rounded(v, digits=15):
-    return np.array([float(f"{t:.{digits - 1}e}") for t in v])
-
-
 def f_2015(x):
     """The published 2015 answer, written independently of the data script."""
     x = np.asarray(x, dtype=float)
     return np.where(x <= 5, 10 * x - x**2, -37.5 + 37.5 * x - 7.5 * x**2 + 0.5 * x**3)
 
 
-def random_sparse(rng, a, b, max_terms=4):
-    atoms = candidates(a, b, 4, 5)
-    idx = rng.choice(len(atoms), size=int(rng.integers(1, max_terms + 1)), replace=False)
-    coef = rng.choice([-1, 1], size=idx.size) * rng.uniform(0.5, 3, size=idx.size)
-    return {atoms[i]: c for i, c in zip(idx, coef)}
+def random_function(rng, a, b, max_terms=4):
+    """A random sparse function of the candidates on [a, b] (powers to 4, sinusoids to 5)."""
+    return random_sparse(rng, candidates(a, b, 4, 5), max_terms)
 
 
 def same_functions(atoms):
@@ -126,7 +121,7 @@ def test_single_random_functions_on_other_intervals(seed):
     rng = np.random.default_rng(100 + seed)
     for a, b, n in [(0.0, 1.0, 101), (-1.0, 2.0, 61), (2.0, 4.0, 81)]:
         x = np.linspace(a, b, n)
-        truth = random_sparse(rng, a, b, 5)
+        truth = random_function(rng, a, b, 5)
         model = identify(x, rounded(evaluate(truth, x)))
         assert len(model.pieces) == 1 and set(model.pieces[0].atoms) == set(truth)
         t = np.linspace(a, b, 7 * n)  # between the samples
@@ -141,7 +136,7 @@ def test_piecewise_random_functions(seed):
     p = int(rng.integers(25, n - 25))
     shared = seed % 2 == 0  # continuous at the sample x_p, or a jump between x_p and x_p+1
     q = p if shared else p + 1
-    left, right = random_sparse(rng, x[0], x[p]), random_sparse(rng, x[q], x[-1])
+    left, right = random_function(rng, x[0], x[p]), random_function(rng, x[q], x[-1])
     if shared:  # shift the right piece so that it passes through the left one's value at x_p
         one = Atom("power", 0, x[q], x[-1])
         right[one] = right.get(one, 0.0) + evaluate(left, x[p:p + 1])[0] - evaluate(right, x[p:p + 1])[0]
@@ -244,7 +239,7 @@ def test_piecewise_random_functions_in_the_global_basis(seed):
     a, b, n = [(0.0, 1.0, 101), (-3.0, 7.0, 101)][seed % 2]
     x = np.linspace(a, b, n)
     p = int(rng.integers(30, n - 30))
-    left, right = random_sparse(rng, a, b, 3), random_sparse(rng, a, b, 3)
+    left, right = random_function(rng, a, b, 3), random_function(rng, a, b, 3)
     y = np.where(np.arange(n) <= p, evaluate(left, x), evaluate(right, x))
     model = identify(x, rounded(y))
     assert [set(q.atoms) for q in model.pieces] == [set(left), set(right)]

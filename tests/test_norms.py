@@ -5,15 +5,10 @@ import math
 import numpy as np
 import pytest
 from numpy.polynomial import Chebyshev
+from builders import dense_l2
 from rejections import each_rejection, rejects
-from scipy import integrate
 
 from helpers.norms import l2_norm, local_extrema, sup_norm
-
-
-def dense_l2(f, poly, a, b, m=20_001):
-    x = np.linspace(a, b, m)
-    return float(np.sqrt(integrate.trapezoid((f(x) - poly(x)) ** 2, x)))
 
 
 # -------------------------------------------------------------------------------------------------- norms

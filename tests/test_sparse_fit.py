@@ -1,20 +1,10 @@
 import numpy as np
 import pytest
+from builders import random_sparse, rounded
 from rejections import each_rejection, rejects
 
 from helpers.candidates import Atom, candidates, design_matrix
 from helpers.sparse_fit import dense_fit, rounding_noise, sparse_fit
-
-
-def rounded(v, digits=15):
-    """Samples as a data file holds them: rounded to ``digits`` significant digits."""
-    return np.array([float(f"{t:.{digits - 1}e}") for t in v])
-
-
-def random_sparse(rng, atoms, max_terms=5):
-    idx = rng.choice(len(atoms), size=int(rng.integers(1, max_terms + 1)), replace=False)
-    coef = rng.choice([-1, 1], size=idx.size) * rng.uniform(0.5, 3, size=idx.size)
-    return {atoms[i]: c for i, c in zip(idx, coef)}
 
 
 INTERVALS = [(0.0, 1.0, 101), (0.0, 10.0, 101), (-1.0, 2.0, 61), (2.0, 5.0, 121), (5.0, 10.0, 51)]

@@ -21,12 +21,11 @@ from helpers.pointcloud.surfaces import (CELL, MAX_ROUGHNESS, REACH, Footprint, 
                                          standing, survey, verdict)
 
 __all__ = ["BATCH", "CELL", "CORE_SIGMAS", "Camera", "Capsule", "DATA_DIR", "Ellipsoid", "FIRST_BATCH", "Footprint",
-           "HALLWAY_SIGMAS", "MAX_INCIDENCE_DEG", "MAX_ROUGHNESS", "Part", "Plane", "PlaneResult", "REACH",
-           "Rectangle", "Roughness", "SCENE_NAMES", "SafestSurface", "Scan", "ScanSource", "Scene", "Sensor", "Surface",
-           "SurfaceReport", "Triangle", "Truth", "TruthRow", "against_truth", "box_faces",
-           "candidate_planes", "cast", "cat", "chosen_planes", "data_folder", "find_planes", "fit_graph_plane", "fit_plane",
-           "flat_wall", "footprint", "format_points", "hallway_names", "kinect_sigma",
-           "load_points", "load_truth", "local_optimisation", "locate_scan", "mean_distance", "noise_threshold",
-           "occupied_share", "own_roughness", "ransac_plane", "required_iterations",
-           "rms_distance", "rotation", "rotation_between", "scene", "sensor_rms", "sequential_ransac", "simulate",
-           "smoothness", "standing", "survey", "truth_json", "verdict", "write_scan"]
+           "HALLWAY_SIGMAS", "MAX_INCIDENCE_DEG", "MAX_ROUGHNESS", "Part", "Plane", "PlaneResult", "REACH", "Rectangle",
+           "Roughness", "SCENE_NAMES", "SafestSurface", "Scan", "ScanSource", "Scene", "Sensor", "Surface",
+           "SurfaceReport", "Triangle", "Truth", "TruthRow", "against_truth", "box_faces", "candidate_planes", "cast",
+           "cat", "chosen_planes", "data_folder", "find_planes", "fit_graph_plane", "fit_plane", "flat_wall",
+           "footprint", "format_points", "hallway_names", "kinect_sigma", "load_points", "load_truth",
+           "local_optimisation", "locate_scan", "mean_distance", "noise_threshold", "occupied_share", "own_roughness",
+           "ransac_plane", "required_iterations", "rms_distance", "rotation", "rotation_between", "scene", "sensor_rms",
+           "sequential_ransac", "simulate", "smoothness", "standing", "survey", "truth_json", "verdict", "write_scan"]
